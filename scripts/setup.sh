@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that roboemu's build, tests and benchmarks
+# need. Idempotent; run as root (or through sudo). Used by the README,
+# .ci/run and deploy/Dockerfile.
+#   scripts/setup.sh           build, tests and benchmark peers
+#   scripts/setup.sh --runtime only what the binaries need to run
+set -euo pipefail
+
+build_packages=(
+  build-essential cmake ninja-build pkg-config git
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
+  python3 python3-grpcio python3-numpy
+)
+peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
+runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 ca-certificates)
+
+case "${1:-}" in
+  --runtime) packages=("${runtime_packages[@]}") ;;
+  "") packages=("${build_packages[@]}" "${peer_packages[@]}") ;;
+  *) echo "usage: $0 [--runtime]" >&2; exit 2 ;;
+esac
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
