@@ -15,6 +15,11 @@ option(ROBOEMU_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(ROBOEMU_NATIVE "Tune for the build machine (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false maybe-uninitialized warnings inside Eigen's AVX-512
+  # packet code (and plain uninitialized ones under the sanitizers).
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
+endif()
 if(ROBOEMU_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -153,7 +153,24 @@ struct TrainingResult {
 using ProgressCallback = std::function<void(const CycleReport&)>;
 
 // Trains a network on `source`. `pool` (not owned, may be null for inline
-// computation) runs the chunked gradients. `stop` (nullable) is read once per
+// computation) runs the chunked gradients.
+//
+// Semantics fixed here (SPEC §8 leaves them open):
+// - Draws from Rng(seed), in order: the training set (P patterns), the test
+//   set, the initial weights (InitialMlpWeights, core/mlp.h), then per-cycle
+//   draws (kOnlineFresh's P fresh patterns, weight noise).
+// - kOnlineFresh updates on fresh patterns only; its training rms_pct (and
+//   the target and the best weights) are measured on the fixed training set.
+// - Every cycle-end E is that of the current accepted weights; the result's
+//   weights are those with the lowest such E (including the initial ones).
+// - A non-finite E counts as a rise (reversal, adaptive rates), never as
+//   best or on target.
+// - Weight noise: after a cycle that ends a stall, the next cycle starts by
+//   adding N(0, noise_scale^2) to every weight (that cycle reports
+//   noise_applied); momentum is reset.
+// - Levenberg-Marquardt always computes in double; a cycle is one accepted
+//   step (damping raised until E falls, or up to lm_max_damping: no step).
+// - CycleReport rates: kRprop reports its mean step size. `stop` (nullable) is read once per
 // cycle; when it becomes true the run ends within one cycle with
 // kStopRequested. Returns InvalidArgument for bad options.
 absl::StatusOr<TrainingResult> Train(const PatternSource& source,

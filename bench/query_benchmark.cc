@@ -1,0 +1,276 @@
+// Query latency and throughput of roboemu-server, measured from a separate
+// client process over loopback (issue 4 §5): p50/p99 of one-row Query calls
+// and rows per second of batched calls. It trains a tiny model through the
+// server first. Without --server it starts the roboemu-server binary itself
+// on a free port with a temporary store and stops it (SIGTERM) at the end.
+//
+//   roboemu_query_benchmark [--server ADDR] [--calls 5000] [--batches 50]
+//                           [--batch-rows 1000] [--hidden 40]
+#include <fcntl.h>
+#include <grpcpp/grpcpp.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "core/random.h"
+#include "roboemu/v1/emulators.grpc.pb.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
+
+namespace {
+
+namespace v1 = ::roboemu::v1;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string server;  // empty: start our own
+  std::string server_binary = ROBOEMU_SERVER_BINARY;
+  int warmup = 500;
+  int calls = 5000;
+  int batches = 50;
+  int batch_rows = 1000;
+  int hidden = 40;
+};
+
+// A server child process with a temporary store.
+class OwnServer {
+ public:
+  ~OwnServer() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+    }
+    if (!dir_.empty()) {
+      std::string cmd = absl::StrCat("rm -rf '", dir_, "'");
+      if (std::system(cmd.c_str()) != 0) std::cerr << "cannot remove " << dir_;
+    }
+  }
+
+  // Returns the address, or "" on failure.
+  std::string Start(const std::string& binary) {
+    char tmpl[] = "/tmp/roboemu-qbench.XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) return "";
+    dir_ = tmpl;
+    const std::string port_file = dir_ + "/port";
+    std::vector<std::string> args = {binary, "--listen=127.0.0.1:0",
+                                     "--port_file=" + port_file,
+                                     "--db=" + dir_ + "/store.db"};
+    pid_ = fork();
+    if (pid_ == 0) {
+      // The server's log goes to a file, so the table stays readable.
+      const std::string log = dir_ + "/server.log";
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+      }
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    if (pid_ < 0) return "";
+    for (int i = 0; i < 300; ++i) {
+      std::ifstream in(port_file);
+      int port = 0;
+      if (in >> port && port > 0) return absl::StrCat("127.0.0.1:", port);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return "";
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::string dir_;
+};
+
+double Percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
+  return v[i];
+}
+
+void AddRandomPose(roboemu::Rng& rng, v1::QueryRequest* request) {
+  // en1's pose region (SPEC §6): x in [0, 6), y in [0, 4.5), any heading.
+  v1::Row* row = request->add_inputs();
+  row->add_values(roboemu::Uniform(rng, 0, 6));
+  row->add_values(roboemu::Uniform(rng, 0, 4.5));
+  row->add_values(roboemu::Uniform(rng, -3.14159, 3.14159));
+}
+
+int Run(const Options& options) {
+  OwnServer own;
+  std::string address = options.server;
+  if (address.empty()) {
+    address = own.Start(options.server_binary);
+    if (address.empty()) {
+      std::cerr << "cannot start " << options.server_binary << "\n";
+      return 1;
+    }
+  }
+  auto channel =
+      grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  if (!channel->WaitForConnected(std::chrono::system_clock::now() +
+                                 std::chrono::seconds(10))) {
+    std::cerr << "cannot reach server at " << address << "\n";
+    return 1;
+  }
+  auto trainer = v1::Trainer::NewStub(channel);
+  auto emulators = v1::Emulators::NewStub(channel);
+
+  // A small en1 model: its size, not its accuracy, sets the query cost.
+  v1::StartJobRequest start;
+  start.set_preset("en1v4");
+  start.set_display_name("query_benchmark");
+  start.mutable_options()->set_hidden_units(options.hidden);
+  start.mutable_options()->set_training_patterns(200);
+  start.mutable_options()->set_test_patterns(100);
+  start.mutable_options()->set_max_cycles(20);
+  v1::StartJobResponse started;
+  {
+    grpc::ClientContext context;
+    const grpc::Status s = trainer->StartJob(&context, start, &started);
+    if (!s.ok()) {
+      std::cerr << "StartJob: " << s.error_message() << "\n";
+      return 1;
+    }
+  }
+  std::string model_id;
+  {
+    grpc::ClientContext context;
+    v1::WatchJobRequest watch;
+    watch.set_job_id(started.job_id());
+    auto reader = trainer->WatchJob(&context, watch);
+    v1::WatchJobResponse event;
+    while (reader->Read(&event)) {
+      if (event.has_final_job()) model_id = event.final_job().model_id();
+    }
+    const grpc::Status s = reader->Finish();
+    if (!s.ok() || model_id.empty()) {
+      std::cerr << "training failed: " << s.error_message() << "\n";
+      return 1;
+    }
+  }
+
+  roboemu::Rng rng(12345);
+  auto query = [&](const v1::QueryRequest& request) {
+    v1::QueryResponse response;
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() +
+                         std::chrono::seconds(30));
+    const grpc::Status s = emulators->Query(&context, request, &response);
+    if (!s.ok() || response.outputs_size() != request.inputs_size()) {
+      std::cerr << "Query: " << s.error_message() << "\n";
+      std::exit(1);
+    }
+  };
+
+  // One-row latency.
+  std::vector<v1::QueryRequest> singles(options.warmup + options.calls);
+  for (v1::QueryRequest& r : singles) {
+    r.set_model_id(model_id);
+    AddRandomPose(rng, &r);
+  }
+  for (int i = 0; i < options.warmup; ++i) query(singles[i]);
+  std::vector<double> micros;
+  micros.reserve(options.calls);
+  const Clock::time_point single_start = Clock::now();
+  for (int i = 0; i < options.calls; ++i) {
+    const Clock::time_point t0 = Clock::now();
+    query(singles[options.warmup + i]);
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  const double single_seconds =
+      std::chrono::duration<double>(Clock::now() - single_start).count();
+
+  // Batch throughput.
+  std::vector<v1::QueryRequest> batches(options.batches + 2);
+  for (v1::QueryRequest& r : batches) {
+    r.set_model_id(model_id);
+    for (int k = 0; k < options.batch_rows; ++k) AddRandomPose(rng, &r);
+  }
+  query(batches[0]);  // warm-up
+  query(batches[1]);
+  std::vector<double> batch_ms;
+  const Clock::time_point batch_start = Clock::now();
+  for (int i = 2; i < options.batches + 2; ++i) {
+    const Clock::time_point t0 = Clock::now();
+    query(batches[i]);
+    batch_ms.push_back(
+        std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  const double batch_seconds =
+      std::chrono::duration<double>(Clock::now() - batch_start).count();
+
+  std::printf(
+      "roboemu query benchmark: server %s, model %s (3-%d-34), "
+      "loopback, one client\n",
+      address.c_str(), model_id.c_str(), options.hidden);
+  std::printf("%-28s %10s %10s %10s %14s\n", "case", "p50", "p99", "mean",
+              "throughput");
+  std::printf("%-28s %8.1fus %8.1fus %8.1fus %10.0f q/s\n",
+              absl::StrFormat("Query 1 row x %d", options.calls).c_str(),
+              Percentile(micros, 0.50), Percentile(micros, 0.99),
+              single_seconds * 1e6 / options.calls,
+              options.calls / single_seconds);
+  std::printf(
+      "%-28s %8.2fms %8.2fms %8.2fms %10.0f rows/s\n",
+      absl::StrFormat("Query %d rows x %d", options.batch_rows, options.batches)
+          .c_str(),
+      Percentile(batch_ms, 0.50), Percentile(batch_ms, 0.99),
+      batch_seconds * 1e3 / options.batches,
+      static_cast<double>(options.batch_rows) * options.batches /
+          batch_seconds);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  CLI::App app{"roboemu Query latency and throughput over loopback"};
+  app.add_option("--server", options.server,
+                 "a running server (default: start roboemu-server)");
+  app.add_option("--server-binary", options.server_binary,
+                 "roboemu-server to start")
+      ->capture_default_str();
+  app.add_option("--warmup", options.warmup, "untimed one-row calls")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--calls", options.calls, "timed one-row calls")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--batches", options.batches, "timed batch calls")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--batch-rows", options.batch_rows, "rows per batch")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--hidden", options.hidden, "hidden units of the model")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  return Run(options);
+}

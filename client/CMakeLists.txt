@@ -1,0 +1,43 @@
+# roboemu_client_lib: the CLI's commands; roboemu: the binary (main.cc only
+# parses flags and dispatches).
+add_library(roboemu_client_lib
+  csv.cc
+  model_flags.cc
+  render_command.cc
+  simulate_command.cc
+  svg.cc
+  # The server-backed subcommands.
+  connection.cc
+  plot_command.cc
+  remote_commands.cc
+  terminal_chart.cc)
+target_link_libraries(roboemu_client_lib PUBLIC roboemu_core roboemu_proto
+  gRPC::grpc++)
+
+add_executable(roboemu main.cc)
+target_link_libraries(roboemu PRIVATE roboemu_client_lib)
+
+roboemu_add_test(client_csv_test SOURCES csv_test.cc LIBS roboemu_client_lib)
+roboemu_add_test(client_commands_test SOURCES commands_test.cc
+  LIBS roboemu_client_lib)
+roboemu_add_test(client_cli_test SOURCES cli_test.cc LIBS roboemu_client_lib)
+target_compile_definitions(client_cli_test PRIVATE
+  ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
+add_dependencies(client_cli_test roboemu)
+
+# The rendered scene is well-formed XML with 34 titled beams.
+add_test(NAME client_render_svg_test
+  COMMAND sh -c "$<TARGET_FILE:roboemu> render --env l_shape --pose 1.5,2,0.3 --obstacle 4,2.5,1.2 -o render_svg_test.svg && /usr/bin/python3 -c \"import xml.etree.ElementTree as E; ns='{http://www.w3.org/2000/svg}'; r=E.parse('render_svg_test.svg').getroot(); assert r.tag==ns+'svg', r.tag; b=[e for e in r.iter(ns+'line') if e.get('class')=='beam']; assert len(b)==34, len(b); assert all(e.find(ns+'title') is not None and e.find(ns+'title').text.startswith('sensor ') for e in b); assert len(r.get('viewBox').split())==4\""
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The server-backed subcommands.
+roboemu_add_test(client_terminal_chart_test SOURCES terminal_chart_test.cc
+  LIBS roboemu_client_lib)
+if(TARGET roboemu-server)
+  roboemu_add_test(client_remote_cli_test SOURCES remote_cli_test.cc
+    LIBS roboemu_client_lib roboemu_testing)
+  target_compile_definitions(client_remote_cli_test PRIVATE
+    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
+    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
+  add_dependencies(client_remote_cli_test roboemu roboemu-server)
+endif()

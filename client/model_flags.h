@@ -1,0 +1,42 @@
+// Command-line flags for the model parameters (SPEC §2, §5), shared by the
+// offline subcommands and the server-backed ones.
+#ifndef ROBOEMU_CLIENT_MODEL_FLAGS_H_
+#define ROBOEMU_CLIENT_MODEL_FLAGS_H_
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "absl/status/status.h"
+#include "core/dynamics.h"
+#include "core/emulator_spec.h"
+#include "core/vehicle.h"
+
+namespace roboemu::client {
+
+// Flag values; the defaults are the SPEC defaults of the core structs.
+struct ModelFlags {
+  VehicleGeometry vehicle;
+  double wall_thickness = EmulatorSpec().wall_thickness;
+  DynamicsOptions dynamics;
+  std::string steering = "seed";  // "seed" | "ackermann"
+};
+
+// Registers --vehicle-width --dist-axle-rear --dist-axle-front
+// --sensor-range --wall-thickness --right-sensors --left-sensors
+// --front-sensors --rear-sensors on `app`, bound to `flags` (not owned;
+// must outlive parsing).
+void AddGeometryFlags(CLI::App* app, ModelFlags* flags);
+
+// Registers --dist-per-interval --steering --steer-scale --wheelbase
+// --max-steer (and --vehicle-width unless AddGeometryFlags did).
+void AddDynamicsFlags(CLI::App* app, ModelFlags* flags);
+
+// After parsing: sets dynamics.steering and dynamics.vehicle_width from the
+// other flags and validates the vehicle and the dynamics. Returns
+// InvalidArgument naming the field.
+absl::Status ResolveModelFlags(ModelFlags* flags);
+
+}  // namespace roboemu::client
+
+#endif  // ROBOEMU_CLIENT_MODEL_FLAGS_H_

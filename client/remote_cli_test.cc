@@ -1,0 +1,342 @@
+// End to end: the real `roboemu` binary against the real `roboemu-server`
+// on a free loopback port with a temporary store.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "client/csv.h"
+#include "gmock/gmock.h"
+#include "google/protobuf/util/json_util.h"
+#include "gtest/gtest.h"
+#include "roboemu/v1/emulators.grpc.pb.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
+#include "tests/testing/server_process.h"
+#include "tests/testing/temp_dir.h"
+
+namespace roboemu::client {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in),
+                     std::istreambuf_iterator<char>());
+}
+
+void Write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::vector<std::string> SensorNames(int n) {
+  std::vector<std::string> names;
+  for (int i = 0; i < n; ++i) names.push_back(absl::StrCat("r", i));
+  return names;
+}
+
+// en1: 12 + 12 + 5 + 5 sensors (SPEC §2 defaults).
+constexpr int kEn1Sensors = 34;
+
+class RemoteCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto server = roboemu::testing::ServerProcess::Start(
+        ROBOEMU_SERVER_BINARY, dir_.File("store.db"), dir_.path(), {});
+    ASSERT_TRUE(server.ok()) << server.status();
+    server_ = std::move(*server);
+    address_ = absl::StrCat("127.0.0.1:", server_->port());
+  }
+
+  // Runs `roboemu args` (with --server appended when `with_server`).
+  CliResult Run(const std::string& args, bool with_server = true) {
+    const std::string out = dir_.File("out.txt"), err = dir_.File("err.txt");
+    std::string command = absl::StrCat(ROBOEMU_CLI_PATH, " ", args);
+    if (with_server) absl::StrAppend(&command, " --server ", address_);
+    absl::StrAppend(&command, " > ", out, " 2> ", err, " < /dev/null");
+    const int status = std::system(command.c_str());
+    CliResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = Slurp(out);
+    result.err = Slurp(err);
+    return result;
+  }
+
+  // Trains the tiny job; returns it as reported by `train --wait --json`.
+  v1::Job TrainTiny() {
+    CliResult r =
+        Run("train --preset en1v4 --hidden 8 --patterns 80 --test-patterns 40 "
+            "--max-cycles 30 --seed 7 --wait --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    v1::Job job;
+    const auto status =
+        google::protobuf::util::JsonStringToMessage(r.out, &job);
+    EXPECT_TRUE(status.ok()) << status << " in " << r.out;
+    return job;
+  }
+
+  // The server's outputs for `rows`, straight through gRPC.
+  std::vector<std::vector<double>> ServerQuery(
+      const std::string& model_id,
+      const std::vector<std::vector<double>>& rows) {
+    auto stub = v1::Emulators::NewStub(server_->channel());
+    v1::QueryRequest request;
+    request.set_model_id(model_id);
+    for (const auto& row : rows) {
+      v1::Row* r = request.add_inputs();
+      for (double v : row) r->add_values(v);
+    }
+    v1::QueryResponse response;
+    grpc::ClientContext context;
+    const grpc::Status status = stub->Query(&context, request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    std::vector<std::vector<double>> out;
+    for (const v1::Row& r : response.outputs()) {
+      out.emplace_back(r.values().begin(), r.values().end());
+    }
+    return out;
+  }
+
+  roboemu::testing::TempDir dir_;
+  std::unique_ptr<roboemu::testing::ServerProcess> server_;
+  std::string address_;
+};
+
+TEST_F(RemoteCliTest, TrainWaitJsonReportsFinishedJobWithModel) {
+  const v1::Job job = TrainTiny();
+  EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(job.cycles(), 30);
+  EXPECT_EQ(job.stop_reason(), v1::STOP_REASON_MAX_CYCLES);
+  EXPECT_THAT(job.model_id(), Not(::testing::IsEmpty()));
+  EXPECT_EQ(job.request().options().hidden_units(), 8);
+}
+
+TEST_F(RemoteCliTest, TrainWithoutWaitPrintsTheJobId) {
+  CliResult r =
+      Run("train --preset en1v4 --hidden 4 --patterns 40 "
+          "--max-cycles 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string id(absl::StripAsciiWhitespace(r.out));
+  CliResult job = Run(absl::StrCat("job ", id));
+  ASSERT_EQ(job.exit_code, 0) << job.err;
+  EXPECT_THAT(job.out, HasSubstr(absl::StrCat("id: ", id)));
+}
+
+TEST_F(RemoteCliTest, JobsJobModelsModel) {
+  const v1::Job job = TrainTiny();
+  CliResult jobs = Run("jobs");
+  ASSERT_EQ(jobs.exit_code, 0) << jobs.err;
+  EXPECT_THAT(jobs.out, HasSubstr(job.id()));
+  EXPECT_THAT(jobs.out, HasSubstr("succeeded"));
+  // The state filter excludes it.
+  CliResult running = Run("jobs --state running");
+  ASSERT_EQ(running.exit_code, 0) << running.err;
+  EXPECT_THAT(running.out, Not(HasSubstr(job.id())));
+
+  CliResult one = Run(absl::StrCat("job ", job.id()));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_THAT(one.out, HasSubstr("state: succeeded"));
+  EXPECT_THAT(one.out, HasSubstr(absl::StrCat("model: ", job.model_id())));
+
+  CliResult models = Run("models");
+  ASSERT_EQ(models.exit_code, 0) << models.err;
+  EXPECT_THAT(models.out, HasSubstr(job.model_id()));
+  EXPECT_THAT(models.out, HasSubstr("3-8-34"));
+
+  CliResult model = Run(absl::StrCat("model ", job.model_id()));
+  ASSERT_EQ(model.exit_code, 0) << model.err;
+  EXPECT_THAT(model.out, HasSubstr("per-output test rms_pct:"));
+  // One breakdown line per sensor.
+  for (const std::string& name : SensorNames(kEn1Sensors)) {
+    EXPECT_THAT(model.out, HasSubstr(absl::StrCat("  ", name, " ")));
+  }
+  v1::Model parsed;
+  CliResult json = Run(absl::StrCat("model --json ", job.model_id()));
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(json.out, &parsed).ok());
+  EXPECT_EQ(parsed.test_rms_pct_per_output_size(), kEn1Sensors);
+}
+
+TEST_F(RemoteCliTest, QueryOnePoseMatchesServerOutputs) {
+  const v1::Job job = TrainTiny();
+  CliResult r =
+      Run(absl::StrCat("query ", job.model_id(), " --pose 1.25,2,0.3"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto table = ParseNumericCsv(r.out, SensorNames(kEn1Sensors));
+  ASSERT_TRUE(table.ok()) << table.status();
+  ASSERT_EQ(table->rows.rows(), 1);
+  const auto expected = ServerQuery(job.model_id(), {{1.25, 2, 0.3}});
+  ASSERT_EQ(expected.size(), 1u);
+  for (int i = 0; i < kEn1Sensors; ++i) {
+    EXPECT_EQ(table->rows(0, i), expected[0][i]) << "r" << i;  // %.17g exact
+  }
+}
+
+TEST_F(RemoteCliTest, QueryCsvHasSimulateShapeAndServerValues) {
+  const v1::Job job = TrainTiny();
+  const std::string in = dir_.File("in.csv");
+  Write(in, "x,y,theta\n1,2,0.3\n2.5,1.5,-0.2\n0,3,3\n");
+  CliResult sim = Run(absl::StrCat("simulate sensors --env straight -i ", in),
+                      /*with_server=*/false);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  CliResult q = Run(absl::StrCat("query ", job.model_id(), " --input ", in));
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  // Same header line and row count as `roboemu simulate`.
+  const std::vector<std::string> sim_lines =
+      absl::StrSplit(sim.out, '\n', absl::SkipEmpty());
+  const std::vector<std::string> q_lines =
+      absl::StrSplit(q.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(sim_lines.size(), 4u);
+  ASSERT_EQ(q_lines.size(), sim_lines.size());
+  EXPECT_EQ(q_lines[0], sim_lines[0]);
+  auto table = ParseNumericCsv(q.out, SensorNames(kEn1Sensors));
+  ASSERT_TRUE(table.ok()) << table.status();
+  const auto expected =
+      ServerQuery(job.model_id(), {{1, 2, 0.3}, {2.5, 1.5, -0.2}, {0, 3, 3}});
+  ASSERT_EQ(expected.size(), 3u);
+  for (int r = 0; r < 3; ++r) {
+    for (int i = 0; i < kEn1Sensors; ++i) {
+      EXPECT_EQ(table->rows(r, i), expected[r][i]) << r << "," << i;
+    }
+  }
+  // From stdin too.
+  const std::string out = dir_.File("stdin_out.txt");
+  const std::string command =
+      absl::StrCat(ROBOEMU_CLI_PATH, " query ", job.model_id(), " -i - -o ",
+                   out, " --server ", address_, " < ", in);
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(Slurp(out), q.out);
+}
+
+TEST_F(RemoteCliTest, QueryJacobianAddsColumns) {
+  const v1::Job job = TrainTiny();
+  CliResult r =
+      Run(absl::StrCat("query ", job.model_id(), " --pose 1,2,0 --jacobian"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines =
+      absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 2u);
+  const std::vector<std::string> header = absl::StrSplit(lines[0], ',');
+  ASSERT_EQ(header.size(), static_cast<size_t>(kEn1Sensors * (1 + 3)));
+  EXPECT_EQ(header[kEn1Sensors], "dr0/dx");
+  EXPECT_EQ(header.back(), "dr33/dtheta");
+}
+
+TEST_F(RemoteCliTest, ExportImportRoundTripQueriesIdentically) {
+  const v1::Job job = TrainTiny();
+  const std::string file = dir_.File("model.txt");
+  CliResult ex = Run(absl::StrCat("export ", job.model_id(), " -o ", file));
+  ASSERT_EQ(ex.exit_code, 0) << ex.err;
+  EXPECT_THAT(Slurp(file), ::testing::StartsWith("roboemu-emulator 1"));
+  CliResult im = Run(absl::StrCat("import ", file));
+  ASSERT_EQ(im.exit_code, 0) << im.err;
+  const std::string imported(absl::StripAsciiWhitespace(im.out));
+  EXPECT_NE(imported, job.model_id());
+  const std::string in = dir_.File("in.csv");
+  Write(in, "x,y,theta\n1,2,0.3\n2.5,1.5,-0.2\n");
+  CliResult a = Run(absl::StrCat("query ", job.model_id(), " -i ", in));
+  CliResult b = Run(absl::StrCat("query ", imported, " -i ", in));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST_F(RemoteCliTest, PlotWritesWellFormedSvg) {
+  const v1::Job a = TrainTiny();
+  const v1::Job b = TrainTiny();
+  const std::string svg = dir_.File("curves.svg");
+  CliResult r = Run(absl::StrCat("plot ", a.id(), " ", b.id(), " -o ", svg));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Two jobs, train and test each: four titled curves.
+  const std::string check = absl::StrCat(
+      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
+      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
+      svg,
+      "').getroot(); assert r.tag==ns+'svg', r.tag; "
+      "c=[e for e in r.iter(ns+'polyline') if e.get('class')=='curve']; "
+      "assert len(c)==4, len(c); "
+      "t=[e.find(ns+'title').text for e in c]; "
+      "assert any(x.startswith('",
+      a.id(),
+      "') for x in t), t; "
+      "assert any(x.startswith('",
+      b.id(), "') for x in t), t\"");
+  EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
+TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
+  const v1::Job job = TrainTiny();
+  const std::string svg = dir_.File("scene.svg");
+  CliResult r = Run(absl::StrCat("render --model ", job.model_id(),
+                                 " --pose 1.5,2,0.3 -o ", svg));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string check = absl::StrCat(
+      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
+      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
+      svg,
+      "').getroot(); "
+      "m=[e for e in r.iter(ns+'line') if e.get('class')=='model-beam']; "
+      "k=[e for e in r.iter(ns+'circle') if "
+      "e.get('class')=='emulator-reading'];"
+      " assert len(m)==34 and len(k)==34, (len(m), len(k)); "
+      "assert all('model' in e.find(ns+'title').text and 'emulator' in "
+      "e.find(ns+'title').text for e in m)\"");
+  EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
+TEST_F(RemoteCliTest, WatchFinishedJobPrintsCurveAndExits) {
+  const v1::Job job = TrainTiny();
+  CliResult r = Run(absl::StrCat("watch ", job.id()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Not a TTY: one plain line per cycle, then the chart and a summary.
+  EXPECT_THAT(r.out, HasSubstr("cycle      1 "));
+  EXPECT_THAT(r.out, HasSubstr("cycle     30 "));
+  EXPECT_THAT(r.out, HasSubstr("* train rms_pct"));
+  EXPECT_THAT(r.out, HasSubstr(absl::StrCat("job ", job.id(), " succeeded")));
+  EXPECT_THAT(r.out, Not(HasSubstr("\x1b[")));
+}
+
+TEST_F(RemoteCliTest, StopFinishedJobIsANoOp) {
+  const v1::Job job = TrainTiny();
+  CliResult r = Run(absl::StrCat("stop ", job.id()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("succeeded"));
+}
+
+TEST_F(RemoteCliTest, ExitCodes) {
+  EXPECT_EQ(Run("no-such-command", false).exit_code, 2);
+  EXPECT_EQ(Run("jobs --no-such-flag").exit_code, 2);
+  EXPECT_EQ(Run("train").exit_code, 2);  // neither preset nor emulator
+  EXPECT_EQ(Run("train --preset no_such_preset").exit_code, 2);
+  EXPECT_EQ(Run("query m --pose 1,2").exit_code, 2);
+  EXPECT_EQ(Run("jobs --help", false).exit_code, 0);
+
+  CliResult missing = Run("model no-such-model");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("NOT_FOUND"));
+  CliResult missing_job = Run("watch no-such-job");
+  EXPECT_EQ(missing_job.exit_code, 1);
+  EXPECT_THAT(missing_job.err, HasSubstr("NOT_FOUND"));
+
+  // Port 1 on loopback: nothing listens there.
+  CliResult unreachable = Run("jobs --server 127.0.0.1:1", false);
+  EXPECT_EQ(unreachable.exit_code, 1);
+  EXPECT_THAT(unreachable.err, HasSubstr("cannot reach server at 127.0.0.1:1"));
+}
+
+}  // namespace
+}  // namespace roboemu::client

@@ -1,0 +1,142 @@
+// The chunked batch gradient (SPEC §8, STYLE §5): deterministic whatever
+// the thread count.
+//
+// The P patterns are split into fixed-size chunks (chunk_size patterns,
+// never "one per thread"). Each chunk has its own gradient buffer,
+// accumulated in Scalar over the chunk's patterns; the chunk sums are then
+// added into the total in double, in chunk order. So the result is
+// bit-identical with 1, 2 or 8 threads. The activation scratch (a Workspace)
+// belongs to a ParallelFor slot, not a chunk, so it stays in cache from one
+// chunk to the next. Everything is allocated at construction: Compute(),
+// Error() and Outputs() allocate nothing through Eigen.
+//
+// Thread-safety: one BatchGradient serves one training job; its methods must
+// not run concurrently with each other (they use the chunk workspaces), but
+// they spread their chunks over the shared pool.
+#ifndef ROBOEMU_CORE_BATCH_GRADIENT_H_
+#define ROBOEMU_CORE_BATCH_GRADIENT_H_
+
+#include <algorithm>
+#include <cassert>
+#include <vector>
+
+#include "core/eigen.h"
+#include "core/mlp.h"
+#include "core/parallel_for.h"
+#include "core/pattern_source.h"
+#include "core/thread_pool.h"
+
+namespace roboemu {
+
+template <typename Scalar>
+class BatchGradient {
+ public:
+  using Matrix = MatrixX<Scalar>;
+
+  // Converts `patterns` to Scalar once, inputs augmented with a row of
+  // ones (the biases fold into the products, see MlpForwardKernel), and
+  // allocates, for networks shaped like `mlp`, one gradient buffer per chunk
+  // and one workspace per ParallelFor slot of `pool` (not owned, may be
+  // null; every call must pass the same pool). chunk_size >= 1.
+  BatchGradient(const Mlp<Scalar>& mlp, const PatternSet& patterns,
+                int chunk_size, ThreadPool* pool)
+      : chunk_size_(std::max(1, chunk_size)),
+        pool_(pool),
+        inputs_(Augment(patterns.inputs)),
+        targets_(patterns.targets.template cast<Scalar>()) {
+    const int p = size();
+    const int chunks = NumChunks(0, p);
+    const int rows = std::min(chunk_size_, std::max(1, p));
+    for (int s = 0; s < ParallelForSlots(pool); ++s) {
+      workspaces_.emplace_back(mlp, rows);
+    }
+    chunk_gradients_.resize(mlp.num_parameters(), chunks);
+    chunk_errors_.assign(chunks, 0.0);
+  }
+
+  int size() const { return static_cast<int>(inputs_.cols()); }
+  int chunk_size() const { return chunk_size_; }
+  // Inputs with a last row of ones: (num_inputs + 1) x P.
+  const Matrix& inputs() const { return inputs_; }
+  const Matrix& targets() const { return targets_; }
+
+  // Returns the number of chunks covering [begin, end).
+  int NumChunks(int begin, int end) const {
+    return (end - begin + chunk_size_ - 1) / chunk_size_;
+  }
+
+  // Returns E (eq. 3.1) summed over patterns [begin, end) and replaces
+  // *gradient (already sized num_parameters) with dE/dw summed over them.
+  // Chunks start at `begin`.
+  double Compute(const Mlp<Scalar>& mlp, int begin, int end,
+                 VectorXd* gradient) {
+    assert(gradient->size() == mlp.num_parameters());
+    const int chunks = NumChunks(begin, end);
+    ParallelForWithSlots(pool_, chunks, [&](int c, int slot) {
+      const int first = begin + c * chunk_size_;
+      const int n = std::min(chunk_size_, end - first);
+      chunk_errors_[c] = mlp.Gradient(
+          inputs_.middleCols(first, n), targets_.middleCols(first, n),
+          &workspaces_[slot], chunk_gradients_.col(c).data());
+    });
+    double e = 0.0;
+    gradient->setZero();
+    for (int c = 0; c < chunks; ++c) {
+      e += chunk_errors_[c];
+      *gradient += chunk_gradients_.col(c).template cast<double>();
+    }
+    return e;
+  }
+
+  // Returns E summed over all patterns, forward only.
+  double Error(const Mlp<Scalar>& mlp) {
+    const int p = size();
+    const int chunks = NumChunks(0, p);
+    ParallelForWithSlots(pool_, chunks, [&](int c, int slot) {
+      const int first = c * chunk_size_;
+      const int n = std::min(chunk_size_, p - first);
+      chunk_errors_[c] = mlp.Error(inputs_.middleCols(first, n),
+                                   targets_.middleCols(first, n),
+                                   &workspaces_[slot]);
+    });
+    double e = 0.0;
+    for (int c = 0; c < chunks; ++c) e += chunk_errors_[c];
+    return e;
+  }
+
+  // Replaces *outputs with the network's outputs on every pattern
+  // (num_outputs x P, double).
+  void Outputs(const Mlp<Scalar>& mlp, MatrixXd* outputs) {
+    const int p = size();
+    outputs->resize(mlp.num_outputs(), p);
+    ParallelForWithSlots(pool_, NumChunks(0, p), [&](int c, int slot) {
+      const int first = c * chunk_size_;
+      const int n = std::min(chunk_size_, p - first);
+      mlp.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
+      outputs->middleCols(first, n) =
+          workspaces_[slot].output.leftCols(n).template cast<double>();
+    });
+  }
+
+ private:
+  static Matrix Augment(const MatrixXd& inputs) {
+    Matrix out(inputs.rows() + 1, inputs.cols());
+    out.topRows(inputs.rows()) = inputs.template cast<Scalar>();
+    out.row(inputs.rows()).setOnes();
+    return out;
+  }
+
+  // Constant after construction.
+  const int chunk_size_;
+  ThreadPool* const pool_;  // Not owned; may be null.
+  const Matrix inputs_;
+  const Matrix targets_;
+
+  std::vector<typename Mlp<Scalar>::Workspace> workspaces_;  // per slot
+  Matrix chunk_gradients_;  // num_parameters x chunks
+  std::vector<double> chunk_errors_;
+};
+
+}  // namespace roboemu
+
+#endif  // ROBOEMU_CORE_BATCH_GRADIENT_H_

@@ -1,0 +1,125 @@
+#include "core/network.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/mlp.h"
+#include "core/trainer.h"
+#include "gtest/gtest.h"
+
+namespace roboemu {
+namespace {
+
+NetworkWeights RandomNetwork(int in, int hid, int out, uint64_t seed) {
+  Rng rng(seed);
+  NetworkWeights n;
+  n.num_inputs = in;
+  n.hidden_units = hid;
+  n.num_outputs = out;
+  n.weights = InitialMlpWeights(in, hid, out, 1.0, 0.5, rng);
+  return n;
+}
+
+TEST(NetworkTest, ValidateAcceptsConsistentWeights) {
+  EXPECT_TRUE(ValidateNetworkWeights(RandomNetwork(3, 40, 34, 1)).ok());
+  EXPECT_EQ(NumNetworkParameters(3, 40, 34), 40 * 3 + 40 + 34 * 40 + 34);
+}
+
+TEST(NetworkTest, ValidateRejectsBadWeights) {
+  NetworkWeights n = RandomNetwork(3, 4, 2, 1);
+  n.weights.conservativeResize(5);
+  absl::Status s = ValidateNetworkWeights(n);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(s.message(), "network.weights: size must be 26 for 3-4-2, got 5");
+  n = RandomNetwork(3, 4, 2, 1);
+  n.weights(7) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ValidateNetworkWeights(n).code(),
+            absl::StatusCode::kInvalidArgument);
+  n = RandomNetwork(3, 4, 2, 1);
+  n.hidden_units = 0;
+  EXPECT_EQ(ValidateNetworkWeights(n).message(),
+            "network.hidden_units: must be >= 1, got 0");
+}
+
+TEST(NetworkTest, EvaluateMatchesHandComputed) {
+  // 1-1-1: y = 2 tanh(0.5 x + 0.1) - 0.3.
+  NetworkWeights n;
+  n.num_inputs = n.hidden_units = n.num_outputs = 1;
+  n.weights.resize(4);
+  n.weights << 0.5, 0.1, 2.0, -0.3;
+  MatrixXd x(1, 3);
+  x << -1.0, 0.0, 0.7;
+  MatrixXd y;
+  EvaluateNetwork(n, x, &y);
+  ASSERT_EQ(y.rows(), 1);
+  ASSERT_EQ(y.cols(), 3);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(y(0, c), 2.0 * std::tanh(0.5 * x(0, c) + 0.1) - 0.3, 1e-15);
+  }
+}
+
+TEST(NetworkTest, JacobianMatchesFiniteDifferences) {
+  const NetworkWeights n = RandomNetwork(6, 40, 34, 3);
+  VectorXd x(6);
+  x << 0.1, -0.5, 0.9, 0.3, -0.2, 0.0;
+  MatrixXd jacobian;
+  NetworkJacobian(n, x, &jacobian);
+  ASSERT_EQ(jacobian.rows(), 34);
+  ASSERT_EQ(jacobian.cols(), 6);
+  const double h = 1e-6;
+  for (int i = 0; i < 6; ++i) {
+    MatrixXd xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    MatrixXd yp, ym;
+    EvaluateNetwork(n, xp, &yp);
+    EvaluateNetwork(n, xm, &ym);
+    const VectorXd numeric = (yp - ym) / (2 * h);
+    EXPECT_LT((numeric - jacobian.col(i)).norm(),
+              1e-7 * std::max(1.0, jacobian.col(i).norm()))
+        << i;
+  }
+}
+
+// A self-contained source for the round trip: y = (x0 x1, sin x0).
+class ProductSource : public PatternSource {
+ public:
+  int num_inputs() const override { return 2; }
+  int num_outputs() const override { return 2; }
+  void Draw(int count, Rng& rng, PatternSet* out) const override {
+    out->inputs.resize(2, count);
+    out->targets.resize(2, count);
+    for (int p = 0; p < count; ++p) {
+      const double a = Uniform(rng, -1, 1), b = Uniform(rng, -1, 1);
+      out->inputs.col(p) << a, b;
+      out->targets.col(p) << a * b, std::sin(a);
+    }
+  }
+};
+
+TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
+  ProductSource source;
+  TrainingOptions o;
+  o.precision = Precision::kDouble;
+  o.hidden_units = 6;
+  o.training_patterns = 100;
+  o.test_patterns = 50;
+  o.max_cycles = 50;
+  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status();
+  const NetworkWeights saved = r->network;  // the saved form
+  ASSERT_TRUE(ValidateNetworkWeights(saved).ok());
+  Rng rng(77);
+  PatternSet queries;
+  source.Draw(300, rng, &queries);
+  Mlp<double> mlp(2, 6, 2);
+  mlp.SetParameters(saved.weights);
+  Mlp<double>::Workspace ws(mlp, 300);
+  mlp.Forward(queries.inputs, &ws);
+  MatrixXd outputs;
+  EvaluateNetwork(saved, queries.inputs, &outputs);
+  EXPECT_EQ(outputs, ws.output);
+}
+
+}  // namespace
+}  // namespace roboemu

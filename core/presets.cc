@@ -1,0 +1,135 @@
+#include "core/presets.h"
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+
+namespace roboemu {
+namespace {
+
+Preset Make(std::string name, std::string emulator, std::string description,
+            const TrainingOptions& options) {
+  return Preset{std::move(name), std::move(emulator), std::move(description),
+                options};
+}
+
+// en1v10's options moved to another emulator (SPEC §8).
+Preset Transfer(const TrainingOptions& en1v10, std::string name,
+                std::string emulator, int hidden, int64_t cycles) {
+  TrainingOptions o = en1v10;
+  o.hidden_units = hidden;
+  o.training_patterns = 10 * hidden;
+  o.max_cycles = cycles;
+  return Make(std::move(name), emulator,
+              absl::StrCat("en1v10's algorithm on ", emulator, ": ", hidden,
+                           " hidden, P = ", 10 * hidden, ", max_cycles ",
+                           cycles, " (seed Table 4.1)"),
+              o);
+}
+
+// Our best quick recipe: Adam with a decaying rate on a wide network.
+Preset Best(std::string name, std::string emulator, int hidden,
+            int patterns) {
+  TrainingOptions o;
+  o.algorithm = Algorithm::kAdam;
+  o.hidden_units = hidden;
+  o.training_patterns = patterns;
+  o.hidden_init_scale = 2.0;
+  o.output_init_range = 0.05;
+  o.adam_learning_rate = 3e-3;
+  o.adam_decay = 0.5;
+  o.adam_decay_cycles = 1500;
+  o.adam_min_learning_rate = 1e-5;
+  o.adam_minibatches = 8;
+  o.max_cycles = 10000;
+  return Make(std::move(name), emulator,
+              absl::StrCat("Adam lr 3e-3 x0.5 every 1500 cycles (floor 1e-5), "
+                           "8 minibatches, ",
+                           hidden, " hidden, P = ", patterns,
+                           ", Nguyen-Widrow x2, output init 0.05, "
+                           "max_cycles 10000"),
+              o);
+}
+
+std::vector<Preset> BuildPresets() {
+  std::vector<Preset> presets;
+  TrainingOptions o;
+  o.algorithm = Algorithm::kOnlineFresh;
+  o.hidden_units = 40;
+  o.training_patterns = 400;
+  o.learning_rate_hidden = 0.02;
+  o.learning_rate_output = 0.02;
+  o.max_cycles = 2000;
+  presets.push_back(Make("en1v1", "en1_wide",
+                         "online on fresh patterns, wide range, rates 0.02, "
+                         "2000 cycles of 400 patterns, 40 hidden",
+                         o));
+  o.target_rms_pct = 1.0;
+  presets.push_back(Make("en1v2", "en1",
+                         "en1v1 + stop at train rms 1.0 %, en1 range", o));
+  o.algorithm = Algorithm::kOnlineCycled;
+  presets.push_back(Make("en1v3", "en1",
+                         "en1v2 + fixed set of P = 400 patterns cycled", o));
+  o.algorithm = Algorithm::kBatch;
+  o.learning_rate_hidden = 0.15;
+  o.learning_rate_output = 0.15;
+  o.max_cycles = 10000;
+  presets.push_back(Make("en1v4", "en1",
+                         "en1v3 + batch, rates 0.15 on the mean gradient, "
+                         "10000 cycles",
+                         o));
+  o.learning_rate_hidden = 0.5;
+  o.learning_rate_output = 0.1;
+  presets.push_back(Make("en1v5", "en1",
+                         "en1v4 + layer rates: hidden 0.5, output 0.1", o));
+  o.adaptive_rates = true;
+  o.rate_increase = 1.05;
+  o.rate_decrease = 0.7;
+  presets.push_back(Make("en1v6", "en1",
+                         "en1v5 + adaptive rates x1.05 up, x0.7 down", o));
+  o.reverse_bad_steps = true;
+  presets.push_back(Make("en1v7", "en1",
+                         "en1v6 + reversal of bad steps (rates x0.7)", o));
+  o.momentum = 0.9;
+  presets.push_back(Make("en1v8", "en1", "en1v7 + momentum 0.9", o));
+  o.weight_noise = true;
+  o.stall_cycles = 200;
+  o.stall_relative_improvement = 1e-3;
+  o.noise_scale = 0.01;
+  o.max_cycles = 22661;
+  presets.push_back(Make("en1v10", "en1",
+                         "en1v8 + noise std-dev 0.01 after 200 cycles "
+                         "without 0.1 % improvement, best kept, "
+                         "22661 cycles",
+                         o));
+  const TrainingOptions en1v10 = o;
+  presets.push_back(Transfer(en1v10, "en2v1", "en2", 40, 65366));
+  presets.push_back(Transfer(en1v10, "en3v1", "en3", 40, 63242));
+  presets.push_back(Transfer(en1v10, "en4v1", "en4", 40, 54801));
+  presets.push_back(Transfer(en1v10, "dyn1v1", "dyn1", 20, 118088));
+
+  presets.push_back(Best("best_en1", "en1", 160, 4000));
+  presets.push_back(Best("best_en2", "en2", 240, 6000));
+  presets.push_back(Best("best_en3", "en3", 320, 8000));
+  presets.push_back(Best("best_en4", "en4", 320, 8000));
+  presets.push_back(Best("best_dyn1", "dyn1", 40, 2000));
+  return presets;
+}
+
+}  // namespace
+
+const std::vector<Preset>& AllPresets() {
+  static const std::vector<Preset>* const presets =
+      new std::vector<Preset>(BuildPresets());
+  return *presets;
+}
+
+absl::StatusOr<Preset> FindPreset(absl::string_view name) {
+  for (const Preset& preset : AllPresets()) {
+    if (preset.name == name) return preset;
+  }
+  return absl::NotFoundError(absl::StrCat("preset \"", name, "\" not found"));
+}
+
+}  // namespace roboemu

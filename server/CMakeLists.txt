@@ -1,0 +1,28 @@
+# roboemu_server_lib: gRPC services, job manager, store. roboemu-server: main.
+add_library(roboemu_server_lib
+  default_train.cc
+  emulators_service.cc
+  grpc_status.cc
+  in_memory_job_store.cc
+  job_manager.cc
+  model_registry.cc
+  proto_conversions.cc
+  server.cc
+  simulator_service.cc
+  sqlite_job_store.cc
+  trainer_service.cc)
+target_link_libraries(roboemu_server_lib PUBLIC
+  roboemu_core roboemu_proto
+  gRPC::grpc++ gRPC::grpc++_reflection protobuf::libprotobuf SQLite::SQLite3
+  absl::status absl::statusor absl::strings absl::str_format
+  absl::synchronization absl::time absl::flat_hash_map)
+
+add_executable(roboemu-server main.cc)
+target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
+
+foreach(name grpc_status proto_conversions sqlite_job_store job_manager)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
+    roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
+      LIBS roboemu_server_lib roboemu_testing)
+  endif()
+endforeach()

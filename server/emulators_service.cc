@@ -1,0 +1,125 @@
+#include "server/emulators_service.h"
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
+#include "server/proto_conversions.h"
+#include "server/trainer_service.h"
+
+namespace roboemu::server {
+namespace {
+
+absl::Status RequireId(absl::string_view id) {
+  if (id.empty())
+    return absl::InvalidArgumentError("model_id: must not be empty");
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+grpc::Status EmulatorsServiceImpl::ListModels(
+    grpc::ServerContext*, const v1::ListModelsRequest* request,
+    v1::ListModelsResponse* response) {
+  absl::Status status = [&]() -> absl::Status {
+    ASSIGN_OR_RETURN(const int limit,
+                     PageSize(request->page_size(), "page_size"));
+    ASSIGN_OR_RETURN(ListCursor cursor,
+                     CursorFromPageToken(request->page_token(), "page_token"));
+    ASSIGN_OR_RETURN(std::vector<v1::Model> models,
+                     registry_->List(cursor, limit + 1));
+    const bool more = static_cast<int>(models.size()) > limit;
+    if (more) models.resize(limit);
+    for (v1::Model& model : models) *response->add_models() = std::move(model);
+    if (more) {
+      const v1::Model& last = response->models(limit - 1);
+      response->set_next_page_token(
+          CursorToPageToken(TimeFromProto(last.create_time()), last.id()));
+    }
+    return absl::OkStatus();
+  }();
+  return FinishRpc("ListModels", status);
+}
+
+grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
+                                            const v1::GetModelRequest* request,
+                                            v1::Model* response) {
+  absl::Status status = [&]() -> absl::Status {
+    RETURN_IF_ERROR(RequireId(request->model_id()));
+    ASSIGN_OR_RETURN(*response, registry_->GetMetadata(request->model_id()));
+    return absl::OkStatus();
+  }();
+  return FinishRpc("GetModel", status);
+}
+
+grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
+                                         const v1::QueryRequest* request,
+                                         v1::QueryResponse* response) {
+  absl::Status status = [&]() -> absl::Status {
+    RETURN_IF_ERROR(RequireId(request->model_id()));
+    if (request->inputs_size() > kMaxQueryRows) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("inputs: at most ", kMaxQueryRows, " rows, got ",
+                       request->inputs_size()));
+    }
+    ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                     registry_->Get(request->model_id()));
+    ASSIGN_OR_RETURN(
+        MatrixXd inputs,
+        MatrixFromRows(request->inputs(), emulator->num_inputs(), "inputs"));
+    MatrixXd outputs;
+    std::vector<MatrixXd> jacobians;
+    RETURN_IF_ERROR(emulator->Query(
+        inputs, &outputs, request->want_jacobian() ? &jacobians : nullptr));
+    MatrixToRows(outputs, response->mutable_outputs());
+    for (const MatrixXd& jacobian : jacobians) {
+      v1::Row* row = response->add_jacobians();
+      for (Eigen::Index o = 0; o < jacobian.rows(); ++o) {
+        for (Eigen::Index i = 0; i < jacobian.cols(); ++i) {
+          row->add_values(jacobian(o, i));
+        }
+      }
+    }
+    return absl::OkStatus();
+  }();
+  return FinishRpc("Query", status);
+}
+
+grpc::Status EmulatorsServiceImpl::DeleteModel(
+    grpc::ServerContext*, const v1::DeleteModelRequest* request,
+    v1::DeleteModelResponse*) {
+  absl::Status status = RequireId(request->model_id());
+  if (status.ok()) status = registry_->Delete(request->model_id());
+  return FinishRpc("DeleteModel", status);
+}
+
+grpc::Status EmulatorsServiceImpl::ExportModel(
+    grpc::ServerContext*, const v1::ExportModelRequest* request,
+    v1::ExportModelResponse* response) {
+  absl::Status status = [&]() -> absl::Status {
+    RETURN_IF_ERROR(RequireId(request->model_id()));
+    ASSIGN_OR_RETURN(*response->mutable_model(),
+                     registry_->GetMetadata(request->model_id()));
+    ASSIGN_OR_RETURN(*response->mutable_serialized(),
+                     registry_->Export(request->model_id()));
+    return absl::OkStatus();
+  }();
+  return FinishRpc("ExportModel", status);
+}
+
+grpc::Status EmulatorsServiceImpl::ImportModel(
+    grpc::ServerContext*, const v1::ImportModelRequest* request,
+    v1::Model* response) {
+  absl::Status status = [&]() -> absl::Status {
+    if (request->serialized().empty()) {
+      return absl::InvalidArgumentError("serialized: must not be empty");
+    }
+    ASSIGN_OR_RETURN(*response, registry_->Import(request->serialized(),
+                                                  request->display_name()));
+    return absl::OkStatus();
+  }();
+  return FinishRpc("ImportModel", status);
+}
+
+}  // namespace roboemu::server

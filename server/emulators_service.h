@@ -1,0 +1,45 @@
+// The Emulators gRPC service: a stateless adapter over ModelRegistry.
+#ifndef ROBOEMU_SERVER_EMULATORS_SERVICE_H_
+#define ROBOEMU_SERVER_EMULATORS_SERVICE_H_
+
+#include "roboemu/v1/emulators.grpc.pb.h"
+#include "server/model_registry.h"
+
+namespace roboemu::server {
+
+// Thread-safe; queries run concurrently on shared immutable emulators.
+class EmulatorsServiceImpl final : public v1::Emulators::Service {
+ public:
+  // Rows per Query request.
+  static constexpr int kMaxQueryRows = 100000;
+
+  // `registry` is not owned.
+  explicit EmulatorsServiceImpl(ModelRegistry* registry)
+      : registry_(registry) {}
+
+  grpc::Status ListModels(grpc::ServerContext* context,
+                          const v1::ListModelsRequest* request,
+                          v1::ListModelsResponse* response) override;
+  grpc::Status GetModel(grpc::ServerContext* context,
+                        const v1::GetModelRequest* request,
+                        v1::Model* response) override;
+  grpc::Status Query(grpc::ServerContext* context,
+                     const v1::QueryRequest* request,
+                     v1::QueryResponse* response) override;
+  grpc::Status DeleteModel(grpc::ServerContext* context,
+                           const v1::DeleteModelRequest* request,
+                           v1::DeleteModelResponse* response) override;
+  grpc::Status ExportModel(grpc::ServerContext* context,
+                           const v1::ExportModelRequest* request,
+                           v1::ExportModelResponse* response) override;
+  grpc::Status ImportModel(grpc::ServerContext* context,
+                           const v1::ImportModelRequest* request,
+                           v1::Model* response) override;
+
+ private:
+  ModelRegistry* const registry_;  // Not owned.
+};
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_EMULATORS_SERVICE_H_

@@ -1,0 +1,163 @@
+#include "server/in_memory_job_store.h"
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+
+namespace roboemu::server {
+
+absl::Status InMemoryJobStore::CreateJob(const JobRecord& job) {
+  absl::MutexLock lock(&mu_);
+  if (!jobs_.emplace(job.id, job).second) {
+    return absl::AlreadyExistsError(absl::StrCat("job ", job.id, " exists"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status InMemoryJobStore::UpdateJob(const JobRecord& job) {
+  absl::MutexLock lock(&mu_);
+  auto it = jobs_.find(job.id);
+  if (it == jobs_.end())
+    return absl::NotFoundError(absl::StrCat("job ", job.id));
+  it->second = job;
+  return absl::OkStatus();
+}
+
+absl::Status InMemoryJobStore::FinishJob(const JobRecord& job,
+                                         const ModelRecord* model) {
+  absl::MutexLock lock(&mu_);
+  auto it = jobs_.find(job.id);
+  if (it == jobs_.end())
+    return absl::NotFoundError(absl::StrCat("job ", job.id));
+  if (model != nullptr && models_.count(model->id) > 0) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("model ", model->id, " exists"));
+  }
+  it->second = job;
+  if (model != nullptr) models_.emplace(model->id, *model);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<JobRecord> InMemoryJobStore::GetJob(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) return absl::NotFoundError(absl::StrCat("job ", id));
+  return it->second;
+}
+
+absl::StatusOr<std::vector<JobRecord>> InMemoryJobStore::ListJobs(
+    std::optional<v1::JobState> state, const ListCursor& after, int limit) {
+  absl::MutexLock lock(&mu_);
+  std::vector<JobRecord> out;
+  for (const auto& [id, job] : jobs_) {
+    if (state.has_value() && job.state != *state) continue;
+    if (!AfterCursor(job.create_time, job.id, after)) continue;
+    out.push_back(job);
+  }
+  std::sort(out.begin(), out.end(), [](const JobRecord& a, const JobRecord& b) {
+    if (a.create_time != b.create_time) return a.create_time > b.create_time;
+    return a.id > b.id;
+  });
+  if (static_cast<int>(out.size()) > limit) out.resize(limit);
+  return out;
+}
+
+absl::Status InMemoryJobStore::DeleteJob(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) return absl::NotFoundError(absl::StrCat("job ", id));
+  jobs_.erase(it);
+  auto curve = curves_.find(id);
+  if (curve != curves_.end()) curves_.erase(curve);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<int> InMemoryJobStore::InterruptUnfinishedJobs(
+    absl::Time now, absl::string_view error) {
+  absl::MutexLock lock(&mu_);
+  int count = 0;
+  for (auto& [id, job] : jobs_) {
+    if (job.state == v1::JOB_STATE_QUEUED ||
+        job.state == v1::JOB_STATE_RUNNING) {
+      job.state = v1::JOB_STATE_INTERRUPTED;
+      job.end_time = now;
+      job.error = std::string(error);
+      ++count;
+    }
+  }
+  return count;
+}
+
+absl::Status InMemoryJobStore::AppendCurve(
+    absl::string_view job_id, absl::Span<const CycleReport> points) {
+  absl::MutexLock lock(&mu_);
+  if (jobs_.find(job_id) == jobs_.end()) {
+    return absl::NotFoundError(absl::StrCat("job ", job_id));
+  }
+  auto& curve = curves_[std::string(job_id)];
+  curve.insert(curve.end(), points.begin(), points.end());
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<CycleReport>> InMemoryJobStore::ReadCurve(
+    absl::string_view job_id, int64_t from_cycle, int limit) {
+  absl::MutexLock lock(&mu_);
+  if (jobs_.find(job_id) == jobs_.end()) {
+    return absl::NotFoundError(absl::StrCat("job ", job_id));
+  }
+  std::vector<CycleReport> out;
+  auto it = curves_.find(job_id);
+  if (it == curves_.end()) return out;
+  for (const CycleReport& point : it->second) {
+    if (point.cycle < from_cycle) continue;
+    if (static_cast<int>(out.size()) >= limit) break;
+    out.push_back(point);
+  }
+  return out;
+}
+
+absl::Status InMemoryJobStore::PutModel(const ModelRecord& model) {
+  absl::MutexLock lock(&mu_);
+  if (!models_.emplace(model.id, model).second) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("model ", model.id, " exists"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ModelRecord> InMemoryJobStore::GetModel(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  auto it = models_.find(id);
+  if (it == models_.end())
+    return absl::NotFoundError(absl::StrCat("model ", id));
+  return it->second;
+}
+
+absl::StatusOr<std::vector<ModelRecord>> InMemoryJobStore::ListModels(
+    const ListCursor& after, int limit) {
+  absl::MutexLock lock(&mu_);
+  std::vector<ModelRecord> out;
+  for (const auto& [id, model] : models_) {
+    if (AfterCursor(model.create_time, model.id, after)) out.push_back(model);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const ModelRecord& a, const ModelRecord& b) {
+              if (a.create_time != b.create_time) {
+                return a.create_time > b.create_time;
+              }
+              return a.id > b.id;
+            });
+  if (static_cast<int>(out.size()) > limit) out.resize(limit);
+  return out;
+}
+
+absl::Status InMemoryJobStore::DeleteModel(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  auto it = models_.find(id);
+  if (it == models_.end())
+    return absl::NotFoundError(absl::StrCat("model ", id));
+  models_.erase(it);
+  return absl::OkStatus();
+}
+
+}  // namespace roboemu::server

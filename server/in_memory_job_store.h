@@ -1,0 +1,62 @@
+// A JobStore in memory, for tests (the fake of google/leveldb's memenv).
+#ifndef ROBOEMU_SERVER_IN_MEMORY_JOB_STORE_H_
+#define ROBOEMU_SERVER_IN_MEMORY_JOB_STORE_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
+#include "server/job_store.h"
+
+namespace roboemu::server {
+
+// Thread-safe; nothing persists past its destruction.
+class InMemoryJobStore : public JobStore {
+ public:
+  absl::Status CreateJob(const JobRecord& job) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status UpdateJob(const JobRecord& job) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status FinishJob(const JobRecord& job,
+                         const ModelRecord* model) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<JobRecord> GetJob(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<JobRecord>> ListJobs(
+      std::optional<v1::JobState> state, const ListCursor& after,
+      int limit) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status DeleteJob(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<int> InterruptUnfinishedJobs(absl::Time now,
+                                              absl::string_view error) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status AppendCurve(absl::string_view job_id,
+                           absl::Span<const CycleReport> points) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view job_id,
+                                                     int64_t from_cycle,
+                                                     int limit) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutModel(const ModelRecord& model) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<ModelRecord> GetModel(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<ModelRecord>> ListModels(const ListCursor& after,
+                                                      int limit) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status DeleteModel(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+
+ private:
+  absl::Mutex mu_;
+  std::map<std::string, JobRecord, std::less<>> jobs_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, std::vector<CycleReport>, std::less<>> curves_
+      ABSL_GUARDED_BY(mu_);
+  std::map<std::string, ModelRecord, std::less<>> models_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_IN_MEMORY_JOB_STORE_H_

@@ -1,0 +1,163 @@
+// Runs training jobs: a bounded number at once, the rest in a bounded FIFO
+// queue, every state change persisted to the JobStore.
+#ifndef ROBOEMU_SERVER_JOB_MANAGER_H_
+#define ROBOEMU_SERVER_JOB_MANAGER_H_
+
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "core/emulator_spec.h"
+#include "core/thread_pool.h"
+#include "core/trainer.h"
+#include "roboemu/v1/trainer.pb.h"
+#include "server/id_generator.h"
+#include "server/job_store.h"
+#include "server/proto_conversions.h"
+
+namespace roboemu::server {
+
+// The training function a job runs: roboemu::Train on the spec's patterns in
+// production (DefaultTrainFunction()), a fake in tests.
+using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
+    const EmulatorSpec& spec, const TrainingOptions& options, ThreadPool* pool,
+    const ProgressCallback& progress, const std::atomic<bool>* stop)>;
+
+// Returns Train() on an EmulatorPatternSource of the spec (default_train.cc).
+TrainFunction DefaultTrainFunction();
+
+// Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->
+// STOPPED; QUEUED -> INTERRUPTED at shutdown; QUEUED | RUNNING ->
+// INTERRUPTED when found in the store at Create (a previous process died).
+// Jobs that end SUCCEEDED or STOPPED after running publish their best
+// weights as a model in the same store transaction.
+//
+// Runner threads (max_running_jobs of them) are the manager's own; the
+// compute pool is shared and not owned. Watchers never receive pushed data:
+// they read the curve from the store by cursor and wait for the generation
+// counter to change, so a slow watcher costs the trainer nothing.
+//
+// Thread-safe.
+class JobManager {
+ public:
+  struct Options {
+    // Jobs training at once (runner threads).
+    int max_running_jobs = 2;
+    // Jobs waiting to run; Submit fails with ResourceExhausted beyond this.
+    int max_queued_jobs = 64;
+    // Curve points are appended to the store in batches of at most this
+    // many, and at least every curve_flush_interval.
+    int curve_flush_points = 64;
+    absl::Duration curve_flush_interval = absl::Milliseconds(100);
+  };
+
+  // Marks the store's unfinished jobs INTERRUPTED and starts the runners.
+  // `store` and `pool` are not owned and must outlive the manager.
+  static absl::StatusOr<std::unique_ptr<JobManager>> Create(
+      const Options& options, JobStore* store, ThreadPool* pool,
+      TrainFunction train);
+
+  // Calls Shutdown().
+  ~JobManager();
+  JobManager(const JobManager&) = delete;
+  JobManager& operator=(const JobManager&) = delete;
+
+  // Validates and queues a job; returns it QUEUED. InvalidArgument naming
+  // the field, ResourceExhausted when the queue is full, Unavailable after
+  // Shutdown.
+  absl::StatusOr<JobRecord> Submit(const v1::StartJobRequest& request)
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // Stops a job (see the state machine); returns its record after the
+  // request: STOPPED if it was queued, still RUNNING if it was running (it
+  // stops at its next cycle), unchanged if finished. NotFound if unknown.
+  absl::StatusOr<JobRecord> Stop(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  // Returns the stored job. NotFound if unknown.
+  absl::StatusOr<JobRecord> Get(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  // Deletes a finished job and its curve. FailedPrecondition while queued
+  // or running, NotFound if unknown.
+  absl::Status Delete(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<JobRecord>> List(std::optional<v1::JobState> state,
+                                              const ListCursor& after,
+                                              int limit);
+  // Returns stored curve points of a job with cycle >= from_cycle.
+  absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view id,
+                                                     int64_t from_cycle,
+                                                     int limit);
+
+  // Returns a counter that grows whenever a curve batch or a job state is
+  // persisted.
+  uint64_t generation() ABSL_LOCKS_EXCLUDED(mu_);
+  // Blocks until generation() != seen, Shutdown() or `timeout`; returns
+  // generation().
+  uint64_t WaitForUpdate(uint64_t seen, absl::Duration timeout)
+      ABSL_LOCKS_EXCLUDED(mu_);
+
+  // Refuses new jobs, stops running ones at their next cycle (they end
+  // STOPPED with their model), marks queued ones INTERRUPTED, persists and
+  // joins the runners. Idempotent.
+  void Shutdown() ABSL_LOCKS_EXCLUDED(mu_);
+
+ private:
+  struct ActiveJob {
+    JobRecord record;
+    ResolvedJob resolved;
+    std::atomic<bool> stop{false};
+    bool running = false;
+    bool stopped_by_shutdown = false;
+  };
+
+  JobManager(const Options& options, JobStore* store, ThreadPool* pool,
+             TrainFunction train);
+  void RunnerLoop() ABSL_LOCKS_EXCLUDED(mu_);
+  // Trains `job`; `record` is this thread's copy of its record.
+  void Run(const std::shared_ptr<ActiveJob>& job, JobRecord record)
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // Persists the job's final record (and model) and retires it.
+  void Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
+              const ModelRecord* model) ABSL_LOCKS_EXCLUDED(mu_);
+  // Advance generation_ and wake the watchers.
+  void Bump() ABSL_LOCKS_EXCLUDED(mu_);
+  void BumpLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Time NextCreateTime() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  // Constant after construction.
+  const Options options_;
+  JobStore* const store_;   // Not owned.
+  ThreadPool* const pool_;  // Not owned.
+  const TrainFunction train_;
+  IdGenerator ids_;
+  std::vector<std::thread> runners_;
+
+  // State below is protected by mu_.
+  absl::Mutex mu_;
+  absl::CondVar work_cv_;    // queue_ grew or shutting_down_ was set
+  absl::CondVar update_cv_;  // generation_ grew
+  bool shutting_down_ ABSL_GUARDED_BY(mu_) = false;
+  bool joined_ ABSL_GUARDED_BY(mu_) = false;
+  uint64_t generation_ ABSL_GUARDED_BY(mu_) = 0;
+  absl::Time last_create_time_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
+  std::deque<std::shared_ptr<ActiveJob>> queue_ ABSL_GUARDED_BY(mu_);
+  // Every queued or running job.
+  absl::flat_hash_map<std::string, std::shared_ptr<ActiveJob>> active_
+      ABSL_GUARDED_BY(mu_);
+};
+
+// Returns the state's name ("RUNNING").
+absl::string_view JobStateName(v1::JobState state);
+// Returns true for SUCCEEDED, STOPPED, FAILED and INTERRUPTED.
+bool IsTerminal(v1::JobState state);
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_JOB_MANAGER_H_

@@ -1,0 +1,367 @@
+#include "server/job_manager.h"
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "core/emulator_spec.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/in_memory_job_store.h"
+#include "tests/testing/status_matchers.h"
+
+namespace roboemu::server {
+namespace {
+
+using ::roboemu::testing::IsOk;
+using ::roboemu::testing::StatusIs;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// A fake trainer: one curve point per cycle; a job whose seed is listed in
+// `held` waits before each cycle until Release(); seed 666 fails. Records
+// the seeds in start order and the peak number running at once.
+class FakeTraining {
+ public:
+  TrainFunction Function() {
+    return [this](const EmulatorSpec& spec, const TrainingOptions& options,
+                  ThreadPool*, const ProgressCallback& progress,
+                  const std::atomic<bool>* stop)
+               -> absl::StatusOr<TrainingResult> {
+      {
+        absl::MutexLock lock(&mu_);
+        started_.push_back(options.seed);
+        ++running_;
+        if (running_ > peak_running_) peak_running_ = running_;
+      }
+      auto done = [this] {
+        absl::MutexLock lock(&mu_);
+        --running_;
+      };
+      if (options.seed == 666) {
+        done();
+        return absl::InternalError("fake training failed");
+      }
+      TrainingResult result;
+      result.stop_reason = StopReason::kMaxCycles;
+      for (int64_t cycle = 1; cycle <= options.max_cycles; ++cycle) {
+        while (IsHeld(options.seed) && !stop->load()) {
+          absl::SleepFor(absl::Milliseconds(1));
+        }
+        if (stop->load()) {
+          result.stop_reason = StopReason::kStopRequested;
+          break;
+        }
+        CycleReport point;
+        point.cycle = cycle;
+        point.train_rms_pct = 100.0 / cycle;
+        point.test_rms_pct = 110.0 / cycle;
+        progress(point);
+        result.cycles = cycle;
+        result.curve.push_back(point);
+      }
+      const int in = NumInputs(spec), out = NumOutputs(spec);
+      const int hidden = options.hidden_units;
+      result.network.num_inputs = in;
+      result.network.hidden_units = hidden;
+      result.network.num_outputs = out;
+      result.network.weights =
+          VectorXd::Constant(hidden * in + hidden + out * hidden + out, 0.01);
+      result.train_rms_pct = result.cycles > 0 ? 100.0 / result.cycles : 100.0;
+      result.test_rms_pct = 1.1 * result.train_rms_pct;
+      result.test_rms_pct_per_output = VectorXd::Constant(out, 2.0);
+      done();
+      return result;
+    };
+  }
+
+  void Hold(uint64_t seed) {
+    absl::MutexLock lock(&mu_);
+    held_.push_back(seed);
+  }
+  void Release() {
+    absl::MutexLock lock(&mu_);
+    held_.clear();
+  }
+  std::vector<uint64_t> started() {
+    absl::MutexLock lock(&mu_);
+    return started_;
+  }
+  int peak_running() {
+    absl::MutexLock lock(&mu_);
+    return peak_running_;
+  }
+
+ private:
+  bool IsHeld(uint64_t seed) {
+    absl::MutexLock lock(&mu_);
+    for (uint64_t s : held_) {
+      if (s == seed) return true;
+    }
+    return false;
+  }
+
+  absl::Mutex mu_;
+  std::vector<uint64_t> held_ ABSL_GUARDED_BY(mu_);
+  std::vector<uint64_t> started_ ABSL_GUARDED_BY(mu_);
+  int running_ ABSL_GUARDED_BY(mu_) = 0;
+  int peak_running_ ABSL_GUARDED_BY(mu_) = 0;
+};
+
+v1::StartJobRequest Request(uint64_t seed, int64_t cycles = 5) {
+  v1::StartJobRequest request;
+  request.set_standard_emulator("en1");
+  request.mutable_options()->set_hidden_units(4);
+  request.mutable_options()->set_training_patterns(20);
+  request.mutable_options()->set_test_patterns(20);
+  request.mutable_options()->set_max_cycles(cycles);
+  request.mutable_options()->set_seed(seed);
+  request.set_display_name("job with seed " + std::to_string(seed));
+  return request;
+}
+
+class JobManagerTest : public ::testing::Test {
+ protected:
+  void StartManager(int max_running = 2, int max_queued = 8) {
+    JobManager::Options options;
+    options.max_running_jobs = max_running;
+    options.max_queued_jobs = max_queued;
+    options.curve_flush_points = 2;
+    auto manager =
+        JobManager::Create(options, &store_, nullptr, fake_.Function());
+    ASSERT_THAT(manager, IsOk());
+    manager_ = *std::move(manager);
+  }
+
+  std::string Submit(uint64_t seed, int64_t cycles = 5) {
+    auto job = manager_->Submit(Request(seed, cycles));
+    EXPECT_THAT(job, IsOk());
+    if (!job.ok()) return "";
+    EXPECT_EQ(job->state, v1::JOB_STATE_QUEUED);
+    return job->id;
+  }
+
+  // Waits (10 s at most) until the job reaches `state`.
+  JobRecord WaitFor(const std::string& id, v1::JobState state) {
+    const absl::Time deadline = absl::Now() + absl::Seconds(10);
+    uint64_t seen = manager_->generation();
+    while (true) {
+      auto job = manager_->Get(id);
+      EXPECT_THAT(job, IsOk());
+      if (!job.ok() || job->state == state || absl::Now() > deadline) {
+        EXPECT_TRUE(job.ok() && job->state == state)
+            << id << " never reached " << JobStateName(state);
+        return job.ok() ? *job : JobRecord();
+      }
+      seen = manager_->WaitForUpdate(seen, absl::Milliseconds(50));
+    }
+  }
+
+  InMemoryJobStore store_;
+  FakeTraining fake_;
+  std::unique_ptr<JobManager> manager_;
+};
+
+TEST_F(JobManagerTest, QueuedRunningSucceededPublishesModelAndCurve) {
+  StartManager();
+  const std::string id = Submit(1, 5);
+  const JobRecord job = WaitFor(id, v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(job.cycles, 5);
+  EXPECT_DOUBLE_EQ(job.train_rms_pct, 20.0);
+  EXPECT_DOUBLE_EQ(job.test_rms_pct, 22.0);
+  EXPECT_EQ(job.stop_reason, v1::STOP_REASON_MAX_CYCLES);
+  EXPECT_EQ(job.display_name, "job with seed 1");
+  EXPECT_LE(job.create_time, job.start_time);
+  EXPECT_LE(job.start_time, job.end_time);
+  ASSERT_FALSE(job.model_id.empty());
+  auto model = store_.GetModel(job.model_id);
+  ASSERT_THAT(model, IsOk());
+  EXPECT_EQ(model->job_id, id);
+  EXPECT_THAT(model->emulator, HasSubstr("roboemu-emulator 1"));
+  auto curve = store_.ReadCurve(id, 0, 100);
+  ASSERT_THAT(curve, IsOk());
+  std::vector<int64_t> cycles;
+  for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
+  EXPECT_THAT(cycles, ElementsAre(1, 2, 3, 4, 5));
+}
+
+TEST_F(JobManagerTest, FailingTrainingEndsFailedWithoutModel) {
+  StartManager();
+  const std::string id = Submit(666);
+  const JobRecord job = WaitFor(id, v1::JOB_STATE_FAILED);
+  EXPECT_THAT(job.error, HasSubstr("fake training failed"));
+  EXPECT_TRUE(job.model_id.empty());
+}
+
+TEST_F(JobManagerTest, StopRunningJobKeepsBestWeightsAsModel) {
+  StartManager();
+  fake_.Hold(7);
+  const std::string id = Submit(7, 1000);
+  WaitFor(id, v1::JOB_STATE_RUNNING);
+  auto stopped = manager_->Stop(id);
+  ASSERT_THAT(stopped, IsOk());
+  const JobRecord job = WaitFor(id, v1::JOB_STATE_STOPPED);
+  EXPECT_EQ(job.stop_reason, v1::STOP_REASON_STOP_REQUESTED);
+  EXPECT_FALSE(job.model_id.empty());
+  EXPECT_THAT(store_.GetModel(job.model_id), IsOk());
+  // Stopping a finished job changes nothing.
+  auto again = manager_->Stop(id);
+  ASSERT_THAT(again, IsOk());
+  EXPECT_EQ(again->state, v1::JOB_STATE_STOPPED);
+}
+
+TEST_F(JobManagerTest, StopQueuedJobNeverRunsIt) {
+  StartManager(/*max_running=*/1);
+  fake_.Hold(1);
+  const std::string running = Submit(1, 1000);
+  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string queued = Submit(2);
+  auto stopped = manager_->Stop(queued);
+  ASSERT_THAT(stopped, IsOk());
+  EXPECT_EQ(stopped->state, v1::JOB_STATE_STOPPED);
+  EXPECT_TRUE(stopped->model_id.empty());
+  EXPECT_EQ(manager_->Get(queued)->state, v1::JOB_STATE_STOPPED);
+  ASSERT_THAT(manager_->Stop(running), IsOk());
+  WaitFor(running, v1::JOB_STATE_STOPPED);
+  EXPECT_THAT(fake_.started(), ElementsAre(1));
+}
+
+TEST_F(JobManagerTest, RunsInFifoOrderWithBoundedConcurrency) {
+  StartManager(/*max_running=*/1);
+  for (uint64_t seed : {11, 12, 13, 14}) fake_.Hold(seed);
+  std::vector<std::string> ids;
+  for (uint64_t seed : {11, 12, 13, 14}) ids.push_back(Submit(seed, 3));
+  WaitFor(ids[0], v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(manager_->Get(ids[1])->state, v1::JOB_STATE_QUEUED);
+  fake_.Release();
+  for (const std::string& id : ids) WaitFor(id, v1::JOB_STATE_SUCCEEDED);
+  EXPECT_THAT(fake_.started(), ElementsAre(11, 12, 13, 14));
+  EXPECT_EQ(fake_.peak_running(), 1);
+}
+
+TEST_F(JobManagerTest, RunsUpToMaxRunningAtOnce) {
+  StartManager(/*max_running=*/2);
+  for (uint64_t seed : {21, 22, 23}) fake_.Hold(seed);
+  const std::string a = Submit(21, 3), b = Submit(22, 3), c = Submit(23, 3);
+  WaitFor(a, v1::JOB_STATE_RUNNING);
+  WaitFor(b, v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(manager_->Get(c)->state, v1::JOB_STATE_QUEUED);
+  fake_.Release();
+  for (const std::string& id : {a, b, c}) WaitFor(id, v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(fake_.peak_running(), 2);
+}
+
+TEST_F(JobManagerTest, FullQueueIsResourceExhausted) {
+  StartManager(/*max_running=*/1, /*max_queued=*/1);
+  fake_.Hold(1);
+  const std::string running = Submit(1, 1000);
+  WaitFor(running, v1::JOB_STATE_RUNNING);
+  Submit(2);
+  EXPECT_THAT(manager_->Submit(Request(3)),
+              StatusIs(absl::StatusCode::kResourceExhausted));
+  fake_.Release();
+}
+
+TEST_F(JobManagerTest, DeleteOnlyFinishedJobs) {
+  StartManager(/*max_running=*/1);
+  fake_.Hold(1);
+  const std::string running = Submit(1, 3);
+  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string queued = Submit(2, 3);
+  EXPECT_THAT(
+      manager_->Delete(running),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("RUNNING")));
+  EXPECT_THAT(
+      manager_->Delete(queued),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("QUEUED")));
+  fake_.Release();
+  const JobRecord done = WaitFor(running, v1::JOB_STATE_SUCCEEDED);
+  WaitFor(queued, v1::JOB_STATE_SUCCEEDED);
+  EXPECT_THAT(manager_->Delete(running), IsOk());
+  EXPECT_THAT(manager_->Get(running), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(manager_->ReadCurve(running, 0, 10),
+              StatusIs(absl::StatusCode::kNotFound));
+  // The model outlives its job.
+  EXPECT_THAT(store_.GetModel(done.model_id), IsOk());
+}
+
+TEST_F(JobManagerTest, UnknownIdsAreNotFound) {
+  StartManager();
+  EXPECT_THAT(manager_->Get("job-x"), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(manager_->Stop("job-x"), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(manager_->Delete("job-x"), StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_F(JobManagerTest, InvalidRequestIsRejectedBeforeQueueing) {
+  StartManager();
+  v1::StartJobRequest request = Request(1);
+  request.mutable_options()->set_hidden_units(0);
+  EXPECT_THAT(manager_->Submit(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("options.hidden_units")));
+  auto jobs = manager_->List(std::nullopt, ListCursor(), 10);
+  ASSERT_THAT(jobs, IsOk());
+  EXPECT_TRUE(jobs->empty());
+}
+
+TEST_F(JobManagerTest, RecoveryMarksUnfinishedJobsInterrupted) {
+  JobRecord running;
+  running.id = "job-running";
+  running.state = v1::JOB_STATE_RUNNING;
+  JobRecord queued;
+  queued.id = "job-queued";
+  queued.state = v1::JOB_STATE_QUEUED;
+  JobRecord done;
+  done.id = "job-done";
+  done.state = v1::JOB_STATE_SUCCEEDED;
+  for (const JobRecord& job : {running, queued, done}) {
+    ASSERT_THAT(store_.CreateJob(job), IsOk());
+  }
+  StartManager();
+  EXPECT_EQ(manager_->Get("job-running")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(manager_->Get("job-queued")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(manager_->Get("job-done")->state, v1::JOB_STATE_SUCCEEDED);
+  EXPECT_TRUE(fake_.started().empty());
+}
+
+TEST_F(JobManagerTest, ShutdownStopsRunningInterruptsQueuedRefusesNew) {
+  StartManager(/*max_running=*/1);
+  fake_.Hold(1);
+  const std::string running = Submit(1, 1000);
+  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string queued = Submit(2);
+  manager_->Shutdown();
+  const JobRecord stopped = *manager_->Get(running);
+  EXPECT_EQ(stopped.state, v1::JOB_STATE_STOPPED);
+  EXPECT_THAT(stopped.error, HasSubstr("shutdown"));
+  EXPECT_FALSE(stopped.model_id.empty());
+  EXPECT_EQ(manager_->Get(queued)->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_THAT(manager_->Submit(Request(3)),
+              StatusIs(absl::StatusCode::kUnavailable));
+  manager_->Shutdown();  // idempotent
+}
+
+TEST_F(JobManagerTest, WaitForUpdateReturnsOnNewsOrTimeout) {
+  StartManager();
+  const uint64_t before = manager_->generation();
+  // Nothing happens: returns after the timeout with the same generation.
+  EXPECT_EQ(manager_->WaitForUpdate(before, absl::Milliseconds(20)), before);
+  Submit(1, 2);
+  EXPECT_GT(manager_->WaitForUpdate(before, absl::Seconds(10)), before);
+}
+
+TEST(JobManagerCreateTest, RejectsBadOptions) {
+  InMemoryJobStore store;
+  FakeTraining fake;
+  JobManager::Options options;
+  options.max_running_jobs = 0;
+  EXPECT_THAT(JobManager::Create(options, &store, nullptr, fake.Function()),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("max_running_jobs")));
+}
+
+}  // namespace
+}  // namespace roboemu::server

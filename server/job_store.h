@@ -1,0 +1,114 @@
+// The persistent state of the server: jobs, their curves and the models they
+// publish. The server keeps nothing another replica would need outside a
+// JobStore, so a shared store (SQLite here, PostgreSQL later) is all the
+// JobManager and ModelRegistry need.
+#ifndef ROBOEMU_SERVER_JOB_STORE_H_
+#define ROBOEMU_SERVER_JOB_STORE_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "absl/types/span.h"
+#include "core/trainer.h"
+#include "roboemu/v1/trainer.pb.h"
+
+namespace roboemu::server {
+
+// One job row. Times are absl::InfinitePast() while unset.
+struct JobRecord {
+  std::string id;
+  std::string display_name;
+  // The serialized v1::StartJobRequest as submitted.
+  std::string request;
+  v1::JobState state = v1::JOB_STATE_QUEUED;
+  absl::Time create_time = absl::InfinitePast();
+  absl::Time start_time = absl::InfinitePast();
+  absl::Time end_time = absl::InfinitePast();
+  std::string error;
+  // Result figures: the best network's once finished.
+  int64_t cycles = 0;
+  double train_rms_pct = 0.0;
+  double test_rms_pct = 0.0;
+  double elapsed_seconds = 0.0;
+  v1::StopReason stop_reason = v1::STOP_REASON_UNSPECIFIED;
+  std::string model_id;
+};
+
+// One model row.
+struct ModelRecord {
+  std::string id;
+  std::string job_id;  // empty for an imported model
+  absl::Time create_time = absl::InfinitePast();
+  // The serialized v1::Model metadata.
+  std::string metadata;
+  // TrainedEmulator::Serialize() text.
+  std::string emulator;
+};
+
+// Position in a newest-first listing: items strictly older than this.
+struct ListCursor {
+  absl::Time create_time = absl::InfiniteFuture();
+  std::string id;
+};
+
+// Returns true if (a_time, a_id) sorts before `cursor` in newest-first
+// order, i.e. belongs on a page after it.
+inline bool AfterCursor(absl::Time time, absl::string_view id,
+                        const ListCursor& cursor) {
+  return time < cursor.create_time ||
+         (time == cursor.create_time && id < cursor.id);
+}
+
+// Storage of jobs, curves and models. Implementations are safe for
+// concurrent use from any number of threads. Errors: NotFound for an
+// unknown id, AlreadyExists for a duplicate one, DataLoss/Internal when the
+// storage is corrupt or fails.
+class JobStore {
+ public:
+  virtual ~JobStore() = default;
+
+  // Inserts a new job.
+  virtual absl::Status CreateJob(const JobRecord& job) = 0;
+  // Replaces every field of an existing job.
+  virtual absl::Status UpdateJob(const JobRecord& job) = 0;
+  // In one transaction: updates `job` and, if `model` is not null, inserts
+  // it.
+  virtual absl::Status FinishJob(const JobRecord& job,
+                                 const ModelRecord* model) = 0;
+  virtual absl::StatusOr<JobRecord> GetJob(absl::string_view id) = 0;
+  // Returns at most `limit` jobs older than `after`, newest first
+  // (create_time, then id, descending), only those in `state` if set.
+  virtual absl::StatusOr<std::vector<JobRecord>> ListJobs(
+      std::optional<v1::JobState> state, const ListCursor& after,
+      int limit) = 0;
+  // Deletes a job and its curve.
+  virtual absl::Status DeleteJob(absl::string_view id) = 0;
+  // Marks every QUEUED or RUNNING job INTERRUPTED with `error` and end time
+  // `now`; returns how many.
+  virtual absl::StatusOr<int> InterruptUnfinishedJobs(
+      absl::Time now, absl::string_view error) = 0;
+
+  // Appends points (cycles increasing) to a job's curve in one transaction.
+  virtual absl::Status AppendCurve(absl::string_view job_id,
+                                   absl::Span<const CycleReport> points) = 0;
+  // Returns at most `limit` points with cycle >= from_cycle, in order.
+  virtual absl::StatusOr<std::vector<CycleReport>> ReadCurve(
+      absl::string_view job_id, int64_t from_cycle, int limit) = 0;
+
+  virtual absl::Status PutModel(const ModelRecord& model) = 0;
+  virtual absl::StatusOr<ModelRecord> GetModel(absl::string_view id) = 0;
+  // As ListJobs; the records' `emulator` text may be left empty.
+  virtual absl::StatusOr<std::vector<ModelRecord>> ListModels(
+      const ListCursor& after, int limit) = 0;
+  virtual absl::Status DeleteModel(absl::string_view id) = 0;
+};
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_JOB_STORE_H_

@@ -1,0 +1,90 @@
+// roboemu-server: the gRPC training server. Flags only; everything else is
+// server::Server.
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "absl/time/clock.h"
+#include "server/server.h"
+
+int main(int argc, char** argv) {
+  roboemu::server::Server::Options options;
+  options.pool_threads = static_cast<int>(std::thread::hardware_concurrency());
+  if (options.pool_threads < 1) options.pool_threads = 1;
+  std::string port_file;
+  double shutdown_seconds = 10.0;
+
+  CLI::App app{"roboemu-server: trains and serves neural-network emulators"};
+  app.add_option("--listen", options.listen_address, "host:port to listen on")
+      ->capture_default_str();
+  app.add_option("--db", options.store_path, "SQLite database file")
+      ->capture_default_str();
+  app.add_option("--threads", options.pool_threads, "compute pool threads")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max_running_jobs", options.max_running_jobs,
+                 "jobs training at once")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max_queued_jobs", options.max_queued_jobs,
+                 "jobs waiting to run")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--port_file", port_file,
+                 "write the bound port here once serving (for --listen=...:0)");
+  app.add_option("--shutdown_seconds", shutdown_seconds,
+                 "grace period for open calls at shutdown")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  // Block the signals before any thread starts, so every thread inherits
+  // the mask and only sigwait below sees them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  absl::StatusOr<std::unique_ptr<roboemu::server::Server>> server =
+      roboemu::server::Server::Start(options);
+  if (!server.ok()) {
+    std::fprintf(stderr, "roboemu-server: %s\n",
+                 server.status().ToString().c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "roboemu-server: listening on port %d, store %s\n",
+               (*server)->port(), options.store_path.c_str());
+  if (!port_file.empty()) {
+    // Write then rename, so a reader never sees a partial file.
+    const std::string tmp = port_file + ".tmp";
+    {
+      std::ofstream out(tmp);
+      out << (*server)->port() << "\n";
+      if (!out) {
+        std::fprintf(stderr, "roboemu-server: cannot write %s\n", tmp.c_str());
+        return 1;
+      }
+    }
+    if (std::rename(tmp.c_str(), port_file.c_str()) != 0) {
+      std::fprintf(stderr, "roboemu-server: cannot write %s\n",
+                   port_file.c_str());
+      return 1;
+    }
+  }
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  std::fprintf(stderr, "roboemu-server: signal %d, shutting down\n",
+               signal_number);
+  (*server)->Shutdown(absl::Now() + absl::Seconds(shutdown_seconds));
+  server->reset();
+  std::fprintf(stderr, "roboemu-server: stopped\n");
+  return 0;
+}

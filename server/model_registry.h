@@ -1,0 +1,66 @@
+// Published models: metadata and emulators from the JobStore, the parsed
+// emulators cached for queries.
+#ifndef ROBOEMU_SERVER_MODEL_REGISTRY_H_
+#define ROBOEMU_SERVER_MODEL_REGISTRY_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "core/trained_emulator.h"
+#include "roboemu/v1/emulators.pb.h"
+#include "server/id_generator.h"
+#include "server/job_store.h"
+
+namespace roboemu::server {
+
+// Returns the metadata that follows from the emulator alone: kind, spec,
+// environment, shape, input and output names.
+v1::Model DescribeEmulator(const TrainedEmulator& emulator);
+
+// Loads models lazily and caches them as immutable
+// std::shared_ptr<const TrainedEmulator>, swapped under a short lock;
+// queries run on the returned pointer outside it. Thread-safe.
+class ModelRegistry {
+ public:
+  struct Options {
+    // Parsed emulators kept in memory; beyond it the cache is cleared.
+    int max_cached_models = 256;
+  };
+
+  // `store` is not owned and must outlive the registry.
+  ModelRegistry(const Options& options, JobStore* store);
+
+  // Returns the emulator of a model. NotFound if unknown, DataLoss if its
+  // stored text is corrupt.
+  absl::StatusOr<std::shared_ptr<const TrainedEmulator>> Get(
+      absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<v1::Model> GetMetadata(absl::string_view id);
+  absl::StatusOr<std::vector<v1::Model>> List(const ListCursor& after,
+                                              int limit);
+  // Returns the stored TrainedEmulator::Serialize() text.
+  absl::StatusOr<std::string> Export(absl::string_view id);
+  // Parses and stores a model (DataLoss for corrupt text, InvalidArgument
+  // for an invalid model); returns its metadata.
+  absl::StatusOr<v1::Model> Import(absl::string_view text,
+                                   absl::string_view display_name);
+  absl::Status Delete(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+
+ private:
+  // Constant after construction.
+  const Options options_;
+  JobStore* const store_;  // Not owned.
+  IdGenerator ids_;
+
+  absl::Mutex mu_;
+  absl::flat_hash_map<std::string, std::shared_ptr<const TrainedEmulator>>
+      cache_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_MODEL_REGISTRY_H_

@@ -1,0 +1,98 @@
+#include "server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+
+#include <cstdio>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
+#include "server/sqlite_job_store.h"
+
+namespace roboemu::server {
+
+absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
+  if (options.pool_threads < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("threads: must be >= 1, got ", options.pool_threads));
+  }
+  std::unique_ptr<Server> server(new Server());
+  SqliteJobStore::Options store_options;
+  store_options.path = options.store_path;
+  ASSIGN_OR_RETURN(server->store_, SqliteJobStore::Open(store_options));
+  server->pool_ = std::make_unique<ThreadPool>(options.pool_threads);
+  JobManager::Options manager_options;
+  manager_options.max_running_jobs = options.max_running_jobs;
+  manager_options.max_queued_jobs = options.max_queued_jobs;
+  ASSIGN_OR_RETURN(
+      server->manager_,
+      JobManager::Create(
+          manager_options, server->store_.get(), server->pool_.get(),
+          options.train ? options.train : DefaultTrainFunction()));
+  server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
+                                                      server->store_.get());
+  TrainerServiceImpl::Options trainer_options;
+  trainer_options.watch_poll = options.watch_poll;
+  server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
+      trainer_options, server->manager_.get());
+  server->emulators_service_ =
+      std::make_unique<EmulatorsServiceImpl>(server->registry_.get());
+  server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  if (!options.listen_address.empty()) {
+    builder.AddListeningPort(options.listen_address,
+                             grpc::InsecureServerCredentials(), &server->port_);
+  }
+  builder.RegisterService(server->trainer_service_.get());
+  builder.RegisterService(server->emulators_service_.get());
+  builder.RegisterService(server->simulator_service_.get());
+  server->grpc_server_ = builder.BuildAndStart();
+  if (server->grpc_server_ == nullptr ||
+      (!options.listen_address.empty() && server->port_ == 0)) {
+    server->manager_->Shutdown();
+    return absl::UnavailableError(
+        absl::StrCat("listen: cannot bind ", options.listen_address));
+  }
+  return server;
+}
+
+Server::~Server() {
+  Shutdown();
+  Wait();
+}
+
+void Server::Shutdown(absl::Time deadline) {
+  {
+    absl::MutexLock lock(&mu_);
+    if (shutdown_started_) return;
+    shutdown_started_ = true;
+  }
+  // Jobs first, so open WatchJob streams see final states and end before
+  // the deadline cancels them.
+  if (manager_ != nullptr) manager_->Shutdown();
+  if (grpc_server_ != nullptr) {
+    grpc_server_->Shutdown(absl::ToChronoTime(deadline));
+    grpc_server_->Wait();
+  }
+  absl::MutexLock lock(&mu_);
+  shutdown_done_ = true;
+  done_cv_.SignalAll();
+}
+
+void Server::Wait() {
+  absl::MutexLock lock(&mu_);
+  while (!shutdown_done_) done_cv_.Wait(&mu_);
+}
+
+std::shared_ptr<grpc::Channel> Server::InProcessChannel(
+    const grpc::ChannelArguments& args) {
+  return grpc_server_->InProcessChannel(args);
+}
+
+}  // namespace roboemu::server

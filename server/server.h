@@ -1,0 +1,94 @@
+// The roboemu gRPC server: store, compute pool, job manager, model registry
+// and the three services, plus health checking and reflection.
+#ifndef ROBOEMU_SERVER_SERVER_H_
+#define ROBOEMU_SERVER_SERVER_H_
+
+#include <grpcpp/channel.h>
+#include <grpcpp/server.h>
+#include <grpcpp/support/channel_arguments.h>
+
+#include <memory>
+#include <string>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "core/thread_pool.h"
+#include "server/emulators_service.h"
+#include "server/job_manager.h"
+#include "server/job_store.h"
+#include "server/model_registry.h"
+#include "server/simulator_service.h"
+#include "server/trainer_service.h"
+
+namespace roboemu::server {
+
+// Owns everything it runs. Start() returns a serving server; Shutdown() may
+// be called from any thread, once or more; Wait() blocks until it is done.
+class Server {
+ public:
+  struct Options {
+    // host:port to listen on; port 0 picks a free one (see port()). Empty
+    // listens nowhere (InProcessChannel only).
+    std::string listen_address = "127.0.0.1:50051";
+    // SQLite database path (":memory:" for a throwaway store).
+    std::string store_path = "roboemu.db";
+    // Threads of the shared compute pool.
+    int pool_threads = 2;
+    // Jobs training at once and jobs waiting (JobManager::Options).
+    int max_running_jobs = 2;
+    int max_queued_jobs = 64;
+    // Training function; DefaultTrainFunction() when empty.
+    TrainFunction train;
+    // WatchJob's poll interval.
+    absl::Duration watch_poll = absl::Milliseconds(200);
+  };
+
+  // Opens the store (recovering unfinished jobs), starts the runners and
+  // the gRPC server. Unavailable if the address can't be bound.
+  static absl::StatusOr<std::unique_ptr<Server>> Start(const Options& options);
+
+  // Shuts down if still running.
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Returns the bound port (0 without a listen address).
+  int port() const { return port_; }
+
+  // Refuses new jobs and stops running ones at their next cycle (they are
+  // persisted STOPPED with their models), then stops the gRPC server,
+  // cancelling calls still open at `deadline`, and joins every thread.
+  void Shutdown(absl::Time deadline = absl::Now() + absl::Seconds(5))
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // Blocks until Shutdown() has completed.
+  void Wait() ABSL_LOCKS_EXCLUDED(mu_);
+
+  // Returns a channel to this server that bypasses the network.
+  std::shared_ptr<grpc::Channel> InProcessChannel(
+      const grpc::ChannelArguments& args = grpc::ChannelArguments());
+
+ private:
+  Server() = default;
+
+  // Constant after Start; destroyed in reverse order of construction.
+  std::unique_ptr<JobStore> store_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::unique_ptr<JobManager> manager_;
+  std::unique_ptr<ModelRegistry> registry_;
+  std::unique_ptr<TrainerServiceImpl> trainer_service_;
+  std::unique_ptr<EmulatorsServiceImpl> emulators_service_;
+  std::unique_ptr<SimulatorServiceImpl> simulator_service_;
+  std::unique_ptr<grpc::Server> grpc_server_;
+  int port_ = 0;
+
+  absl::Mutex mu_;
+  absl::CondVar done_cv_;  // shutdown_done_ was set
+  bool shutdown_started_ ABSL_GUARDED_BY(mu_) = false;
+  bool shutdown_done_ ABSL_GUARDED_BY(mu_) = false;
+};
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_SERVER_H_

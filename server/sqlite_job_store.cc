@@ -1,0 +1,546 @@
+#include "server/sqlite_job_store.h"
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
+
+namespace roboemu::server {
+namespace {
+
+constexpr char kSchema[] = R"sql(
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS jobs (
+  id TEXT PRIMARY KEY,
+  display_name TEXT NOT NULL,
+  request BLOB NOT NULL,
+  state INTEGER NOT NULL,
+  create_us INTEGER,
+  start_us INTEGER,
+  end_us INTEGER,
+  error TEXT NOT NULL,
+  cycles INTEGER NOT NULL,
+  train_rms_pct REAL,
+  test_rms_pct REAL,
+  elapsed_seconds REAL,
+  stop_reason INTEGER NOT NULL,
+  model_id TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS jobs_by_time ON jobs (create_us DESC, id DESC);
+CREATE TABLE IF NOT EXISTS curves (
+  job_id TEXT NOT NULL,
+  cycle INTEGER NOT NULL,
+  train_rms_pct REAL,
+  test_rms_pct REAL,
+  learning_rate_hidden REAL,
+  learning_rate_output REAL,
+  elapsed_seconds REAL,
+  noise_applied INTEGER NOT NULL,
+  step_reversed INTEGER NOT NULL,
+  PRIMARY KEY (job_id, cycle));
+CREATE TABLE IF NOT EXISTS models (
+  id TEXT PRIMARY KEY,
+  job_id TEXT NOT NULL,
+  create_us INTEGER,
+  metadata BLOB NOT NULL,
+  emulator TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS models_by_time ON models (create_us DESC, id DESC);
+)sql";
+
+constexpr const char* kStatements[] = {
+    "BEGIN IMMEDIATE",
+    "COMMIT",
+    "ROLLBACK",
+    "INSERT INTO jobs (display_name, request, state, create_us, start_us,"
+    " end_us, error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
+    " stop_reason, model_id, id) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+    "UPDATE jobs SET display_name=?, request=?, state=?, create_us=?,"
+    " start_us=?, end_us=?, error=?, cycles=?, train_rms_pct=?,"
+    " test_rms_pct=?, elapsed_seconds=?, stop_reason=?, model_id=?"
+    " WHERE id=?",
+    "SELECT id, display_name, request, state, create_us, start_us, end_us,"
+    " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
+    " stop_reason, model_id FROM jobs WHERE id=?",
+    "SELECT id, display_name, request, state, create_us, start_us, end_us,"
+    " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
+    " stop_reason, model_id FROM jobs"
+    " WHERE create_us < ?1 OR (create_us = ?1 AND id < ?2)"
+    " ORDER BY create_us DESC, id DESC LIMIT ?3",
+    "SELECT id, display_name, request, state, create_us, start_us, end_us,"
+    " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
+    " stop_reason, model_id FROM jobs"
+    " WHERE state = ?4 AND (create_us < ?1 OR (create_us = ?1 AND id < ?2))"
+    " ORDER BY create_us DESC, id DESC LIMIT ?3",
+    "DELETE FROM jobs WHERE id=?",
+    "DELETE FROM curves WHERE job_id=?",
+    "UPDATE jobs SET state=?1, end_us=?2, error=?3 WHERE state IN (?4, ?5)",
+    "SELECT 1 FROM jobs WHERE id=?",
+    "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
+    " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
+    " noise_applied, step_reversed) VALUES (?,?,?,?,?,?,?,?,?)",
+    "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
+    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
+    " FROM curves WHERE job_id=? AND cycle >= ? ORDER BY cycle LIMIT ?",
+    "INSERT INTO models (id, job_id, create_us, metadata, emulator)"
+    " VALUES (?,?,?,?,?)",
+    "SELECT id, job_id, create_us, metadata, emulator FROM models WHERE id=?",
+    "SELECT id, job_id, create_us, metadata, '' FROM models"
+    " WHERE create_us < ?1 OR (create_us = ?1 AND id < ?2)"
+    " ORDER BY create_us DESC, id DESC LIMIT ?3",
+    "DELETE FROM models WHERE id=?",
+};
+
+// Unset times are InfinitePast; they sort below any set one.
+int64_t ToMicros(absl::Time t) {
+  if (t == absl::InfinitePast()) return std::numeric_limits<int64_t>::min();
+  if (t == absl::InfiniteFuture()) return std::numeric_limits<int64_t>::max();
+  return absl::ToUnixMicros(t);
+}
+absl::Time FromMicros(int64_t us) {
+  if (us == std::numeric_limits<int64_t>::min()) return absl::InfinitePast();
+  if (us == std::numeric_limits<int64_t>::max()) return absl::InfiniteFuture();
+  return absl::FromUnixMicros(us);
+}
+
+void BindText(sqlite3_stmt* stmt, int index, absl::string_view text) {
+  sqlite3_bind_text(stmt, index, text.data(), static_cast<int>(text.size()),
+                    SQLITE_TRANSIENT);
+}
+void BindBlob(sqlite3_stmt* stmt, int index, absl::string_view blob) {
+  sqlite3_bind_blob(stmt, index, blob.data(), static_cast<int>(blob.size()),
+                    SQLITE_TRANSIENT);
+}
+// NaN is stored as NULL (SQLite has no NaN).
+void BindDouble(sqlite3_stmt* stmt, int index, double value) {
+  if (value != value) {
+    sqlite3_bind_null(stmt, index);
+  } else {
+    sqlite3_bind_double(stmt, index, value);
+  }
+}
+std::string ColumnText(sqlite3_stmt* stmt, int column) {
+  const void* data = sqlite3_column_blob(stmt, column);
+  const int size = sqlite3_column_bytes(stmt, column);
+  if (data == nullptr) return "";
+  return std::string(static_cast<const char*>(data), size);
+}
+double ColumnDouble(sqlite3_stmt* stmt, int column) {
+  if (sqlite3_column_type(stmt, column) == SQLITE_NULL) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return sqlite3_column_double(stmt, column);
+}
+
+// Resets a statement and clears its bindings when it goes out of scope.
+class StmtReset {
+ public:
+  explicit StmtReset(sqlite3_stmt* stmt) : stmt_(stmt) {}
+  ~StmtReset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+
+ private:
+  sqlite3_stmt* stmt_;
+};
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(
+    const Options& options) {
+  sqlite3* db = nullptr;
+  const int rc = sqlite3_open_v2(
+      options.path.c_str(), &db,
+      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+      nullptr);
+  if (rc != SQLITE_OK) {
+    std::string message = db != nullptr ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    return absl::UnavailableError(
+        absl::StrCat("store: cannot open ", options.path, ": ", message));
+  }
+  std::unique_ptr<SqliteJobStore> store(new SqliteJobStore(db));
+  RETURN_IF_ERROR(store->Init(options));
+  return store;
+}
+
+absl::Status SqliteJobStore::Init(const Options& options) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_busy_timeout(db_, options.busy_timeout_ms);
+  auto exec = [this](const char* sql) -> absl::Status {
+    char* message = nullptr;
+    const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message);
+    if (rc == SQLITE_OK) return absl::OkStatus();
+    std::string text = message != nullptr ? message : sqlite3_errstr(rc);
+    sqlite3_free(message);
+    if (rc == SQLITE_NOTADB || rc == SQLITE_CORRUPT) {
+      return absl::DataLossError(absl::StrCat("store: ", text));
+    }
+    return absl::InternalError(absl::StrCat("store: ", text));
+  };
+  // WAL lets readers in other processes proceed during a write.
+  RETURN_IF_ERROR(exec("PRAGMA journal_mode=WAL"));
+  RETURN_IF_ERROR(exec("PRAGMA synchronous=NORMAL"));
+  RETURN_IF_ERROR(exec("BEGIN IMMEDIATE"));
+  absl::Status schema = exec(kSchema);
+  if (!schema.ok()) {
+    exec("ROLLBACK").IgnoreError();
+    return schema;
+  }
+  // The version row is written once, by whoever creates the schema.
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT value FROM meta WHERE key='schema_version'",
+                         -1, &stmt, nullptr) != SQLITE_OK) {
+    exec("ROLLBACK").IgnoreError();
+    return Error("store: reading schema version");
+  }
+  std::string version;
+  bool found = false;
+  if (sqlite3_step(stmt) == SQLITE_ROW) {
+    found = true;
+    version = ColumnText(stmt, 0);
+  }
+  sqlite3_finalize(stmt);
+  if (!found) {
+    const std::string insert = absl::StrCat(
+        "INSERT INTO meta (key, value) VALUES ('schema_version', '",
+        kSchemaVersion, "')");
+    absl::Status status = exec(insert.c_str());
+    if (!status.ok()) {
+      exec("ROLLBACK").IgnoreError();
+      return status;
+    }
+  } else if (version != absl::StrCat(kSchemaVersion)) {
+    exec("ROLLBACK").IgnoreError();
+    return absl::FailedPreconditionError(
+        absl::StrCat("store: schema_version: must be ", kSchemaVersion,
+                     ", got ", version, " (", options.path, ")"));
+  }
+  RETURN_IF_ERROR(exec("COMMIT"));
+  for (int i = 0; i < kNumStmts; ++i) {
+    if (sqlite3_prepare_v3(db_, kStatements[i], -1, SQLITE_PREPARE_PERSISTENT,
+                           &stmts_[i], nullptr) != SQLITE_OK) {
+      return Error(absl::StrCat("store: preparing ", kStatements[i]));
+    }
+  }
+  return absl::OkStatus();
+}
+
+SqliteJobStore::~SqliteJobStore() {
+  absl::MutexLock lock(&mu_);
+  for (sqlite3_stmt* stmt : stmts_) sqlite3_finalize(stmt);
+  sqlite3_close(db_);
+}
+
+absl::Status SqliteJobStore::Error(absl::string_view what) {
+  const int code = sqlite3_errcode(db_);
+  std::string message = absl::StrCat(what, ": ", sqlite3_errmsg(db_));
+  if (code == SQLITE_CORRUPT || code == SQLITE_NOTADB) {
+    return absl::DataLossError(message);
+  }
+  if (code == SQLITE_BUSY || code == SQLITE_LOCKED) {
+    return absl::UnavailableError(message);
+  }
+  if ((code & 0xff) == SQLITE_CONSTRAINT) {
+    return absl::AlreadyExistsError(message);
+  }
+  return absl::InternalError(message);
+}
+
+absl::Status SqliteJobStore::Step(sqlite3_stmt* stmt, absl::string_view what) {
+  StmtReset reset(stmt);
+  const int rc = sqlite3_step(stmt);
+  if (rc != SQLITE_DONE && rc != SQLITE_ROW) return Error(what);
+  return absl::OkStatus();
+}
+
+template <typename Fn>
+absl::Status SqliteJobStore::Transaction(Fn body) {
+  RETURN_IF_ERROR(Step(stmts_[kBegin], "store: begin"));
+  absl::Status status = body();
+  if (status.ok()) status = Step(stmts_[kCommit], "store: commit");
+  if (!status.ok()) Step(stmts_[kRollback], "store: rollback").IgnoreError();
+  return status;
+}
+
+absl::Status SqliteJobStore::WriteJob(Stmt which, const JobRecord& job) {
+  sqlite3_stmt* stmt = stmts_[which];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, job.display_name);
+  BindBlob(stmt, 2, job.request);
+  sqlite3_bind_int(stmt, 3, static_cast<int>(job.state));
+  sqlite3_bind_int64(stmt, 4, ToMicros(job.create_time));
+  sqlite3_bind_int64(stmt, 5, ToMicros(job.start_time));
+  sqlite3_bind_int64(stmt, 6, ToMicros(job.end_time));
+  BindText(stmt, 7, job.error);
+  sqlite3_bind_int64(stmt, 8, job.cycles);
+  BindDouble(stmt, 9, job.train_rms_pct);
+  BindDouble(stmt, 10, job.test_rms_pct);
+  BindDouble(stmt, 11, job.elapsed_seconds);
+  sqlite3_bind_int(stmt, 12, static_cast<int>(job.stop_reason));
+  BindText(stmt, 13, job.model_id);
+  BindText(stmt, 14, job.id);
+  if (sqlite3_step(stmt) != SQLITE_DONE) {
+    return Error(absl::StrCat("store: writing job ", job.id));
+  }
+  if (which == kUpdateJob && sqlite3_changes(db_) == 0) {
+    return absl::NotFoundError(absl::StrCat("job ", job.id));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status SqliteJobStore::CreateJob(const JobRecord& job) {
+  absl::MutexLock lock(&mu_);
+  return WriteJob(kInsertJob, job);
+}
+
+absl::Status SqliteJobStore::UpdateJob(const JobRecord& job) {
+  absl::MutexLock lock(&mu_);
+  return WriteJob(kUpdateJob, job);
+}
+
+absl::Status SqliteJobStore::InsertModel(const ModelRecord& model) {
+  sqlite3_stmt* stmt = stmts_[kInsertModel];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, model.id);
+  BindText(stmt, 2, model.job_id);
+  sqlite3_bind_int64(stmt, 3, ToMicros(model.create_time));
+  BindBlob(stmt, 4, model.metadata);
+  BindText(stmt, 5, model.emulator);
+  if (sqlite3_step(stmt) != SQLITE_DONE) {
+    return Error(absl::StrCat("store: writing model ", model.id));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status SqliteJobStore::FinishJob(const JobRecord& job,
+                                       const ModelRecord* model) {
+  absl::MutexLock lock(&mu_);
+  return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    RETURN_IF_ERROR(WriteJob(kUpdateJob, job));
+    if (model != nullptr) RETURN_IF_ERROR(InsertModel(*model));
+    return absl::OkStatus();
+  });
+}
+
+absl::StatusOr<std::vector<JobRecord>> SqliteJobStore::ReadJobs(
+    sqlite3_stmt* stmt) {
+  std::vector<JobRecord> jobs;
+  int rc;
+  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
+    JobRecord job;
+    job.id = ColumnText(stmt, 0);
+    job.display_name = ColumnText(stmt, 1);
+    job.request = ColumnText(stmt, 2);
+    const int state = sqlite3_column_int(stmt, 3);
+    if (!v1::JobState_IsValid(state)) {
+      return absl::DataLossError(
+          absl::StrCat("store: job ", job.id, " has state ", state));
+    }
+    job.state = static_cast<v1::JobState>(state);
+    job.create_time = FromMicros(sqlite3_column_int64(stmt, 4));
+    job.start_time = FromMicros(sqlite3_column_int64(stmt, 5));
+    job.end_time = FromMicros(sqlite3_column_int64(stmt, 6));
+    job.error = ColumnText(stmt, 7);
+    job.cycles = sqlite3_column_int64(stmt, 8);
+    job.train_rms_pct = ColumnDouble(stmt, 9);
+    job.test_rms_pct = ColumnDouble(stmt, 10);
+    job.elapsed_seconds = ColumnDouble(stmt, 11);
+    const int reason = sqlite3_column_int(stmt, 12);
+    if (!v1::StopReason_IsValid(reason)) {
+      return absl::DataLossError(
+          absl::StrCat("store: job ", job.id, " has stop reason ", reason));
+    }
+    job.stop_reason = static_cast<v1::StopReason>(reason);
+    job.model_id = ColumnText(stmt, 13);
+    jobs.push_back(std::move(job));
+  }
+  if (rc != SQLITE_DONE) return Error("store: reading jobs");
+  return jobs;
+}
+
+absl::StatusOr<JobRecord> SqliteJobStore::GetJob(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kGetJob];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, id);
+  ASSIGN_OR_RETURN(std::vector<JobRecord> jobs, ReadJobs(stmt));
+  if (jobs.empty()) return absl::NotFoundError(absl::StrCat("job ", id));
+  return std::move(jobs.front());
+}
+
+absl::StatusOr<std::vector<JobRecord>> SqliteJobStore::ListJobs(
+    std::optional<v1::JobState> state, const ListCursor& after, int limit) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[state.has_value() ? kListJobsByState : kListJobs];
+  StmtReset reset(stmt);
+  sqlite3_bind_int64(stmt, 1, ToMicros(after.create_time));
+  BindText(stmt, 2, after.id);
+  sqlite3_bind_int(stmt, 3, limit);
+  if (state.has_value()) sqlite3_bind_int(stmt, 4, static_cast<int>(*state));
+  return ReadJobs(stmt);
+}
+
+absl::Status SqliteJobStore::DeleteJob(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
+    {
+      sqlite3_stmt* stmt = stmts_[kDeleteJob];
+      StmtReset reset(stmt);
+      BindText(stmt, 1, id);
+      if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: delete job");
+      if (sqlite3_changes(db_) == 0) {
+        return absl::NotFoundError(absl::StrCat("job ", id));
+      }
+    }
+    sqlite3_stmt* stmt = stmts_[kDeleteCurve];
+    StmtReset reset(stmt);
+    BindText(stmt, 1, id);
+    if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: delete curve");
+    return absl::OkStatus();
+  });
+}
+
+absl::StatusOr<int> SqliteJobStore::InterruptUnfinishedJobs(
+    absl::Time now, absl::string_view error) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kInterrupt];
+  StmtReset reset(stmt);
+  sqlite3_bind_int(stmt, 1, v1::JOB_STATE_INTERRUPTED);
+  sqlite3_bind_int64(stmt, 2, ToMicros(now));
+  BindText(stmt, 3, error);
+  sqlite3_bind_int(stmt, 4, v1::JOB_STATE_QUEUED);
+  sqlite3_bind_int(stmt, 5, v1::JOB_STATE_RUNNING);
+  if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: interrupt jobs");
+  return sqlite3_changes(db_);
+}
+
+absl::Status SqliteJobStore::AppendCurve(absl::string_view job_id,
+                                         absl::Span<const CycleReport> points) {
+  absl::MutexLock lock(&mu_);
+  return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
+    {
+      sqlite3_stmt* stmt = stmts_[kJobExists];
+      StmtReset reset(stmt);
+      BindText(stmt, 1, job_id);
+      const int rc = sqlite3_step(stmt);
+      if (rc == SQLITE_DONE)
+        return absl::NotFoundError(absl::StrCat("job ", job_id));
+      if (rc != SQLITE_ROW) return Error("store: append curve");
+    }
+    sqlite3_stmt* stmt = stmts_[kInsertPoint];
+    for (const CycleReport& point : points) {
+      StmtReset reset(stmt);
+      BindText(stmt, 1, job_id);
+      sqlite3_bind_int64(stmt, 2, point.cycle);
+      BindDouble(stmt, 3, point.train_rms_pct);
+      BindDouble(stmt, 4, point.test_rms_pct);
+      BindDouble(stmt, 5, point.learning_rate_hidden);
+      BindDouble(stmt, 6, point.learning_rate_output);
+      BindDouble(stmt, 7, point.elapsed_seconds);
+      sqlite3_bind_int(stmt, 8, point.noise_applied ? 1 : 0);
+      sqlite3_bind_int(stmt, 9, point.step_reversed ? 1 : 0);
+      if (sqlite3_step(stmt) != SQLITE_DONE) {
+        return Error(absl::StrCat("store: append curve of ", job_id));
+      }
+    }
+    return absl::OkStatus();
+  });
+}
+
+absl::StatusOr<std::vector<CycleReport>> SqliteJobStore::ReadCurve(
+    absl::string_view job_id, int64_t from_cycle, int limit) {
+  absl::MutexLock lock(&mu_);
+  {
+    sqlite3_stmt* stmt = stmts_[kJobExists];
+    StmtReset reset(stmt);
+    BindText(stmt, 1, job_id);
+    const int rc = sqlite3_step(stmt);
+    if (rc == SQLITE_DONE)
+      return absl::NotFoundError(absl::StrCat("job ", job_id));
+    if (rc != SQLITE_ROW) return Error("store: read curve");
+  }
+  sqlite3_stmt* stmt = stmts_[kReadCurve];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, job_id);
+  sqlite3_bind_int64(stmt, 2, from_cycle);
+  sqlite3_bind_int(stmt, 3, limit);
+  std::vector<CycleReport> points;
+  int rc;
+  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
+    CycleReport point;
+    point.cycle = sqlite3_column_int64(stmt, 0);
+    point.train_rms_pct = ColumnDouble(stmt, 1);
+    point.test_rms_pct = ColumnDouble(stmt, 2);
+    point.learning_rate_hidden = ColumnDouble(stmt, 3);
+    point.learning_rate_output = ColumnDouble(stmt, 4);
+    point.elapsed_seconds = ColumnDouble(stmt, 5);
+    point.noise_applied = sqlite3_column_int(stmt, 6) != 0;
+    point.step_reversed = sqlite3_column_int(stmt, 7) != 0;
+    points.push_back(point);
+  }
+  if (rc != SQLITE_DONE) return Error("store: read curve");
+  return points;
+}
+
+absl::Status SqliteJobStore::PutModel(const ModelRecord& model) {
+  absl::MutexLock lock(&mu_);
+  return InsertModel(model);
+}
+
+absl::StatusOr<ModelRecord> SqliteJobStore::GetModel(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kGetModel];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, id);
+  const int rc = sqlite3_step(stmt);
+  if (rc == SQLITE_DONE) return absl::NotFoundError(absl::StrCat("model ", id));
+  if (rc != SQLITE_ROW) return Error("store: read model");
+  ModelRecord model;
+  model.id = ColumnText(stmt, 0);
+  model.job_id = ColumnText(stmt, 1);
+  model.create_time = FromMicros(sqlite3_column_int64(stmt, 2));
+  model.metadata = ColumnText(stmt, 3);
+  model.emulator = ColumnText(stmt, 4);
+  return model;
+}
+
+absl::StatusOr<std::vector<ModelRecord>> SqliteJobStore::ListModels(
+    const ListCursor& after, int limit) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kListModels];
+  StmtReset reset(stmt);
+  sqlite3_bind_int64(stmt, 1, ToMicros(after.create_time));
+  BindText(stmt, 2, after.id);
+  sqlite3_bind_int(stmt, 3, limit);
+  std::vector<ModelRecord> models;
+  int rc;
+  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
+    ModelRecord model;
+    model.id = ColumnText(stmt, 0);
+    model.job_id = ColumnText(stmt, 1);
+    model.create_time = FromMicros(sqlite3_column_int64(stmt, 2));
+    model.metadata = ColumnText(stmt, 3);
+    models.push_back(std::move(model));
+  }
+  if (rc != SQLITE_DONE) return Error("store: list models");
+  return models;
+}
+
+absl::Status SqliteJobStore::DeleteModel(absl::string_view id) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kDeleteModel];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, id);
+  if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: delete model");
+  if (sqlite3_changes(db_) == 0) {
+    return absl::NotFoundError(absl::StrCat("model ", id));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace roboemu::server

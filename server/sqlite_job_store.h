@@ -1,0 +1,124 @@
+// A JobStore in one SQLite database file.
+#ifndef ROBOEMU_SERVER_SQLITE_JOB_STORE_H_
+#define ROBOEMU_SERVER_SQLITE_JOB_STORE_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
+#include "server/job_store.h"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace roboemu::server {
+
+// Owns one sqlite3 connection, used under a mutex with prepared statements;
+// WAL journal; one transaction per multi-row write. Thread-safe.
+class SqliteJobStore : public JobStore {
+ public:
+  // Version of the schema this code reads and writes (table `meta`).
+  static constexpr int kSchemaVersion = 1;
+
+  struct Options {
+    // Database file; ":memory:" for a private in-memory database.
+    std::string path = "roboemu.db";
+    // How long a statement waits for another process's lock.
+    int busy_timeout_ms = 5000;
+  };
+
+  // Opens (creating if needed) the database and checks its schema version:
+  // FailedPrecondition for another version, DataLoss if it is not a roboemu
+  // database or is corrupt, Unavailable if it cannot be opened.
+  static absl::StatusOr<std::unique_ptr<SqliteJobStore>> Open(
+      const Options& options);
+
+  ~SqliteJobStore() override;
+  SqliteJobStore(const SqliteJobStore&) = delete;
+  SqliteJobStore& operator=(const SqliteJobStore&) = delete;
+
+  absl::Status CreateJob(const JobRecord& job) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status UpdateJob(const JobRecord& job) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status FinishJob(const JobRecord& job,
+                         const ModelRecord* model) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<JobRecord> GetJob(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<JobRecord>> ListJobs(
+      std::optional<v1::JobState> state, const ListCursor& after,
+      int limit) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status DeleteJob(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<int> InterruptUnfinishedJobs(absl::Time now,
+                                              absl::string_view error) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status AppendCurve(absl::string_view job_id,
+                           absl::Span<const CycleReport> points) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view job_id,
+                                                     int64_t from_cycle,
+                                                     int limit) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutModel(const ModelRecord& model) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<ModelRecord> GetModel(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<ModelRecord>> ListModels(const ListCursor& after,
+                                                      int limit) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status DeleteModel(absl::string_view id) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+
+ private:
+  // Prepared statements, indices into stmts_.
+  enum Stmt {
+    kBegin,
+    kCommit,
+    kRollback,
+    kInsertJob,
+    kUpdateJob,
+    kGetJob,
+    kListJobs,
+    kListJobsByState,
+    kDeleteJob,
+    kDeleteCurve,
+    kInterrupt,
+    kJobExists,
+    kInsertPoint,
+    kReadCurve,
+    kInsertModel,
+    kGetModel,
+    kListModels,
+    kDeleteModel,
+    kNumStmts
+  };
+
+  explicit SqliteJobStore(sqlite3* db) : db_(db) {}
+  absl::Status Init(const Options& options) ABSL_LOCKS_EXCLUDED(mu_);
+
+  absl::Status Error(absl::string_view what) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Runs a statement that returns no rows, then resets it.
+  absl::Status Step(sqlite3_stmt* stmt, absl::string_view what)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status WriteJob(Stmt which, const JobRecord& job)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status InsertModel(const ModelRecord& model)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Runs `body` inside BEGIN IMMEDIATE ... COMMIT, rolling back on error.
+  template <typename Fn>
+  absl::Status Transaction(Fn body) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::StatusOr<std::vector<JobRecord>> ReadJobs(sqlite3_stmt* stmt)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  absl::Mutex mu_;
+  sqlite3* const db_ ABSL_PT_GUARDED_BY(mu_);
+  sqlite3_stmt* stmts_[kNumStmts] ABSL_GUARDED_BY(mu_) = {};
+};
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_SQLITE_JOB_STORE_H_

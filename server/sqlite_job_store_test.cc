@@ -1,0 +1,302 @@
+#include "server/sqlite_job_store.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/in_memory_job_store.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/testing/temp_dir.h"
+
+namespace roboemu::server {
+namespace {
+
+using ::roboemu::testing::IsOk;
+using ::roboemu::testing::StatusIs;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::SizeIs;
+
+JobRecord MakeJob(const std::string& id, int64_t create_us,
+                  v1::JobState state = v1::JOB_STATE_QUEUED) {
+  JobRecord job;
+  job.id = id;
+  job.display_name = "name of " + id;
+  job.request = std::string(
+      "\x0a\x03"
+      "en1",
+      5);
+  job.state = state;
+  job.create_time = absl::FromUnixMicros(create_us);
+  return job;
+}
+
+CycleReport Point(int64_t cycle) {
+  CycleReport p;
+  p.cycle = cycle;
+  p.train_rms_pct = 10.0 / (cycle + 1);
+  p.test_rms_pct = 11.0 / (cycle + 1);
+  p.learning_rate_hidden = 0.5;
+  p.learning_rate_output = 0.25;
+  p.elapsed_seconds = 0.125 * cycle;
+  p.noise_applied = cycle % 2 == 0;
+  p.step_reversed = cycle % 3 == 0;
+  return p;
+}
+
+// The same contract for both implementations.
+class JobStoreContractTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == "memory") {
+      store_ = std::make_unique<InMemoryJobStore>();
+    } else {
+      SqliteJobStore::Options options;
+      options.path =
+          GetParam() == "sqlite_memory" ? ":memory:" : dir_.File("db");
+      auto store = SqliteJobStore::Open(options);
+      ASSERT_THAT(store, IsOk());
+      store_ = *std::move(store);
+    }
+  }
+  ::roboemu::testing::TempDir dir_;
+  std::unique_ptr<JobStore> store_;
+};
+
+TEST_P(JobStoreContractTest, CreateGetUpdateRoundTrips) {
+  JobRecord job = MakeJob("job-a", 1000);
+  ASSERT_THAT(store_->CreateJob(job), IsOk());
+  EXPECT_THAT(store_->CreateJob(job),
+              StatusIs(absl::StatusCode::kAlreadyExists));
+  auto got = store_->GetJob("job-a");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->display_name, "name of job-a");
+  EXPECT_EQ(got->request, job.request);
+  EXPECT_EQ(got->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(got->create_time, absl::FromUnixMicros(1000));
+  EXPECT_EQ(got->start_time, absl::InfinitePast());
+
+  job.state = v1::JOB_STATE_FAILED;
+  job.error = "boom";
+  job.cycles = 7;
+  job.train_rms_pct = 1.5;
+  job.test_rms_pct = std::nan("");
+  job.stop_reason = v1::STOP_REASON_TIME_LIMIT;
+  job.start_time = absl::FromUnixMicros(2000);
+  ASSERT_THAT(store_->UpdateJob(job), IsOk());
+  got = store_->GetJob("job-a");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->state, v1::JOB_STATE_FAILED);
+  EXPECT_EQ(got->error, "boom");
+  EXPECT_EQ(got->cycles, 7);
+  EXPECT_EQ(got->train_rms_pct, 1.5);
+  EXPECT_TRUE(std::isnan(got->test_rms_pct));
+  EXPECT_EQ(got->stop_reason, v1::STOP_REASON_TIME_LIMIT);
+  EXPECT_EQ(got->start_time, absl::FromUnixMicros(2000));
+
+  EXPECT_THAT(store_->GetJob("nope"), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->UpdateJob(MakeJob("nope", 1)),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, ListsNewestFirstWithCursorAndFilter) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-1", 100)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-2", 200, v1::JOB_STATE_RUNNING)),
+              IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-3", 300)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-4", 300)), IsOk());  // same time
+  auto all = store_->ListJobs(std::nullopt, ListCursor(), 10);
+  ASSERT_THAT(all, IsOk());
+  std::vector<std::string> ids;
+  for (const JobRecord& j : *all) ids.push_back(j.id);
+  EXPECT_THAT(ids, ElementsAre("job-4", "job-3", "job-2", "job-1"));
+
+  auto page = store_->ListJobs(std::nullopt, ListCursor(), 2);
+  ASSERT_THAT(page, IsOk());
+  ASSERT_THAT(*page, SizeIs(2));
+  ListCursor cursor{page->back().create_time, page->back().id};
+  auto rest = store_->ListJobs(std::nullopt, cursor, 10);
+  ASSERT_THAT(rest, IsOk());
+  ids.clear();
+  for (const JobRecord& j : *rest) ids.push_back(j.id);
+  EXPECT_THAT(ids, ElementsAre("job-2", "job-1"));
+
+  auto queued = store_->ListJobs(v1::JOB_STATE_QUEUED, ListCursor(), 10);
+  ASSERT_THAT(queued, IsOk());
+  ids.clear();
+  for (const JobRecord& j : *queued) ids.push_back(j.id);
+  EXPECT_THAT(ids, ElementsAre("job-4", "job-3", "job-1"));
+}
+
+TEST_P(JobStoreContractTest, CurveAppendsAndReadsFromCursor) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 1)), IsOk());
+  std::vector<CycleReport> first = {Point(1), Point(2), Point(3)};
+  ASSERT_THAT(store_->AppendCurve("job-c", first), IsOk());
+  std::vector<CycleReport> second = {Point(4), Point(5)};
+  ASSERT_THAT(store_->AppendCurve("job-c", second), IsOk());
+  auto points = store_->ReadCurve("job-c", 3, 2);
+  ASSERT_THAT(points, IsOk());
+  ASSERT_THAT(*points, SizeIs(2));
+  EXPECT_EQ((*points)[0].cycle, 3);
+  EXPECT_EQ((*points)[1].cycle, 4);
+  EXPECT_EQ((*points)[0].train_rms_pct, 10.0 / 4);
+  EXPECT_EQ((*points)[0].test_rms_pct, 11.0 / 4);
+  EXPECT_EQ((*points)[0].learning_rate_output, 0.25);
+  EXPECT_EQ((*points)[0].elapsed_seconds, 0.375);
+  EXPECT_FALSE((*points)[0].noise_applied);
+  EXPECT_TRUE((*points)[0].step_reversed);
+  EXPECT_TRUE((*points)[1].noise_applied);
+  auto all = store_->ReadCurve("job-c", 0, 100);
+  ASSERT_THAT(all, IsOk());
+  EXPECT_THAT(*all, SizeIs(5));
+  EXPECT_THAT(store_->AppendCurve("nope", first),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->ReadCurve("nope", 0, 1),
+              StatusIs(absl::StatusCode::kNotFound));
+
+  ASSERT_THAT(store_->DeleteJob("job-c"), IsOk());
+  EXPECT_THAT(store_->GetJob("job-c"), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->DeleteJob("job-c"),
+              StatusIs(absl::StatusCode::kNotFound));
+  // A new job with the same id starts with an empty curve.
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 2)), IsOk());
+  auto empty = store_->ReadCurve("job-c", 0, 100);
+  ASSERT_THAT(empty, IsOk());
+  EXPECT_THAT(*empty, SizeIs(0));
+}
+
+TEST_P(JobStoreContractTest, FinishJobWritesJobAndModelTogether) {
+  JobRecord job = MakeJob("job-f", 1, v1::JOB_STATE_RUNNING);
+  ASSERT_THAT(store_->CreateJob(job), IsOk());
+  ModelRecord model{"model-1", "job-f", absl::FromUnixMicros(50), "meta",
+                    "text"};
+  job.state = v1::JOB_STATE_SUCCEEDED;
+  job.model_id = "model-1";
+  ASSERT_THAT(store_->FinishJob(job, &model), IsOk());
+  EXPECT_EQ(store_->GetJob("job-f")->state, v1::JOB_STATE_SUCCEEDED);
+  auto got = store_->GetModel("model-1");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->job_id, "job-f");
+  EXPECT_EQ(got->metadata, "meta");
+  EXPECT_EQ(got->emulator, "text");
+  EXPECT_EQ(got->create_time, absl::FromUnixMicros(50));
+
+  // A duplicate model id rolls back the job update too.
+  job.state = v1::JOB_STATE_FAILED;
+  EXPECT_THAT(store_->FinishJob(job, &model),
+              StatusIs(absl::StatusCode::kAlreadyExists));
+  EXPECT_EQ(store_->GetJob("job-f")->state, v1::JOB_STATE_SUCCEEDED);
+}
+
+TEST_P(JobStoreContractTest, ModelsListAndDelete) {
+  ASSERT_THAT(
+      store_->PutModel({"model-a", "", absl::FromUnixMicros(1), "m", "t"}),
+      IsOk());
+  ASSERT_THAT(
+      store_->PutModel({"model-b", "", absl::FromUnixMicros(2), "m", "t"}),
+      IsOk());
+  EXPECT_THAT(
+      store_->PutModel({"model-b", "", absl::FromUnixMicros(2), "m", "t"}),
+      StatusIs(absl::StatusCode::kAlreadyExists));
+  auto models = store_->ListModels(ListCursor(), 10);
+  ASSERT_THAT(models, IsOk());
+  ASSERT_THAT(*models, SizeIs(2));
+  EXPECT_EQ((*models)[0].id, "model-b");
+  EXPECT_EQ((*models)[1].id, "model-a");
+  ASSERT_THAT(store_->DeleteModel("model-a"), IsOk());
+  EXPECT_THAT(store_->GetModel("model-a"),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->DeleteModel("model-a"),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, InterruptsQueuedAndRunningOnly) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("q", 1, v1::JOB_STATE_QUEUED)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("r", 2, v1::JOB_STATE_RUNNING)),
+              IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("s", 3, v1::JOB_STATE_SUCCEEDED)),
+              IsOk());
+  auto count =
+      store_->InterruptUnfinishedJobs(absl::FromUnixMicros(9), "restart");
+  ASSERT_THAT(count, IsOk());
+  EXPECT_EQ(*count, 2);
+  EXPECT_EQ(store_->GetJob("q")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(store_->GetJob("r")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(store_->GetJob("r")->error, "restart");
+  EXPECT_EQ(store_->GetJob("r")->end_time, absl::FromUnixMicros(9));
+  EXPECT_EQ(store_->GetJob("s")->state, v1::JOB_STATE_SUCCEEDED);
+}
+
+INSTANTIATE_TEST_SUITE_P(Stores, JobStoreContractTest,
+                         ::testing::Values("memory", "sqlite_memory",
+                                           "sqlite_file"));
+
+TEST(SqliteJobStoreTest, ReopenKeepsEverything) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("jobs.db");
+  {
+    auto store = SqliteJobStore::Open(options);
+    ASSERT_THAT(store, IsOk());
+    ASSERT_THAT((*store)->CreateJob(MakeJob("job-p", 5)), IsOk());
+    std::vector<CycleReport> points = {Point(1), Point(2)};
+    ASSERT_THAT((*store)->AppendCurve("job-p", points), IsOk());
+    ASSERT_THAT((*store)->PutModel({"model-p", "job-p", absl::FromUnixMicros(6),
+                                    "meta", "emulator text"}),
+                IsOk());
+  }
+  auto store = SqliteJobStore::Open(options);
+  ASSERT_THAT(store, IsOk());
+  EXPECT_EQ((*store)->GetJob("job-p")->display_name, "name of job-p");
+  EXPECT_THAT(*(*store)->ReadCurve("job-p", 0, 10), SizeIs(2));
+  EXPECT_EQ((*store)->GetModel("model-p")->emulator, "emulator text");
+}
+
+TEST(SqliteJobStoreTest, RejectsAnotherSchemaVersion) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("old.db");
+  ASSERT_THAT(SqliteJobStore::Open(options), IsOk());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(options.path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  sqlite3_close(db);
+  EXPECT_THAT(SqliteJobStore::Open(options),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("schema_version: must be 1, got 99")));
+}
+
+TEST(SqliteJobStoreTest, RejectsAFileThatIsNotADatabase) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("garbage.db");
+  {
+    FILE* f = std::fopen(options.path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(
+        "this is not an SQLite database, just some text long enough "
+        "to fill a header of one hundred bytes or so..................",
+        f);
+    std::fclose(f);
+  }
+  EXPECT_THAT(SqliteJobStore::Open(options),
+              StatusIs(absl::StatusCode::kDataLoss));
+}
+
+TEST(SqliteJobStoreTest, OpenFailsForAnUnreachablePath) {
+  SqliteJobStore::Options options;
+  options.path = "/nonexistent-dir/for/sure/jobs.db";
+  EXPECT_THAT(SqliteJobStore::Open(options),
+              StatusIs(absl::StatusCode::kUnavailable));
+}
+
+}  // namespace
+}  // namespace roboemu::server

@@ -1,0 +1,171 @@
+#include "server/trainer_service.h"
+
+#include <cstdio>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
+#include "server/grpc_status.h"
+
+namespace roboemu::server {
+
+grpc::Status FinishRpc(absl::string_view method, const absl::Status& status) {
+  if (!status.ok()) {
+    std::fprintf(stderr, "rpc %s failed: %s\n", std::string(method).c_str(),
+                 status.ToString().c_str());
+  }
+  return ToGrpcStatus(status);
+}
+
+absl::StatusOr<int> PageSize(int requested, absl::string_view path) {
+  if (requested < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": must be >= 0, got ", requested));
+  }
+  if (requested == 0) return 50;
+  return requested > 1000 ? 1000 : requested;
+}
+
+namespace {
+
+absl::Status RequireId(absl::string_view id, absl::string_view path) {
+  if (id.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": must not be empty"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status DoGet(JobManager* manager, absl::string_view id,
+                   v1::Job* response) {
+  RETURN_IF_ERROR(RequireId(id, "job_id"));
+  ASSIGN_OR_RETURN(JobRecord record, manager->Get(id));
+  ASSIGN_OR_RETURN(*response, JobToProto(record));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+grpc::Status TrainerServiceImpl::StartJob(grpc::ServerContext*,
+                                          const v1::StartJobRequest* request,
+                                          v1::StartJobResponse* response) {
+  absl::Status status = [&]() -> absl::Status {
+    ASSIGN_OR_RETURN(JobRecord record, manager_->Submit(*request));
+    response->set_job_id(record.id);
+    ASSIGN_OR_RETURN(*response->mutable_job(), JobToProto(record));
+    return absl::OkStatus();
+  }();
+  return FinishRpc("StartJob", status);
+}
+
+grpc::Status TrainerServiceImpl::StopJob(grpc::ServerContext*,
+                                         const v1::StopJobRequest* request,
+                                         v1::Job* response) {
+  absl::Status status = [&]() -> absl::Status {
+    RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
+    ASSIGN_OR_RETURN(JobRecord record, manager_->Stop(request->job_id()));
+    ASSIGN_OR_RETURN(*response, JobToProto(record));
+    return absl::OkStatus();
+  }();
+  return FinishRpc("StopJob", status);
+}
+
+grpc::Status TrainerServiceImpl::GetJob(grpc::ServerContext*,
+                                        const v1::GetJobRequest* request,
+                                        v1::Job* response) {
+  return FinishRpc("GetJob", DoGet(manager_, request->job_id(), response));
+}
+
+grpc::Status TrainerServiceImpl::ListJobs(grpc::ServerContext*,
+                                          const v1::ListJobsRequest* request,
+                                          v1::ListJobsResponse* response) {
+  absl::Status status = [&]() -> absl::Status {
+    std::optional<v1::JobState> state;
+    if (request->state() != v1::JOB_STATE_UNSPECIFIED) {
+      if (!v1::JobState_IsValid(request->state())) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "state: unknown value ", static_cast<int>(request->state())));
+      }
+      state = request->state();
+    }
+    ASSIGN_OR_RETURN(const int limit,
+                     PageSize(request->page_size(), "page_size"));
+    ASSIGN_OR_RETURN(ListCursor cursor,
+                     CursorFromPageToken(request->page_token(), "page_token"));
+    // One extra row tells whether another page follows.
+    ASSIGN_OR_RETURN(std::vector<JobRecord> jobs,
+                     manager_->List(state, cursor, limit + 1));
+    const bool more = static_cast<int>(jobs.size()) > limit;
+    if (more) jobs.resize(limit);
+    for (const JobRecord& job : jobs) {
+      ASSIGN_OR_RETURN(*response->add_jobs(), JobToProto(job));
+    }
+    if (more) {
+      response->set_next_page_token(
+          CursorToPageToken(jobs.back().create_time, jobs.back().id));
+    }
+    return absl::OkStatus();
+  }();
+  return FinishRpc("ListJobs", status);
+}
+
+grpc::Status TrainerServiceImpl::DeleteJob(grpc::ServerContext*,
+                                           const v1::DeleteJobRequest* request,
+                                           v1::DeleteJobResponse*) {
+  absl::Status status = RequireId(request->job_id(), "job_id");
+  if (status.ok()) status = manager_->Delete(request->job_id());
+  return FinishRpc("DeleteJob", status);
+}
+
+grpc::Status TrainerServiceImpl::WatchJob(
+    grpc::ServerContext* context, const v1::WatchJobRequest* request,
+    grpc::ServerWriter<v1::WatchJobResponse>* writer) {
+  absl::Status status = [&]() -> absl::Status {
+    RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
+    if (request->from_cycle() < 0) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "from_cycle: must be >= 0, got ", request->from_cycle()));
+    }
+    RETURN_IF_ERROR(manager_->Get(request->job_id()).status());
+    int64_t cursor = request->from_cycle();
+    uint64_t seen = manager_->generation();
+    bool final_check = false;
+    while (true) {
+      if (context->IsCancelled())
+        return absl::CancelledError("watch cancelled");
+      ASSIGN_OR_RETURN(
+          std::vector<CycleReport> points,
+          manager_->ReadCurve(request->job_id(), cursor, options_.watch_batch));
+      if (!points.empty()) {
+        for (const CycleReport& point : points) {
+          v1::WatchJobResponse message;
+          CurvePointToProto(point, message.mutable_point());
+          if (!writer->Write(message)) {
+            return absl::CancelledError("watcher went away");
+          }
+        }
+        cursor = points.back().cycle + 1;
+        continue;
+      }
+      if (final_check) {
+        // The state was terminal before the read that found nothing more.
+        ASSIGN_OR_RETURN(JobRecord record, manager_->Get(request->job_id()));
+        v1::WatchJobResponse message;
+        ASSIGN_OR_RETURN(*message.mutable_final_job(), JobToProto(record));
+        writer->Write(message);
+        return absl::OkStatus();
+      }
+      ASSIGN_OR_RETURN(JobRecord record, manager_->Get(request->job_id()));
+      if (IsTerminal(record.state)) {
+        // Points are persisted before the final state, so one more read
+        // after seeing it finds every remaining point.
+        final_check = true;
+        continue;
+      }
+      seen = manager_->WaitForUpdate(seen, options_.watch_poll);
+    }
+  }();
+  return FinishRpc("WatchJob", status);
+}
+
+}  // namespace roboemu::server

@@ -1,0 +1,58 @@
+// The Trainer gRPC service: a stateless adapter over JobManager.
+#ifndef ROBOEMU_SERVER_TRAINER_SERVICE_H_
+#define ROBOEMU_SERVER_TRAINER_SERVICE_H_
+
+#include "absl/time/time.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
+#include "server/job_manager.h"
+
+namespace roboemu::server {
+
+// Validates, calls the manager, converts the status. Never trains inline.
+// Thread-safe.
+class TrainerServiceImpl final : public v1::Trainer::Service {
+ public:
+  struct Options {
+    // How long WatchJob sleeps between checks for news and cancellation.
+    absl::Duration watch_poll = absl::Milliseconds(200);
+    // Curve points read from the store per batch.
+    int watch_batch = 256;
+  };
+
+  // `manager` is not owned.
+  TrainerServiceImpl(const Options& options, JobManager* manager)
+      : options_(options), manager_(manager) {}
+
+  grpc::Status StartJob(grpc::ServerContext* context,
+                        const v1::StartJobRequest* request,
+                        v1::StartJobResponse* response) override;
+  grpc::Status StopJob(grpc::ServerContext* context,
+                       const v1::StopJobRequest* request,
+                       v1::Job* response) override;
+  grpc::Status GetJob(grpc::ServerContext* context,
+                      const v1::GetJobRequest* request,
+                      v1::Job* response) override;
+  grpc::Status ListJobs(grpc::ServerContext* context,
+                        const v1::ListJobsRequest* request,
+                        v1::ListJobsResponse* response) override;
+  grpc::Status DeleteJob(grpc::ServerContext* context,
+                         const v1::DeleteJobRequest* request,
+                         v1::DeleteJobResponse* response) override;
+  grpc::Status WatchJob(
+      grpc::ServerContext* context, const v1::WatchJobRequest* request,
+      grpc::ServerWriter<v1::WatchJobResponse>* writer) override;
+
+ private:
+  const Options options_;
+  JobManager* const manager_;  // Not owned.
+};
+
+// Writes one stderr line for a failed RPC; returns `status` converted.
+grpc::Status FinishRpc(absl::string_view method, const absl::Status& status);
+
+// Page sizes: 0 -> 50, capped at 1000; negative is InvalidArgument.
+absl::StatusOr<int> PageSize(int requested, absl::string_view path);
+
+}  // namespace roboemu::server
+
+#endif  // ROBOEMU_SERVER_TRAINER_SERVICE_H_

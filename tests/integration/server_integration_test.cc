@@ -1,0 +1,439 @@
+// Integration tests: the real roboemu-server binary, driven over TCP,
+// terminated with SIGTERM and restarted on the same store.
+#include <grpcpp/client_context.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/random.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "roboemu/v1/emulators.grpc.pb.h"
+#include "roboemu/v1/simulator.grpc.pb.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
+#include "tests/testing/grpc_matchers.h"
+#include "tests/testing/server_process.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/testing/temp_dir.h"
+
+namespace roboemu::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::SizeIs;
+using ::testing::StartsWith;
+
+v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed = 1) {
+  // en1v4 (batch gradient descent), a small network and set.
+  v1::StartJobRequest request;
+  request.set_preset("en1v4");
+  request.mutable_options()->set_hidden_units(10);
+  request.mutable_options()->set_training_patterns(100);
+  request.mutable_options()->set_test_patterns(100);
+  request.mutable_options()->set_max_cycles(cycles);
+  request.mutable_options()->set_report_every(1);
+  request.mutable_options()->set_seed(seed);
+  return request;
+}
+
+class ServerIntegrationTest : public ::testing::Test {
+ protected:
+  void StartServer(std::vector<std::string> flags = {"--threads=2",
+                                                     "--max_running_jobs=2"}) {
+    flags_ = flags;
+    auto process = ServerProcess::Start(
+        ROBOEMU_SERVER_BINARY, dir_.File("roboemu.db"), dir_.path(), flags_);
+    ASSERT_THAT(process, IsOk());
+    process_ = *std::move(process);
+    trainer_ = v1::Trainer::NewStub(process_->channel());
+    emulators_ = v1::Emulators::NewStub(process_->channel());
+    simulator_ = v1::Simulator::NewStub(process_->channel());
+  }
+
+  // Drops the stubs (an idle connected client makes gRPC's shutdown wait
+  // for it) and sends SIGTERM; returns the exit code.
+  absl::StatusOr<int> Terminate() {
+    trainer_.reset();
+    emulators_.reset();
+    simulator_.reset();
+    return process_->Terminate();
+  }
+
+  // SIGTERM, expect exit 0, start again on the same store.
+  void Restart() {
+    auto code = Terminate();
+    ASSERT_THAT(code, IsOk());
+    EXPECT_EQ(*code, 0);
+    process_.reset();
+    ASSERT_NO_FATAL_FAILURE(StartServer(flags_));
+  }
+
+  std::string Start(const v1::StartJobRequest& request) {
+    grpc::ClientContext context;
+    v1::StartJobResponse response;
+    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)), IsOk());
+    return response.job_id();
+  }
+
+  v1::Job Get(const std::string& id) {
+    grpc::ClientContext context;
+    v1::GetJobRequest request;
+    request.set_job_id(id);
+    v1::Job job;
+    EXPECT_THAT(Rpc(trainer_->GetJob(&context, request, &job)), IsOk());
+    return job;
+  }
+
+  v1::Job WaitUntil(const std::string& id,
+                    const std::function<bool(const v1::Job&)>& done) {
+    const absl::Time deadline = absl::Now() + absl::Seconds(120);
+    v1::Job job = Get(id);
+    while (!done(job) && absl::Now() < deadline) {
+      absl::SleepFor(absl::Milliseconds(20));
+      job = Get(id);
+    }
+    EXPECT_TRUE(done(job)) << job.ShortDebugString();
+    return job;
+  }
+
+  std::vector<v1::CurvePoint> Watch(v1::Trainer::Stub* stub,
+                                    const std::string& id, v1::Job* final_job) {
+    grpc::ClientContext context;
+    context.set_deadline(absl::ToChronoTime(absl::Now() + absl::Seconds(120)));
+    v1::WatchJobRequest request;
+    request.set_job_id(id);
+    auto reader = stub->WatchJob(&context, request);
+    std::vector<v1::CurvePoint> points;
+    v1::WatchJobResponse message;
+    while (reader->Read(&message)) {
+      if (message.has_point()) points.push_back(message.point());
+      if (message.has_final_job()) *final_job = message.final_job();
+    }
+    EXPECT_THAT(Rpc(reader->Finish()), IsOk());
+    return points;
+  }
+
+  std::string Export(const std::string& model_id) {
+    grpc::ClientContext context;
+    v1::ExportModelRequest request;
+    request.set_model_id(model_id);
+    v1::ExportModelResponse response;
+    EXPECT_THAT(Rpc(emulators_->ExportModel(&context, request, &response)),
+                IsOk());
+    return response.serialized();
+  }
+
+  TempDir dir_;
+  std::vector<std::string> flags_;
+  std::unique_ptr<ServerProcess> process_;
+  std::unique_ptr<v1::Trainer::Stub> trainer_;
+  std::unique_ptr<v1::Emulators::Stub> emulators_;
+  std::unique_ptr<v1::Simulator::Stub> simulator_;
+};
+
+// Returns true if the points are cycles 1, 2, ..., n.
+bool Consecutive(const std::vector<v1::CurvePoint>& points) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (points[i].cycle() != static_cast<int64_t>(i) + 1) return false;
+  }
+  return true;
+}
+
+TEST_F(ServerIntegrationTest, TrainWatchQueryAFitBetterThanAConstant) {
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  const std::string id = Start(SmallJob(50));
+  v1::Job final_job;
+  const std::vector<v1::CurvePoint> points =
+      Watch(trainer_.get(), id, &final_job);
+  ASSERT_THAT(points, SizeIs(50));
+  EXPECT_TRUE(Consecutive(points));
+  EXPECT_EQ(final_job.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(final_job.cycles(), points.back().cycle());
+  // The job's figures are the best network's: no worse than any point of
+  // the curve (the initial weights, never reported, may be better still).
+  double best = points.front().train_rms_pct();
+  for (const v1::CurvePoint& p : points)
+    best = std::min(best, p.train_rms_pct());
+  EXPECT_LE(final_job.train_rms_pct(), best * (1 + 1e-9));
+  EXPECT_GT(final_job.train_rms_pct(), 0.0);
+  const v1::Job stored = Get(id);
+  EXPECT_EQ(stored.train_rms_pct(), final_job.train_rms_pct());
+  EXPECT_EQ(stored.test_rms_pct(), final_job.test_rms_pct());
+
+  // Random poses from en1's region (SPEC §6, WT = 0.5).
+  Rng rng(7);
+  v1::QueryRequest query;
+  query.set_model_id(final_job.model_id());
+  v1::SimulateSensorsRequest truth_request;
+  const int kPoses = 200;
+  for (int i = 0; i < kPoses; ++i) {
+    const double x = Uniform(rng, 0.0, 6.0);
+    const double y = Uniform(rng, 0.0, 4.5);
+    const double theta = Uniform(rng, -roboemu::kPi, roboemu::kPi);
+    v1::Row* row = query.add_inputs();
+    row->add_values(x);
+    row->add_values(y);
+    row->add_values(theta);
+    v1::Pose* pose = truth_request.add_scenes()->mutable_pose();
+    pose->set_x(x);
+    pose->set_y(y);
+    pose->set_theta(theta);
+  }
+  v1::QueryResponse predicted;
+  {
+    grpc::ClientContext context;
+    ASSERT_THAT(Rpc(emulators_->Query(&context, query, &predicted)), IsOk());
+  }
+  v1::SimulateSensorsResponse truth;
+  {
+    grpc::ClientContext context;
+    ASSERT_THAT(
+        Rpc(simulator_->SimulateSensors(&context, truth_request, &truth)),
+        IsOk());
+  }
+  ASSERT_THAT(predicted.outputs(), SizeIs(kPoses));
+  ASSERT_THAT(truth.readings(), SizeIs(kPoses));
+  // SPEC §7 on scaled outputs (readings / R); the constant is the best one,
+  // each output's mean over these poses.
+  const double kRange = 3.0;
+  std::vector<double> mean(34, 0.0);
+  for (int i = 0; i < kPoses; ++i) {
+    ASSERT_THAT(predicted.outputs(i).values(), SizeIs(34));
+    for (int o = 0; o < 34; ++o)
+      mean[o] += truth.readings(i).values(o) / kPoses;
+  }
+  double model_sq = 0.0, constant_sq = 0.0;
+  for (int i = 0; i < kPoses; ++i) {
+    for (int o = 0; o < 34; ++o) {
+      const double d = truth.readings(i).values(o) / kRange;
+      model_sq += std::pow(d - predicted.outputs(i).values(o) / kRange, 2);
+      constant_sq += std::pow(d - mean[o] / kRange, 2);
+    }
+  }
+  const double model_rms = 100.0 * std::sqrt(model_sq / (kPoses * 34));
+  const double constant_rms = 100.0 * std::sqrt(constant_sq / (kPoses * 34));
+  std::fprintf(stderr, "model rms_pct %.3f, constant %.3f, job test %.3f\n",
+               model_rms, constant_rms, final_job.test_rms_pct());
+  EXPECT_LT(model_rms, constant_rms);
+}
+
+TEST_F(ServerIntegrationTest, StopRunningJobPublishesItsModel) {
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  const std::string id = Start(SmallJob(100000000));
+  WaitUntil(id, [](const v1::Job& j) { return j.cycles() > 0; });
+  {
+    grpc::ClientContext context;
+    v1::StopJobRequest request;
+    request.set_job_id(id);
+    v1::Job job;
+    ASSERT_THAT(Rpc(trainer_->StopJob(&context, request, &job)), IsOk());
+  }
+  const v1::Job stopped = WaitUntil(
+      id, [](const v1::Job& j) { return j.state() == v1::JOB_STATE_STOPPED; });
+  EXPECT_EQ(stopped.stop_reason(), v1::STOP_REASON_STOP_REQUESTED);
+  ASSERT_FALSE(stopped.model_id().empty());
+  grpc::ClientContext context;
+  v1::QueryRequest query;
+  query.set_model_id(stopped.model_id());
+  v1::Row* row = query.add_inputs();
+  for (double v : {1.0, 2.0, 0.5}) row->add_values(v);
+  v1::QueryResponse response;
+  ASSERT_THAT(Rpc(emulators_->Query(&context, query, &response)), IsOk());
+  EXPECT_THAT(response.outputs(0).values(), SizeIs(34));
+}
+
+TEST_F(ServerIntegrationTest, RestartKeepsJobsCurvesAndModels) {
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--threads=2", "--max_running_jobs=1"}));
+  const std::string done_id = Start(SmallJob(20));
+  const v1::Job done = WaitUntil(done_id, [](const v1::Job& j) {
+    return j.state() == v1::JOB_STATE_SUCCEEDED;
+  });
+  v1::Job ignored;
+  const std::vector<v1::CurvePoint> curve =
+      Watch(trainer_.get(), done_id, &ignored);
+  const std::string text = Export(done.model_id());
+  // One running and one queued job at the SIGTERM.
+  const std::string running_id = Start(SmallJob(100000000, 2));
+  const std::string queued_id = Start(SmallJob(100000000, 3));
+  WaitUntil(running_id, [](const v1::Job& j) { return j.cycles() > 0; });
+
+  ASSERT_NO_FATAL_FAILURE(Restart());
+
+  const v1::Job done_after = Get(done_id);
+  EXPECT_EQ(done_after.SerializeAsString(), done.SerializeAsString());
+  v1::Job final_job;
+  const std::vector<v1::CurvePoint> curve_after =
+      Watch(trainer_.get(), done_id, &final_job);
+  ASSERT_EQ(curve_after.size(), curve.size());
+  for (size_t i = 0; i < curve.size(); ++i) {
+    EXPECT_EQ(curve_after[i].SerializeAsString(), curve[i].SerializeAsString());
+  }
+  EXPECT_EQ(Export(done.model_id()), text);
+
+  const v1::Job running_after = Get(running_id);
+  EXPECT_EQ(running_after.state(), v1::JOB_STATE_STOPPED);
+  EXPECT_THAT(running_after.error(), HasSubstr("shutdown"));
+  EXPECT_FALSE(running_after.model_id().empty());
+  EXPECT_FALSE(Export(running_after.model_id()).empty());
+  EXPECT_EQ(Get(queued_id).state(), v1::JOB_STATE_INTERRUPTED);
+
+  grpc::ClientContext context;
+  v1::ListModelsResponse models;
+  ASSERT_THAT(
+      Rpc(emulators_->ListModels(&context, v1::ListModelsRequest(), &models)),
+      IsOk());
+  EXPECT_THAT(models.models(), SizeIs(2));
+}
+
+TEST_F(ServerIntegrationTest, KilledServerLeavesRunningJobInterrupted) {
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  const std::string id = Start(SmallJob(100000000));
+  WaitUntil(id, [](const v1::Job& j) { return j.cycles() > 0; });
+  ASSERT_EQ(kill(process_->pid(), SIGKILL), 0);
+  process_.reset();  // reaps it
+  ASSERT_NO_FATAL_FAILURE(StartServer(flags_));
+  const v1::Job job = Get(id);
+  EXPECT_EQ(job.state(), v1::JOB_STATE_INTERRUPTED);
+  EXPECT_GT(job.cycles(), 0);
+}
+
+TEST_F(ServerIntegrationTest, TenConcurrentJobsWithWatchersAndQueries) {
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--threads=2", "--max_running_jobs=3"}));
+  const int kJobs = 10;
+  const int kCycles = 20;
+  std::vector<std::string> ids;
+  for (int i = 0; i < kJobs; ++i)
+    ids.push_back(Start(SmallJob(kCycles, i + 1)));
+  std::vector<std::vector<v1::CurvePoint>> curves(kJobs);
+  std::vector<v1::Job> finals(kJobs);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kJobs; ++i) {
+    threads.emplace_back([&, i] {
+      auto stub = v1::Trainer::NewStub(process_->channel());
+      curves[i] = Watch(stub.get(), ids[i], &finals[i]);
+    });
+  }
+  std::atomic<int> query_failures{0};
+  std::atomic<bool> stop_queries{false};
+  std::vector<std::thread> queriers;
+  for (int t = 0; t < 2; ++t) {
+    queriers.emplace_back([&] {
+      auto simulator = v1::Simulator::NewStub(process_->channel());
+      auto trainer = v1::Trainer::NewStub(process_->channel());
+      while (!stop_queries.load()) {
+        grpc::ClientContext c1;
+        v1::SimulateSensorsRequest request;
+        request.add_scenes()->mutable_pose()->set_y(2.0);
+        v1::SimulateSensorsResponse response;
+        if (!simulator->SimulateSensors(&c1, request, &response).ok())
+          ++query_failures;
+        grpc::ClientContext c2;
+        v1::ListJobsResponse jobs;
+        if (!trainer->ListJobs(&c2, v1::ListJobsRequest(), &jobs).ok() ||
+            jobs.jobs_size() != kJobs) {
+          ++query_failures;
+        }
+        absl::SleepFor(absl::Milliseconds(5));
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  stop_queries.store(true);
+  for (std::thread& t : queriers) t.join();
+  EXPECT_EQ(query_failures.load(), 0);
+  for (int i = 0; i < kJobs; ++i) {
+    EXPECT_EQ(finals[i].state(), v1::JOB_STATE_SUCCEEDED) << i;
+    EXPECT_THAT(curves[i], SizeIs(kCycles)) << i;
+    EXPECT_TRUE(Consecutive(curves[i])) << i;
+    grpc::ClientContext context;
+    v1::QueryRequest query;
+    query.set_model_id(finals[i].model_id());
+    v1::Row* row = query.add_inputs();
+    for (double v : {3.0, 1.0, 0.1}) row->add_values(v);
+    v1::QueryResponse response;
+    EXPECT_THAT(Rpc(emulators_->Query(&context, query, &response)), IsOk())
+        << i;
+  }
+}
+
+TEST_F(ServerIntegrationTest, InvalidRequestsGetTheRightStatus) {
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  {
+    v1::StartJobRequest request = SmallJob(5);
+    request.mutable_options()->set_hidden_units(0);
+    grpc::ClientContext context;
+    v1::StartJobResponse response;
+    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         "options.hidden_units: must be in [1, 4096], got 0"));
+  }
+  {
+    v1::StartJobRequest request = SmallJob(5);
+    request.mutable_custom_emulator()->mutable_vehicle()->set_width(-1);
+    grpc::ClientContext context;
+    v1::StartJobResponse response;
+    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("custom_emulator.vehicle.width")));
+  }
+  {
+    v1::StartJobRequest request = SmallJob(5);
+    request.mutable_options()->set_target_rms_pct(std::nan(""));
+    grpc::ClientContext context;
+    v1::StartJobResponse response;
+    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("options.target_rms_pct")));
+  }
+  {
+    grpc::ClientContext context;
+    v1::GetJobRequest request;
+    request.set_job_id("job-0000000000000000");
+    v1::Job job;
+    EXPECT_THAT(Rpc(trainer_->GetJob(&context, request, &job)),
+                StatusIs(absl::StatusCode::kNotFound));
+  }
+  {
+    grpc::ClientContext context;
+    v1::SimulateDynamicsRequest request;
+    v1::Control* control = request.add_controls();
+    control->set_go(1);
+    control->set_turn(0);
+    v1::SimulateDynamicsResponse response;
+    EXPECT_THAT(Rpc(simulator_->SimulateDynamics(&context, request, &response)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("controls[0].turn")));
+  }
+  const std::string id = Start(SmallJob(100000000));
+  WaitUntil(
+      id, [](const v1::Job& j) { return j.state() == v1::JOB_STATE_RUNNING; });
+  {
+    grpc::ClientContext context;
+    v1::DeleteJobRequest request;
+    request.set_job_id(id);
+    v1::DeleteJobResponse response;
+    EXPECT_THAT(Rpc(trainer_->DeleteJob(&context, request, &response)),
+                StatusIs(absl::StatusCode::kFailedPrecondition));
+  }
+  {
+    grpc::ClientContext context;
+    v1::QueryRequest request;
+    request.set_model_id("model-0000000000000000");
+    v1::QueryResponse response;
+    EXPECT_THAT(Rpc(emulators_->Query(&context, request, &response)),
+                StatusIs(absl::StatusCode::kNotFound));
+  }
+  // SIGTERM with a running job still exits 0.
+  auto code = Terminate();
+  ASSERT_THAT(code, IsOk());
+  EXPECT_EQ(*code, 0);
+}
+
+}  // namespace
+}  // namespace roboemu::testing
