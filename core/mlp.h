@@ -20,6 +20,7 @@
 #define ROBOEMU_CORE_MLP_H_
 
 #include <cassert>
+#include <type_traits>
 
 #include "core/eigen.h"
 #include "core/fast_tanh.h"
@@ -92,6 +93,163 @@ void MlpForwardKernel(const Scalar* params, int num_inputs, int hidden_units,
   const ConstMatrixMap w2b2(layer2, o, h + 1);
   output.noalias() = w2b2 * hidden;
 }
+
+
+namespace mlp_internal {
+
+// Register-blocked kernels for Mlp::Gradient over one chunk. Every buffer is
+// "pattern-major" (one pattern's units contiguous, as Eigen's column-major
+// unit x pattern matrices) with its unit dimension padded to a whole number
+// of SIMD packets, so each product vectorises over units with no remainder
+// and broadcasts the other operand; the padding rows hold zeros and add
+// nothing. This avoids Eigen's GEMM packing and zero-filling, which cost
+// more than the arithmetic at these thin shapes (K = I + 1 or n = a chunk).
+template <typename Scalar>
+using Packet = typename Eigen::internal::packet_traits<Scalar>::type;
+template <typename Scalar>
+constexpr int kPacketSize = Eigen::internal::unpacket_traits<Packet<Scalar>>::size;
+
+inline int RoundUp(int n, int multiple) {
+  return (n + multiple - 1) / multiple * multiple;
+}
+
+// For patterns p in [p0, p0 + PB) and packets v in [v0, v0 + NV) of rows:
+//   epi(v, p, sum_{k < kdim} A(packet v, k) * B(k, p)),
+// A column-major with leading dimension lda, B with column stride ldb.
+template <typename Scalar, int NV, int PB, typename Epilogue>
+inline void PanelBlock(const Scalar* a, int lda, int kdim, const Scalar* b,
+                       int ldb, int p0, int v0, Epilogue& epi) {
+  namespace ei = Eigen::internal;
+  using P = Packet<Scalar>;
+  constexpr int L = kPacketSize<Scalar>;
+  P acc[NV][PB];
+  for (int v = 0; v < NV; ++v) {
+    for (int q = 0; q < PB; ++q) acc[v][q] = ei::pset1<P>(Scalar(0));
+  }
+  const Scalar* bp = b + static_cast<Eigen::Index>(p0) * ldb;
+  for (int k = 0; k < kdim; ++k) {
+    P av[NV];
+    for (int v = 0; v < NV; ++v) {
+      av[v] = ei::ploadu<P>(a + static_cast<Eigen::Index>(k) * lda +
+                            (v0 + v) * L);
+    }
+    for (int q = 0; q < PB; ++q) {
+      const P bq = ei::pset1<P>(bp[static_cast<Eigen::Index>(q) * ldb + k]);
+      for (int v = 0; v < NV; ++v) acc[v][q] = ei::pmadd(av[v], bq, acc[v][q]);
+    }
+  }
+  for (int q = 0; q < PB; ++q) {
+    for (int v = 0; v < NV; ++v) epi(v0 + v, p0 + q, acc[v][q]);
+  }
+}
+
+template <typename Scalar, int PB, typename Epilogue>
+inline void PanelColumns(const Scalar* a, int lda, int kdim, const Scalar* b,
+                         int ldb, int p0, int packets, Epilogue& epi) {
+  int v = 0;
+  for (; v + 3 <= packets; v += 3) {
+    PanelBlock<Scalar, 3, PB>(a, lda, kdim, b, ldb, p0, v, epi);
+  }
+  if (packets - v == 2) {
+    PanelBlock<Scalar, 2, PB>(a, lda, kdim, b, ldb, p0, v, epi);
+  } else if (packets - v == 1) {
+    PanelBlock<Scalar, 1, PB>(a, lda, kdim, b, ldb, p0, v, epi);
+  }
+}
+
+// epi(v, p, (A B)(packet v, p)) for every packet v < packets of the rows and
+// every pattern p < n.
+template <typename Scalar, typename Epilogue>
+void Panel(const Scalar* a, int lda, int kdim, const Scalar* b, int ldb, int n,
+           int packets, Epilogue& epi) {
+  // 8 patterns x 3 packets = 24 accumulators: fits the 32 AVX-512 registers.
+  constexpr int kPb = 8;
+  int p = 0;
+  for (; p + kPb <= n; p += kPb) {
+    PanelColumns<Scalar, kPb>(a, lda, kdim, b, ldb, p, packets, epi);
+  }
+  for (; p < n; ++p) {
+    PanelColumns<Scalar, 1>(a, lda, kdim, b, ldb, p, packets, epi);
+  }
+}
+
+// out(packet v, c) = sum_{p < n} A(packet v, p) * B(c, p) for packets
+// [v0, v0 + NV) and columns [c0, c0 + CB); out has leading dimension ldo.
+template <typename Scalar, int NV, int CB>
+inline void ReduceBlock(const Scalar* a, int lda, const Scalar* b, int ldb,
+                        int n, int v0, int c0, Scalar* out, int ldo) {
+  namespace ei = Eigen::internal;
+  using P = Packet<Scalar>;
+  constexpr int L = kPacketSize<Scalar>;
+  P acc[NV][CB];
+  for (int v = 0; v < NV; ++v) {
+    for (int c = 0; c < CB; ++c) acc[v][c] = ei::pset1<P>(Scalar(0));
+  }
+  for (int p = 0; p < n; ++p) {
+    const Scalar* ap = a + static_cast<Eigen::Index>(p) * lda + v0 * L;
+    const Scalar* bp = b + static_cast<Eigen::Index>(p) * ldb + c0;
+    P av[NV];
+    for (int v = 0; v < NV; ++v) av[v] = ei::ploadu<P>(ap + v * L);
+    for (int c = 0; c < CB; ++c) {
+      const P bc = ei::pset1<P>(bp[c]);
+      for (int v = 0; v < NV; ++v) acc[v][c] = ei::pmadd(av[v], bc, acc[v][c]);
+    }
+  }
+  for (int c = 0; c < CB; ++c) {
+    for (int v = 0; v < NV; ++v) {
+      ei::pstoreu(out + static_cast<Eigen::Index>(c0 + c) * ldo + (v0 + v) * L,
+                  acc[v][c]);
+    }
+  }
+}
+
+template <typename Scalar, int NV>
+inline void ReduceRows(const Scalar* a, int lda, const Scalar* b, int ldb,
+                       int n, int v0, int cols, Scalar* out, int ldo) {
+  int c = 0;
+  for (; c + 8 <= cols; c += 8) {
+    ReduceBlock<Scalar, NV, 8>(a, lda, b, ldb, n, v0, c, out, ldo);
+  }
+  if (cols - c >= 4) {
+    ReduceBlock<Scalar, NV, 4>(a, lda, b, ldb, n, v0, c, out, ldo);
+    c += 4;
+  }
+  if (cols - c >= 2) {
+    ReduceBlock<Scalar, NV, 2>(a, lda, b, ldb, n, v0, c, out, ldo);
+    c += 2;
+  }
+  if (cols - c >= 1) {
+    ReduceBlock<Scalar, NV, 1>(a, lda, b, ldb, n, v0, c, out, ldo);
+  }
+}
+
+// out = A B^T: A is (packets * L) x n, B is cols x n (column strides lda,
+// ldb), out is (packets * L) x cols with leading dimension ldo.
+template <typename Scalar>
+void Reduce(const Scalar* a, int lda, const Scalar* b, int ldb, int n,
+            int packets, int cols, Scalar* out, int ldo) {
+  int v = 0;
+  for (; v + 3 <= packets; v += 3) {
+    ReduceRows<Scalar, 3>(a, lda, b, ldb, n, v, cols, out, ldo);
+  }
+  if (packets - v == 2) {
+    ReduceRows<Scalar, 2>(a, lda, b, ldb, n, v, cols, out, ldo);
+  } else if (packets - v == 1) {
+    ReduceRows<Scalar, 1>(a, lda, b, ldb, n, v, cols, out, ldo);
+  }
+}
+
+// tanh of one packet: Eigen's for float, FastTanhOp for double.
+template <typename Scalar>
+inline Packet<Scalar> PacketTanh(const Packet<Scalar>& x) {
+  if constexpr (std::is_same_v<Scalar, double>) {
+    return FastTanhOp().packetOp(x);
+  } else {
+    return Eigen::internal::ptanh(x);
+  }
+}
+
+}  // namespace mlp_internal
 
 template <typename Scalar>
 class Mlp {

@@ -121,6 +121,30 @@ double ReadBeamImpl(const std::vector<Wall>& walls, const Box& box, double r,
   return std::min(r, std::max(-r, best));
 }
 
+// The frames of a scene's obstructing vehicles; up to kMaxInlineObstacles
+// without touching the heap.
+class ObstacleFrames {
+ public:
+  explicit ObstacleFrames(absl::Span<const Pose> obstacles)
+      : size_(obstacles.size()) {
+    ObstacleFrame* frames = inline_.data();
+    if (size_ > inline_.size()) {
+      heap_.resize(size_);
+      frames = heap_.data();
+    }
+    for (size_t i = 0; i < size_; ++i) frames[i] = MakeFrame(obstacles[i]);
+  }
+  absl::Span<const ObstacleFrame> span() const {
+    return absl::MakeConstSpan(heap_.empty() ? inline_.data() : heap_.data(),
+                               size_);
+  }
+
+ private:
+  std::array<ObstacleFrame, SensorModel::kMaxInlineObstacles> inline_;
+  std::vector<ObstacleFrame> heap_;
+  size_t size_;
+};
+
 Box BodyBox(const VehicleGeometry& g) {
   return {{-g.dist_axle_rear, -0.5 * g.width},
           {g.dist_axle_front, 0.5 * g.width}};
@@ -143,35 +167,16 @@ absl::StatusOr<SensorModel> SensorModel::Create(
 
 double SensorModel::ReadBeam(Vec2 p, Vec2 u,
                              absl::Span<const Pose> obstacles) const {
-  std::array<ObstacleFrame, kMaxInlineObstacles> inline_frames;
-  std::vector<ObstacleFrame> heap_frames;
-  ObstacleFrame* frames = inline_frames.data();
-  if (obstacles.size() > inline_frames.size()) {
-    heap_frames.resize(obstacles.size());
-    frames = heap_frames.data();
-  }
-  for (size_t i = 0; i < obstacles.size(); ++i) {
-    frames[i] = MakeFrame(obstacles[i]);
-  }
+  const ObstacleFrames frames(obstacles);
   return ReadBeamImpl(environment_.walls, BodyBox(geometry_),
-                      geometry_.sensor_range, p, u,
-                      absl::MakeConstSpan(frames, obstacles.size()));
+                      geometry_.sensor_range, p, u, frames.span());
 }
 
 void SensorModel::ComputeReadings(const Pose& main,
                                   absl::Span<const Pose> obstacles,
                                   absl::Span<double> readings) const {
-  std::array<ObstacleFrame, kMaxInlineObstacles> inline_frames;
-  std::vector<ObstacleFrame> heap_frames;
-  ObstacleFrame* frames = inline_frames.data();
-  if (obstacles.size() > inline_frames.size()) {
-    heap_frames.resize(obstacles.size());
-    frames = heap_frames.data();
-  }
-  for (size_t i = 0; i < obstacles.size(); ++i) {
-    frames[i] = MakeFrame(obstacles[i]);
-  }
-  const auto span = absl::MakeConstSpan(frames, obstacles.size());
+  const ObstacleFrames frames(obstacles);
+  const auto span = frames.span();
   const Box box = BodyBox(geometry_);
   const ObstacleFrame m = MakeFrame(main);
   for (size_t i = 0; i < sensors_.size() && i < readings.size(); ++i) {

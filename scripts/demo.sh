@@ -2,8 +2,8 @@
 # The roboemu demo: builds the two binaries (Release, in build/) if needed,
 # starts roboemu-server on a free loopback port with a store in a temporary
 # directory, trains an emulator while watching its error curve live, then
-# compares the trained model's readings with the analytical emulator's
-# (`roboemu simulate`) at a few poses and draws both in an SVG. The server is
+# compares the trained network's readings (`roboemu query`) with the exact
+# analytical ones (`roboemu simulate`) at a few poses and draws both in an SVG. The server is
 # stopped with SIGTERM on exit, whatever happens.
 #
 #   scripts/demo.sh [--preset NAME] [--seconds N] [--db PATH]
@@ -109,7 +109,7 @@ else
     echo "x,y,theta"
     printf '%s\n' "${poses[@]}"
   } >"$tmp/poses.csv"
-  step "Readings at ${#poses[@]} poses: emulator (roboemu simulate) vs model"
+  step "Readings at ${#poses[@]} poses: exact (roboemu simulate) vs trained network (roboemu query)"
   "$cli" simulate sensors --env "$env" -i "$tmp/poses.csv" >"$tmp/sim.csv"
   "$cli" query "$model" -i "$tmp/poses.csv" "${s[@]}" >"$tmp/model.csv"
   # One line per sensor, a column pair per pose.
@@ -122,7 +122,7 @@ else
       printf "%-6s", "sensor"
       for (r = 1; r <= rows; ++r) printf " | %-25s", "pose " p[r]
       printf "\n%-6s", ""
-      for (r = 1; r <= rows; ++r) printf " | %7s %7s %8s", "emul.", "model", "error"
+      for (r = 1; r <= rows; ++r) printf " | %7s %7s %8s", "exact", "network", "error"
       printf "\n"
       for (i = 1; i <= n; ++i) {
         printf "r%-5d", i - 1
@@ -142,7 +142,7 @@ else
   step "Drawing $out/scene.svg and $out/curves.svg"
   "$cli" render --model "$model" --pose "${poses[0]}" -o "$out/scene.svg" \
     "${s[@]}"
-  echo "scene.svg: model beams solid blue, emulator readings dashed red" \
+  echo "scene.svg: exact beams solid blue, the network's readings dashed red" \
        "with a dot (hover a beam for its numbers)"
 fi
 mkdir -p "$out"

@@ -9,8 +9,8 @@ cd "$(dirname "$0")/.."
 
 mode="${1:-}"
 case "$mode" in
-  --sanitize) shift; dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DROBOEMU_SANITIZE=ON -DROBOEMU_BUILD_BENCH=OFF) ;;
-  --tsan) shift; dir=build-tsan; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DROBOEMU_TSAN=ON -DROBOEMU_BUILD_BENCH=OFF -DCMAKE_CXX_COMPILER=clang++) ;;
+  --sanitize) shift; dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O2 -DROBOEMU_SANITIZE=ON -DROBOEMU_BUILD_BENCH=OFF) ;;
+  --tsan) shift; dir=build-tsan; flags=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O2 -DROBOEMU_TSAN=ON -DROBOEMU_BUILD_BENCH=OFF -DCMAKE_CXX_COMPILER=clang++) ;;
   *) dir=build; flags=() ;;
 esac
 
