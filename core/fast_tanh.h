@@ -55,27 +55,83 @@ struct FastTanhOp {
         ei::pmadd(ei::padd(z, ei::pset1<Packet>(kQ0)), z,
                   ei::pset1<Packet>(kQ1)),
         z, ei::pset1<Packet>(kQ2));
-    const Packet small = ei::padd(x, ei::pmul(ei::pmul(x, z), ei::pdiv(p, q)));
     const Packet clamped = ei::pmin(ax, ei::pset1<Packet>(kClamp));
     const Packet one = ei::pset1<Packet>(1.0);
     const Packet s = ei::pexp(ei::padd(clamped, clamped));
-    const Packet t =
-        ei::psub(one, ei::pdiv(ei::pset1<Packet>(2.0), ei::padd(s, one)));
+    // One division for both branches (a packet division costs as much as
+    // the rest): lane by lane, the same operations as the scalar path.
+    const Packet is_small = ei::pcmp_lt(ax, ei::pset1<Packet>(kSmall));
+    const Packet ratio = ei::pdiv(
+        ei::pselect(is_small, ei::pmul(ei::pmul(x, z), p),
+                    ei::pset1<Packet>(2.0)),
+        ei::pselect(is_small, q, ei::padd(s, one)));
+    const Packet small = ei::padd(x, ratio);
+    const Packet t = ei::psub(one, ratio);
     const Packet large = ei::pselect(ei::pcmp_lt(x, ei::pzero(x)),
                                      ei::pnegate(t), t);
-    return ei::pselect(ei::pcmp_lt(ax, ei::pset1<Packet>(kSmall)), small,
-                       large);
+    return ei::pselect(is_small, small, large);
   }
 };
 
-// Replaces every coefficient of `m` by its tanh: Eigen's vectorised tanh
-// for float, FastTanhOp for double.
+// Eigen unary functor computing tanh of floats: Eigen 3.4's rational
+// approximation (generic_fast_tanh_float: clamp to +-7.9988, odd degree-13
+// over even degree-6 polynomial, x itself below 4e-4), with the division
+// p / q done, on AVX-512, as q's 14-bit reciprocal estimate refined by one
+// Newton step (relative error ~2^-28, below float rounding): a packet
+// division has a throughput of one per ~10 cycles, more than the rest of
+// tanh together, and the hidden layer applies tanh to every unit.
+struct FastTanhFloatOp {
+  float operator()(const float& x) const {
+    return Eigen::internal::pfirst(packetOp(Eigen::internal::pset1<
+        typename Eigen::internal::packet_traits<float>::type>(x)));
+  }
+
+  template <typename Packet>
+  Packet packetOp(const Packet& a_x) const {
+    namespace ei = Eigen::internal;
+    const Packet x = ei::pmax(ei::pmin(a_x, ei::pset1<Packet>(7.99881172180175781f)),
+                              ei::pset1<Packet>(-7.99881172180175781f));
+    const Packet tiny_mask = ei::pcmp_lt(ei::pabs(a_x), ei::pset1<Packet>(0.0004f));
+    const Packet x2 = ei::pmul(x, x);
+    Packet p = ei::pmadd(x2, ei::pset1<Packet>(-2.76076847742355e-16f),
+                         ei::pset1<Packet>(2.00018790482477e-13f));
+    p = ei::pmadd(x2, p, ei::pset1<Packet>(-8.60467152213735e-11f));
+    p = ei::pmadd(x2, p, ei::pset1<Packet>(5.12229709037114e-08f));
+    p = ei::pmadd(x2, p, ei::pset1<Packet>(1.48572235717979e-05f));
+    p = ei::pmadd(x2, p, ei::pset1<Packet>(6.37261928875436e-04f));
+    p = ei::pmadd(x2, p, ei::pset1<Packet>(4.89352455891786e-03f));
+    p = ei::pmul(x, p);
+    Packet q = ei::pmadd(x2, ei::pset1<Packet>(1.19825839466702e-06f),
+                         ei::pset1<Packet>(1.18534705686654e-04f));
+    q = ei::pmadd(x2, q, ei::pset1<Packet>(2.26843463243900e-03f));
+    q = ei::pmadd(x2, q, ei::pset1<Packet>(4.89352518554385e-03f));
+    return ei::pselect(tiny_mask, x, Divide(p, q));
+  }
+
+ private:
+  template <typename Packet>
+  static Packet Divide(const Packet& p, const Packet& q) {
+#ifdef EIGEN_VECTORIZE_AVX512
+    if constexpr (Eigen::internal::unpacket_traits<Packet>::size == 16) {
+      namespace ei = Eigen::internal;
+      // q >= 4.89e-3 > 0: the estimate is finite and the step converges.
+      Packet r = _mm512_rcp14_ps(q);
+      r = ei::pmul(r, ei::pmadd(ei::pnegate(q), r, ei::pset1<Packet>(2.0f)));
+      return ei::pmul(p, r);
+    }
+#endif
+    return Eigen::internal::pdiv(p, q);
+  }
+};
+
+// Replaces every coefficient of `m` by its tanh: FastTanhFloatOp for float,
+// FastTanhOp for double.
 template <typename Scalar>
 void TanhInPlace(Eigen::Ref<MatrixX<Scalar>> m) {
   if constexpr (std::is_same_v<Scalar, double>) {
     m = m.unaryExpr(FastTanhOp());
   } else {
-    m.array() = m.array().tanh();
+    m = m.unaryExpr(FastTanhFloatOp());
   }
 }
 
@@ -91,6 +147,16 @@ struct functor_traits<roboemu::FastTanhOp> {
                    (packet_traits<double>::HasDiv != 0) &
                    (packet_traits<double>::HasAbs != 0) &
                    (packet_traits<double>::HasMin != 0)
+  };
+};
+template <>
+struct functor_traits<roboemu::FastTanhFloatOp> {
+  enum {
+    Cost = 20 * NumTraits<float>::MulCost,
+    PacketAccess = (packet_traits<float>::HasDiv != 0) &
+                   (packet_traits<float>::HasAbs != 0) &
+                   (packet_traits<float>::HasMin != 0) &
+                   (packet_traits<float>::HasMax != 0)
   };
 };
 }  // namespace internal

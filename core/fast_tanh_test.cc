@@ -1,5 +1,6 @@
 #include "core/fast_tanh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -74,13 +75,38 @@ TEST(FastTanhTest, IsOdd) {
   for (int i = 0; i < 500; ++i) EXPECT_EQ(pos(0, i), -neg(0, i));
 }
 
-TEST(FastTanhTest, FloatUsesEigenTanh) {
+TEST(FastTanhTest, FloatMatchesStdTanh) {
   MatrixX<float> m(1, 3);
   m << -1.0f, 0.0f, 0.5f;
   TanhInPlace<float>(m);
   EXPECT_NEAR(m(0, 0), std::tanh(-1.0f), 1e-6f);
   EXPECT_EQ(m(0, 1), 0.0f);
   EXPECT_NEAR(m(0, 2), std::tanh(0.5f), 1e-6f);
+}
+
+// The reciprocal-and-Newton division keeps float tanh within a few float
+// ulps of the double tanh, on the SIMD path (a long row) and on the scalar
+// tail, from tiny arguments to saturation.
+TEST(FastTanhTest, FloatWithinFewUlpsOverWideRange) {
+  std::vector<float> xs;
+  for (double x = -12.0; x <= 12.0; x += 0.000937) {
+    xs.push_back(static_cast<float>(x));
+  }
+  for (float x = 1e-30f; x < 1e-2f; x *= 3.7f) {
+    xs.push_back(x);
+    xs.push_back(-x);
+  }
+  MatrixX<float> m(1, static_cast<int>(xs.size()));
+  for (size_t i = 0; i < xs.size(); ++i) m(0, i) = xs[i];
+  TanhInPlace<float>(m);
+  double worst = 0.0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    const double exact = std::tanh(static_cast<double>(xs[i]));
+    const double err = std::fabs(m(0, i) - exact);
+    // Relative error, in units of float epsilon (2^-23).
+    worst = std::max(worst, err / (std::fabs(exact) * 1.1920929e-7));
+  }
+  EXPECT_LT(worst, 4.0);
 }
 
 }  // namespace

@@ -12,7 +12,11 @@
 //   dE/dW2 = Err H^T,  dE/db2 = sum_p Err,
 //   Delta = (W2^T Err) .* (1 - H.^2),  dE/dW1 = Delta X^T,  dE/db1 = sum_p Delta,
 // where E is the seed's eq. 3.1, 1/2 sum_k e_k^2, summed over the patterns
-// (the trainer scales it).
+// (the trainer scales it). Forward() and Error() (shared with
+// EvaluateNetwork and the Levenberg-Marquardt Jacobian) run these as Eigen
+// products; Gradient() runs them as the register-blocked kernels of
+// mlp_internal on padded scratch (about twice as fast at these thin
+// shapes), so its E agrees with Error()'s to rounding, not bit for bit.
 //
 // Thread-safety: an Mlp is thread-compatible; its const methods may run
 // concurrently as long as each thread passes its own Workspace.
@@ -239,13 +243,42 @@ void Reduce(const Scalar* a, int lda, const Scalar* b, int ldb, int n,
   }
 }
 
-// tanh of one packet: Eigen's for float, FastTanhOp for double.
+#if defined(__SANITIZE_ADDRESS__)
+#define ROBOEMU_MLP_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ROBOEMU_MLP_ASAN 1
+#endif
+#endif
+
+// Returns a packet of from[0, count) and zeros, 0 < count < packet size,
+// reading nothing past from[count - 1]. AVX-512 masked loads where the
+// sanitizer cannot mistake them for an overrun; otherwise through a small
+// buffer (a store-forwarding stall, ~10 times slower).
+template <typename Scalar>
+inline Packet<Scalar> LoadPartial(const Scalar* from, int count) {
+#if defined(EIGEN_VECTORIZE_AVX512) && !defined(ROBOEMU_MLP_ASAN)
+  if constexpr (kPacketSize<Scalar> == 16 && std::is_same_v<Scalar, float>) {
+    return _mm512_maskz_loadu_ps(static_cast<__mmask16>((1u << count) - 1u),
+                                 from);
+  } else if constexpr (kPacketSize<Scalar> == 8 &&
+                       std::is_same_v<Scalar, double>) {
+    return _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << count) - 1u),
+                                 from);
+  }
+#endif
+  Scalar partial[kPacketSize<Scalar>] = {};
+  for (int i = 0; i < count; ++i) partial[i] = from[i];
+  return Eigen::internal::ploadu<Packet<Scalar>>(partial);
+}
+
+// tanh of one packet, as TanhInPlace<Scalar>.
 template <typename Scalar>
 inline Packet<Scalar> PacketTanh(const Packet<Scalar>& x) {
   if constexpr (std::is_same_v<Scalar, double>) {
     return FastTanhOp().packetOp(x);
   } else {
-    return Eigen::internal::ptanh(x);
+    return FastTanhFloatOp().packetOp(x);
   }
 }
 
@@ -260,6 +293,9 @@ class Mlp {
   using ConstMatrixMap = Eigen::Map<const Matrix>;
   using VectorMap = Eigen::Map<Vector>;
   using ConstVectorMap = Eigen::Map<const Vector>;
+  using StridedMap = Eigen::Map<Matrix, 0, Eigen::OuterStride<>>;
+  using ConstStridedMap = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
+  static constexpr int kPacket = mlp_internal::kPacketSize<Scalar>;
 
   // Scratch space for passes over at most max_patterns patterns. One per
   // chunk (or per thread); never shared by concurrent passes.
@@ -268,14 +304,41 @@ class Mlp {
     Workspace(const Mlp& mlp, int max_patterns)
         : hidden(mlp.hidden_units() + 1, max_patterns),
           output(mlp.num_outputs(), max_patterns),
-          hidden_delta(mlp.hidden_units(), max_patterns),
-          gradient(mlp.num_parameters()) {}
+          gradient(mlp.num_parameters()),
+          hidden_rows(mlp_internal::RoundUp(mlp.hidden_units(), kPacket)),
+          hidden_ld(mlp_internal::RoundUp(mlp.hidden_units() + 1, kPacket)),
+          output_rows(mlp_internal::RoundUp(mlp.num_outputs(), kPacket)),
+          h_pad(Vector::Zero(Eigen::Index{hidden_ld} * max_patterns)),
+          err_pad(Vector::Zero(Eigen::Index{output_rows} * max_patterns)),
+          delta_pad(Vector::Zero(Eigen::Index{hidden_rows} * max_patterns)),
+          x_aug(Vector::Ones(Eigen::Index{mlp.num_inputs() + 1} *
+                             max_patterns)),
+          w1_pad(Vector::Zero(hidden_rows * (mlp.num_inputs() + 1))),
+          w2_pad(Vector::Zero(output_rows * (mlp.hidden_units() + 1))),
+          w2t_pad(Vector::Zero(hidden_rows * mlp.num_outputs())),
+          g1_pad(Vector::Zero(hidden_rows * (mlp.num_inputs() + 1))),
+          g2t_pad(Vector::Zero(hidden_ld * mlp.num_outputs())) {}
     int max_patterns() const { return static_cast<int>(hidden.cols()); }
 
-    Matrix hidden;        // tanh activations H, then a row of ones
-    Matrix output;        // outputs Y, then the errors Y - D after Gradient()
-    Matrix hidden_delta;  // back-propagated Delta
-    Vector gradient;      // dE/dw summed over the pass, NetworkWeights layout
+    // Forward() and Error():
+    Matrix hidden;    // tanh activations H, then a row of ones
+    Matrix output;    // outputs Y, then the errors Y - D after Error()
+    Vector gradient;  // dE/dw summed over the pass, NetworkWeights layout
+
+    // Gradient()'s padded pattern-major scratch (see mlp_internal): unit
+    // dimensions rounded up to whole SIMD packets, padding rows zero.
+    int hidden_rows = 0;  // hidden units, padded
+    int hidden_ld = 0;    // hidden units + the ones row, padded
+    int output_rows = 0;  // outputs, padded
+    Vector h_pad;         // hidden_ld x n: H, ones in row `hidden_units`
+    Vector err_pad;       // output_rows x n: Y - D
+    Vector delta_pad;     // hidden_rows x n: back-propagated Delta
+    Vector x_aug;         // (inputs + 1) x n: non-augmented inputs, then 1
+    Vector w1_pad;        // hidden_rows x (inputs + 1): [W1 b1]
+    Vector w2_pad;        // output_rows x (hidden + 1): [W2 b2]
+    Vector w2t_pad;       // hidden_rows x outputs: W2^T
+    Vector g1_pad;        // hidden_rows x (inputs + 1): [dW1 db1]
+    Vector g2t_pad;       // hidden_ld x outputs: [dW2 db2]^T
   };
 
   // A network with all parameters zero. Sizes must be >= 1.
@@ -334,7 +397,9 @@ class Mlp {
   }
 
   // Returns E (eq. 3.1) summed over the n patterns, forward only; leaves the
-  // errors Y - D in ws->output's first n columns.
+  // errors Y - D in ws->output's first n columns. Runs Forward(), so E
+  // agrees exactly with what Forward()-based code (EvaluateNetwork, the
+  // Levenberg-Marquardt Jacobian) computes, and with Gradient() to rounding.
   double Error(const Eigen::Ref<const Matrix>& inputs,
                const Eigen::Ref<const Matrix>& targets, Workspace* ws) const {
     const int n = static_cast<int>(inputs.cols());
@@ -355,35 +420,152 @@ class Mlp {
   }
 
   // As above, but writes the gradient to `gradient` (num_parameters()
-  // values) instead of ws->gradient.
+  // values) instead of ws->gradient. Runs the mlp_internal kernels on the
+  // padded scratch of `ws` (leaves ws->hidden and ws->output as they were).
   double Gradient(const Eigen::Ref<const Matrix>& inputs,
                   const Eigen::Ref<const Matrix>& targets, Workspace* ws,
                   Scalar* gradient) const {
+    namespace ei = Eigen::internal;
+    namespace mi = mlp_internal;
+    using P = mi::Packet<Scalar>;
+    constexpr int L = kPacket;
+    const Scalar* x = nullptr;
+    int ldx = 0;
+    const double e = PaddedForward(inputs, targets, ws, &x, &ldx);
     const int n = static_cast<int>(inputs.cols());
-    const double e = Error(inputs, targets, ws);
-    const auto err = ws->output.leftCols(n);
-    const auto h_aug = ws->hidden.leftCols(n);
-    const auto h = h_aug.topRows(hidden_units_);
-    auto delta = ws->hidden_delta.leftCols(n);
-    Scalar* g = gradient;
-    // [dW2 db2] = Err [H; 1]^T in one product.
-    MatrixMap g_w2b2(g + w2_offset(), num_outputs_, hidden_units_ + 1);
-    g_w2b2.noalias() = err * h_aug.transpose();
-    delta.noalias() = w2().transpose() * err;
-    delta.array() *= (Scalar(1) - h.array().square());
-    if (inputs.rows() == num_inputs_ + 1) {
-      MatrixMap g_w1b1(g, hidden_units_, num_inputs_ + 1);
-      g_w1b1.noalias() = delta * inputs.transpose();
-    } else {
-      MatrixMap g_w1(g, hidden_units_, num_inputs_);
-      VectorMap g_b1(g + b1_offset(), hidden_units_);
-      g_w1.noalias() = delta * inputs.transpose();
-      g_b1.noalias() = delta.rowwise().sum();
-    }
+    const int ni = num_inputs_;
+    const int h = hidden_units_;
+    const int o = num_outputs_;
+    const int hp = ws->hidden_rows;
+    const int ldh = ws->hidden_ld;
+    const int op = ws->output_rows;
+    const Scalar* hs = ws->h_pad.data();
+    const Scalar* err = ws->err_pad.data();
+    StridedMap(ws->w2t_pad.data(), h, o, Eigen::OuterStride<>(hp)) =
+        w2().transpose();
+
+    // [dW2 db2]^T = [H; 1] Err^T: vectorised over the h + 1 rows, which
+    // waste fewer lanes than the outputs.
+    mi::Reduce<Scalar>(hs, ldh, err, op, n, ldh / L, o, ws->g2t_pad.data(),
+                       ldh);
+
+    // Delta = (W2^T Err) .* (1 - H.^2).
+    Scalar* delta = ws->delta_pad.data();
+    auto delta_epilogue = [delta, hs, ldh, hp](int v, int p, const P& acc) {
+      const P hv = ei::ploadu<P>(hs + Eigen::Index{p} * ldh + v * L);
+      const P d = ei::pmul(acc, ei::psub(ei::pset1<P>(Scalar(1)),
+                                         ei::pmul(hv, hv)));
+      ei::pstoreu(delta + Eigen::Index{p} * hp + v * L, d);
+    };
+    mi::Panel<Scalar>(ws->w2t_pad.data(), hp, o, err, op, n, hp / L,
+                      delta_epilogue);
+
+    // [dW1 db1] = Delta [X; 1]^T.
+    mi::Reduce<Scalar>(delta, hp, x, ldx, n, hp / L, ni + 1,
+                       ws->g1_pad.data(), hp);
+
+    MatrixMap(gradient, h, ni + 1) =
+        ConstStridedMap(ws->g1_pad.data(), h, ni + 1, Eigen::OuterStride<>(hp));
+    MatrixMap(gradient + w2_offset(), o, h + 1) =
+        ConstStridedMap(ws->g2t_pad.data(), h + 1, o,
+                        Eigen::OuterStride<>(ldh))
+            .transpose();
     return e;
   }
 
  private:
+  // The forward half of Gradient(): fills ws->h_pad with [H; 1] and
+  // ws->err_pad with Y - D (both padded, pattern-major) and returns E;
+  // *x_out and *ldx_out get the augmented inputs [X; 1] and their column
+  // stride.
+  double PaddedForward(const Eigen::Ref<const Matrix>& inputs,
+                       const Eigen::Ref<const Matrix>& targets, Workspace* ws,
+                       const Scalar** x_out, int* ldx_out) const {
+    namespace ei = Eigen::internal;
+    namespace mi = mlp_internal;
+    using P = mi::Packet<Scalar>;
+    constexpr int L = kPacket;
+    const int n = static_cast<int>(inputs.cols());
+    assert(n <= ws->max_patterns());
+    assert(targets.cols() == n && targets.rows() == num_outputs_);
+    const int ni = num_inputs_;
+    const int h = hidden_units_;
+    const int o = num_outputs_;
+    const int hp = ws->hidden_rows;
+    const int ldh = ws->hidden_ld;
+    const int op = ws->output_rows;
+    // The parameters into the padded panels (their padding stays zero).
+    StridedMap(ws->w1_pad.data(), h, ni + 1, Eigen::OuterStride<>(hp)) =
+        ConstMatrixMap(params_.data(), h, ni + 1);
+    StridedMap(ws->w2_pad.data(), o, h + 1, Eigen::OuterStride<>(op)) =
+        ConstMatrixMap(params_.data() + w2_offset(), o, h + 1);
+    // Augmented inputs [X; 1] (the trainer's form) are used in place.
+    const Scalar* x = inputs.data();
+    int ldx = static_cast<int>(inputs.outerStride());
+    if (inputs.rows() != ni + 1) {
+      assert(inputs.rows() == ni);
+      StridedMap(ws->x_aug.data(), ni, n, Eigen::OuterStride<>(ni + 1)) =
+          inputs;
+      x = ws->x_aug.data();
+      ldx = ni + 1;
+    }
+    if (n == 1) ldx = ni + 1;  // a single column: any stride is valid
+    *x_out = x;
+    *ldx_out = ldx;
+    const Scalar* t = targets.data();
+    const int ldt = n == 1 ? o : static_cast<int>(targets.outerStride());
+
+    // H = tanh([W1 b1] [X; 1]), then its ones row.
+    Scalar* hs = ws->h_pad.data();
+    auto hidden_epilogue = [hs, ldh](int v, int p, const P& acc) {
+      ei::pstoreu(hs + Eigen::Index{p} * ldh + v * L,
+                  mi::PacketTanh<Scalar>(acc));
+    };
+    mi::Panel<Scalar>(ws->w1_pad.data(), hp, ni + 1, x, ldx, n, hp / L,
+                      hidden_epilogue);
+    for (int p = 0; p < n; ++p) hs[Eigen::Index{p} * ldh + h] = Scalar(1);
+
+    // Err = [W2 b2] [H; 1] - D. The padding lanes of the last packet of
+    // outputs are zero in `acc` (zero rows of w2_pad) and in `target`, so
+    // they stay zero in Err.
+    Scalar* err = ws->err_pad.data();
+    auto output_epilogue = [err, t, ldt, o, op](int v, int p, const P& acc) {
+      const Scalar* tv = t + Eigen::Index{p} * ldt + v * L;
+      // The targets stream from memory once per cycle: ask for them a
+      // block of patterns ahead (a prefetch never faults).
+      __builtin_prefetch(tv + 16 * Eigen::Index{ldt});
+      P target;
+      if (v * L + L <= o) {
+        target = ei::ploadu<P>(tv);
+      } else {
+        target = mi::LoadPartial<Scalar>(tv, o - v * L);
+      }
+      ei::pstoreu(err + Eigen::Index{p} * op + v * L, ei::psub(acc, target));
+    };
+    mi::Panel<Scalar>(ws->w2_pad.data(), op, h + 1, hs, ldh, n, op / L,
+                      output_epilogue);
+
+    // E = 1/2 sum Err^2, in a fixed order over four accumulators (one
+    // would chain every multiply-add on the previous one's latency).
+    const Eigen::Index packets = Eigen::Index{n} * (op / L);
+    P sum[4] = {ei::pset1<P>(Scalar(0)), ei::pset1<P>(Scalar(0)),
+                ei::pset1<P>(Scalar(0)), ei::pset1<P>(Scalar(0))};
+    Eigen::Index i = 0;
+    for (; i + 4 <= packets; i += 4) {
+      for (int k = 0; k < 4; ++k) {
+        const P e = ei::ploadu<P>(err + (i + k) * L);
+        sum[k] = ei::pmadd(e, e, sum[k]);
+      }
+    }
+    for (; i < packets; ++i) {
+      const P e = ei::ploadu<P>(err + i * L);
+      sum[0] = ei::pmadd(e, e, sum[0]);
+    }
+    const P total =
+        ei::padd(ei::padd(sum[0], sum[1]), ei::padd(sum[2], sum[3]));
+    return 0.5 * static_cast<double>(ei::predux(total));
+  }
+
   // Constant after construction.
   int num_inputs_;
   int hidden_units_;
