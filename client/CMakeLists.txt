@@ -8,6 +8,7 @@ add_library(roboemu_client_lib
   svg.cc
   # The server-backed subcommands.
   connection.cc
+  health_command.cc
   plot_command.cc
   remote_commands.cc
   terminal_chart.cc)

@@ -1,8 +1,12 @@
 #include "client/connection.h"
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
@@ -18,7 +22,29 @@ void AddRemoteFlags(CLI::App* app, RemoteFlags* flags) {
                   "deadline of each request, seconds")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app->add_option("--tls-ca", flags->tls_ca,
+                  "PEM CA certificate(s): connect with TLS");
+  app->add_option("--tls-server-name", flags->tls_server_name,
+                  "name to expect in the server's certificate");
+  app->add_option("--token-file", flags->token_file,
+                  "bearer token file (default: env ROBOEMU_TOKEN)");
 }
+
+namespace {
+
+absl::StatusOr<std::string> ReadFile(absl::string_view flag,
+                                     const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(flag, ": cannot read ", path));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
 
 absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
     const RemoteFlags& flags) {
@@ -26,8 +52,43 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
   // Batches of rows can exceed gRPC's 4 MB default.
   args.SetMaxReceiveMessageSize(256 << 20);
   args.SetMaxSendMessageSize(256 << 20);
-  std::shared_ptr<grpc::Channel> channel = grpc::CreateCustomChannel(
-      flags.server, grpc::InsecureChannelCredentials(), args);
+  std::string token;
+  if (!flags.token_file.empty()) {
+    absl::StatusOr<std::string> text = ReadFile("--token-file", flags.token_file);
+    if (!text.ok()) return text.status();
+    token = std::string(absl::StripAsciiWhitespace(*text));
+    if (token.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token-file: ", flags.token_file, " is empty"));
+    }
+  } else if (const char* env = std::getenv("ROBOEMU_TOKEN");
+             env != nullptr && *env != '\0') {
+    token = env;
+  }
+  std::shared_ptr<grpc::ChannelCredentials> credentials =
+      grpc::InsecureChannelCredentials();
+  if (!flags.tls_ca.empty()) {
+    absl::StatusOr<std::string> ca = ReadFile("--tls-ca", flags.tls_ca);
+    if (!ca.ok()) return ca.status();
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = *std::move(ca);
+    credentials = grpc::SslCredentials(ssl);
+    if (!flags.tls_server_name.empty()) {
+      args.SetSslTargetNameOverride(flags.tls_server_name);
+    }
+    if (!token.empty()) {
+      // Sends "authorization: Bearer <token>" with every call.
+      credentials = grpc::CompositeChannelCredentials(
+          credentials, grpc::AccessTokenCredentials(token));
+    }
+  } else if (!token.empty()) {
+    // gRPC never sends call credentials over plaintext, and the server
+    // accepts tokens only over TLS.
+    return absl::InvalidArgumentError(
+        "--token-file / ROBOEMU_TOKEN: a bearer token needs --tls-ca");
+  }
+  std::shared_ptr<grpc::Channel> channel =
+      grpc::CreateCustomChannel(flags.server, credentials, args);
   const absl::Time deadline =
       absl::Now() + absl::Seconds(flags.connect_seconds);
   if (!channel->WaitForConnected(absl::ToChronoTime(deadline))) {

@@ -23,13 +23,24 @@ struct RemoteFlags {
   bool json = false;                       // --json: machine-readable output
   double timeout_seconds = 30;             // --timeout: unary RPC deadline
   double connect_seconds = 5;              // how long to wait for the server
+  // --tls-ca FILE: speak TLS, trusting the PEM CA certificates in FILE.
+  std::string tls_ca;
+  // --tls-server-name NAME: the name the server's certificate must carry,
+  // when it differs from the host of --server (e.g. a probe on 127.0.0.1).
+  std::string tls_server_name;
+  // --token-file FILE: send "authorization: Bearer <token>" on every call;
+  // empty takes the token from env ROBOEMU_TOKEN, if set. Needs --tls-ca.
+  std::string token_file;
 };
 
-// Registers --server, --json and --timeout on `app`, bound to `flags`.
+// Registers --server, --json, --timeout, --tls-ca, --tls-server-name and
+// --token-file on `app`, bound to `flags`.
 void AddRemoteFlags(CLI::App* app, RemoteFlags* flags);
 
-// Returns a connected channel to flags.server, or Unavailable
-// "cannot reach server at ADDR" after flags.connect_seconds.
+// Returns a connected channel to flags.server (TLS with flags.tls_ca, the
+// bearer token as call credentials), or Unavailable "cannot reach server at
+// ADDR" after flags.connect_seconds; InvalidArgument for an unreadable
+// --tls-ca / --token-file or a token without TLS.
 absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
     const RemoteFlags& flags);
 

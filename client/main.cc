@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "absl/status/status.h"
+#include "client/health_command.h"
 #include "client/model_flags.h"
 #include "client/remote_commands.h"
 #include "client/render_command.h"
@@ -73,6 +74,8 @@ int main(int argc, char** argv) {
   client::RemoteCli remote;
   client::AddRemoteCommands(&app, &remote);
   client::AddRemoteRenderFlags(render_cmd, &remote);
+  client::HealthOptions health;
+  client::AddHealthCommand(&app, &health);
 
   try {
     app.parse(argc, argv);
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  if (health.command->parsed()) return client::RunHealth(health);
   if (std::optional<int> rc = client::RunRemoteCommand(remote)) return *rc;
   if (render_cmd->parsed() && !remote.render_model.empty()) {
     if (render_env->count() > 0) {

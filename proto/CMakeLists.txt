@@ -3,7 +3,9 @@ add_library(roboemu_proto
   roboemu/v1/types.proto
   roboemu/v1/trainer.proto
   roboemu/v1/emulators.proto
-  roboemu/v1/simulator.proto)
+  roboemu/v1/simulator.proto
+  # The standard health protocol, for `roboemu health` (deploy/).
+  grpc/health/v1/health.proto)
 target_link_libraries(roboemu_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(roboemu_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 # Generated code is not ours to keep warning-free.

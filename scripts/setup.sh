@@ -3,6 +3,7 @@
 # need. Idempotent; run as root (or through sudo). Used by the README,
 # .ci/run and deploy/Dockerfile.
 #   scripts/setup.sh           build, tests and benchmark peers
+#   scripts/setup.sh --build   build and tests only (deploy/Dockerfile)
 #   scripts/setup.sh --runtime only what the binaries need to run
 set -euo pipefail
 
@@ -13,14 +14,18 @@ build_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   python3 python3-grpcio python3-numpy
+  # tests/integration: security_test makes certificates, deploy_test reads
+  # the compose file and Kubernetes manifests.
+  openssl python3-yaml
 )
 peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
 runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 ca-certificates)
 
 case "${1:-}" in
   --runtime) packages=("${runtime_packages[@]}") ;;
+  --build) packages=("${build_packages[@]}") ;;
   "") packages=("${build_packages[@]}" "${peer_packages[@]}") ;;
-  *) echo "usage: $0 [--runtime]" >&2; exit 2 ;;
+  *) echo "usage: $0 [--build|--runtime]" >&2; exit 2 ;;
 esac
 
 sudo_cmd=()

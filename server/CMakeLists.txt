@@ -1,5 +1,6 @@
 # roboemu_server_lib: gRPC services, job manager, store. roboemu-server: main.
 add_library(roboemu_server_lib
+  auth.cc
   default_train.cc
   emulators_service.cc
   grpc_status.cc
@@ -20,7 +21,7 @@ target_link_libraries(roboemu_server_lib PUBLIC
 add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
-foreach(name grpc_status proto_conversions sqlite_job_store job_manager)
+foreach(name auth grpc_status proto_conversions sqlite_job_store job_manager)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

@@ -58,10 +58,10 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          v1::QueryResponse* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
-    if (request->inputs_size() > kMaxQueryRows) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("inputs: at most ", kMaxQueryRows, " rows, got ",
-                       request->inputs_size()));
+    if (request->inputs_size() > max_query_rows_) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "inputs: at most ", max_query_rows_,
+          " rows (the server's max_query_rows), got ", request->inputs_size()));
     }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      registry_->Get(request->model_id()));

@@ -10,12 +10,14 @@ namespace roboemu::server {
 // Thread-safe; queries run concurrently on shared immutable emulators.
 class EmulatorsServiceImpl final : public v1::Emulators::Service {
  public:
-  // Rows per Query request.
+  // Rows per Query request, by default.
   static constexpr int kMaxQueryRows = 100000;
 
-  // `registry` is not owned.
-  explicit EmulatorsServiceImpl(ModelRegistry* registry)
-      : registry_(registry) {}
+  // `registry` is not owned. Query refuses more than `max_query_rows` rows
+  // (InvalidArgument naming the limit).
+  explicit EmulatorsServiceImpl(ModelRegistry* registry,
+                                int max_query_rows = kMaxQueryRows)
+      : registry_(registry), max_query_rows_(max_query_rows) {}
 
   grpc::Status ListModels(grpc::ServerContext* context,
                           const v1::ListModelsRequest* request,
@@ -38,6 +40,7 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
 
  private:
   ModelRegistry* const registry_;  // Not owned.
+  const int max_query_rows_;
 };
 
 }  // namespace roboemu::server

@@ -98,9 +98,29 @@ absl::Time JobManager::NextCreateTime() {
   return now;
 }
 
+absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
+  if (options.hidden_units > options_.max_hidden_units) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "options.hidden_units: must be <= ", options_.max_hidden_units,
+        " (the server's max_hidden_units), got ", options.hidden_units));
+  }
+  for (const auto& [name, value] :
+       {std::pair<const char*, int>{"training_patterns",
+                                    options.training_patterns},
+        std::pair<const char*, int>{"test_patterns", options.test_patterns}}) {
+    if (value > options_.max_patterns_per_set) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "options.", name, ": must be <= ", options_.max_patterns_per_set,
+          " (the server's max_patterns_per_set), got ", value));
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<JobRecord> JobManager::Submit(
     const v1::StartJobRequest& request) {
   ASSIGN_OR_RETURN(ResolvedJob resolved, ResolveStartJobRequest(request));
+  RETURN_IF_ERROR(CheckLimits(resolved.options));
   auto job = std::make_shared<ActiveJob>();
   job->resolved = std::move(resolved);
   JobRecord queued;  // a copy: a runner may take the job as soon as mu_ is free

@@ -60,6 +60,11 @@ class JobManager {
     // many, and at least every curve_flush_interval.
     int curve_flush_points = 64;
     absl::Duration curve_flush_interval = absl::Milliseconds(100);
+    // Limits on what a client controls, checked by Submit after presets
+    // are applied (InvalidArgument naming the field and the limit).
+    int max_hidden_units = 4096;
+    // Each of training_patterns and test_patterns.
+    int max_patterns_per_set = 1000000;
   };
 
   // Marks the store's unfinished jobs INTERRUPTED and starts the runners.
@@ -109,6 +114,9 @@ class JobManager {
   void Shutdown() ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
+  // InvalidArgument if `options` exceed options_.max_*.
+  absl::Status CheckLimits(const TrainingOptions& options) const;
+
   struct ActiveJob {
     JobRecord record;
     ResolvedJob resolved;

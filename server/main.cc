@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   if (options.pool_threads < 1) options.pool_threads = 1;
   std::string port_file;
   double shutdown_seconds = 10.0;
+  std::string token_file;
 
   CLI::App app{"roboemu-server: trains and serves neural-network emulators"};
   app.add_option("--listen", options.listen_address, "host:port to listen on")
@@ -42,7 +44,56 @@ int main(int argc, char** argv) {
                  "grace period for open calls at shutdown")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--tls_cert", options.security.tls_cert_path,
+                 "PEM certificate chain; serves TLS (with --tls_key)");
+  app.add_option("--tls_key", options.security.tls_key_path,
+                 "PEM private key of --tls_cert");
+  app.add_option("--token_file", token_file,
+                 "file holding the bearer token every call must carry "
+                 "(default: env ROBOEMU_TOKEN); needs TLS");
+  app.add_option("--max_receive_message_bytes",
+                 options.max_receive_message_bytes,
+                 "largest request accepted (RESOURCE_EXHAUSTED beyond)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max_hidden_units", options.max_hidden_units,
+                 "largest hidden layer a job may ask for")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max_patterns_per_set", options.max_patterns_per_set,
+                 "most training (and test) patterns a job may ask for")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max_query_rows", options.max_query_rows,
+                 "most input rows per Query call")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--insecure", options.security.insecure,
+               "allow a non-loopback --listen without TLS and a token");
   CLI11_PARSE(app, argc, argv);
+
+  // Usage errors (exit 2): an unreadable token file, or security flags that
+  // don't fit --listen.
+  if (!token_file.empty()) {
+    absl::StatusOr<std::string> token =
+        roboemu::server::ReadTokenFile(token_file);
+    if (!token.ok()) {
+      std::fprintf(stderr, "roboemu-server: %s\n",
+                   std::string(token.status().message()).c_str());
+      return 2;
+    }
+    options.security.token = *std::move(token);
+  } else if (const char* env = std::getenv("ROBOEMU_TOKEN");
+             env != nullptr && *env != '\0') {
+    options.security.token = env;
+  }
+  if (absl::Status status = roboemu::server::CheckSecurity(
+          options.listen_address, options.security);
+      !status.ok()) {
+    std::fprintf(stderr, "roboemu-server: %s\n",
+                 std::string(status.message()).c_str());
+    return 2;
+  }
 
   // Block the signals before any thread starts, so every thread inherits
   // the mask and only sigwait below sees them.

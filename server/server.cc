@@ -19,6 +19,14 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
     return absl::InvalidArgumentError(
         absl::StrCat("threads: must be >= 1, got ", options.pool_threads));
   }
+  if (options.max_receive_message_bytes < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_receive_message_bytes: must be >= 1, got ",
+                     options.max_receive_message_bytes));
+  }
+  RETURN_IF_ERROR(CheckSecurity(options.listen_address, options.security));
+  ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
+                   MakeServerCredentials(options.security));
   std::unique_ptr<Server> server(new Server());
   SqliteJobStore::Options store_options;
   store_options.path = options.store_path;
@@ -27,6 +35,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   JobManager::Options manager_options;
   manager_options.max_running_jobs = options.max_running_jobs;
   manager_options.max_queued_jobs = options.max_queued_jobs;
+  manager_options.max_hidden_units = options.max_hidden_units;
+  manager_options.max_patterns_per_set = options.max_patterns_per_set;
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(
@@ -39,16 +49,18 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
       trainer_options, server->manager_.get());
   server->emulators_service_ =
-      std::make_unique<EmulatorsServiceImpl>(server->registry_.get());
+      std::make_unique<EmulatorsServiceImpl>(server->registry_.get(),
+                                             options.max_query_rows);
   server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   if (!options.listen_address.empty()) {
-    builder.AddListeningPort(options.listen_address,
-                             grpc::InsecureServerCredentials(), &server->port_);
+    builder.AddListeningPort(options.listen_address, credentials,
+                             &server->port_);
   }
+  builder.SetMaxReceiveMessageSize(options.max_receive_message_bytes);
   builder.RegisterService(server->trainer_service_.get());
   builder.RegisterService(server->emulators_service_.get());
   builder.RegisterService(server->simulator_service_.get());

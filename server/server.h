@@ -15,6 +15,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "core/thread_pool.h"
+#include "server/auth.h"
 #include "server/emulators_service.h"
 #include "server/job_manager.h"
 #include "server/job_store.h"
@@ -43,10 +44,23 @@ class Server {
     TrainFunction train;
     // WatchJob's poll interval.
     absl::Duration watch_poll = absl::Milliseconds(200);
+    // TLS, bearer token, --insecure; checked by CheckSecurity() against
+    // listen_address (a non-loopback address needs TLS and a token).
+    SecurityOptions security;
+    // Largest request message accepted, bytes; larger ones fail with
+    // RESOURCE_EXHAUSTED before any handler runs. gRPC's own default.
+    int max_receive_message_bytes = 4 << 20;
+    // Per-job limits (JobManager::Options): StartJob fails with
+    // InvalidArgument naming the limit beyond them.
+    int max_hidden_units = 4096;
+    int max_patterns_per_set = 1000000;
+    // Rows per Emulators.Query call (InvalidArgument beyond).
+    int max_query_rows = EmulatorsServiceImpl::kMaxQueryRows;
   };
 
   // Opens the store (recovering unfinished jobs), starts the runners and
-  // the gRPC server. Unavailable if the address can't be bound.
+  // the gRPC server. Unavailable if the address can't be bound;
+  // FailedPrecondition / InvalidArgument from CheckSecurity().
   static absl::StatusOr<std::unique_ptr<Server>> Start(const Options& options);
 
   // Shuts down if still running.

@@ -20,3 +20,24 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
     ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
   add_dependencies(integration_server_test roboemu-server)
 endif()
+
+# TLS, bearer token and the listen-address rule (deploy/ relies on them).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.cc)
+  roboemu_add_test(integration_security_test
+    SOURCES integration/security_test.cc
+    LIBS roboemu_testing)
+  target_compile_definitions(integration_security_test PRIVATE
+    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>"
+    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
+  add_dependencies(integration_security_test roboemu-server roboemu)
+endif()
+
+# deploy/: the Dockerfile, compose file, systemd unit and Kubernetes
+# manifests use only flags, ports and paths the binaries accept.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/deploy_test.py)
+  add_test(NAME integration_deploy_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/deploy_test.py
+      --deploy-dir ${PROJECT_SOURCE_DIR}/deploy
+      --server $<TARGET_FILE:roboemu-server>
+      --cli $<TARGET_FILE:roboemu>)
+endif()
