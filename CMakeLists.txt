@@ -46,12 +46,17 @@ find_package(SQLite3 REQUIRED)
 include(CTest)
 include(GoogleTest)
 
+set(ROBOEMU_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test_tmp)
+file(MAKE_DIRECTORY ${ROBOEMU_TEST_TMPDIR})
+
 # roboemu_add_test(NAME SOURCES... LIBS...): one gtest binary registered with CTest.
 function(roboemu_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Tests write scratch files under the build tree, not the machine's /tmp.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+    ENVIRONMENT "TEST_TMPDIR=${ROBOEMU_TEST_TMPDIR}")
 endfunction()
 
 include_directories(${PROJECT_SOURCE_DIR})

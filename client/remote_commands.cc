@@ -814,6 +814,9 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
       "--chunk-size", [o](int v) { o->set_chunk_size(v); },
       "patterns per gradient chunk");
   t->add_option_function<int>(
+      "--max-threads", [o](int v) { o->set_max_threads(v); },
+      "the job's share of the server's pool (0 = all of it)");
+  t->add_option_function<int>(
       "--report-every", [o](int v) { o->set_report_every(v); },
       "curve point every this many cycles");
   // A custom emulator: the base's spec with these overrides.

@@ -37,17 +37,19 @@ class BatchGradient {
   // ones (the biases fold into the products, see MlpForwardKernel), and
   // allocates, for networks shaped like `mlp`, one gradient buffer per chunk
   // and one workspace per ParallelFor slot of `pool` (not owned, may be
-  // null; every call must pass the same pool). chunk_size >= 1.
+  // null; every call must pass the same pool), of which at most
+  // max_threads (> 0; 0 = all) work on it at once. chunk_size >= 1.
   BatchGradient(const Mlp<Scalar>& mlp, const PatternSet& patterns,
-                int chunk_size, ThreadPool* pool)
+                int chunk_size, ThreadPool* pool, int max_threads = 0)
       : chunk_size_(std::max(1, chunk_size)),
         pool_(pool),
+        max_threads_(max_threads),
         inputs_(Augment(patterns.inputs)),
         targets_(patterns.targets.template cast<Scalar>()) {
     const int p = size();
     const int chunks = NumChunks(0, p);
     const int rows = std::min(chunk_size_, std::max(1, p));
-    for (int s = 0; s < ParallelForSlots(pool); ++s) {
+    for (int s = 0; s < ParallelForSlots(pool, max_threads); ++s) {
       workspaces_.emplace_back(mlp, rows);
     }
     chunk_gradients_.resize(mlp.num_parameters(), chunks);
@@ -72,13 +74,16 @@ class BatchGradient {
                  VectorXd* gradient) {
     assert(gradient->size() == mlp.num_parameters());
     const int chunks = NumChunks(begin, end);
-    ParallelForWithSlots(pool_, chunks, [&](int c, int slot) {
-      const int first = begin + c * chunk_size_;
-      const int n = std::min(chunk_size_, end - first);
-      chunk_errors_[c] = mlp.Gradient(
-          inputs_.middleCols(first, n), targets_.middleCols(first, n),
-          &workspaces_[slot], chunk_gradients_.col(c).data());
-    });
+    ParallelForWithSlots(
+        pool_, chunks,
+        [&](int c, int slot) {
+          const int first = begin + c * chunk_size_;
+          const int n = std::min(chunk_size_, end - first);
+          chunk_errors_[c] = mlp.Gradient(
+              inputs_.middleCols(first, n), targets_.middleCols(first, n),
+              &workspaces_[slot], chunk_gradients_.col(c).data());
+        },
+        max_threads_);
     double e = 0.0;
     gradient->setZero();
     for (int c = 0; c < chunks; ++c) {
@@ -92,13 +97,16 @@ class BatchGradient {
   double Error(const Mlp<Scalar>& mlp) {
     const int p = size();
     const int chunks = NumChunks(0, p);
-    ParallelForWithSlots(pool_, chunks, [&](int c, int slot) {
-      const int first = c * chunk_size_;
-      const int n = std::min(chunk_size_, p - first);
-      chunk_errors_[c] = mlp.Error(inputs_.middleCols(first, n),
-                                   targets_.middleCols(first, n),
-                                   &workspaces_[slot]);
-    });
+    ParallelForWithSlots(
+        pool_, chunks,
+        [&](int c, int slot) {
+          const int first = c * chunk_size_;
+          const int n = std::min(chunk_size_, p - first);
+          chunk_errors_[c] = mlp.Error(inputs_.middleCols(first, n),
+                                       targets_.middleCols(first, n),
+                                       &workspaces_[slot]);
+        },
+        max_threads_);
     double e = 0.0;
     for (int c = 0; c < chunks; ++c) e += chunk_errors_[c];
     return e;
@@ -109,13 +117,16 @@ class BatchGradient {
   void Outputs(const Mlp<Scalar>& mlp, MatrixXd* outputs) {
     const int p = size();
     outputs->resize(mlp.num_outputs(), p);
-    ParallelForWithSlots(pool_, NumChunks(0, p), [&](int c, int slot) {
-      const int first = c * chunk_size_;
-      const int n = std::min(chunk_size_, p - first);
-      mlp.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
-      outputs->middleCols(first, n) =
-          workspaces_[slot].output.leftCols(n).template cast<double>();
-    });
+    ParallelForWithSlots(
+        pool_, NumChunks(0, p),
+        [&](int c, int slot) {
+          const int first = c * chunk_size_;
+          const int n = std::min(chunk_size_, p - first);
+          mlp.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
+          outputs->middleCols(first, n) =
+              workspaces_[slot].output.leftCols(n).template cast<double>();
+        },
+        max_threads_);
   }
 
  private:
@@ -129,6 +140,7 @@ class BatchGradient {
   // Constant after construction.
   const int chunk_size_;
   ThreadPool* const pool_;  // Not owned; may be null.
+  const int max_threads_;
   const Matrix inputs_;
   const Matrix targets_;
 

@@ -35,32 +35,38 @@ void RunChunks(ParallelForState* state, int slot,
   }
 }
 
-bool RunsInline(ThreadPool* pool) {
-  return pool == nullptr || pool->num_threads() <= 1;
+// Threads one call may keep busy, the caller included.
+int Executors(ThreadPool* pool, int max_threads) {
+  if (pool == nullptr) return 1;
+  const int n = pool->num_threads();
+  return std::max(1, max_threads > 0 ? std::min(n, max_threads) : n);
 }
 
 }  // namespace
 
-int ParallelForSlots(ThreadPool* pool) {
-  return RunsInline(pool) ? 1 : pool->num_threads();
+int ParallelForSlots(ThreadPool* pool, int max_threads) {
+  return Executors(pool, max_threads);
 }
 
 void ParallelFor(ThreadPool* pool, int num_chunks,
-                 const std::function<void(int)>& fn) {
-  ParallelForWithSlots(pool, num_chunks, [&fn](int chunk, int) { fn(chunk); });
+                 const std::function<void(int)>& fn, int max_threads) {
+  ParallelForWithSlots(
+      pool, num_chunks, [&fn](int chunk, int) { fn(chunk); }, max_threads);
 }
 
 void ParallelForWithSlots(ThreadPool* pool, int num_chunks,
-                          const std::function<void(int, int)>& fn) {
+                          const std::function<void(int, int)>& fn,
+                          int max_threads) {
   if (num_chunks <= 0) return;
-  if (RunsInline(pool) || num_chunks == 1) {
+  const int executors = Executors(pool, max_threads);
+  if (executors == 1 || num_chunks == 1) {
     for (int chunk = 0; chunk < num_chunks; ++chunk) fn(chunk, 0);
     return;
   }
   auto state = std::make_shared<ParallelForState>(num_chunks);
   // The caller is one of the pool's num_threads() executors, so a job never
   // runs more than num_threads() chunks at once.
-  const int helpers = std::min(pool->num_threads() - 1, num_chunks - 1);
+  const int helpers = std::min(executors - 1, num_chunks - 1);
   const std::function<void(int, int)>* fn_ptr = &fn;
   for (int i = 0; i < helpers; ++i) {
     pool->Schedule(

@@ -17,19 +17,24 @@ namespace roboemu {
 // wait on each other, and concurrent callers sharing one pool neither
 // deadlock nor starve. `fn` must be safe to call concurrently for different
 // chunks; results must not depend on which thread ran a chunk.
+//
+// max_threads > 0 caps the executors of this call (the caller included) below
+// the pool's size: a job's share of the shared pool.
 void ParallelFor(ThreadPool* pool, int num_chunks,
-                 const std::function<void(int)>& fn);
+                 const std::function<void(int)>& fn, int max_threads = 0);
 
 // Returns how many distinct `slot` values ParallelForWithSlots(pool, ...)
-// may pass: 1 when it runs inline, else the pool's num_threads().
-int ParallelForSlots(ThreadPool* pool);
+// may pass: 1 when it runs inline, else the pool's num_threads() capped by
+// max_threads (> 0).
+int ParallelForSlots(ThreadPool* pool, int max_threads = 0);
 
 // As ParallelFor, but calls fn(chunk, slot): calls with the same slot never
 // overlap, so per-slot scratch space (cache-warm, allocated up front) is safe.
 // slot is in [0, ParallelForSlots(pool)). Which chunk gets which slot varies
 // from run to run: results must depend on the chunk only.
 void ParallelForWithSlots(ThreadPool* pool, int num_chunks,
-                          const std::function<void(int, int)>& fn);
+                          const std::function<void(int, int)>& fn,
+                          int max_threads = 0);
 
 }  // namespace roboemu
 

@@ -6,6 +6,8 @@
 
 #include "absl/synchronization/blocking_counter.h"
 #include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "core/parallel_for.h"
 #include "gtest/gtest.h"
 
@@ -108,7 +110,7 @@ TEST(ParallelForTest, SlotsNeverOverlap) {
   std::atomic<int> overlaps{0}, ran{0};
   ParallelForWithSlots(&pool, 500, [&](int, int slot) {
     ASSERT_GE(slot, 0);
-    ASSERT_LT(slot, 4);
+    ASSERT_LT(slot, 3);
     if (busy[slot].fetch_add(1) != 0) ++overlaps;
     volatile double x = 0;
     for (int k = 0; k < 1000; ++k) x = x + k;
@@ -117,6 +119,30 @@ TEST(ParallelForTest, SlotsNeverOverlap) {
   });
   EXPECT_EQ(overlaps.load(), 0);
   EXPECT_EQ(ran.load(), 500);
+}
+
+TEST(ParallelForTest, MaxThreadsCapsAJobsShare) {
+  ThreadPool pool(4);
+  EXPECT_EQ(ParallelForSlots(&pool, 2), 2);
+  EXPECT_EQ(ParallelForSlots(&pool, 9), 4);
+  EXPECT_EQ(ParallelForSlots(&pool, 0), 4);
+  std::atomic<int> running{0}, most{0}, ran{0};
+  ParallelForWithSlots(
+      &pool, 64,
+      [&](int, int slot) {
+        ASSERT_GE(slot, 0);
+        ASSERT_LT(slot, 2);
+        const int now = running.fetch_add(1) + 1;
+        int seen = most.load();
+        while (now > seen && !most.compare_exchange_weak(seen, now)) {
+        }
+        absl::SleepFor(absl::Microseconds(200));
+        running.fetch_sub(1);
+        ++ran;
+      },
+      2);
+  EXPECT_EQ(ran.load(), 64);
+  EXPECT_LE(most.load(), 2);
 }
 
 TEST(ParallelForTest, CallerProgressesWhenWorkersAreBlocked) {

@@ -97,7 +97,8 @@ class LevenbergMarquardt {
   }
 
   // Builds J^T J and J^T e at the network's weights; returns E there.
-  double Linearize(const Mlp<double>& mlp, ThreadPool* pool) {
+  double Linearize(const Mlp<double>& mlp, ThreadPool* pool,
+                   int max_threads) {
     jtj_.setZero();
     jte_.setZero();
     double error = 0.0;
@@ -106,23 +107,31 @@ class LevenbergMarquardt {
     for (int first = 0; first < p; first += chunk_patterns_) {
       const int n = std::min(chunk_patterns_, p - first);
       const int sub_blocks = (n + kSubBlock - 1) / kSubBlock;
-      ParallelFor(pool, sub_blocks, [&](int s) {
-        FillJacobian(mlp, first, s * kSubBlock,
-                     std::min(kSubBlock, n - s * kSubBlock), &workspaces_[s]);
-      });
+      ParallelFor(
+          pool, sub_blocks,
+          [&](int s) {
+            FillJacobian(mlp, first, s * kSubBlock,
+                         std::min(kSubBlock, n - s * kSubBlock),
+                         &workspaces_[s]);
+          },
+          max_threads);
       const auto jt = jt_.leftCols(int64_t{n} * o);
       const auto r = residuals_.head(int64_t{n} * o);
       error += 0.5 * r.squaredNorm();
       const int col_blocks = (n_params_ + kColBlock - 1) / kColBlock;
-      ParallelFor(pool, col_blocks + 1, [&](int b) {
-        if (b == col_blocks) {
-          jte_.noalias() += jt * r;
-          return;
-        }
-        const int c0 = b * kColBlock;
-        const int w = std::min(kColBlock, n_params_ - c0);
-        jtj_.middleCols(c0, w).noalias() += jt * jt.middleRows(c0, w).transpose();
-      });
+      ParallelFor(
+          pool, col_blocks + 1,
+          [&](int b) {
+            if (b == col_blocks) {
+              jte_.noalias() += jt * r;
+              return;
+            }
+            const int c0 = b * kColBlock;
+            const int w = std::min(kColBlock, n_params_ - c0);
+            jtj_.middleCols(c0, w).noalias() +=
+                jt * jt.middleRows(c0, w).transpose();
+          },
+          max_threads);
     }
     return error;
   }
@@ -199,8 +208,10 @@ class Run {
         test_(std::move(test)),
         state_(std::move(state)),
         mlp_(source.num_inputs(), options.hidden_units, source.num_outputs()),
-        train_gradient_(mlp_, train_, options.chunk_size, pool),
-        test_gradient_(mlp_, test_, options.chunk_size, pool),
+        train_gradient_(mlp_, train_, options.chunk_size, pool,
+                        options.max_threads),
+        test_gradient_(mlp_, test_, options.chunk_size, pool,
+                       options.max_threads),
         online_workspace_(mlp_, 1) {
     const int n = mlp_.num_parameters();
     gradient_sum_.resize(n);
@@ -443,7 +454,7 @@ class Run {
   void LevenbergMarquardtCycle() {
     if constexpr (std::is_same_v<Scalar, double>) {
       mlp_.SetParameters(state_.weights);
-      const double error = lm_->Linearize(mlp_, pool_);
+      const double error = lm_->Linearize(mlp_, pool_, options_.max_threads);
       double& damping = state_.lm.damping;
       while (true) {
         if (lm_->SolveStep(damping, &step_)) {
@@ -631,6 +642,7 @@ absl::Status ValidateTrainingOptions(const TrainingOptions& o) {
   RETURN_IF_ERROR(CheckReal("target_rms_pct", o.target_rms_pct, 0, kInf));
   RETURN_IF_ERROR(CheckReal("max_seconds", o.max_seconds, 0, kInf));
   RETURN_IF_ERROR(CheckInt("chunk_size", o.chunk_size, 1, 1 << 20));
+  RETURN_IF_ERROR(CheckInt("max_threads", o.max_threads, 0, 1024));
   RETURN_IF_ERROR(CheckInt("report_every", o.report_every, 1, 1'000'000'000));
   return absl::OkStatus();
 }

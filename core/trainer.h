@@ -103,6 +103,9 @@ struct TrainingOptions {
   // Compute layout. A cycle's patterns are split into chunks of this many;
   // each chunk's gradient is summed in chunk order whatever the pool size.
   int chunk_size = 256;
+  // This job's share of the shared pool: at most this many threads work on
+  // its chunks at once (0 = the whole pool). Results do not depend on it.
+  int max_threads = 0;
   // Progress callback every report_every cycles (and after the last).
   int report_every = 1;
   // Test-set rms_pct is computed at each report.

@@ -217,6 +217,10 @@ TEST(TrainerTest, BitIdenticalAcrossThreadCounts) {
     const TrainingResult r1 = MustTrain(source, configs[i], &one);
     const TrainingResult r2 = MustTrain(source, configs[i], &two);
     const TrainingResult r8 = MustTrain(source, configs[i], &eight);
+    TrainingOptions share = configs[i];
+    share.max_threads = 3;
+    const TrainingResult r8_share = MustTrain(source, share, &eight);
+    EXPECT_EQ(r0.network.weights, r8_share.network.weights) << i;
     EXPECT_EQ(r0.network.weights, r1.network.weights) << i;
     EXPECT_EQ(r0.network.weights, r2.network.weights) << i;
     EXPECT_EQ(r0.network.weights, r8.network.weights) << i;

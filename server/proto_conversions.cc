@@ -270,6 +270,7 @@ absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
   ROBOEMU_OVERRIDE_(target_rms_pct);
   ROBOEMU_OVERRIDE_(max_seconds);
   ROBOEMU_OVERRIDE_(chunk_size);
+  ROBOEMU_OVERRIDE_(max_threads);
   ROBOEMU_OVERRIDE_(report_every);
   ROBOEMU_OVERRIDE_(evaluate_test_at_reports);
 #undef ROBOEMU_OVERRIDE_

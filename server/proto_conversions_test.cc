@@ -44,6 +44,12 @@ TEST(ResolveStartJobRequestTest, PresetWithOverrides) {
   EXPECT_EQ(job->options.algorithm, Algorithm::kBatch);
   EXPECT_EQ(job->options.hidden_units, 10);
   EXPECT_EQ(job->options.max_cycles, 50);
+  EXPECT_EQ(job->options.max_threads, 0);
+  v1::StartJobRequest shared = ValidRequest();
+  shared.mutable_options()->set_max_threads(1);
+  auto share = ResolveStartJobRequest(shared);
+  ASSERT_THAT(share, IsOk());
+  EXPECT_EQ(share->options.max_threads, 1);
 }
 
 TEST(ResolveStartJobRequestTest, UnsetOverridesKeepThePresetValues) {
@@ -115,6 +121,11 @@ TEST(ResolveStartJobRequestTest, RejectsEachInvalidFieldByItsPath) {
     v1::StartJobRequest r = ValidRequest();
     r.mutable_options()->set_max_seconds(kInf);
     ExpectRejects(r, "options.max_seconds");
+  }
+  {
+    v1::StartJobRequest r = ValidRequest();
+    r.mutable_options()->set_max_threads(-1);
+    ExpectRejects(r, "options.max_threads");
   }
   {
     v1::StartJobRequest r = ValidRequest();
