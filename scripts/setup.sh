@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that roboemu's build, tests and benchmarks
-# need. Idempotent; run as root (or through sudo). Used by the README,
+# need. Idempotent; runs apt-get as root, through sudo when not root. Used by the README,
 # .ci/run and deploy/Dockerfile.
 #   scripts/setup.sh           build, tests and benchmark peers
 #   scripts/setup.sh --build   build and tests only (deploy/Dockerfile)
