@@ -1,9 +1,9 @@
 #include "core/presets.h"
 
-#include <chrono>
-#include <iostream>
 #include <memory>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "core/emulator_spec.h"
 #include "core/metrics.h"
@@ -88,39 +88,48 @@ TEST(PresetsTest, SeedSeriesIsCumulative) {
 // two) ends well below (under 3/4 of) the constant predictor on its own
 // test set. The seed's two-vehicle presets (P = 400 for 6 inputs) overfit:
 // after 3000 cycles they sit near 0.7 of the baseline on fresh patterns.
-TEST(PresetsTest, EveryPresetTrainsWellBelowConstantPredictor) {
+// One test per preset, so each has its own time budget under the sanitizers.
+class PresetTrainsTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PresetTrainsTest, EndsWellBelowConstantPredictor) {
   ThreadPool pool(2);
-  for (const Preset& preset : AllPresets()) {
-    absl::StatusOr<EmulatorSpec> spec = StandardEmulatorSpec(preset.emulator);
-    ASSERT_TRUE(spec.ok()) << spec.status();
-    absl::StatusOr<std::unique_ptr<EmulatorPatternSource>> source =
-        EmulatorPatternSource::Create(*spec);
-    ASSERT_TRUE(source.ok()) << source.status();
-    TrainingOptions o = preset.options;
-    o.test_patterns = 500;
-    o.report_every = 1000000;
-    const bool online = o.algorithm == Algorithm::kOnlineFresh ||
-                        o.algorithm == Algorithm::kOnlineCycled;
-    o.max_cycles = online ? 100 : 3000;
-    if (o.algorithm == Algorithm::kAdam) o.max_cycles = 300;
-    Rng rng(o.seed);
-    PatternSet train, test;
-    (*source)->Draw(o.training_patterns, rng, &train);
-    (*source)->Draw(o.test_patterns, rng, &test);
-    const double baseline = ConstantPredictorRmsPct(train.targets, test.targets);
-    const auto start = std::chrono::steady_clock::now();
-    absl::StatusOr<TrainingResult> r =
-        Train(**source, o, &pool, nullptr, nullptr);
-    ASSERT_TRUE(r.ok()) << preset.name << ": " << r.status();
-    const double seconds = std::chrono::duration<double>(
-                               std::chrono::steady_clock::now() - start)
-                               .count();
-    std::cout << preset.name << ": test rms " << r->test_rms_pct
-              << " %, baseline " << baseline << " %, " << r->cycles
-              << " cycles, " << seconds << " s\n";
-    EXPECT_LT(r->test_rms_pct, 0.75 * baseline) << preset.name;
-  }
+  absl::StatusOr<Preset> preset = FindPreset(GetParam());
+  ASSERT_TRUE(preset.ok()) << preset.status();
+  absl::StatusOr<EmulatorSpec> spec = StandardEmulatorSpec(preset->emulator);
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  absl::StatusOr<std::unique_ptr<EmulatorPatternSource>> source =
+      EmulatorPatternSource::Create(*spec);
+  ASSERT_TRUE(source.ok()) << source.status();
+  TrainingOptions o = preset->options;
+  o.test_patterns = 500;
+  o.report_every = 1000000;
+  const bool online = o.algorithm == Algorithm::kOnlineFresh ||
+                      o.algorithm == Algorithm::kOnlineCycled;
+  o.max_cycles = online ? 100 : 3000;
+  if (o.algorithm == Algorithm::kAdam) o.max_cycles = 300;
+  Rng rng(o.seed);
+  PatternSet train, test;
+  (*source)->Draw(o.training_patterns, rng, &train);
+  (*source)->Draw(o.test_patterns, rng, &test);
+  const double baseline = ConstantPredictorRmsPct(train.targets, test.targets);
+  absl::StatusOr<TrainingResult> r =
+      Train(**source, o, &pool, nullptr, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_LT(r->test_rms_pct, 0.75 * baseline)
+      << "baseline " << baseline << " %, " << r->cycles << " cycles";
 }
+
+std::vector<std::string> PresetNames() {
+  std::vector<std::string> names;
+  for (const Preset& preset : AllPresets()) names.push_back(preset.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllPresets, PresetTrainsTest, ::testing::ValuesIn(PresetNames()),
+    [](const ::testing::TestParamInfo<std::string>& info) {
+      return info.param;
+    });
 
 }  // namespace
 }  // namespace roboemu
