@@ -671,22 +671,6 @@ int RunPlot(const RemoteCli& cli) {
   return status.ok() ? 0 : Usage(status);
 }
 
-// Keeps the part of `polygon` with a.q < b (one Sutherland-Hodgman edge).
-std::vector<Vec2> ClipToHalfPlane(const std::vector<Vec2>& polygon,
-                                  const Wall& w) {
-  std::vector<Vec2> out;
-  for (size_t i = 0; i < polygon.size(); ++i) {
-    const Vec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
-    const double da = Dot(w.normal, a) - w.offset;
-    const double db = Dot(w.normal, b) - w.offset;
-    if (da <= 0) out.push_back(a);
-    if ((da < 0) != (db < 0) && da != db) {
-      out.push_back(a + (da / (da - db)) * (b - a));
-    }
-  }
-  return out;
-}
-
 VehicleGeometry VehicleFromModel(const v1::VehicleGeometry& p) {
   VehicleGeometry g;
   if (p.has_width()) g.width = p.width();
@@ -1012,31 +996,12 @@ int RunRemoteRender(const RemoteCli& cli, const std::string& pose_text,
   lo_y -= margin;
   hi_y += margin + 0.9;  // legend
   SvgWriter svg(lo_x, lo_y, hi_x, hi_y, 900);
-  svg.BeginGroup("walls");
-  SvgStyle wall_style;
-  wall_style.fill = "#9e9e9e";
-  wall_style.stroke = "#555555";
-  wall_style.css_class = "wall";
-  for (size_t i = 0; i < env->walls.size(); ++i) {
-    const std::vector<Vec2> poly = ClipToHalfPlane(
-        {{lo_x, lo_y}, {hi_x, lo_y}, {hi_x, hi_y}, {lo_x, hi_y}},
-        env->walls[i]);
-    if (poly.size() >= 3)
-      svg.Polygon(poly, wall_style, absl::StrCat("wall ", i));
-  }
-  svg.EndGroup();
+  DrawWalls(&svg, *env, lo_x, lo_y, hi_x, hi_y);
   svg.BeginGroup("vehicles");
   for (size_t i = 0; i <= obstacles.size(); ++i) {
     const bool main = i == obstacles.size();
     const Pose& p = main ? *pose : obstacles[i];
-    Vec2 c[4];
-    VehicleCorners(g, p, c);
-    SvgStyle body;
-    body.fill = main ? "#7fb3e6" : "#f2c26b";
-    body.stroke = "#222222";
-    body.stroke_width = 0.03;
-    body.css_class = "vehicle";
-    svg.Polygon({c[0], c[1], c[2], c[3]}, body,
+    DrawVehicle(&svg, g, p, main ? "#7fb3e6" : "#f2c26b",
                 main ? absl::StrFormat("main vehicle at (%g, %g, %g)", p.x, p.y,
                                        p.theta)
                      : absl::StrFormat("obstacle %d at (%g, %g, %g)", i + 1,

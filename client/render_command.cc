@@ -59,6 +59,8 @@ std::string BeamColour(double reading, double range) {
   return Rgb(0.85 - 0.35 * t, 0.1, 0.1 + 0.6 * t);
 }
 
+}  // namespace
+
 void DrawVehicle(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
                  const std::string& fill, absl::string_view title) {
   Vec2 c[4];
@@ -81,7 +83,27 @@ void DrawVehicle(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
   svg->Circle({pose.x, pose.y}, 0.05, dot);
 }
 
-}  // namespace
+void DrawWalls(SvgWriter* svg, const Environment& env, double lo_x,
+               double lo_y, double hi_x, double hi_y) {
+  svg->BeginGroup("walls");
+  SvgStyle wall_style;
+  wall_style.fill = "#9e9e9e";
+  wall_style.stroke = "#555555";
+  wall_style.css_class = "wall";
+  for (size_t i = 0; i < env.walls.size(); ++i) {
+    const std::vector<Vec2> poly = ClipToHalfPlane(
+        {{lo_x, lo_y}, {hi_x, lo_y}, {hi_x, hi_y}, {lo_x, hi_y}},
+        env.walls[i]);
+    if (poly.size() >= 3) {
+      svg->Polygon(poly, wall_style,
+                   absl::StrFormat("wall %d: (%g, %g).q < %g", i,
+                                   env.walls[i].normal.x,
+                                   env.walls[i].normal.y, env.walls[i].offset));
+    }
+  }
+  svg->EndGroup();
+}
+
 
 absl::StatusOr<Pose> ParsePose(absl::string_view text,
                                absl::string_view flag) {
@@ -139,23 +161,7 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   hi_y += margin + 1.2;  // room for the legend
   SvgWriter svg(lo_x, lo_y, hi_x, hi_y, options.width_px);
 
-  svg.BeginGroup("walls");
-  SvgStyle wall_style;
-  wall_style.fill = "#9e9e9e";
-  wall_style.stroke = "#555555";
-  wall_style.css_class = "wall";
-  for (size_t i = 0; i < env.walls.size(); ++i) {
-    const std::vector<Vec2> poly = ClipToHalfPlane(
-        {{lo_x, lo_y}, {hi_x, lo_y}, {hi_x, hi_y}, {lo_x, hi_y}},
-        env.walls[i]);
-    if (poly.size() >= 3) {
-      svg.Polygon(poly, wall_style,
-                  absl::StrFormat("wall %d: (%g, %g).q < %g", i,
-                                  env.walls[i].normal.x, env.walls[i].normal.y,
-                                  env.walls[i].offset));
-    }
-  }
-  svg.EndGroup();
+  DrawWalls(&svg, env, lo_x, lo_y, hi_x, hi_y);
 
   svg.BeginGroup("vehicles");
   for (size_t i = 0; i < options.obstacles.size(); ++i) {

@@ -9,7 +9,10 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "client/model_flags.h"
+#include "client/svg.h"
+#include "core/environment.h"
 #include "core/geometry.h"
+#include "core/vehicle.h"
 
 namespace roboemu::client {
 
@@ -34,6 +37,16 @@ absl::StatusOr<Pose> ParsePose(absl::string_view text, absl::string_view flag);
 // Returns the SVG document: walls, vehicles, one <line class="beam"> per
 // sensor with a <title> "sensor i (face k): reading", and a legend.
 absl::StatusOr<std::string> RenderScene(const RenderOptions& options);
+
+// Draws the walls of `env` clipped to the box [lo_x, hi_x] x [lo_y, hi_y]
+// as one "walls" group, each wall titled with its half-plane.
+void DrawWalls(SvgWriter* svg, const Environment& env, double lo_x,
+               double lo_y, double hi_x, double hi_y);
+
+// Draws a vehicle body filled with `fill` and titled `title`, with its front
+// axle and the axle centre.
+void DrawVehicle(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
+                 const std::string& fill, absl::string_view title);
 
 // Renders and writes options.output.
 absl::Status RunRender(const RenderOptions& options);
