@@ -66,3 +66,11 @@ if(TARGET roboemu-server AND TARGET roboemu_proto)
     ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
   add_dependencies(roboemu_query_benchmark roboemu-server)
 endif()
+
+# One client process of the load run (bench/run_load_bench.sh starts the
+# server, the training jobs and several of these at once). Not a test.
+if(TARGET roboemu-server AND TARGET roboemu_proto)
+  add_executable(roboemu_load_bench load_bench.cc)
+  target_link_libraries(roboemu_load_bench PRIVATE
+    roboemu_core roboemu_proto gRPC::grpc++ absl::strings)
+endif()

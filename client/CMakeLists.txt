@@ -11,7 +11,14 @@ add_library(roboemu_client_lib
   health_command.cc
   plot_command.cc
   remote_commands.cc
-  terminal_chart.cc)
+  terminal_chart.cc
+  # reproduce and sweep: batches of jobs and their reports.
+  job_runner.cc
+  local_evaluation.cc
+  report_charts.cc
+  reproduce_command.cc
+  reproduce_report.cc
+  sweep_command.cc)
 target_link_libraries(roboemu_client_lib PUBLIC roboemu_core roboemu_proto
   gRPC::grpc++)
 

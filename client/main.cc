@@ -12,7 +12,9 @@
 #include "client/model_flags.h"
 #include "client/remote_commands.h"
 #include "client/render_command.h"
+#include "client/reproduce_command.h"
 #include "client/simulate_command.h"
+#include "client/sweep_command.h"
 
 namespace {
 
@@ -76,6 +78,10 @@ int main(int argc, char** argv) {
   client::AddRemoteRenderFlags(render_cmd, &remote);
   client::HealthOptions health;
   client::AddHealthCommand(&app, &health);
+  client::ReproduceOptions reproduce;
+  client::AddReproduceCommand(&app, &reproduce);
+  client::SweepOptions sweep;
+  client::AddSweepCommand(&app, &sweep);
 
   try {
     app.parse(argc, argv);
@@ -85,6 +91,8 @@ int main(int argc, char** argv) {
   }
 
   if (health.command->parsed()) return client::RunHealth(health);
+  if (reproduce.command->parsed()) return client::RunReproduce(reproduce);
+  if (sweep.command->parsed()) return client::RunSweep(sweep);
   if (std::optional<int> rc = client::RunRemoteCommand(remote)) return *rc;
   if (render_cmd->parsed() && !remote.render_model.empty()) {
     if (render_env->count() > 0) {

@@ -443,6 +443,39 @@ int RunJob(const RemoteCli& cli, bool stop) {
   return 0;
 }
 
+int RunResume(const RemoteCli& cli) {
+  auto stubs = Open(cli.flags);
+  if (!stubs.ok()) return Server(stubs.status());
+  v1::ResumeJobRequest request;
+  request.set_job_id(cli.id);
+  v1::Job job;
+  absl::Status status = Call(cli.flags, stubs->trainer.get(),
+                             &v1::Trainer::Stub::ResumeJob, request, &job);
+  if (!status.ok()) return Server(status);
+  if (cli.flags.json) {
+    std::cout << ToJson(job) << "\n";
+  } else {
+    std::cout << "resumed " << JobSummary(job) << "\n";
+  }
+  return 0;
+}
+
+int RunStatus(const RemoteCli& cli) {
+  auto stubs = Open(cli.flags);
+  if (!stubs.ok()) return Server(stubs.status());
+  v1::ServerStatusResponse response;
+  absl::Status status =
+      Call(cli.flags, stubs->trainer.get(), &v1::Trainer::Stub::ServerStatus,
+           v1::ServerStatusRequest(), &response);
+  if (!status.ok()) return Server(status);
+  if (cli.flags.json) {
+    std::cout << ToJson(response) << "\n";
+  } else {
+    std::cout << FormatServerStatus(response);
+  }
+  return 0;
+}
+
 int RunWatch(const RemoteCli& cli) {
   auto stubs = Open(cli.flags);
   if (!stubs.ok()) return Server(stubs.status());
@@ -703,6 +736,55 @@ absl::StatusOr<Environment> EnvironmentFromModel(const v1::Model& model) {
 
 }  // namespace
 
+namespace {
+
+// "1h02m03s", "4m05s", "7.2s".
+std::string Duration(double seconds) {
+  if (seconds < 60) return absl::StrFormat("%.1fs", seconds);
+  const int64_t total = static_cast<int64_t>(seconds);
+  if (total < 3600) {
+    return absl::StrFormat("%dm%02ds", total / 60, total % 60);
+  }
+  return absl::StrFormat("%dh%02dm%02ds", total / 3600, total / 60 % 60,
+                         total % 60);
+}
+
+// "512 B", "1.5 KiB", "12.0 MiB".
+std::string Bytes(int64_t bytes) {
+  if (bytes < 1024) return absl::StrFormat("%d B", bytes);
+  double value = static_cast<double>(bytes);
+  const char* unit = "B";
+  for (const char* next : {"KiB", "MiB", "GiB", "TiB"}) {
+    if (value < 1024) break;
+    value /= 1024;
+    unit = next;
+  }
+  return absl::StrFormat("%.1f %s", value, unit);
+}
+
+}  // namespace
+
+std::string FormatServerStatus(const v1::ServerStatusResponse& s) {
+  const absl::Time start = absl::FromUnixSeconds(s.start_time().seconds());
+  std::string out;
+  absl::StrAppendFormat(&out, "%-8s %s\n", "version", s.version());
+  absl::StrAppendFormat(
+      &out, "%-8s %s (since %s)\n", "uptime", Duration(s.uptime_seconds()),
+      absl::FormatTime("%Y-%m-%dT%H:%M:%SZ", start, absl::UTCTimeZone()));
+  absl::StrAppendFormat(&out, "%-8s %d threads, %.1f%% busy over the last %s\n",
+                        "pool", s.pool_threads(), 100.0 * s.pool_utilization(),
+                        Duration(s.utilization_window_seconds()));
+  absl::StrAppendFormat(&out, "%-8s %d running (max %d), %d queued (max %d)\n",
+                        "jobs", s.running_jobs(), s.max_running_jobs(),
+                        s.queued_jobs(), s.max_queued_jobs());
+  absl::StrAppendFormat(&out, "%-8s %.4g cycles/s\n", "speed",
+                        s.cycles_per_second());
+  absl::StrAppendFormat(&out, "%-8s %d jobs (max %d), %d models, %s\n",
+                        "store", s.stored_jobs(), s.max_stored_jobs(),
+                        s.stored_models(), Bytes(s.store_bytes()));
+  return out;
+}
+
 std::vector<std::string> QueryOutputHeader(const v1::Model& model,
                                            bool jacobian) {
   std::vector<std::string> header(model.output_names().begin(),
@@ -856,6 +938,9 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
        {IdCommand{&cli->job, "job", "show a job (server)"},
         IdCommand{&cli->watch, "watch", "follow a job's progress (server)"},
         IdCommand{&cli->stop, "stop", "stop a job (server)"},
+        IdCommand{&cli->resume, "resume",
+                  "continue an INTERRUPTED job from its last checkpoint "
+                  "(server)"},
         IdCommand{&cli->model, "model", "show a model (server)"},
         IdCommand{&cli->query, "query", "evaluate a model (server)"},
         IdCommand{&cli->export_cmd, "export",
@@ -879,6 +964,10 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
                        "add d output / d input columns");
   cli->export_cmd->add_option("--output,-o", cli->output, "file, - for stdout")
       ->capture_default_str();
+
+  cli->status = app->add_subcommand(
+      "status", "the server's version, uptime, load and store (server)");
+  AddRemoteFlags(cli->status, &cli->flags);
 
   cli->models = app->add_subcommand("models", "list models (server)");
   cli->models->add_option("--limit", cli->list_limit, "at most this many")
@@ -915,6 +1004,8 @@ std::optional<int> RunRemoteCommand(RemoteCli& cli) {
   if (cli.job != nullptr && cli.job->parsed()) return RunJob(cli, false);
   if (cli.stop != nullptr && cli.stop->parsed()) return RunJob(cli, true);
   if (cli.watch != nullptr && cli.watch->parsed()) return RunWatch(cli);
+  if (cli.resume != nullptr && cli.resume->parsed()) return RunResume(cli);
+  if (cli.status != nullptr && cli.status->parsed()) return RunStatus(cli);
   if (cli.models != nullptr && cli.models->parsed()) return RunModels(cli);
   if (cli.model != nullptr && cli.model->parsed()) return RunModel(cli);
   if (cli.query != nullptr && cli.query->parsed()) return RunQuery(cli);

@@ -1,5 +1,6 @@
 // The server-backed subcommands of `roboemu` (train, jobs, job, watch, stop,
-// models, model, query, export, import, plot, and `render --model`). Each
+// resume, status, models, model, query, export, import, plot, and
+// `render --model`). Each
 // takes --server, --json and --timeout; each Run returns the process exit
 // status: 0 success, 2 usage error, 1 server or connection error (the
 // gRPC status code and message are printed to stderr).
@@ -34,7 +35,7 @@ struct RemoteCli {
   std::string jobs_state;
   int list_limit = 50;
 
-  // job, watch, stop, model, query, export: the id argument.
+  // job, watch, stop, resume, model, query, export: the id argument.
   std::string id;
   // plot: job ids.
   std::vector<std::string> plot_ids;
@@ -60,6 +61,8 @@ struct RemoteCli {
   CLI::App* job = nullptr;
   CLI::App* watch = nullptr;
   CLI::App* stop = nullptr;
+  CLI::App* resume = nullptr;
+  CLI::App* status = nullptr;
   CLI::App* models = nullptr;
   CLI::App* model = nullptr;
   CLI::App* query = nullptr;
@@ -85,6 +88,10 @@ std::optional<int> RunRemoteCommand(RemoteCli& cli);
 int RunRemoteRender(const RemoteCli& cli, const std::string& pose_text,
                     const std::vector<std::string>& obstacle_texts,
                     const std::string& output);
+
+// `roboemu status`'s human-readable text: one "label  value" line each for
+// version, uptime, pool, jobs, speed and store. Exposed for tests.
+std::string FormatServerStatus(const v1::ServerStatusResponse& status);
 
 // The query CSV: header = model.input_names(); output header =
 // model.output_names() (+ d<out>/d<in> columns with jacobians). Exposed for

@@ -1,5 +1,8 @@
 #include "core/batch_gradient.h"
 
+#include <algorithm>
+#include <utility>
+
 #include "core/mlp.h"
 #include "core/thread_pool.h"
 #include "gtest/gtest.h"
@@ -66,6 +69,59 @@ TEST(BatchGradientTest, BitIdenticalWithAnyPool) {
     batch.Outputs(mlp, &out);
     EXPECT_EQ(out, out0);
     EXPECT_EQ(batch.Error(mlp), reference.Error(mlp));
+  }
+}
+
+// The documented summation tree, worked independently: each chunk's float
+// gradient from Mlp::Gradient, summed in double in chunk order within groups
+// of kChunksPerGroup consecutive chunks, then the group sums in order.
+void TreeSum(const Mlp<float>& mlp, const BatchGradient<float>& batch,
+             int begin, int end, double* e, VectorXd* gradient) {
+  const int chunk = batch.chunk_size();
+  const int group = BatchGradient<float>::kChunksPerGroup * chunk;
+  Mlp<float>::Workspace ws(mlp, chunk);
+  VectorX<float> chunk_gradient(mlp.num_parameters());
+  *e = 0.0;
+  gradient->setZero(mlp.num_parameters());
+  for (int g = begin; g < end; g += group) {
+    double group_e = 0.0;
+    VectorXd group_gradient = VectorXd::Zero(mlp.num_parameters());
+    for (int first = g; first < std::min(g + group, end); first += chunk) {
+      const int n = std::min(chunk, end - first);
+      const double chunk_e = mlp.Gradient(
+          batch.inputs().middleCols(first, n),
+          batch.targets().middleCols(first, n), &ws, chunk_gradient.data());
+      if (first == g) {
+        group_e = chunk_e;
+        group_gradient = chunk_gradient.cast<double>();
+      } else {
+        group_e += chunk_e;
+        group_gradient += chunk_gradient.cast<double>();
+      }
+    }
+    *e += group_e;
+    *gradient += group_gradient;
+  }
+}
+
+TEST(BatchGradientTest, SumsChunksAlongTheFixedTree) {
+  Rng rng(3);
+  const PatternSet set = MakePatterns(1000, rng);
+  Mlp<float> mlp(3, 40, 5);
+  mlp.SetParameters(InitialMlpWeights(3, 40, 5, 1.0, 0.3, rng));
+  // 37-pattern chunks: 28 chunks, so the last group is partial and so is
+  // the last chunk.
+  BatchGradient<float> serial(mlp, set, 37, nullptr);
+  ThreadPool pool(3);
+  BatchGradient<float> parallel(mlp, set, 37, &pool);
+  VectorXd g(mlp.num_parameters()), g_ref;
+  double e_ref = 0.0;
+  for (const auto& [begin, end] : {std::pair{0, 1000}, std::pair{100, 950}}) {
+    TreeSum(mlp, serial, begin, end, &e_ref, &g_ref);
+    for (BatchGradient<float>* batch : {&serial, &parallel}) {
+      EXPECT_EQ(batch->Compute(mlp, begin, end, &g), e_ref) << begin;
+      EXPECT_EQ(g, g_ref) << begin;
+    }
   }
 }
 

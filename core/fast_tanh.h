@@ -75,11 +75,14 @@ struct FastTanhOp {
 
 // Eigen unary functor computing tanh of floats: Eigen 3.4's rational
 // approximation (generic_fast_tanh_float: clamp to +-7.9988, odd degree-13
-// over even degree-6 polynomial, x itself below 4e-4), with the division
-// p / q done, on AVX-512, as q's 14-bit reciprocal estimate refined by one
-// Newton step (relative error ~2^-28, below float rounding): a packet
-// division has a throughput of one per ~10 cycles, more than the rest of
-// tanh together, and the hidden layer applies tanh to every unit.
+// over even degree-6 polynomial), with the division p / q done, on AVX-512,
+// as q's 14-bit reciprocal estimate refined by one Newton step (relative
+// error ~2^-28, below float rounding): a packet division has a throughput
+// of one per ~10 cycles, more than the rest of tanh together, and the hidden
+// layer applies tanh to every unit. The odd factor x is applied last,
+// x * (p(x^2) / q(x^2)), so tiny arguments need no special case (Eigen
+// returns x itself below 4e-4): the ratio is then within 2 ulps of 1 and no
+// intermediate underflows.
 struct FastTanhFloatOp {
   float operator()(const float& x) const {
     return Eigen::internal::pfirst(packetOp(Eigen::internal::pset1<
@@ -91,7 +94,6 @@ struct FastTanhFloatOp {
     namespace ei = Eigen::internal;
     const Packet x = ei::pmax(ei::pmin(a_x, ei::pset1<Packet>(7.99881172180175781f)),
                               ei::pset1<Packet>(-7.99881172180175781f));
-    const Packet tiny_mask = ei::pcmp_lt(ei::pabs(a_x), ei::pset1<Packet>(0.0004f));
     const Packet x2 = ei::pmul(x, x);
     Packet p = ei::pmadd(x2, ei::pset1<Packet>(-2.76076847742355e-16f),
                          ei::pset1<Packet>(2.00018790482477e-13f));
@@ -100,12 +102,11 @@ struct FastTanhFloatOp {
     p = ei::pmadd(x2, p, ei::pset1<Packet>(1.48572235717979e-05f));
     p = ei::pmadd(x2, p, ei::pset1<Packet>(6.37261928875436e-04f));
     p = ei::pmadd(x2, p, ei::pset1<Packet>(4.89352455891786e-03f));
-    p = ei::pmul(x, p);
     Packet q = ei::pmadd(x2, ei::pset1<Packet>(1.19825839466702e-06f),
                          ei::pset1<Packet>(1.18534705686654e-04f));
     q = ei::pmadd(x2, q, ei::pset1<Packet>(2.26843463243900e-03f));
     q = ei::pmadd(x2, q, ei::pset1<Packet>(4.89352518554385e-03f));
-    return ei::pselect(tiny_mask, x, Divide(p, q));
+    return ei::pmul(x, Divide(p, q));
   }
 
  private:
@@ -154,7 +155,6 @@ struct functor_traits<roboemu::FastTanhFloatOp> {
   enum {
     Cost = 20 * NumTraits<float>::MulCost,
     PacketAccess = (packet_traits<float>::HasDiv != 0) &
-                   (packet_traits<float>::HasAbs != 0) &
                    (packet_traits<float>::HasMin != 0) &
                    (packet_traits<float>::HasMax != 0)
   };

@@ -92,7 +92,8 @@ TEST(FastTanhTest, FloatWithinFewUlpsOverWideRange) {
   for (double x = -12.0; x <= 12.0; x += 0.000937) {
     xs.push_back(static_cast<float>(x));
   }
-  for (float x = 1e-30f; x < 1e-2f; x *= 3.7f) {
+  // Down to the smallest normal floats, where no intermediate may underflow.
+  for (float x = 1.2e-38f; x < 1e-2f; x *= 3.7f) {
     xs.push_back(x);
     xs.push_back(-x);
   }

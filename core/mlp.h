@@ -297,6 +297,21 @@ class Mlp {
   using ConstStridedMap = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
   static constexpr int kPacket = mlp_internal::kPacketSize<Scalar>;
 
+  // Gradient()'s parameters copied into the padded panels its kernels read
+  // (see mlp_internal; padding zero). PackWeights() fills one; the kernels
+  // only read it, so one PackedWeights serves any number of concurrent
+  // GradientPacked() passes: a batch packs once per cycle, not per chunk.
+  struct PackedWeights {
+    PackedWeights() = default;
+    explicit PackedWeights(const Mlp& mlp)
+        : w1_pad(Vector::Zero(mlp.padded_hidden() * (mlp.num_inputs() + 1))),
+          w2_pad(Vector::Zero(mlp.padded_outputs() * (mlp.hidden_units() + 1))),
+          w2t_pad(Vector::Zero(mlp.padded_hidden() * mlp.num_outputs())) {}
+    Vector w1_pad;   // hidden_rows x (inputs + 1): [W1 b1]
+    Vector w2_pad;   // output_rows x (hidden + 1): [W2 b2]
+    Vector w2t_pad;  // hidden_rows x outputs: W2^T
+  };
+
   // Scratch space for passes over at most max_patterns patterns. One per
   // chunk (or per thread); never shared by concurrent passes.
   struct Workspace {
@@ -305,19 +320,16 @@ class Mlp {
         : hidden(mlp.hidden_units() + 1, max_patterns),
           output(mlp.num_outputs(), max_patterns),
           gradient(mlp.num_parameters()),
-          hidden_rows(mlp_internal::RoundUp(mlp.hidden_units(), kPacket)),
-          hidden_ld(mlp_internal::RoundUp(mlp.hidden_units() + 1, kPacket)),
-          output_rows(mlp_internal::RoundUp(mlp.num_outputs(), kPacket)),
+          hidden_rows(mlp.padded_hidden()),
+          hidden_ld(mlp.padded_hidden_ld()),
+          output_rows(mlp.padded_outputs()),
           h_pad(Vector::Zero(Eigen::Index{hidden_ld} * max_patterns)),
           err_pad(Vector::Zero(Eigen::Index{output_rows} * max_patterns)),
           delta_pad(Vector::Zero(Eigen::Index{hidden_rows} * max_patterns)),
           x_aug(Vector::Ones(Eigen::Index{mlp.num_inputs() + 1} *
                              max_patterns)),
-          w1_pad(Vector::Zero(hidden_rows * (mlp.num_inputs() + 1))),
-          w2_pad(Vector::Zero(output_rows * (mlp.hidden_units() + 1))),
-          w2t_pad(Vector::Zero(hidden_rows * mlp.num_outputs())),
-          g1_pad(Vector::Zero(hidden_rows * (mlp.num_inputs() + 1))),
-          g2t_pad(Vector::Zero(hidden_ld * mlp.num_outputs())) {}
+          weights(mlp),
+          packed_gradient(Vector::Zero(mlp.packed_gradient_size())) {}
     int max_patterns() const { return static_cast<int>(hidden.cols()); }
 
     // Forward() and Error():
@@ -334,11 +346,8 @@ class Mlp {
     Vector err_pad;       // output_rows x n: Y - D
     Vector delta_pad;     // hidden_rows x n: back-propagated Delta
     Vector x_aug;         // (inputs + 1) x n: non-augmented inputs, then 1
-    Vector w1_pad;        // hidden_rows x (inputs + 1): [W1 b1]
-    Vector w2_pad;        // output_rows x (hidden + 1): [W2 b2]
-    Vector w2t_pad;       // hidden_rows x outputs: W2^T
-    Vector g1_pad;        // hidden_rows x (inputs + 1): [dW1 db1]
-    Vector g2t_pad;       // hidden_ld x outputs: [dW2 db2]^T
+    PackedWeights weights;   // Gradient()'s own packing of the parameters
+    Vector packed_gradient;  // Gradient()'s packed_gradient_size() result
   };
 
   // A network with all parameters zero. Sizes must be >= 1.
@@ -355,6 +364,26 @@ class Mlp {
   int hidden_units() const { return hidden_units_; }
   int num_outputs() const { return num_outputs_; }
   int num_parameters() const { return static_cast<int>(params_.size()); }
+
+  // Unit counts rounded up to whole SIMD packets, as Gradient()'s kernels
+  // store them: hidden units, hidden units plus H's ones row, outputs.
+  int padded_hidden() const {
+    return mlp_internal::RoundUp(hidden_units_, kPacket);
+  }
+  int padded_hidden_ld() const {
+    return mlp_internal::RoundUp(hidden_units_ + 1, kPacket);
+  }
+  int padded_outputs() const {
+    return mlp_internal::RoundUp(num_outputs_, kPacket);
+  }
+  // Length of a packed gradient (GradientPacked()): [dW1 db1] as
+  // padded_hidden() x (inputs + 1), then [dW2 db2]^T as padded_hidden_ld() x
+  // outputs, both column-major with zero padding rows. Packed gradients of
+  // several passes add up like the gradients; UnpackGradient() converts.
+  int packed_gradient_size() const {
+    return padded_hidden() * (num_inputs_ + 1) +
+           padded_hidden_ld() * num_outputs_;
+  }
 
   // Offsets of the blocks in the parameter vector.
   int b1_offset() const { return hidden_units_ * num_inputs_; }
@@ -425,29 +454,57 @@ class Mlp {
   double Gradient(const Eigen::Ref<const Matrix>& inputs,
                   const Eigen::Ref<const Matrix>& targets, Workspace* ws,
                   Scalar* gradient) const {
+    PackWeights(&ws->weights);
+    const double e = GradientPacked(inputs, targets, ws->weights, ws,
+                                    ws->packed_gradient.data());
+    UnpackGradient(ws->packed_gradient.data(), gradient);
+    return e;
+  }
+
+  // Copies the parameters into *packed (built for this network's shape).
+  void PackWeights(PackedWeights* packed) const {
+    const int ni = num_inputs_;
+    const int h = hidden_units_;
+    const int o = num_outputs_;
+    StridedMap(packed->w1_pad.data(), h, ni + 1,
+               Eigen::OuterStride<>(padded_hidden())) =
+        ConstMatrixMap(params_.data(), h, ni + 1);
+    StridedMap(packed->w2_pad.data(), o, h + 1,
+               Eigen::OuterStride<>(padded_outputs())) =
+        ConstMatrixMap(params_.data() + w2_offset(), o, h + 1);
+    StridedMap(packed->w2t_pad.data(), h, o,
+               Eigen::OuterStride<>(padded_hidden())) = w2().transpose();
+  }
+
+  // Gradient() on weights packed beforehand by PackWeights() (of these
+  // parameters): returns E and writes the packed gradient
+  // (packed_gradient_size() values) to `packed_gradient`. The arithmetic is
+  // Gradient()'s, so unpacked it is bit-identical to Gradient()'s result.
+  double GradientPacked(const Eigen::Ref<const Matrix>& inputs,
+                        const Eigen::Ref<const Matrix>& targets,
+                        const PackedWeights& weights, Workspace* ws,
+                        Scalar* packed_gradient) const {
     namespace ei = Eigen::internal;
     namespace mi = mlp_internal;
     using P = mi::Packet<Scalar>;
     constexpr int L = kPacket;
     const Scalar* x = nullptr;
     int ldx = 0;
-    const double e = PaddedForward(inputs, targets, ws, &x, &ldx);
+    const double e = PaddedForward(inputs, targets, weights, ws, &x, &ldx);
     const int n = static_cast<int>(inputs.cols());
     const int ni = num_inputs_;
-    const int h = hidden_units_;
     const int o = num_outputs_;
     const int hp = ws->hidden_rows;
     const int ldh = ws->hidden_ld;
     const int op = ws->output_rows;
     const Scalar* hs = ws->h_pad.data();
     const Scalar* err = ws->err_pad.data();
-    StridedMap(ws->w2t_pad.data(), h, o, Eigen::OuterStride<>(hp)) =
-        w2().transpose();
+    Scalar* g1 = packed_gradient;
+    Scalar* g2t = packed_gradient + hp * (ni + 1);
 
     // [dW2 db2]^T = [H; 1] Err^T: vectorised over the h + 1 rows, which
     // waste fewer lanes than the outputs.
-    mi::Reduce<Scalar>(hs, ldh, err, op, n, ldh / L, o, ws->g2t_pad.data(),
-                       ldh);
+    mi::Reduce<Scalar>(hs, ldh, err, op, n, ldh / L, o, g2t, ldh);
 
     // Delta = (W2^T Err) .* (1 - H.^2).
     Scalar* delta = ws->delta_pad.data();
@@ -457,29 +514,42 @@ class Mlp {
                                          ei::pmul(hv, hv)));
       ei::pstoreu(delta + Eigen::Index{p} * hp + v * L, d);
     };
-    mi::Panel<Scalar>(ws->w2t_pad.data(), hp, o, err, op, n, hp / L,
+    mi::Panel<Scalar>(weights.w2t_pad.data(), hp, o, err, op, n, hp / L,
                       delta_epilogue);
 
     // [dW1 db1] = Delta [X; 1]^T.
-    mi::Reduce<Scalar>(delta, hp, x, ldx, n, hp / L, ni + 1,
-                       ws->g1_pad.data(), hp);
-
-    MatrixMap(gradient, h, ni + 1) =
-        ConstStridedMap(ws->g1_pad.data(), h, ni + 1, Eigen::OuterStride<>(hp));
-    MatrixMap(gradient + w2_offset(), o, h + 1) =
-        ConstStridedMap(ws->g2t_pad.data(), h + 1, o,
-                        Eigen::OuterStride<>(ldh))
-            .transpose();
+    mi::Reduce<Scalar>(delta, hp, x, ldx, n, hp / L, ni + 1, g1, hp);
     return e;
   }
 
+  // Writes the packed gradient `packed` (packed_gradient_size() values, in
+  // Scalar or double) to `gradient` (num_parameters() values, NetworkWeights
+  // layout, same type).
+  template <typename T>
+  void UnpackGradient(const T* packed, T* gradient) const {
+    using MapT = Eigen::Map<MatrixX<T>>;
+    using ConstStridedMapT =
+        Eigen::Map<const MatrixX<T>, 0, Eigen::OuterStride<>>;
+    const int ni = num_inputs_;
+    const int h = hidden_units_;
+    const int o = num_outputs_;
+    const int hp = padded_hidden();
+    MapT(gradient, h, ni + 1) =
+        ConstStridedMapT(packed, h, ni + 1, Eigen::OuterStride<>(hp));
+    MapT(gradient + w2_offset(), o, h + 1) =
+        ConstStridedMapT(packed + hp * (ni + 1), h + 1, o,
+                         Eigen::OuterStride<>(padded_hidden_ld()))
+            .transpose();
+  }
+
  private:
-  // The forward half of Gradient(): fills ws->h_pad with [H; 1] and
+  // The forward half of GradientPacked(): fills ws->h_pad with [H; 1] and
   // ws->err_pad with Y - D (both padded, pattern-major) and returns E;
   // *x_out and *ldx_out get the augmented inputs [X; 1] and their column
   // stride.
   double PaddedForward(const Eigen::Ref<const Matrix>& inputs,
-                       const Eigen::Ref<const Matrix>& targets, Workspace* ws,
+                       const Eigen::Ref<const Matrix>& targets,
+                       const PackedWeights& weights, Workspace* ws,
                        const Scalar** x_out, int* ldx_out) const {
     namespace ei = Eigen::internal;
     namespace mi = mlp_internal;
@@ -494,11 +564,6 @@ class Mlp {
     const int hp = ws->hidden_rows;
     const int ldh = ws->hidden_ld;
     const int op = ws->output_rows;
-    // The parameters into the padded panels (their padding stays zero).
-    StridedMap(ws->w1_pad.data(), h, ni + 1, Eigen::OuterStride<>(hp)) =
-        ConstMatrixMap(params_.data(), h, ni + 1);
-    StridedMap(ws->w2_pad.data(), o, h + 1, Eigen::OuterStride<>(op)) =
-        ConstMatrixMap(params_.data() + w2_offset(), o, h + 1);
     // Augmented inputs [X; 1] (the trainer's form) are used in place.
     const Scalar* x = inputs.data();
     int ldx = static_cast<int>(inputs.outerStride());
@@ -521,7 +586,7 @@ class Mlp {
       ei::pstoreu(hs + Eigen::Index{p} * ldh + v * L,
                   mi::PacketTanh<Scalar>(acc));
     };
-    mi::Panel<Scalar>(ws->w1_pad.data(), hp, ni + 1, x, ldx, n, hp / L,
+    mi::Panel<Scalar>(weights.w1_pad.data(), hp, ni + 1, x, ldx, n, hp / L,
                       hidden_epilogue);
     for (int p = 0; p < n; ++p) hs[Eigen::Index{p} * ldh + h] = Scalar(1);
 
@@ -542,7 +607,7 @@ class Mlp {
       }
       ei::pstoreu(err + Eigen::Index{p} * op + v * L, ei::psub(acc, target));
     };
-    mi::Panel<Scalar>(ws->w2_pad.data(), op, h + 1, hs, ldh, n, op / L,
+    mi::Panel<Scalar>(weights.w2_pad.data(), op, h + 1, hs, ldh, n, op / L,
                       output_epilogue);
 
     // E = 1/2 sum Err^2, in a fixed order over four accumulators (one

@@ -95,6 +95,30 @@ TEST(MlpTest, ErrorIsHalfSumOfSquares) {
   EXPECT_DOUBLE_EQ(mlp.Error(x, d, &ws), 0.5 * (0.25 + 0.25 + 1.0 + 0.0));
 }
 
+TEST(MlpTest, PackedGradientUnpacksToGradient) {
+  // Pre-packed weights and an unpacked packed gradient are Gradient() with
+  // the packing moved out: the same arithmetic, so the same bits.
+  for (const Shape& s : {Shape{3, 40, 34}, Shape{3, 20, 3}, Shape{2, 3, 1}}) {
+    Mlp<double> mlp(s.inputs, s.hidden, s.outputs);
+    MatrixXd x, d;
+    MakeProblem(s, 19, 11, &mlp, &x, &d);
+    Mlp<double>::Workspace ws(mlp, 19);
+    const double e = mlp.Gradient(x, d, &ws);
+    Mlp<double>::PackedWeights weights(mlp);
+    mlp.PackWeights(&weights);
+    Mlp<double>::Workspace ws_packed(mlp, 19);
+    VectorXd packed(mlp.packed_gradient_size());
+    const double e_packed =
+        mlp.GradientPacked(x, d, weights, &ws_packed, packed.data());
+    VectorXd unpacked(mlp.num_parameters());
+    mlp.UnpackGradient(packed.data(), unpacked.data());
+    EXPECT_EQ(e_packed, e);
+    EXPECT_EQ(unpacked, ws.gradient);
+    // The padding slots hold zeros, so the packed vector has the same norm.
+    EXPECT_DOUBLE_EQ(packed.squaredNorm(), ws.gradient.squaredNorm());
+  }
+}
+
 TEST(MlpTest, FloatGradientCloseToDouble) {
   const Shape s{3, 40, 34};
   Mlp<double> mlp_d(s.inputs, s.hidden, s.outputs);

@@ -1,7 +1,7 @@
 // Double-precision evaluation of a trained network (SPEC §6) for queries.
 //
 // A NetworkWeights (core/trainer.h) is the saved form of a trained network:
-// one tanh hidden layer, a linear output layer, biases on both. These
+// hidden_layers tanh hidden layers, a linear output layer, biases on all. These
 // functions are pure: they use no member or global scratch space, so any
 // number of threads may evaluate one published network concurrently.
 #ifndef ROBOEMU_CORE_NETWORK_H_
@@ -13,25 +13,30 @@
 
 namespace roboemu {
 
-// Returns the number of parameters of a network with these sizes:
-// hidden*inputs + hidden + outputs*hidden + outputs.
-int NumNetworkParameters(int num_inputs, int hidden_units, int num_outputs);
+// Returns the number of parameters of a network with these sizes: with one
+// hidden layer hidden*inputs + hidden + outputs*hidden + outputs, and
+// hidden*(hidden + 1) more per extra hidden layer.
+int NumNetworkParameters(int num_inputs, int hidden_units, int num_outputs,
+                         int hidden_layers = 1);
 
-// Returns OK if the sizes are positive, weights.size() matches them and every
-// weight is finite; else InvalidArgument naming the field, e.g.
+// Returns OK if the sizes are positive, hidden_layers is in [1, 4],
+// weights.size() matches them and every weight is finite; else
+// InvalidArgument naming the field, e.g.
 // "network.weights: size must be 3034 for 3-40-34, got 12".
 absl::Status ValidateNetworkWeights(const NetworkWeights& network);
 
 // Evaluates the network on P scaled input columns (num_inputs x P) and
 // replaces *scaled_outputs with num_outputs x P scaled outputs. `network`
 // must be valid (ValidateNetworkWeights). Uses the same kernel as the
-// trainer's Mlp<double>, so outputs are identical to its forward pass.
+// trainer's Mlp<double> (DeepMlp<double> for deeper networks), so outputs
+// are identical to its forward pass.
 void EvaluateNetwork(const NetworkWeights& network,
                      const Eigen::Ref<const MatrixXd>& scaled_inputs,
                      MatrixXd* scaled_outputs);
 
 // Replaces *jacobian with d output / d input at one scaled input column:
-// num_outputs x num_inputs, W2 diag(1 - h^2) W1.
+// num_outputs x num_inputs, W2 diag(1 - h^2) W1 (one hidden layer), in
+// general W_out diag(1 - h_L^2) W_L ... diag(1 - h_1^2) W_1.
 void NetworkJacobian(const NetworkWeights& network,
                      const Eigen::Ref<const VectorXd>& scaled_input,
                      MatrixXd* jacobian);

@@ -4,7 +4,8 @@
 // the TrainerState below plus the options: resuming from it reproduces the
 // same final weights. The update functions work on flat parameter vectors
 // (NetworkWeights layout) in double and allocate nothing once the state is
-// sized (checked by trainer_no_malloc_test.cc).
+// sized (checked by batch_gradient_no_malloc_test.cc and
+// deep_mlp_no_malloc_test.cc).
 #ifndef ROBOEMU_CORE_OPTIMIZER_H_
 #define ROBOEMU_CORE_OPTIMIZER_H_
 
@@ -51,10 +52,12 @@ struct LevenbergMarquardtState {
 };
 
 // Everything a run needs to continue: the Rng (fresh patterns, noise), the
-// current and best weights and one state per algorithm.
+// current and best weights and one state per algorithm. A checkpoint
+// (core/checkpoint.h) stores all of it.
 struct TrainerState {
   Rng rng;
   int64_t cycle = 0;         // cycles completed
+  double elapsed_seconds = 0.0;  // wall-clock time of the run so far
   VectorXd weights;          // current accepted weights
   double error = 0.0;        // E (eq. 3.1) summed over the training set
   VectorXd gradient;         // mean dE/dw at `weights` (batch algorithms)

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <memory>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/synchronization/mutex.h"
 
 namespace roboemu {
@@ -14,11 +15,20 @@ namespace {
 // chunk was claimed only touch this (kept alive by shared_ptr), never `fn`.
 struct ParallelForState {
   explicit ParallelForState(int n) : num_chunks(n) {}
+  bool AllDone() const {
+    return chunks_done.load(std::memory_order_acquire) == num_chunks;
+  }
   const int num_chunks;
   std::atomic<int> next_chunk{0};
+  // Chunks finished. The caller spins on it, then blocks on `mu`, which
+  // whoever finishes the last chunk locks and releases to wake it.
+  std::atomic<int> chunks_done{0};
   absl::Mutex mu;
-  int chunks_done ABSL_GUARDED_BY(mu) = 0;
 };
+
+// How long the caller spins for its helpers' last chunks before blocking: a
+// chunk of a training cycle takes some tens of microseconds.
+constexpr std::chrono::microseconds kFinishSpin{200};
 
 void RunChunks(ParallelForState* state, int slot,
                const std::function<void(int, int)>& fn) {
@@ -29,10 +39,21 @@ void RunChunks(ParallelForState* state, int slot,
     fn(chunk, slot);
     ++done;
   }
-  if (done > 0) {
+  if (done > 0 &&
+      state->chunks_done.fetch_add(done, std::memory_order_acq_rel) + done ==
+          state->num_chunks) {
+    // Lets a caller blocked in Await re-evaluate AllDone().
     absl::MutexLock lock(&state->mu);
-    state->chunks_done += done;
   }
+}
+
+// Adds the time since `start` to the pool's busy time (BusySeconds): the
+// caller's share of the chunks is work done for the pool too.
+void AddCallerBusyTime(ThreadPool* pool,
+                       std::chrono::steady_clock::time_point start) {
+  pool->AddBusyTime(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::steady_clock::now() - start)
+                        .count());
 }
 
 // Threads one call may keep busy, the caller included.
@@ -59,8 +80,10 @@ void ParallelForWithSlots(ThreadPool* pool, int num_chunks,
                           int max_threads) {
   if (num_chunks <= 0) return;
   const int executors = Executors(pool, max_threads);
+  const auto start = std::chrono::steady_clock::now();
   if (executors == 1 || num_chunks == 1) {
     for (int chunk = 0; chunk < num_chunks; ++chunk) fn(chunk, 0);
+    if (pool != nullptr) AddCallerBusyTime(pool, start);
     return;
   }
   auto state = std::make_shared<ParallelForState>(num_chunks);
@@ -73,12 +96,11 @@ void ParallelForWithSlots(ThreadPool* pool, int num_chunks,
         [state, fn_ptr, i] { RunChunks(state.get(), i + 1, *fn_ptr); });
   }
   RunChunks(state.get(), 0, fn);
+  AddCallerBusyTime(pool, start);
+  if (SpinUntil([&state] { return state->AllDone(); }, kFinishSpin)) return;
   absl::MutexLock lock(&state->mu);
   state->mu.Await(absl::Condition(
-      +[](ParallelForState* s) ABSL_EXCLUSIVE_LOCKS_REQUIRED(s->mu) {
-        return s->chunks_done == s->num_chunks;
-      },
-      state.get()));
+      +[](ParallelForState* s) { return s->AllDone(); }, state.get()));
 }
 
 }  // namespace roboemu

@@ -1,11 +1,13 @@
 #include "core/presets.h"
 
+#include <algorithm>
 #include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "core/emulator_spec.h"
+#include "core/emulator_training.h"
 #include "core/metrics.h"
 #include "core/patterns.h"
 #include "core/thread_pool.h"
@@ -107,13 +109,21 @@ TEST_P(PresetTrainsTest, EndsWellBelowConstantPredictor) {
                       o.algorithm == Algorithm::kOnlineCycled;
   o.max_cycles = online ? 100 : 3000;
   if (o.algorithm == Algorithm::kAdam) o.max_cycles = 300;
+  o.max_seconds = 0;
+  if (o.encoding.form == EmulatorForm::kPerSensor) {
+    // Every pattern is num_sensors network columns: a smaller set and fewer
+    // cycles keep the run as short as the others'.
+    o.training_patterns = std::min(o.training_patterns, 300);
+    o.max_cycles = 100;
+  }
   Rng rng(o.seed);
   PatternSet train, test;
   (*source)->Draw(o.training_patterns, rng, &train);
   (*source)->Draw(o.test_patterns, rng, &test);
   const double baseline = ConstantPredictorRmsPct(train.targets, test.targets);
+  // The vehicle-level measure whatever the encoding (TrainEmulator).
   absl::StatusOr<TrainingResult> r =
-      Train(**source, o, &pool, nullptr, nullptr);
+      TrainEmulator(*spec, o, &pool, TrainingHooks{});
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_LT(r->test_rms_pct, 0.75 * baseline)
       << "baseline " << baseline << " %, " << r->cycles << " cycles";

@@ -1,5 +1,6 @@
 #include "core/thread_pool.h"
 
+#include <chrono>
 #include <utility>
 
 namespace roboemu {
@@ -26,10 +27,15 @@ ThreadPool::~ThreadPool() {
 void ThreadPool::Schedule(std::function<void()> task) {
   absl::MutexLock lock(&mu_);
   queue_.push_back(std::move(task));
+  queued_.store(static_cast<int>(queue_.size()), std::memory_order_relaxed);
 }
 
 void ThreadPool::WorkerLoop() {
   while (true) {
+    // Spin first: a task scheduled within microseconds of the last one
+    // starts without a futex wake-up.
+    SpinUntil([this] { return queued_.load(std::memory_order_relaxed) > 0; },
+              kIdleSpin);
     std::function<void()> task;
     {
       absl::MutexLock lock(&mu_);
@@ -42,8 +48,13 @@ void ThreadPool::WorkerLoop() {
       if (queue_.empty()) return;
       task = std::move(queue_.front());
       queue_.pop_front();
+      queued_.store(static_cast<int>(queue_.size()), std::memory_order_relaxed);
     }
+    const auto start = std::chrono::steady_clock::now();
     task();
+    AddBusyTime(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::steady_clock::now() - start)
+                    .count());
   }
 }
 

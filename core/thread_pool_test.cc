@@ -1,6 +1,7 @@
 #include "core/thread_pool.h"
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -19,6 +20,7 @@ TEST(ThreadPoolTest, ZeroMeansHardwareConcurrency) {
   EXPECT_GE(pool.num_threads(), 1);
   ThreadPool three(3);
   EXPECT_EQ(three.num_threads(), 3);
+  EXPECT_EQ(three.size(), 3);
 }
 
 TEST(ThreadPoolTest, DestructorDrainsQueue) {
@@ -48,6 +50,102 @@ TEST(ThreadPoolTest, ScheduleFromManyThreads) {
   for (auto& t : threads) t.join();
   counter.Wait();
   EXPECT_EQ(ran.load(), 400);
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                       start)
+      .count();
+}
+
+TEST(ThreadPoolBusyTest, IdleWorkersAreNotBusy) {
+  ThreadPool pool(2);
+  absl::SleepFor(absl::Milliseconds(20));
+  EXPECT_EQ(pool.BusySeconds(), 0.0);
+}
+
+TEST(ThreadPoolBusyTest, CountsAWorkersTimeInsideTasks) {
+  // One worker runs tasks in FIFO order, so when `after` runs, the blocking
+  // task before it has finished and its time has been added.
+  absl::Notification started, release, after;
+  ThreadPool pool(1);  // joined before the notifications go
+  pool.Schedule([&] {
+    started.Notify();
+    release.WaitForNotification();
+  });
+  pool.Schedule([&] { after.Notify(); });
+  started.WaitForNotification();
+  const auto start = std::chrono::steady_clock::now();
+  absl::SleepFor(absl::Milliseconds(30));
+  const double blocked = SecondsSince(start);
+  release.Notify();
+  after.WaitForNotification();
+  EXPECT_GE(pool.BusySeconds(), blocked);
+}
+
+TEST(ThreadPoolBusyTest, AddsUpAcrossWorkers) {
+  absl::BlockingCounter started(2);
+  absl::Notification release, both;
+  std::atomic<int> arrived{0};
+  ThreadPool pool(2);  // joined before the counters go
+  for (int i = 0; i < 2; ++i) {
+    pool.Schedule([&] {
+      started.DecrementCount();
+      release.WaitForNotification();
+    });
+  }
+  started.Wait();
+  const auto start = std::chrono::steady_clock::now();
+  absl::SleepFor(absl::Milliseconds(30));
+  const double blocked = SecondsSince(start);
+  release.Notify();
+  // Two tasks that wait for each other must run on different workers, and
+  // each worker starts one only after its blocking task was counted.
+  for (int i = 0; i < 2; ++i) {
+    pool.Schedule([&] {
+      if (arrived.fetch_add(1) + 1 == 2) both.Notify();
+      both.WaitForNotification();
+    });
+  }
+  both.WaitForNotification();
+  // Both workers were inside a task for the whole sleep.
+  EXPECT_GE(pool.BusySeconds(), 2 * blocked);
+}
+
+TEST(ThreadPoolBusyTest, CountsTheParallelForCallersShare) {
+  // Both workers are blocked, so the caller runs every chunk: its time
+  // must be in BusySeconds() before any task has finished.
+  absl::Notification release;
+  absl::BlockingCounter blocked(2);
+  ThreadPool pool(2);  // joined before the notification goes
+  for (int i = 0; i < 2; ++i) {
+    pool.Schedule([&] {
+      blocked.DecrementCount();
+      release.WaitForNotification();
+    });
+  }
+  blocked.Wait();
+  double chunk_seconds = 0;  // only the caller runs chunks
+  ParallelFor(&pool, 3, [&](int) {
+    const auto start = std::chrono::steady_clock::now();
+    absl::SleepFor(absl::Milliseconds(10));
+    chunk_seconds += SecondsSince(start);
+  });
+  EXPECT_GE(pool.BusySeconds(), chunk_seconds);
+  release.Notify();
+}
+
+TEST(ThreadPoolBusyTest, CountsAnInlineParallelFor) {
+  // A single chunk runs inline on the caller, still on the pool's account.
+  ThreadPool pool(2);
+  double chunk_seconds = 0;
+  ParallelFor(&pool, 1, [&](int) {
+    const auto start = std::chrono::steady_clock::now();
+    absl::SleepFor(absl::Milliseconds(10));
+    chunk_seconds = SecondsSince(start);
+  });
+  EXPECT_GT(chunk_seconds, 0.0);
+  EXPECT_GE(pool.BusySeconds(), chunk_seconds);
 }
 
 void ExpectEveryChunkOnce(ThreadPool* pool, int chunks) {

@@ -20,14 +20,17 @@
 namespace roboemu {
 namespace {
 
-// Text format, version 1 (see Serialize() in the header):
-//   roboemu-emulator 1
+// Text format, versions 1 and 2 (see Serialize() in the header):
+//   roboemu-emulator <version>
 //   <key> <value>            one per line, in the fixed order written below
 //   weights <count>
 //   <hex float>              count lines
 //   checksum <16 hex digits> FNV-1a 64 of every byte before this line
 constexpr absl::string_view kMagic = "roboemu-emulator";
-constexpr int kVersion = 1;
+// Version 1: the seed's encoding and one hidden layer. Version 2 adds the
+// encoding and hidden_layers.
+constexpr int kSeedVersion = 1;
+constexpr int kVersion = 2;
 
 uint64_t Fnv1a(absl::string_view text) {
   uint64_t h = 1469598103934665603ULL;
@@ -42,6 +45,11 @@ std::string Hex(double v) { return absl::StrFormat("%a", v); }
 
 const char* KindName(EmulatorKind kind) {
   return kind == EmulatorKind::kDynamics ? "dynamics" : "sensors";
+}
+absl::StatusOr<EmulatorForm> ParseForm(absl::string_view name) {
+  if (name == "whole_vehicle") return EmulatorForm::kWholeVehicle;
+  if (name == "per_sensor") return EmulatorForm::kPerSensor;
+  return absl::DataLossError("emulator text: unknown encoding.form");
 }
 const char* SteeringName(SteeringModel m) {
   return m == SteeringModel::kAckermann ? "ackermann" : "seed";
@@ -97,6 +105,15 @@ class Reader {
     return i;
   }
 
+  absl::StatusOr<bool> Bool(absl::string_view key) {
+    ASSIGN_OR_RETURN(int v, Int(key));
+    if (v != 0 && v != 1) {
+      return absl::DataLossError(absl::StrFormat(
+          "emulator text line %d: %s must be 0 or 1", next_, key));
+    }
+    return v == 1;
+  }
+
   absl::StatusOr<Range> RangeValue(absl::string_view key) {
     ASSIGN_OR_RETURN(absl::string_view v, Value(key));
     std::vector<absl::string_view> parts = absl::StrSplit(v, ' ');
@@ -126,30 +143,42 @@ class Reader {
 
 }  // namespace
 
-TrainedEmulator::TrainedEmulator(EmulatorSpec spec, NetworkWeights network,
+TrainedEmulator::TrainedEmulator(EmulatorSpec spec, FeatureEncoder encoder,
+                                 NetworkWeights network,
                                  LinearScaling input_scaling,
                                  LinearScaling output_scaling)
     : spec_(std::move(spec)),
+      encoder_(std::move(encoder)),
+      num_outputs_(NumOutputs(spec_)),
       network_(std::move(network)),
       input_scaling_(std::move(input_scaling)),
       output_scaling_(std::move(output_scaling)) {}
 
 absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
     EmulatorSpec spec, NetworkWeights network) {
-  RETURN_IF_ERROR(ValidateEmulatorSpec(spec));
+  return Create(std::move(spec), EmulatorEncoding{}, std::move(network));
+}
+
+absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
+    EmulatorSpec spec, const EmulatorEncoding& encoding,
+    NetworkWeights network) {
+  ASSIGN_OR_RETURN(FeatureEncoder encoder,
+                   FeatureEncoder::Create(spec, encoding));
   RETURN_IF_ERROR(ValidateNetworkWeights(network));
-  if (network.num_inputs != NumInputs(spec) ||
-      network.num_outputs != NumOutputs(spec)) {
+  if (network.num_inputs != encoder.num_features() ||
+      network.num_outputs != encoder.num_network_outputs()) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "network: shape %d-%d-%d does not fit emulator \"%s\" (%d inputs, %d "
-        "outputs)",
+        "network: shape %d-%d-%d does not fit emulator \"%s\" with %s (%d "
+        "network inputs, %d outputs)",
         network.num_inputs, network.hidden_units, network.num_outputs,
-        spec.name, NumInputs(spec), NumOutputs(spec)));
+        spec.name, DescribeEncoding(encoding), encoder.num_features(),
+        encoder.num_network_outputs()));
   }
   LinearScaling in = InputScaling(spec);
   LinearScaling out = OutputScaling(spec);
-  return std::shared_ptr<const TrainedEmulator>(new TrainedEmulator(
-      std::move(spec), std::move(network), std::move(in), std::move(out)));
+  return std::shared_ptr<const TrainedEmulator>(
+      new TrainedEmulator(std::move(spec), std::move(encoder),
+                          std::move(network), std::move(in), std::move(out)));
 }
 
 absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
@@ -177,6 +206,10 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
       physical_in.row(row) = physical_in.row(row).unaryExpr(&WrapAngle);
     }
   }
+  if (!IsSeedEncoding(encoding())) {
+    QueryEncoded(physical_in, outputs, jacobians);
+    return absl::OkStatus();
+  }
   const MatrixXd scaled_in = input_scaling_.ToScaled(physical_in);
   MatrixXd scaled_out;
   EvaluateNetwork(network_, scaled_in, &scaled_out);
@@ -197,9 +230,48 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
   return absl::OkStatus();
 }
 
+void TrainedEmulator::QueryEncoded(const MatrixXd& physical_in,
+                                   MatrixXd* outputs,
+                                   std::vector<MatrixXd>* jacobians) const {
+  const Eigen::Index rows = physical_in.cols();
+  const int per_scene = encoder_.columns_per_scene();
+  MatrixXd features, scaled_out;
+  encoder_.Encode(physical_in, &features);
+  EvaluateNetwork(network_, features, &scaled_out);
+  // Per-sensor: column scene * C + sensor holds one reading, so the same
+  // memory read as num_outputs x rows is the vehicle-level output.
+  const Eigen::Map<const MatrixXd> vehicle_out(scaled_out.data(), num_outputs_,
+                                               rows);
+  *outputs = output_scaling_.ToPhysical(vehicle_out).transpose();
+  if (jacobians == nullptr) return;
+  // Chain rule: d phys_out / d phys_in = diag(out half-range) *
+  // d net / d feature * d feature / d phys_in, one network column at a time.
+  const VectorXd out_per = output_scaling_.PhysicalPerScaled();
+  jacobians->resize(rows);
+  std::vector<MatrixXd> feature_jacobians;
+  MatrixXd net;
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    encoder_.EncodeJacobian(physical_in.col(r), &feature_jacobians);
+    MatrixXd& j = (*jacobians)[r];
+    j.resize(num_outputs_, num_inputs());
+    for (int c = 0; c < per_scene; ++c) {
+      NetworkJacobian(network_, features.col(r * per_scene + c), &net);
+      if (per_scene == 1) {
+        j = net * feature_jacobians[c];
+      } else {
+        j.row(c) = net * feature_jacobians[c];
+      }
+    }
+    j = out_per.asDiagonal() * j;
+  }
+}
+
 std::string TrainedEmulator::Serialize() const {
   const EmulatorSpec& s = spec_;
-  std::string t = absl::StrCat(kMagic, " ", kVersion, "\n");
+  const EmulatorEncoding& e = encoding();
+  const bool v1 = IsSeedEncoding(e) && network_.hidden_layers == 1;
+  std::string t =
+      absl::StrCat(kMagic, " ", v1 ? kSeedVersion : kVersion, "\n");
   absl::StrAppend(&t, "name ", absl::CEscape(s.name), "\n");
   absl::StrAppend(&t, "kind ", KindName(s.kind), "\n");
   absl::StrAppend(&t, "vehicle.width ", Hex(s.vehicle.width), "\n");
@@ -243,8 +315,21 @@ std::string TrainedEmulator::Serialize() const {
                   "\n");
   absl::StrAppend(&t, "zero_angle_probability ", Hex(s.zero_angle_probability),
                   "\n");
+  if (!v1) {
+    absl::StrAppend(&t, "encoding.form ", EmulatorFormName(e.form), "\n");
+    absl::StrAppend(&t, "encoding.heading_cos_sin ", e.heading_cos_sin ? 1 : 0,
+                    "\n");
+    absl::StrAppend(&t, "encoding.relative_obstacles ",
+                    e.relative_obstacles ? 1 : 0, "\n");
+    absl::StrAppend(&t, "encoding.straight_flag ", e.straight_flag ? 1 : 0,
+                    "\n");
+  }
   absl::StrAppend(&t, "network.num_inputs ", network_.num_inputs, "\n");
   absl::StrAppend(&t, "network.hidden_units ", network_.hidden_units, "\n");
+  if (!v1) {
+    absl::StrAppend(&t, "network.hidden_layers ", network_.hidden_layers,
+                    "\n");
+  }
   absl::StrAppend(&t, "network.num_outputs ", network_.num_outputs, "\n");
   absl::StrAppend(&t, "weights ", network_.weights.size(), "\n");
   for (Eigen::Index i = 0; i < network_.weights.size(); ++i) {
@@ -274,10 +359,10 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
   Reader in(text.substr(0, pos));
   EmulatorSpec s;
   ASSIGN_OR_RETURN(int version, in.Int(kMagic));
-  if (version != kVersion) {
+  if (version != kSeedVersion && version != kVersion) {
     return absl::DataLossError(absl::StrFormat(
-        "emulator text: unsupported version %d (this build reads %d)", version,
-        kVersion));
+        "emulator text: unsupported version %d (this build reads %d and %d)",
+        version, kSeedVersion, kVersion));
   }
   ASSIGN_OR_RETURN(absl::string_view name, in.Value("name"));
   std::string error;
@@ -347,9 +432,22 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
                    in.Double("dynamics.vehicle_width"));
   ASSIGN_OR_RETURN(s.zero_angle_probability,
                    in.Double("zero_angle_probability"));
+  EmulatorEncoding encoding;
   NetworkWeights net;
+  if (version >= 2) {
+    ASSIGN_OR_RETURN(absl::string_view form, in.Value("encoding.form"));
+    ASSIGN_OR_RETURN(encoding.form, ParseForm(form));
+    ASSIGN_OR_RETURN(encoding.heading_cos_sin,
+                     in.Bool("encoding.heading_cos_sin"));
+    ASSIGN_OR_RETURN(encoding.relative_obstacles,
+                     in.Bool("encoding.relative_obstacles"));
+    ASSIGN_OR_RETURN(encoding.straight_flag, in.Bool("encoding.straight_flag"));
+  }
   ASSIGN_OR_RETURN(net.num_inputs, in.Int("network.num_inputs"));
   ASSIGN_OR_RETURN(net.hidden_units, in.Int("network.hidden_units"));
+  if (version >= 2) {
+    ASSIGN_OR_RETURN(net.hidden_layers, in.Int("network.hidden_layers"));
+  }
   ASSIGN_OR_RETURN(net.num_outputs, in.Int("network.num_outputs"));
   ASSIGN_OR_RETURN(int count, in.Int("weights"));
   if (count < 0 || count > 100000000) {
@@ -364,7 +462,7 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
   if (!rest.empty()) {
     return absl::DataLossError("emulator text: unexpected text after weights");
   }
-  return Create(std::move(s), std::move(net));
+  return Create(std::move(s), encoding, std::move(net));
 }
 
 }  // namespace roboemu

@@ -14,6 +14,8 @@
 
 #include "absl/strings/str_format.h"
 #include "core/batch_gradient.h"
+#include "core/checkpoint.h"
+#include "core/deep_mlp.h"
 #include "core/metrics.h"
 #include "core/mlp.h"
 #include "core/optimizer.h"
@@ -195,25 +197,41 @@ class LevenbergMarquardt {
   Eigen::LDLT<MatrixXd> ldlt_;
 };
 
-// One training run in precision Scalar (see Train()).
+// One training run in precision Scalar (see Train()). One hidden layer runs
+// on Mlp and BatchGradient (their tuned kernels), more on DeepMlp and
+// DeepBatchGradient; everything else is shared.
 template <typename Scalar>
 class Run {
  public:
+  // `state` holds the initial weights, or, when `resumed`, a whole state
+  // from a checkpoint.
   Run(const PatternSource& source, const TrainingOptions& options,
-      ThreadPool* pool, PatternSet train, PatternSet test, TrainerState state)
+      ThreadPool* pool, PatternSet train, PatternSet test, TrainerState state,
+      bool resumed)
       : source_(source),
         options_(options),
         pool_(pool),
         train_(std::move(train)),
         test_(std::move(test)),
+        resumed_(resumed),
         state_(std::move(state)),
-        mlp_(source.num_inputs(), options.hidden_units, source.num_outputs()),
-        train_gradient_(mlp_, train_, options.chunk_size, pool,
-                        options.max_threads),
-        test_gradient_(mlp_, test_, options.chunk_size, pool,
-                       options.max_threads),
-        online_workspace_(mlp_, 1) {
-    const int n = mlp_.num_parameters();
+        mlp_(source.num_inputs(), options.hidden_units, source.num_outputs()) {
+    if (options_.hidden_layers > 1) {
+      deep_ = std::make_unique<DeepMlp<Scalar>>(
+          source.num_inputs(), options.hidden_units, options.hidden_layers,
+          source.num_outputs());
+      deep_train_ = std::make_unique<DeepBatchGradient<Scalar>>(
+          *deep_, train_, options.chunk_size, pool, options.max_threads);
+      deep_test_ = std::make_unique<DeepBatchGradient<Scalar>>(
+          *deep_, test_, options.chunk_size, pool, options.max_threads);
+    } else {
+      train_gradient_ = std::make_unique<BatchGradient<Scalar>>(
+          mlp_, train_, options.chunk_size, pool, options.max_threads);
+      test_gradient_ = std::make_unique<BatchGradient<Scalar>>(
+          mlp_, test_, options.chunk_size, pool, options.max_threads);
+      online_workspace_ = typename Mlp<Scalar>::Workspace(mlp_, 1);
+    }
+    const int n = NumParameters();
     gradient_sum_.resize(n);
     backup_weights_.resize(n);
     backup_gradient_.resize(n);
@@ -225,17 +243,27 @@ class Run {
     }
   }
 
-  TrainingResult Execute(const ProgressCallback& progress,
-                         const std::atomic<bool>* stop) {
+  // The number of parameters of the network.
+  int NumParameters() const {
+    return deep_ ? deep_->num_parameters() : mlp_.num_parameters();
+  }
+
+  TrainingResult Execute(const TrainingHooks& hooks) {
+    const ProgressCallback& progress = hooks.progress;
+    const std::atomic<bool>* stop = hooks.stop;
     const auto start = std::chrono::steady_clock::now();
-    auto elapsed = [&start] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+    // A resumed run counts the time before its checkpoint too.
+    const double elapsed_before = state_.elapsed_seconds;
+    auto elapsed = [&start, elapsed_before] {
+      return elapsed_before +
+             std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                            start)
-          .count();
+                 .count();
     };
-    InitializeState();
+    if (!resumed_) InitializeState();
     TrainingResult result;
-    int64_t last_reported = -1;
+    // The checkpoint's cycle was reported by the run that took it.
+    int64_t last_reported = resumed_ ? state_.cycle : -1;
     CycleReport report;
     while (true) {
       if (options_.target_rms_pct > 0.0 &&
@@ -266,6 +294,13 @@ class Run {
         Report(&report, elapsed(), progress, &result);
         last_reported = state_.cycle;
       }
+      if (options_.checkpoint_every > 0 && hooks.checkpoint &&
+          state_.cycle % options_.checkpoint_every == 0) {
+        state_.elapsed_seconds = elapsed();
+        hooks.checkpoint(state_.cycle,
+                         EncodeCheckpoint(options_, source_.num_inputs(),
+                                          source_.num_outputs(), state_));
+      }
     }
     if (last_reported != state_.cycle) {
       Report(&report, elapsed(), progress, &result);
@@ -276,12 +311,13 @@ class Run {
     result.network.num_inputs = mlp_.num_inputs();
     result.network.hidden_units = mlp_.hidden_units();
     result.network.num_outputs = mlp_.num_outputs();
+    result.network.hidden_layers = options_.hidden_layers;
     result.network.weights = state_.best_weights;
     result.train_rms_pct = TrainRms(state_.best_error);
-    mlp_.SetParameters(state_.best_weights);
+    SetParameters(state_.best_weights);
     if (test_.size() > 0) {
       MatrixXd outputs;
-      test_gradient_.Outputs(mlp_, &outputs);
+      TestOutputs(&outputs);
       result.test_rms_pct = RmsPct(test_.targets, outputs);
       result.test_rms_pct_per_output = RmsPctPerOutput(test_.targets, outputs);
     } else {
@@ -298,20 +334,50 @@ class Run {
     return RmsPctFromError(error_sum, train_.size(), mlp_.num_outputs());
   }
 
-  int NumHiddenParams() const { return mlp_.num_hidden_layer_parameters(); }
+  int NumHiddenParams() const {
+    return deep_ ? deep_->num_hidden_layer_parameters()
+                 : mlp_.num_hidden_layer_parameters();
+  }
+
+  // The network the batch methods below use: Mlp or DeepMlp.
+  void SetParameters(const VectorXd& weights) {
+    if (deep_) {
+      deep_->SetParameters(weights);
+    } else {
+      mlp_.SetParameters(weights);
+    }
+  }
+  // E summed over training patterns [begin, end) at the set parameters;
+  // *gradient gets dE/dw summed over them.
+  double TrainGradientSum(int begin, int end, VectorXd* gradient) {
+    return deep_ ? deep_train_->Compute(*deep_, begin, end, gradient)
+                 : train_gradient_->Compute(mlp_, begin, end, gradient);
+  }
+  double TrainError() {
+    return deep_ ? deep_train_->Error(*deep_) : train_gradient_->Error(mlp_);
+  }
+  double TestError() {
+    return deep_ ? deep_test_->Error(*deep_) : test_gradient_->Error(mlp_);
+  }
+  void TestOutputs(MatrixXd* outputs) {
+    if (deep_) {
+      deep_test_->Outputs(*deep_, outputs);
+    } else {
+      test_gradient_->Outputs(mlp_, outputs);
+    }
+  }
 
   // E and mean gradient at state_.weights.
   void EvaluateWithGradient() {
-    mlp_.SetParameters(state_.weights);
-    state_.error = train_gradient_.Compute(mlp_, 0, train_.size(),
-                                           &gradient_sum_);
+    SetParameters(state_.weights);
+    state_.error = TrainGradientSum(0, train_.size(), &gradient_sum_);
     state_.gradient = gradient_sum_ / static_cast<double>(train_.size());
   }
 
   // E at state_.weights, forward only.
   void EvaluateError() {
-    mlp_.SetParameters(state_.weights);
-    state_.error = train_gradient_.Error(mlp_);
+    SetParameters(state_.weights);
+    state_.error = TrainError();
   }
 
   bool UsesBatchGradient() const {
@@ -322,7 +388,7 @@ class Run {
   }
 
   void InitializeState() {
-    const int n = mlp_.num_parameters();
+    const int n = NumParameters();
     state_.gd.rate_hidden = options_.learning_rate_hidden;
     state_.gd.rate_output = options_.learning_rate_output;
     state_.gd.velocity = VectorXd::Zero(n);
@@ -396,12 +462,14 @@ class Run {
       EvaluateWithGradient();
     } else {
       if (options_.algorithm == Algorithm::kOnlineFresh) {
-        source_.Draw(train_.size(), state_.rng, &fresh_);
+        // As many patterns as the training set was asked for (a source may
+        // return more columns than asked).
+        source_.Draw(options_.training_patterns, state_.rng, &fresh_);
         fresh_inputs_ = fresh_.inputs.template cast<Scalar>();
         fresh_targets_ = fresh_.targets.template cast<Scalar>();
         OnlinePass(fresh_inputs_, fresh_targets_);
       } else {
-        OnlinePass(train_gradient_.inputs(), train_gradient_.targets());
+        OnlinePass(train_gradient_->inputs(), train_gradient_->targets());
       }
       EvaluateError();
     }
@@ -441,8 +509,8 @@ class Run {
       const int begin = static_cast<int>(int64_t{p} * b / m);
       const int end = static_cast<int>(int64_t{p} * (b + 1) / m);
       if (end <= begin) continue;
-      mlp_.SetParameters(state_.weights);
-      train_gradient_.Compute(mlp_, begin, end, &gradient_sum_);
+      SetParameters(state_.weights);
+      TrainGradientSum(begin, end, &gradient_sum_);
       gradient_sum_ /= static_cast<double>(end - begin);
       AdamUpdate(options_, rate, gradient_sum_, &state_.adam, state_.weights);
     }
@@ -460,7 +528,7 @@ class Run {
         if (lm_->SolveStep(damping, &step_)) {
           backup_weights_ = state_.weights + step_;
           mlp_.SetParameters(backup_weights_);
-          const double trial = train_gradient_.Error(mlp_);
+          const double trial = train_gradient_->Error(mlp_);
           if (trial < error) {  // false for NaN
             state_.weights = backup_weights_;
             state_.error = trial;
@@ -521,9 +589,9 @@ class Run {
     report->train_rms_pct = TrainRms(state_.error);
     report->test_rms_pct = std::numeric_limits<double>::quiet_NaN();
     if (options_.evaluate_test_at_reports && test_.size() > 0) {
-      mlp_.SetParameters(state_.weights);
-      report->test_rms_pct = RmsPctFromError(
-          test_gradient_.Error(mlp_), test_.size(), mlp_.num_outputs());
+      SetParameters(state_.weights);
+      report->test_rms_pct = RmsPctFromError(TestError(), test_.size(),
+                                             mlp_.num_outputs());
     }
     switch (options_.algorithm) {
       case Algorithm::kAdam:
@@ -553,12 +621,18 @@ class Run {
   ThreadPool* const pool_;  // Not owned; may be null.
   const PatternSet train_;
   const PatternSet test_;
+  const bool resumed_;  // state_ came from a checkpoint
 
   TrainerState state_;
+  // hidden_layers == 1: mlp_ with the Mlp kernels. Otherwise deep_; mlp_
+  // then only gives the sizes.
   Mlp<Scalar> mlp_;
-  BatchGradient<Scalar> train_gradient_;
-  BatchGradient<Scalar> test_gradient_;
+  std::unique_ptr<BatchGradient<Scalar>> train_gradient_;
+  std::unique_ptr<BatchGradient<Scalar>> test_gradient_;
   typename Mlp<Scalar>::Workspace online_workspace_;
+  std::unique_ptr<DeepMlp<Scalar>> deep_;
+  std::unique_ptr<DeepBatchGradient<Scalar>> deep_train_;
+  std::unique_ptr<DeepBatchGradient<Scalar>> deep_test_;
   std::unique_ptr<LevenbergMarquardt> lm_;
   // Scratch, sized once.
   VectorXd gradient_sum_;
@@ -591,6 +665,14 @@ absl::Status ValidateTrainingOptions(const TrainingOptions& o) {
   }
   const int64_t kMaxPatterns = 10'000'000;
   RETURN_IF_ERROR(CheckInt("hidden_units", o.hidden_units, 1, 4096));
+  RETURN_IF_ERROR(CheckInt("hidden_layers", o.hidden_layers, 1, 4));
+  if (o.hidden_layers > 1 && (o.algorithm == Algorithm::kOnlineFresh ||
+                              o.algorithm == Algorithm::kOnlineCycled ||
+                              o.algorithm == Algorithm::kLevenbergMarquardt)) {
+    return OutOfRange("hidden_layers",
+                      "1 for the online and Levenberg-Marquardt algorithms",
+                      absl::StrFormat("%d", o.hidden_layers));
+  }
   RETURN_IF_ERROR(CheckInt("training_patterns", o.training_patterns, 1,
                             kMaxPatterns));
   RETURN_IF_ERROR(CheckInt("test_patterns", o.test_patterns, 0, kMaxPatterns));
@@ -644,14 +726,15 @@ absl::Status ValidateTrainingOptions(const TrainingOptions& o) {
   RETURN_IF_ERROR(CheckInt("chunk_size", o.chunk_size, 1, 1 << 20));
   RETURN_IF_ERROR(CheckInt("max_threads", o.max_threads, 0, 1024));
   RETURN_IF_ERROR(CheckInt("report_every", o.report_every, 1, 1'000'000'000));
+  RETURN_IF_ERROR(CheckInt("checkpoint_every", o.checkpoint_every, 0,
+                            std::numeric_limits<int64_t>::max()));
   return absl::OkStatus();
 }
 
 absl::StatusOr<TrainingResult> Train(const PatternSource& source,
                                      const TrainingOptions& options,
                                      ThreadPool* pool,
-                                     const ProgressCallback& progress,
-                                     const std::atomic<bool>* stop) {
+                                     const TrainingHooks& hooks) {
   RETURN_IF_ERROR(ValidateTrainingOptions(options));
   if (source.num_inputs() < 1 || source.num_outputs() < 1) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -671,21 +754,47 @@ absl::StatusOr<TrainingResult> Train(const PatternSource& source,
     test.inputs.resize(source.num_inputs(), 0);
     test.targets.resize(source.num_outputs(), 0);
   }
-  state.weights = InitialMlpWeights(
-      source.num_inputs(), options.hidden_units, source.num_outputs(),
-      options.hidden_init_scale, options.output_init_range, state.rng);
+  if (train.size() < options.adam_minibatches) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "training.adam_minibatches: must be <= the %d training patterns the "
+        "source returned, got %d",
+        train.size(), options.adam_minibatches));
+  }
+  state.weights = InitialNetworkWeights(
+      source.num_inputs(), options.hidden_units, options.hidden_layers,
+      source.num_outputs(), options.hidden_init_scale,
+      options.output_init_range, state.rng);
+  const bool resumed = !hooks.resume_from.empty();
+  if (resumed) {
+    // The pattern sets are redrawn above; everything else, the Rng
+    // included, continues from the checkpoint.
+    RETURN_IF_ERROR(DecodeCheckpoint(
+        hooks.resume_from, options, source.num_inputs(), source.num_outputs(),
+        static_cast<int>(state.weights.size()), &state));
+  }
   // Levenberg-Marquardt always runs in double: J^T J in float loses the
   // digits the damped solve needs.
   const bool use_double = options.precision == Precision::kDouble ||
                           options.algorithm == Algorithm::kLevenbergMarquardt;
   if (use_double) {
     Run<double> run(source, options, pool, std::move(train), std::move(test),
-                    std::move(state));
-    return run.Execute(progress, stop);
+                    std::move(state), resumed);
+    return run.Execute(hooks);
   }
   Run<float> run(source, options, pool, std::move(train), std::move(test),
-                 std::move(state));
-  return run.Execute(progress, stop);
+                 std::move(state), resumed);
+  return run.Execute(hooks);
+}
+
+absl::StatusOr<TrainingResult> Train(const PatternSource& source,
+                                     const TrainingOptions& options,
+                                     ThreadPool* pool,
+                                     const ProgressCallback& progress,
+                                     const std::atomic<bool>* stop) {
+  TrainingHooks hooks;
+  hooks.progress = progress;
+  hooks.stop = stop;
+  return Train(source, options, pool, hooks);
 }
 
 }  // namespace roboemu

@@ -17,6 +17,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/eigen.h"
+#include "core/encoding.h"
 #include "core/pattern_source.h"
 
 namespace roboemu {
@@ -40,17 +41,23 @@ struct TrainingOptions {
   Algorithm algorithm = Algorithm::kBatch;
   Precision precision = Precision::kFloat;
 
-  // Network shape: one tanh hidden layer, linear outputs (SPEC §6).
+  // Network shape: hidden_layers tanh hidden layers of hidden_units each,
+  // linear outputs (SPEC §6 has one hidden layer).
   int hidden_units = 40;
+  // In [1, 4]. Above 1 only kBatch, kRprop and kAdam can train the network.
+  int hidden_layers = 1;
+  // Input encoding and network form of an emulator (core/encoding.h); read
+  // by TrainEmulator (core/emulator_training.h), not by Train.
+  EmulatorEncoding encoding;
   // Training-set size P; a cycle is P pattern presentations (SPEC §8).
   int training_patterns = 400;
   // Fresh test patterns from the same range (SPEC §7).
   int test_patterns = 1000;
   uint64_t seed = 1;
 
-  // Initial weights: Nguyen-Widrow for the hidden layer times this factor
+  // Initial weights: Nguyen-Widrow for each hidden layer times this factor
   // (above 1 gives the "sharper" start), uniform in +/-output_init_range for
-  // the output layer.
+  // the output layer (InitialNetworkWeights, core/deep_mlp.h).
   double hidden_init_scale = 1.0;
   double output_init_range = 0.1;
 
@@ -110,6 +117,9 @@ struct TrainingOptions {
   int report_every = 1;
   // Test-set rms_pct is computed at each report.
   bool evaluate_test_at_reports = true;
+  // Every this many cycles the run hands a checkpoint to TrainingHooks::checkpoint
+  // (0 = never).
+  int64_t checkpoint_every = 0;
 };
 
 // Returns OK if every field is in range, else InvalidArgument naming it, e.g.
@@ -132,13 +142,17 @@ enum class StopReason {
   kMaxCycles, kTargetReached, kTimeLimit, kStopRequested
 };
 
-// Parameters of a trained one-hidden-layer network, in double whatever the
-// training precision. Layout of `weights` (column-major blocks, in order):
-// W1 (hidden x inputs), b1 (hidden), W2 (outputs x hidden), b2 (outputs).
+// Parameters of a trained network, in double whatever the training
+// precision. Layout of `weights` (column-major blocks, layer by layer):
+// W1 (hidden x inputs), b1 (hidden), W2 (hidden x hidden), b2 (hidden), ...,
+// Wout (outputs x hidden), bout (outputs). With one hidden layer that is
+// W1 b1 W2 b2 with W2 the output layer. Each [W b] pair is itself one
+// column-major (rows x (cols + 1)) matrix.
 struct NetworkWeights {
   int num_inputs = 0;
   int hidden_units = 0;
   int num_outputs = 0;
+  int hidden_layers = 1;
   VectorXd weights;
 };
 
@@ -154,13 +168,25 @@ struct TrainingResult {
 };
 
 using ProgressCallback = std::function<void(const CycleReport&)>;
+using CheckpointCallback =
+    std::function<void(int64_t cycle, const std::string& checkpoint)>;
+
+// What a caller plugs into a run.
+struct TrainingHooks {
+  ProgressCallback progress;                // may be empty
+  const std::atomic<bool>* stop = nullptr;  // may be null
+  CheckpointCallback checkpoint;            // may be empty
+  // Non-empty: continue the run this checkpoint was taken from (same source and
+  // options) instead of starting fresh.
+  std::string resume_from;
+};
 
 // Trains a network on `source`. `pool` (not owned, may be null for inline
 // computation) runs the chunked gradients.
 //
 // Semantics fixed here (SPEC §8 leaves them open):
 // - Draws from Rng(seed), in order: the training set (P patterns), the test
-//   set, the initial weights (InitialMlpWeights, core/mlp.h), then per-cycle
+//   set, the initial weights (InitialNetworkWeights, core/deep_mlp.h), then per-cycle
 //   draws (kOnlineFresh's P fresh patterns, weight noise).
 // - kOnlineFresh updates on fresh patterns only; its training rms_pct (and
 //   the target and the best weights) are measured on the fixed training set.
@@ -176,6 +202,25 @@ using ProgressCallback = std::function<void(const CycleReport&)>;
 // - CycleReport rates: kRprop reports its mean step size. `stop` (nullable) is read once per
 // cycle; when it becomes true the run ends within one cycle with
 // kStopRequested. Returns InvalidArgument for bad options.
+// - Every count, mean and rms_pct uses the size of the sets `source` actually
+//   returned (a source may return more columns than asked for).
+// - Checkpoints (core/checkpoint.h): with checkpoint_every = k > 0 the run
+//   calls hooks.checkpoint(c, bytes) after cycle c (and its report) whenever
+//   c % k == 0. The bytes are an opaque, versioned, checksummed string with
+//   the whole TrainerState; the pattern sets are not in it (they are redrawn
+//   from the seed). Resuming from it (hooks.resume_from) continues with cycle
+//   c + 1 and ends with weights bit-identical to the uninterrupted run; the
+//   result's curve holds only the reports after c, and elapsed_seconds
+//   counts the time before the checkpoint too. A checkpoint of another
+//   shape, source or trajectory option gives InvalidArgument "resume_from:
+//   ..."; a corrupt or truncated one gives DataLoss. The stopping rules,
+//   max_threads, report_every, evaluate_test_at_reports and checkpoint_every
+//   may differ between the runs.
+absl::StatusOr<TrainingResult> Train(const PatternSource& source,
+                                     const TrainingOptions& options,
+                                     ThreadPool* pool, const TrainingHooks& hooks);
+
+// Same as above with only a progress callback and a stop flag.
 absl::StatusOr<TrainingResult> Train(const PatternSource& source,
                                      const TrainingOptions& options,
                                      ThreadPool* pool,

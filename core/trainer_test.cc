@@ -417,9 +417,13 @@ TEST(TrainerTest, LevenbergMarquardtBeatsBatchOnReachableFloor) {
   const TrainingResult lm = MustTrain(source, o);
   EXPECT_LT(lm.train_rms_pct, 0.01 * batch.train_rms_pct);
   EXPECT_LT(lm.train_rms_pct, 1e-6);
-  // LM never accepts a step that raises E.
+  // LM never accepts a step that raises E. At the floor the residuals are
+  // rounding noise, and the gradient pass that re-evaluates E after a step
+  // rounds differently from the forward pass that accepted it, hence the
+  // absolute slack.
   for (size_t i = 1; i < lm.curve.size(); ++i) {
-    EXPECT_LE(lm.curve[i].train_rms_pct, lm.curve[i - 1].train_rms_pct);
+    EXPECT_LE(lm.curve[i].train_rms_pct,
+              lm.curve[i - 1].train_rms_pct + 1e-12);
   }
 }
 
@@ -431,6 +435,148 @@ TEST(TrainerTest, ZeroTestPatternsGivesNaNTestError) {
   const TrainingResult r = MustTrain(source, o);
   EXPECT_TRUE(std::isnan(r.test_rms_pct));
   EXPECT_FALSE(std::isnan(r.train_rms_pct));
+}
+
+// Two tanh hidden layers learn the smooth function well below the best
+// constant predictor, with each algorithm that supports them.
+TEST(DeepTrainerTest, TwoHiddenLayersLearn) {
+  SmoothSource source;
+  const double baseline = BaselineRms(source, SmallOptions());
+  for (Algorithm a : {Algorithm::kBatch, Algorithm::kRprop, Algorithm::kAdam}) {
+    for (Precision precision : {Precision::kFloat, Precision::kDouble}) {
+      TrainingOptions o = SmallOptions();
+      o.algorithm = a;
+      o.precision = precision;
+      o.hidden_layers = 2;
+      if (a == Algorithm::kAdam) {
+        o.adam_learning_rate = 0.01;
+        o.adam_minibatches = 4;
+      }
+      const TrainingResult r = MustTrain(source, o);
+      EXPECT_LT(r.test_rms_pct, 0.3 * baseline) << static_cast<int>(a);
+      EXPECT_EQ(r.network.hidden_layers, 2);
+      EXPECT_EQ(r.network.weights.size(),
+                NumNetworkParameters(2, 8, 2, /*hidden_layers=*/2));
+      // The result's weights really have the reported training error.
+      Rng rng(o.seed);
+      PatternSet train;
+      source.Draw(o.training_patterns, rng, &train);
+      MatrixXd outputs;
+      EvaluateNetwork(r.network, train.inputs, &outputs);
+      const double tolerance = precision == Precision::kFloat ? 1e-4 : 1e-9;
+      EXPECT_NEAR(RmsPct(train.targets, outputs), r.train_rms_pct,
+                  tolerance * r.train_rms_pct);
+    }
+  }
+}
+
+TEST(DeepTrainerTest, BitIdenticalAcrossThreadCounts) {
+  SmoothSource source;
+  TrainingOptions batch = SmallOptions();
+  batch.hidden_layers = 3;
+  batch.max_cycles = 20;
+  batch.chunk_size = 16;
+  batch.momentum = 0.5;
+  batch.weight_noise = true;
+  batch.stall_cycles = 3;
+  batch.stall_relative_improvement = 0.5;
+  batch.adaptive_rates = true;
+  batch.reverse_bad_steps = true;
+  TrainingOptions adam = batch;
+  adam.algorithm = Algorithm::kAdam;
+  adam.adam_minibatches = 3;
+  adam.adam_decay = 0.5;
+  adam.adam_decay_cycles = 10;
+  TrainingOptions rprop = batch;
+  rprop.algorithm = Algorithm::kRprop;
+  rprop.precision = Precision::kDouble;
+  ThreadPool one(1), two(2), eight(8);
+  for (const TrainingOptions& o : {batch, adam, rprop}) {
+    const TrainingResult r0 = MustTrain(source, o, nullptr);
+    const TrainingResult r1 = MustTrain(source, o, &one);
+    const TrainingResult r2 = MustTrain(source, o, &two);
+    const TrainingResult r8 = MustTrain(source, o, &eight);
+    EXPECT_EQ(r0.network.weights, r1.network.weights);
+    EXPECT_EQ(r0.network.weights, r2.network.weights);
+    EXPECT_EQ(r0.network.weights, r8.network.weights);
+    EXPECT_EQ(r0.train_rms_pct, r8.train_rms_pct);
+    EXPECT_EQ(r0.test_rms_pct, r8.test_rms_pct);
+  }
+}
+
+TEST(DeepTrainerTest, HiddenLayersValidated) {
+  TrainingOptions o;
+  o.hidden_layers = 5;
+  EXPECT_EQ(ValidateTrainingOptions(o).message(),
+            "training.hidden_layers: must be in [1, 4], got 5");
+  o.hidden_layers = 0;
+  EXPECT_EQ(ValidateTrainingOptions(o).code(),
+            absl::StatusCode::kInvalidArgument);
+  for (Algorithm a : {Algorithm::kOnlineFresh, Algorithm::kOnlineCycled,
+                      Algorithm::kLevenbergMarquardt}) {
+    o = TrainingOptions();
+    o.algorithm = a;
+    o.hidden_layers = 2;
+    const absl::Status s = ValidateTrainingOptions(o);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_EQ(s.message().rfind("training.hidden_layers: ", 0), 0u) << s;
+    o.hidden_layers = 1;
+    EXPECT_TRUE(ValidateTrainingOptions(o).ok());
+  }
+  o = TrainingOptions();
+  o.checkpoint_every = -1;
+  EXPECT_EQ(ValidateTrainingOptions(o).message(),
+            "training.checkpoint_every: must be in [0, 9223372036854775807], "
+            "got -1");
+}
+
+// A source that returns three columns per pattern asked for (as a
+// per-sensor source does): every mean and rms_pct is over what it returned.
+class TripleSource : public PatternSource {
+ public:
+  int num_inputs() const override { return 2; }
+  int num_outputs() const override { return 2; }
+  void Draw(int count, Rng& rng, PatternSet* out) const override {
+    smooth_.Draw(3 * count, rng, out);
+  }
+
+ private:
+  SmoothSource smooth_;
+};
+
+TEST(DeepTrainerTest, UsesTheSetSizeTheSourceReturned) {
+  TripleSource source;
+  for (int layers : {1, 2}) {
+    for (Algorithm a : {Algorithm::kBatch, Algorithm::kAdam,
+                        Algorithm::kOnlineFresh}) {
+      if (layers > 1 && a == Algorithm::kOnlineFresh) continue;
+      TrainingOptions o = SmallOptions();
+      o.training_patterns = 50;  // 150 columns
+      o.test_patterns = 20;      // 60 columns
+      o.hidden_layers = layers;
+      o.precision = Precision::kDouble;
+      o.max_cycles = 20;
+      o.algorithm = a;
+      o.adam_minibatches = a == Algorithm::kAdam ? 50 : 1;
+      if (a == Algorithm::kOnlineFresh) {
+        o.learning_rate_hidden = o.learning_rate_output = 0.05;
+      }
+      const TrainingResult r = MustTrain(source, o);
+      Rng rng(o.seed);
+      PatternSet train, test;
+      source.Draw(o.training_patterns, rng, &train);
+      source.Draw(o.test_patterns, rng, &test);
+      ASSERT_EQ(train.size(), 150);
+      MatrixXd outputs;
+      EvaluateNetwork(r.network, train.inputs, &outputs);
+      EXPECT_NEAR(RmsPct(train.targets, outputs), r.train_rms_pct,
+                  1e-9 * r.train_rms_pct)
+          << layers << " " << static_cast<int>(a);
+      EvaluateNetwork(r.network, test.inputs, &outputs);
+      EXPECT_NEAR(RmsPct(test.targets, outputs), r.test_rms_pct,
+                  1e-9 * r.test_rms_pct);
+    }
+  }
 }
 
 }  // namespace

@@ -6,9 +6,12 @@ add_library(roboemu_server_lib
   grpc_status.cc
   in_memory_job_store.cc
   job_manager.cc
+  log.cc
   model_registry.cc
   proto_conversions.cc
+  rpc_log_interceptor.cc
   server.cc
+  server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
   trainer_service.cc)
@@ -18,10 +21,15 @@ target_link_libraries(roboemu_server_lib PUBLIC
   absl::status absl::statusor absl::strings absl::str_format
   absl::synchronization absl::time absl::flat_hash_map)
 
+# ServerStatus reports it.
+target_compile_definitions(roboemu_server_lib PRIVATE
+  ROBOEMU_VERSION="${PROJECT_VERSION}")
+
 add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
-foreach(name auth grpc_status proto_conversions sqlite_job_store job_manager)
+foreach(name auth grpc_status log proto_conversions sqlite_job_store
+    job_manager)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

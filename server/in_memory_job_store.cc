@@ -34,6 +34,10 @@ absl::Status InMemoryJobStore::FinishJob(const JobRecord& job,
         absl::StrCat("model ", model->id, " exists"));
   }
   it->second = job;
+  if (auto checkpoint = checkpoints_.find(job.id);
+      checkpoint != checkpoints_.end()) {
+    checkpoints_.erase(checkpoint);
+  }
   if (model != nullptr) models_.emplace(model->id, *model);
   return absl::OkStatus();
 }
@@ -69,6 +73,8 @@ absl::Status InMemoryJobStore::DeleteJob(absl::string_view id) {
   jobs_.erase(it);
   auto curve = curves_.find(id);
   if (curve != curves_.end()) curves_.erase(curve);
+  auto checkpoint = checkpoints_.find(id);
+  if (checkpoint != checkpoints_.end()) checkpoints_.erase(checkpoint);
   return absl::OkStatus();
 }
 
@@ -114,6 +120,67 @@ absl::StatusOr<std::vector<CycleReport>> InMemoryJobStore::ReadCurve(
     out.push_back(point);
   }
   return out;
+}
+
+absl::Status InMemoryJobStore::PutCheckpoint(
+    const CheckpointRecord& checkpoint) {
+  absl::MutexLock lock(&mu_);
+  if (jobs_.find(checkpoint.job_id) == jobs_.end()) {
+    return absl::NotFoundError(absl::StrCat("job ", checkpoint.job_id));
+  }
+  checkpoints_[checkpoint.job_id] = checkpoint;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<CheckpointRecord> InMemoryJobStore::GetCheckpoint(
+    absl::string_view job_id) {
+  absl::MutexLock lock(&mu_);
+  auto it = checkpoints_.find(job_id);
+  if (it == checkpoints_.end()) {
+    return absl::NotFoundError(absl::StrCat("checkpoint of job ", job_id));
+  }
+  return it->second;
+}
+
+absl::Status InMemoryJobStore::ResumeJob(const JobRecord& job,
+                                         int64_t after_cycle) {
+  absl::MutexLock lock(&mu_);
+  auto it = jobs_.find(job.id);
+  if (it == jobs_.end())
+    return absl::NotFoundError(absl::StrCat("job ", job.id));
+  it->second = job;
+  auto curve = curves_.find(job.id);
+  if (curve != curves_.end()) {
+    std::vector<CycleReport>& points = curve->second;
+    points.erase(std::remove_if(points.begin(), points.end(),
+                                [after_cycle](const CycleReport& p) {
+                                  return p.cycle > after_cycle;
+                                }),
+                 points.end());
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<StoreStats> InMemoryJobStore::Stats() {
+  absl::MutexLock lock(&mu_);
+  StoreStats stats;
+  stats.jobs = static_cast<int64_t>(jobs_.size());
+  stats.models = static_cast<int64_t>(models_.size());
+  for (const auto& [id, job] : jobs_) {
+    stats.bytes += job.id.size() + job.display_name.size() +
+                   job.request.size() + job.error.size() + sizeof(JobRecord);
+  }
+  for (const auto& [id, curve] : curves_) {
+    stats.bytes += curve.size() * sizeof(CycleReport);
+  }
+  for (const auto& [id, model] : models_) {
+    stats.bytes +=
+        model.metadata.size() + model.emulator.size() + sizeof(ModelRecord);
+  }
+  for (const auto& [id, checkpoint] : checkpoints_) {
+    stats.bytes += checkpoint.data.size() + sizeof(CheckpointRecord);
+  }
+  return stats;
 }
 
 absl::Status InMemoryJobStore::PutModel(const ModelRecord& model) {

@@ -39,6 +39,13 @@ class InMemoryJobStore : public JobStore {
                                                      int64_t from_cycle,
                                                      int limit) override
       ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<CheckpointRecord> GetCheckpoint(
+      absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<StoreStats> Stats() override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status PutModel(const ModelRecord& model) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<ModelRecord> GetModel(absl::string_view id) override
@@ -55,6 +62,8 @@ class InMemoryJobStore : public JobStore {
   std::map<std::string, std::vector<CycleReport>, std::less<>> curves_
       ABSL_GUARDED_BY(mu_);
   std::map<std::string, ModelRecord, std::less<>> models_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, CheckpointRecord, std::less<>> checkpoints_
+      ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace roboemu::server

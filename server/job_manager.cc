@@ -1,5 +1,6 @@
 #include "server/job_manager.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
@@ -7,15 +8,44 @@
 #include "absl/time/clock.h"
 #include "core/status_macros.h"
 #include "core/trained_emulator.h"
+#include "server/log.h"
 #include "server/model_registry.h"
 
 namespace roboemu::server {
 namespace {
 
-void LogTransition(const JobRecord& job, absl::string_view detail) {
-  std::fprintf(stderr, "job %s %s%s%s\n", job.id.c_str(),
-               std::string(JobStateName(job.state)).c_str(),
-               detail.empty() ? "" : ": ", std::string(detail).c_str());
+// One "job_finished" line (or "job_failed" for FAILED) with the figures.
+void LogFinished(const JobRecord& job) {
+  if (job.state == v1::JOB_STATE_FAILED) {
+    LogLine("job_failed")
+        .Add("job", job.id)
+        .Add("cycles", job.cycles)
+        .Add("error", job.error)
+        .Emit();
+    return;
+  }
+  LogLine line("job_finished");
+  line.Add("job", job.id)
+      .Add("state", JobStateName(job.state))
+      .Add("cycles", job.cycles)
+      .Add("rms_pct", job.train_rms_pct)
+      .Add("test_rms_pct", job.test_rms_pct)
+      .Add("seconds", job.elapsed_seconds);
+  if (!job.model_id.empty()) line.Add("model", job.model_id);
+  if (!job.error.empty()) line.Add("reason", job.error);
+  line.Emit();
+}
+
+void LogStoreError(absl::string_view job_id, const absl::Status& status) {
+  LogLine("store_error").Add("job", job_id).Add("error", status.ToString())
+      .Emit();
+}
+
+// Curve points a run of `options` reports: every report_every cycles and
+// after the last.
+int64_t CurvePoints(const TrainingOptions& options) {
+  const int64_t every = std::max(options.report_every, 1);
+  return (options.max_cycles + every - 1) / every;
 }
 
 // Truncated to the store's resolution so page tokens compare exactly.
@@ -60,6 +90,15 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
     return absl::InvalidArgumentError(absl::StrCat(
         "max_queued_jobs: must be >= 0, got ", options.max_queued_jobs));
   }
+  if (options.max_stored_jobs < 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_stored_jobs: must be >= 1, got ", options.max_stored_jobs));
+  }
+  if (options.max_curve_points_per_job < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_curve_points_per_job: must be >= 1, got ",
+                     options.max_curve_points_per_job));
+  }
   if (options.curve_flush_points < 1) {
     return absl::InvalidArgumentError(absl::StrCat(
         "curve_flush_points: must be >= 1, got ", options.curve_flush_points));
@@ -73,8 +112,7 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
       store->InterruptUnfinishedJobs(
           NowMicros(), "the server stopped while the job was unfinished"));
   if (interrupted > 0) {
-    std::fprintf(stderr, "recovery: %d unfinished job(s) marked INTERRUPTED\n",
-                 interrupted);
+    LogLine("recovery").Add("interrupted_jobs", interrupted).Emit();
   }
   std::unique_ptr<JobManager> manager(
       new JobManager(options, store, pool, std::move(train)));
@@ -114,6 +152,18 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
           " (the server's max_patterns_per_set), got ", value));
     }
   }
+  // Bounds the store's curve table: a client can't ask for a billion points.
+  if (CurvePoints(options) > options_.max_curve_points_per_job) {
+    const int64_t needed =
+        (options.max_cycles + options_.max_curve_points_per_job - 1) /
+        options_.max_curve_points_per_job;
+    return absl::InvalidArgumentError(absl::StrCat(
+        "options.report_every: max_cycles ", options.max_cycles,
+        " / report_every ", options.report_every, " gives ",
+        CurvePoints(options), " curve points, more than the server's "
+        "max_curve_points_per_job (", options_.max_curve_points_per_job,
+        "); use report_every >= ", needed));
+  }
   return absl::OkStatus();
 }
 
@@ -132,6 +182,14 @@ absl::StatusOr<JobRecord> JobManager::Submit(
       return absl::ResourceExhaustedError(absl::StrCat(
           "job queue is full (", options_.max_queued_jobs, " jobs waiting)"));
     }
+    // Every job is created under mu_, so the count can't be overtaken.
+    ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
+    if (stats.jobs >= options_.max_stored_jobs) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "the store holds ", stats.jobs, " jobs, the server's "
+          "max_stored_jobs (", options_.max_stored_jobs,
+          "); delete finished jobs to make room"));
+    }
     JobRecord& record = job->record;
     record.id = ids_.Next("job");
     record.display_name = request.display_name();
@@ -139,13 +197,80 @@ absl::StatusOr<JobRecord> JobManager::Submit(
     record.state = v1::JOB_STATE_QUEUED;
     record.create_time = NextCreateTime();
     RETURN_IF_ERROR(store_->CreateJob(record));
-    active_[record.id] = job;
-    queue_.push_back(job);
-    work_cv_.Signal();
-    BumpLocked();
     queued = record;
-    // Under mu_, so the QUEUED line precedes the runner's RUNNING line.
-    LogTransition(queued, "");
+    // Under mu_, so the queued line precedes the runner's started line.
+    LogLine("job_queued")
+        .Add("job", queued.id)
+        .Add("name", queued.display_name)
+        .Add("preset", job->resolved.preset)
+        .Add("max_cycles", job->resolved.options.max_cycles)
+        .Emit();
+    EnqueueLocked(std::move(job));
+  }
+  return queued;
+}
+
+void JobManager::EnqueueLocked(std::shared_ptr<ActiveJob> job) {
+  const std::string id = job->record.id;
+  active_[id] = job;
+  queue_.push_back(std::move(job));
+  work_cv_.Signal();
+  BumpLocked();
+}
+
+absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
+  auto job = std::make_shared<ActiveJob>();
+  JobRecord queued;
+  {
+    absl::MutexLock lock(&mu_);
+    if (shutting_down_)
+      return absl::UnavailableError("the server is shutting down");
+    if (auto it = active_.find(id); it != active_.end()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "job ", id, " is ",
+          JobStateName(it->second->running ? v1::JOB_STATE_RUNNING
+                                           : v1::JOB_STATE_QUEUED),
+          "; only an INTERRUPTED job can be resumed"));
+    }
+    ASSIGN_OR_RETURN(JobRecord record, store_->GetJob(id));
+    if (record.state != v1::JOB_STATE_INTERRUPTED) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("job ", id, " is ", JobStateName(record.state),
+                       "; only an INTERRUPTED job can be resumed"));
+    }
+    absl::StatusOr<CheckpointRecord> checkpoint = store_->GetCheckpoint(id);
+    if (absl::IsNotFound(checkpoint.status())) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "job ", id, " has no checkpoint (it ran without "
+          "options.checkpoint_every or stopped before its first one)"));
+    }
+    RETURN_IF_ERROR(checkpoint.status());
+    if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "job queue is full (", options_.max_queued_jobs, " jobs waiting)"));
+    }
+    v1::StartJobRequest request;
+    if (!request.ParseFromString(record.request)) {
+      return absl::DataLossError(
+          absl::StrCat("store: job ", id, " has an unreadable request"));
+    }
+    ASSIGN_OR_RETURN(job->resolved, ResolveStartJobRequest(request));
+    RETURN_IF_ERROR(CheckLimits(job->resolved.options));
+    job->resume_from = std::move(checkpoint->data);
+    job->resume_cycle = checkpoint->cycle;
+    record.state = v1::JOB_STATE_QUEUED;
+    record.end_time = absl::InfinitePast();
+    record.error.clear();
+    record.cycles = checkpoint->cycle;
+    record.stop_reason = v1::STOP_REASON_UNSPECIFIED;
+    RETURN_IF_ERROR(store_->ResumeJob(record, checkpoint->cycle));
+    job->record = record;
+    queued = record;
+    LogLine("job_resumed")
+        .Add("job", queued.id)
+        .Add("from_cycle", job->resume_cycle)
+        .Emit();
+    EnqueueLocked(std::move(job));
   }
   return queued;
 }
@@ -163,17 +288,19 @@ void JobManager::RunnerLoop() {
       job = queue_.front();
       queue_.pop_front();
       job->running = true;
+      job->run_start = absl::Now();
+      job->progress_cycle.store(job->resume_cycle);
       job->record.state = v1::JOB_STATE_RUNNING;
       job->record.start_time = NowMicros();
       absl::Status status = store_->UpdateJob(job->record);
-      if (!status.ok()) {
-        std::fprintf(stderr, "job %s: store: %s\n", job->record.id.c_str(),
-                     status.ToString().c_str());
-      }
+      if (!status.ok()) LogStoreError(job->record.id, status);
       BumpLocked();
       started = job->record;
     }
-    LogTransition(started, "");
+    LogLine line("job_started");
+    line.Add("job", started.id);
+    if (!job->resume_from.empty()) line.Add("from_cycle", job->resume_cycle);
+    line.Emit();
     Run(job, started);
   }
 }
@@ -182,29 +309,80 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
   std::vector<CycleReport> pending;
   absl::Time last_flush = absl::Now();
   absl::Status store_status;
+  // Points kept so far (those before a resumed run's checkpoint included);
+  // beyond the limit the curve is no longer persisted, the job's figures
+  // still are. A backstop: Submit already rejects jobs that would pass it.
+  int64_t kept_points =
+      job->resume_cycle > 0
+          ? (job->resume_cycle + job->resolved.options.report_every - 1) /
+                std::max(job->resolved.options.report_every, 1)
+          : 0;
+  bool capped = false;
+  auto note = [&](const absl::Status& status) {
+    if (!status.ok() && store_status.ok()) store_status = status;
+  };
   auto flush = [&] {
     if (pending.empty()) return;
-    absl::Status status = store_->AppendCurve(record.id, pending);
-    const CycleReport& last = pending.back();
+    const CycleReport last = pending.back();
+    const int64_t room =
+        std::max<int64_t>(options_.max_curve_points_per_job - kept_points, 0);
+    if (static_cast<int64_t>(pending.size()) > room) {
+      pending.resize(room);
+      if (!capped) {
+        capped = true;
+        LogLine("curve_capped")
+            .Add("job", record.id)
+            .Add("points", options_.max_curve_points_per_job)
+            .Emit();
+      }
+    }
+    absl::Status status = pending.empty()
+                              ? absl::OkStatus()
+                              : store_->AppendCurve(record.id, pending);
+    kept_points += static_cast<int64_t>(pending.size());
     record.cycles = last.cycle;
     record.train_rms_pct = last.train_rms_pct;
     record.test_rms_pct = last.test_rms_pct;
     record.elapsed_seconds = last.elapsed_seconds;
     if (status.ok()) status = store_->UpdateJob(record);
-    if (!status.ok() && store_status.ok()) store_status = status;
+    note(status);
     pending.clear();
     last_flush = absl::Now();
     Bump();
   };
-  ProgressCallback progress = [&](const CycleReport& point) {
+  TrainingHooks hooks;
+  hooks.stop = &job->stop;
+  hooks.resume_from = job->resume_from;
+  hooks.progress = [&](const CycleReport& point) {
+    job->progress_cycle.store(point.cycle, std::memory_order_relaxed);
     pending.push_back(point);
     if (static_cast<int>(pending.size()) >= options_.curve_flush_points ||
         absl::Now() - last_flush >= options_.curve_flush_interval) {
       flush();
     }
   };
-  absl::StatusOr<TrainingResult> result = train_(
-      job->resolved.spec, job->resolved.options, pool_, progress, &job->stop);
+  hooks.checkpoint = [&](int64_t cycle, const std::string& data) {
+    // The curve up to `cycle` must be stored before the checkpoint that a
+    // resume would continue after it.
+    flush();
+    CheckpointRecord checkpoint;
+    checkpoint.job_id = record.id;
+    checkpoint.cycle = cycle;
+    checkpoint.data = data;
+    absl::Status status = store_->PutCheckpoint(checkpoint);
+    note(status);
+    if (!status.ok()) {
+      LogStoreError(record.id, status);
+      return;
+    }
+    LogLine("job_checkpoint")
+        .Add("job", record.id)
+        .Add("cycle", cycle)
+        .Add("bytes", static_cast<int64_t>(data.size()))
+        .Emit();
+  };
+  absl::StatusOr<TrainingResult> result =
+      train_(job->resolved.spec, job->resolved.options, pool_, hooks);
   flush();
 
   record.end_time = NowMicros();
@@ -216,7 +394,8 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     return;
   }
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
-      TrainedEmulator::Create(job->resolved.spec, result->network);
+      TrainedEmulator::Create(job->resolved.spec,
+                              job->resolved.options.encoding, result->network);
   if (!emulator.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error =
@@ -261,23 +440,24 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
 
 void JobManager::Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
                         const ModelRecord* model) {
-  absl::Status status = store_->FinishJob(record, model);
-  if (!status.ok()) {
-    // The record must still leave RUNNING: retry without the model.
-    record.state = v1::JOB_STATE_FAILED;
-    record.error = absl::StrCat("store: ", status.ToString());
-    record.model_id.clear();
-    absl::Status retry = store_->UpdateJob(record);
-    if (!retry.ok()) {
-      std::fprintf(stderr, "job %s: store: %s\n", record.id.c_str(),
-                   retry.ToString().c_str());
+  {
+    // Under mu_, so no caller sees the final state in the store while the
+    // job is still active here (DeleteJob right after it would fail).
+    absl::MutexLock lock(&mu_);
+    absl::Status status = store_->FinishJob(record, model);
+    if (!status.ok()) {
+      // The record must still leave RUNNING: retry without the model.
+      record.state = v1::JOB_STATE_FAILED;
+      record.error = absl::StrCat("store: ", status.ToString());
+      record.model_id.clear();
+      absl::Status retry = store_->UpdateJob(record);
+      if (!retry.ok()) LogStoreError(record.id, retry);
     }
+    job->record = record;
+    active_.erase(record.id);
+    BumpLocked();
   }
-  LogTransition(record, record.error);
-  absl::MutexLock lock(&mu_);
-  job->record = record;
-  active_.erase(record.id);
-  BumpLocked();
+  LogFinished(record);
 }
 
 absl::StatusOr<JobRecord> JobManager::Stop(absl::string_view id) {
@@ -305,7 +485,7 @@ absl::StatusOr<JobRecord> JobManager::Stop(absl::string_view id) {
     BumpLocked();
     stopped = job->record;
   }
-  LogTransition(stopped, stopped.error);
+  LogFinished(stopped);
   return stopped;
 }
 
@@ -336,6 +516,22 @@ absl::StatusOr<std::vector<JobRecord>> JobManager::List(
 absl::StatusOr<std::vector<CycleReport>> JobManager::ReadCurve(
     absl::string_view id, int64_t from_cycle, int limit) {
   return store_->ReadCurve(id, from_cycle, limit);
+}
+
+JobManager::Activity JobManager::CurrentActivity() {
+  const absl::Time now = absl::Now();
+  Activity activity;
+  absl::MutexLock lock(&mu_);
+  activity.queued_jobs = static_cast<int>(queue_.size());
+  for (const auto& [id, job] : active_) {
+    if (!job->running) continue;
+    ++activity.running_jobs;
+    const double seconds = absl::ToDoubleSeconds(now - job->run_start);
+    const int64_t cycles =
+        job->progress_cycle.load(std::memory_order_relaxed) - job->resume_cycle;
+    if (seconds > 0 && cycles > 0) activity.cycles_per_second += cycles / seconds;
+  }
+  return activity;
 }
 
 void JobManager::Bump() {
@@ -379,10 +575,7 @@ void JobManager::Shutdown() {
       job->record.end_time = NowMicros();
       job->record.error = "the server shut down before the job started";
       absl::Status status = store_->UpdateJob(job->record);
-      if (!status.ok()) {
-        std::fprintf(stderr, "job %s: store: %s\n", job->record.id.c_str(),
-                     status.ToString().c_str());
-      }
+      if (!status.ok()) LogStoreError(job->record.id, status);
       interrupted.push_back(job->record);
       active_.erase(job->record.id);
     }
@@ -390,8 +583,7 @@ void JobManager::Shutdown() {
     work_cv_.SignalAll();
     BumpLocked();
   }
-  for (const JobRecord& record : interrupted)
-    LogTransition(record, record.error);
+  for (const JobRecord& record : interrupted) LogFinished(record);
   for (std::thread& runner : runners_) runner.join();
   absl::MutexLock lock(&mu_);
   joined_ = true;

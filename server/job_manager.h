@@ -29,19 +29,25 @@
 namespace roboemu::server {
 
 // The training function a job runs: roboemu::Train on the spec's patterns in
-// production (DefaultTrainFunction()), a fake in tests.
+// production (DefaultTrainFunction()), a fake in tests. `hooks` carries the
+// progress and checkpoint callbacks, the stop flag and, for a resumed job,
+// the checkpoint to continue from.
 using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
     const EmulatorSpec& spec, const TrainingOptions& options, ThreadPool* pool,
-    const ProgressCallback& progress, const std::atomic<bool>* stop)>;
+    const TrainingHooks& hooks)>;
 
 // Returns Train() on an EmulatorPatternSource of the spec (default_train.cc).
 TrainFunction DefaultTrainFunction();
 
 // Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->
 // STOPPED; QUEUED -> INTERRUPTED at shutdown; QUEUED | RUNNING ->
-// INTERRUPTED when found in the store at Create (a previous process died).
-// Jobs that end SUCCEEDED or STOPPED after running publish their best
-// weights as a model in the same store transaction.
+// INTERRUPTED when found in the store at Create (a previous process died);
+// INTERRUPTED -> QUEUED by Resume when the job has a checkpoint. Jobs that
+// end SUCCEEDED or STOPPED after running publish their best weights as a
+// model in the same store transaction, which also drops the checkpoint.
+//
+// Every job event (queued, started, checkpoint, resumed, finished, failed)
+// is one structured stderr line (server/log.h).
 //
 // Runner threads (max_running_jobs of them) are the manager's own; the
 // compute pool is shared and not owned. Watchers never receive pushed data:
@@ -65,6 +71,22 @@ class JobManager {
     int max_hidden_units = 4096;
     // Each of training_patterns and test_patterns.
     int max_patterns_per_set = 1000000;
+    // Jobs the store may hold, finished or not; Submit fails with
+    // ResourceExhausted at this many (deleting jobs frees room).
+    int64_t max_stored_jobs = 10000;
+    // Curve points kept per job: Submit rejects a job whose max_cycles /
+    // report_every exceeds it (InvalidArgument naming options.report_every)
+    // and the runner stops persisting points beyond it.
+    int64_t max_curve_points_per_job = 100000;
+  };
+
+  // What is running now, for ServerStatus.
+  struct Activity {
+    int running_jobs = 0;
+    int queued_jobs = 0;
+    // Summed over running jobs: cycles completed in this run divided by the
+    // seconds since it started.
+    double cycles_per_second = 0.0;
   };
 
   // Marks the store's unfinished jobs INTERRUPTED and starts the runners.
@@ -87,6 +109,13 @@ class JobManager {
   // request: STOPPED if it was queued, still RUNNING if it was running (it
   // stops at its next cycle), unchanged if finished. NotFound if unknown.
   absl::StatusOr<JobRecord> Stop(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  // Requeues an INTERRUPTED job that has a checkpoint, under the same id: it
+  // continues from the checkpoint's cycle, whose later curve points are
+  // dropped. Returns it QUEUED. FailedPrecondition if the job is not
+  // INTERRUPTED or has no checkpoint, NotFound if unknown,
+  // ResourceExhausted when the queue is full, Unavailable after Shutdown.
+  absl::StatusOr<JobRecord> Resume(absl::string_view id)
+      ABSL_LOCKS_EXCLUDED(mu_);
   // Returns the stored job. NotFound if unknown.
   absl::StatusOr<JobRecord> Get(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
   // Deletes a finished job and its curve. FailedPrecondition while queued
@@ -99,6 +128,9 @@ class JobManager {
   absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view id,
                                                      int64_t from_cycle,
                                                      int limit);
+
+  Activity CurrentActivity() ABSL_LOCKS_EXCLUDED(mu_);
+  const Options& options() const { return options_; }
 
   // Returns a counter that grows whenever a curve batch or a job state is
   // persisted.
@@ -120,10 +152,21 @@ class JobManager {
   struct ActiveJob {
     JobRecord record;
     ResolvedJob resolved;
+    // A resumed job's checkpoint and its cycle; empty for a fresh run.
+    std::string resume_from;
+    int64_t resume_cycle = 0;
     std::atomic<bool> stop{false};
+    // The last reported cycle (written by the runner, read by
+    // CurrentActivity without the runner taking mu_ every cycle).
+    std::atomic<int64_t> progress_cycle{0};
     bool running = false;
     bool stopped_by_shutdown = false;
+    absl::Time run_start = absl::InfinitePast();  // when Run began
   };
+
+  // Queues `job` (its record already QUEUED in the store) for a runner.
+  void EnqueueLocked(std::shared_ptr<ActiveJob> job)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   JobManager(const Options& options, JobStore* store, ThreadPool* pool,
              TrainFunction train);

@@ -1,6 +1,7 @@
 #include "server/job_manager.h"
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,12 +29,19 @@ class FakeTraining {
  public:
   TrainFunction Function() {
     return [this](const EmulatorSpec& spec, const TrainingOptions& options,
-                  ThreadPool*, const ProgressCallback& progress,
-                  const std::atomic<bool>* stop)
+                  ThreadPool*, const TrainingHooks& hooks)
                -> absl::StatusOr<TrainingResult> {
+      const ProgressCallback& progress = hooks.progress;
+      const std::atomic<bool>* stop = hooks.stop;
+      // A fake checkpoint is "ckpt:<cycle>"; resuming continues after it.
+      int64_t first_cycle = 1;
+      if (!hooks.resume_from.empty()) {
+        first_cycle = std::stoll(hooks.resume_from.substr(5)) + 1;
+      }
       {
         absl::MutexLock lock(&mu_);
         started_.push_back(options.seed);
+        resumed_from_.push_back(hooks.resume_from);
         ++running_;
         if (running_ > peak_running_) peak_running_ = running_;
       }
@@ -47,8 +55,8 @@ class FakeTraining {
       }
       TrainingResult result;
       result.stop_reason = StopReason::kMaxCycles;
-      for (int64_t cycle = 1; cycle <= options.max_cycles; ++cycle) {
-        while (IsHeld(options.seed) && !stop->load()) {
+      for (int64_t cycle = first_cycle; cycle <= options.max_cycles; ++cycle) {
+        while (cycle > hold_after() && IsHeld(options.seed) && !stop->load()) {
           absl::SleepFor(absl::Milliseconds(1));
         }
         if (stop->load()) {
@@ -62,6 +70,10 @@ class FakeTraining {
         progress(point);
         result.cycles = cycle;
         result.curve.push_back(point);
+        if (options.checkpoint_every > 0 &&
+            cycle % options.checkpoint_every == 0) {
+          hooks.checkpoint(cycle, "ckpt:" + std::to_string(cycle));
+        }
       }
       const int in = NumInputs(spec), out = NumOutputs(spec);
       const int hidden = options.hidden_units;
@@ -86,6 +98,16 @@ class FakeTraining {
     absl::MutexLock lock(&mu_);
     held_.clear();
   }
+  // Held jobs run their first `cycles` cycles before waiting.
+  void HoldAfter(int64_t cycles) {
+    absl::MutexLock lock(&mu_);
+    hold_after_ = cycles;
+  }
+  // The resume_from of each run, in start order.
+  std::vector<std::string> resumed_from() {
+    absl::MutexLock lock(&mu_);
+    return resumed_from_;
+  }
   std::vector<uint64_t> started() {
     absl::MutexLock lock(&mu_);
     return started_;
@@ -104,7 +126,14 @@ class FakeTraining {
     return false;
   }
 
+  int64_t hold_after() {
+    absl::MutexLock lock(&mu_);
+    return hold_after_;
+  }
+
   absl::Mutex mu_;
+  int64_t hold_after_ ABSL_GUARDED_BY(mu_) = 0;
+  std::vector<std::string> resumed_from_ ABSL_GUARDED_BY(mu_);
   std::vector<uint64_t> held_ ABSL_GUARDED_BY(mu_);
   std::vector<uint64_t> started_ ABSL_GUARDED_BY(mu_);
   int running_ ABSL_GUARDED_BY(mu_) = 0;
@@ -125,10 +154,13 @@ v1::StartJobRequest Request(uint64_t seed, int64_t cycles = 5) {
 
 class JobManagerTest : public ::testing::Test {
  protected:
-  void StartManager(int max_running = 2, int max_queued = 8) {
+  void StartManager(int max_running = 2, int max_queued = 8,
+                    int64_t max_stored = 10000) {
     JobManager::Options options;
     options.max_running_jobs = max_running;
     options.max_queued_jobs = max_queued;
+    options.max_stored_jobs = max_stored;
+    options.max_curve_points_per_job = 1000;
     options.curve_flush_points = 2;
     auto manager =
         JobManager::Create(options, &store_, nullptr, fake_.Function());
@@ -351,6 +383,155 @@ TEST_F(JobManagerTest, WaitForUpdateReturnsOnNewsOrTimeout) {
   EXPECT_EQ(manager_->WaitForUpdate(before, absl::Milliseconds(20)), before);
   Submit(1, 2);
   EXPECT_GT(manager_->WaitForUpdate(before, absl::Seconds(10)), before);
+}
+
+std::vector<int64_t> CurveCycles(JobStore* store, const std::string& id) {
+  std::vector<int64_t> cycles;
+  auto curve = store->ReadCurve(id, 0, 100000);
+  EXPECT_THAT(curve, IsOk());
+  if (curve.ok()) {
+    for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
+  }
+  return cycles;
+}
+
+TEST_F(JobManagerTest, CheckpointsReplaceThePreviousAndGoWhenTheJobEnds) {
+  StartManager();
+  fake_.HoldAfter(5);
+  fake_.Hold(9);
+  v1::StartJobRequest request = Request(9, 100);
+  request.mutable_options()->set_checkpoint_every(2);
+  auto job = manager_->Submit(request);
+  ASSERT_THAT(job, IsOk());
+  // Held before cycle 6: the checkpoints of cycles 2 and 4 were taken.
+  const absl::Time deadline = absl::Now() + absl::Seconds(10);
+  absl::StatusOr<CheckpointRecord> checkpoint = store_.GetCheckpoint(job->id);
+  while ((!checkpoint.ok() || checkpoint->cycle < 4) &&
+         absl::Now() < deadline) {
+    absl::SleepFor(absl::Milliseconds(5));
+    checkpoint = store_.GetCheckpoint(job->id);
+  }
+  ASSERT_THAT(checkpoint, IsOk());
+  EXPECT_EQ(checkpoint->cycle, 4);
+  EXPECT_EQ(checkpoint->data, "ckpt:4");
+  // Every point up to the checkpoint is stored before it.
+  const std::vector<int64_t> cycles = CurveCycles(&store_, job->id);
+  ASSERT_GE(cycles.size(), 4u);
+  EXPECT_EQ(cycles[3], 4);
+  ASSERT_THAT(manager_->Stop(job->id), IsOk());
+  WaitFor(job->id, v1::JOB_STATE_STOPPED);
+  EXPECT_THAT(store_.GetCheckpoint(job->id),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+// A job the previous process was running, with its curve to cycle 6 and a
+// checkpoint of cycle 4, as a crash leaves them.
+void StoreCrashedJob(JobStore* store, const std::string& id,
+                     bool with_checkpoint) {
+  JobRecord record;
+  record.id = id;
+  record.state = v1::JOB_STATE_RUNNING;
+  record.request = Request(5, 10).SerializeAsString();
+  record.create_time = absl::FromUnixSeconds(1000);
+  record.cycles = 6;
+  ASSERT_THAT(store->CreateJob(record), IsOk());
+  std::vector<CycleReport> points(6);
+  for (int i = 0; i < 6; ++i) points[i].cycle = i + 1;
+  ASSERT_THAT(store->AppendCurve(id, points), IsOk());
+  if (with_checkpoint) {
+    CheckpointRecord checkpoint;
+    checkpoint.job_id = id;
+    checkpoint.cycle = 4;
+    checkpoint.data = "ckpt:4";
+    ASSERT_THAT(store->PutCheckpoint(checkpoint), IsOk());
+  }
+}
+
+TEST_F(JobManagerTest, ResumeContinuesAnInterruptedJobFromItsCheckpoint) {
+  ASSERT_NO_FATAL_FAILURE(StoreCrashedJob(&store_, "job-crashed", true));
+  StartManager();
+  ASSERT_EQ(manager_->Get("job-crashed")->state, v1::JOB_STATE_INTERRUPTED);
+  auto resumed = manager_->Resume("job-crashed");
+  ASSERT_THAT(resumed, IsOk());
+  EXPECT_EQ(resumed->id, "job-crashed");
+  EXPECT_EQ(resumed->state, v1::JOB_STATE_QUEUED);
+  EXPECT_TRUE(resumed->error.empty());
+  const JobRecord done = WaitFor("job-crashed", v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(done.cycles, 10);
+  EXPECT_FALSE(done.model_id.empty());
+  EXPECT_THAT(fake_.resumed_from(), ElementsAre("ckpt:4"));
+  // Points 5 and 6 of the first run were dropped and recomputed once.
+  EXPECT_THAT(CurveCycles(&store_, "job-crashed"),
+              ElementsAre(1, 2, 3, 4, 5, 6, 7, 8, 9, 10));
+  EXPECT_THAT(store_.GetCheckpoint("job-crashed"),
+              StatusIs(absl::StatusCode::kNotFound));
+  // Finished now: no second resume.
+  EXPECT_THAT(manager_->Resume("job-crashed"),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("SUCCEEDED")));
+}
+
+TEST_F(JobManagerTest, ResumeNeedsAnInterruptedJobWithACheckpoint) {
+  ASSERT_NO_FATAL_FAILURE(StoreCrashedJob(&store_, "job-bare", false));
+  StartManager(/*max_running=*/1);
+  EXPECT_THAT(manager_->Resume("job-bare"),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("no checkpoint")));
+  EXPECT_THAT(manager_->Resume("job-unknown"),
+              StatusIs(absl::StatusCode::kNotFound));
+  fake_.Hold(1);
+  const std::string running = Submit(1, 1000);
+  WaitFor(running, v1::JOB_STATE_RUNNING);
+  EXPECT_THAT(manager_->Resume(running),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("RUNNING")));
+  fake_.Release();
+  ASSERT_THAT(manager_->Stop(running), IsOk());
+}
+
+TEST_F(JobManagerTest, StoredJobsLimitCountsEveryJobUntilDeleted) {
+  StartManager(/*max_running=*/2, /*max_queued=*/8, /*max_stored=*/2);
+  const std::string a = Submit(1, 2), b = Submit(2, 2);
+  EXPECT_THAT(manager_->Submit(Request(3)),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("max_stored_jobs (2)")));
+  WaitFor(a, v1::JOB_STATE_SUCCEEDED);
+  // Finished jobs still count; deleting one makes room for one.
+  EXPECT_THAT(manager_->Submit(Request(3)),
+              StatusIs(absl::StatusCode::kResourceExhausted));
+  ASSERT_THAT(manager_->Delete(a), IsOk());
+  EXPECT_THAT(manager_->Submit(Request(3)), IsOk());
+  WaitFor(b, v1::JOB_STATE_SUCCEEDED);
+}
+
+TEST_F(JobManagerTest, CurvePointLimitRejectsTooFineReports) {
+  StartManager();  // max_curve_points_per_job = 1000
+  v1::StartJobRequest request = Request(1, 5000);
+  request.mutable_options()->set_report_every(4);  // 1250 points
+  EXPECT_THAT(manager_->Submit(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("options.report_every")));
+  request.mutable_options()->set_report_every(5);  // exactly 1000
+  EXPECT_THAT(manager_->Submit(request), IsOk());
+}
+
+TEST_F(JobManagerTest, ActivityCountsRunningAndQueuedJobs) {
+  StartManager(/*max_running=*/1);
+  fake_.HoldAfter(3);
+  fake_.Hold(1);
+  const std::string running = Submit(1, 1000);
+  Submit(2);
+  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const absl::Time deadline = absl::Now() + absl::Seconds(10);
+  JobManager::Activity activity = manager_->CurrentActivity();
+  while (activity.cycles_per_second == 0 && absl::Now() < deadline) {
+    absl::SleepFor(absl::Milliseconds(5));
+    activity = manager_->CurrentActivity();
+  }
+  EXPECT_EQ(activity.running_jobs, 1);
+  EXPECT_EQ(activity.queued_jobs, 1);
+  EXPECT_GT(activity.cycles_per_second, 0.0);
+  fake_.Release();
 }
 
 TEST(JobManagerCreateTest, RejectsBadOptions) {

@@ -51,6 +51,23 @@ struct ModelRecord {
   std::string emulator;
 };
 
+// A job's latest training checkpoint (core/trainer.h: an opaque, versioned
+// byte string from which training resumes at cycle + 1).
+struct CheckpointRecord {
+  std::string job_id;
+  int64_t cycle = 0;
+  std::string data;
+};
+
+// Sizes of a store, for ServerStatus and the stored-jobs limit.
+struct StoreStats {
+  int64_t jobs = 0;
+  int64_t models = 0;
+  // Bytes the store occupies: the database file and its WAL on disk (pages
+  // in use for an in-memory database); the records' sizes in memory.
+  int64_t bytes = 0;
+};
+
 // Position in a newest-first listing: items strictly older than this.
 struct ListCursor {
   absl::Time create_time = absl::InfiniteFuture();
@@ -77,8 +94,8 @@ class JobStore {
   virtual absl::Status CreateJob(const JobRecord& job) = 0;
   // Replaces every field of an existing job.
   virtual absl::Status UpdateJob(const JobRecord& job) = 0;
-  // In one transaction: updates `job` and, if `model` is not null, inserts
-  // it.
+  // In one transaction: updates `job`, deletes its checkpoint and, if
+  // `model` is not null, inserts it.
   virtual absl::Status FinishJob(const JobRecord& job,
                                  const ModelRecord* model) = 0;
   virtual absl::StatusOr<JobRecord> GetJob(absl::string_view id) = 0;
@@ -87,7 +104,7 @@ class JobStore {
   virtual absl::StatusOr<std::vector<JobRecord>> ListJobs(
       std::optional<v1::JobState> state, const ListCursor& after,
       int limit) = 0;
-  // Deletes a job and its curve.
+  // Deletes a job, its curve and its checkpoint.
   virtual absl::Status DeleteJob(absl::string_view id) = 0;
   // Marks every QUEUED or RUNNING job INTERRUPTED with `error` and end time
   // `now`; returns how many.
@@ -100,6 +117,20 @@ class JobStore {
   // Returns at most `limit` points with cycle >= from_cycle, in order.
   virtual absl::StatusOr<std::vector<CycleReport>> ReadCurve(
       absl::string_view job_id, int64_t from_cycle, int limit) = 0;
+
+  // Stores `checkpoint` as its job's latest, replacing any previous one.
+  // NotFound if the job is unknown.
+  virtual absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) = 0;
+  // Returns the job's latest checkpoint; NotFound if it has none.
+  virtual absl::StatusOr<CheckpointRecord> GetCheckpoint(
+      absl::string_view job_id) = 0;
+  // In one transaction: updates `job` (requeued for a resume) and deletes
+  // its curve points with cycle > after_cycle, so that the resumed run's
+  // points continue the curve.
+  virtual absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) = 0;
+
+  // Counts jobs and models and measures the storage.
+  virtual absl::StatusOr<StoreStats> Stats() = 0;
 
   virtual absl::Status PutModel(const ModelRecord& model) = 0;
   virtual absl::StatusOr<ModelRecord> GetModel(absl::string_view id) = 0;

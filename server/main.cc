@@ -64,6 +64,17 @@ int main(int argc, char** argv) {
                  "most training (and test) patterns a job may ask for")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--max_stored_jobs", options.max_stored_jobs,
+                 "most jobs the store keeps (StartJob: RESOURCE_EXHAUSTED at "
+                 "this many; delete finished jobs to make room)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max_curve_points_per_job",
+                 options.max_curve_points_per_job,
+                 "most curve points kept per job (StartJob: INVALID_ARGUMENT "
+                 "when max_cycles / report_every exceeds it)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--max_query_rows", options.max_query_rows,
                  "most input rows per Query call")
       ->capture_default_str()

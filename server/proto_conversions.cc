@@ -11,6 +11,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/emulator_training.h"
 #include "core/presets.h"
 #include "core/status_macros.h"
 
@@ -185,6 +186,31 @@ absl::StatusOr<Environment> EnvironmentFromProto(const v1::Environment& proto,
   return env;
 }
 
+absl::StatusOr<EmulatorEncoding> EncodingFromProto(
+    const v1::EmulatorEncoding& proto, const EmulatorEncoding& base,
+    absl::string_view path) {
+  EmulatorEncoding e = base;
+  switch (proto.form()) {
+    case v1::EMULATOR_FORM_UNSPECIFIED:
+      break;
+    case v1::EMULATOR_FORM_WHOLE_VEHICLE:
+      e.form = EmulatorForm::kWholeVehicle;
+      break;
+    case v1::EMULATOR_FORM_PER_SENSOR:
+      e.form = EmulatorForm::kPerSensor;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat(Join(path, "form"), ": unknown value ",
+                       static_cast<int>(proto.form())));
+  }
+  if (proto.has_heading_cos_sin()) e.heading_cos_sin = proto.heading_cos_sin();
+  if (proto.has_relative_obstacles())
+    e.relative_obstacles = proto.relative_obstacles();
+  if (proto.has_straight_flag()) e.straight_flag = proto.straight_flag();
+  return e;
+}
+
 absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
     const v1::TrainingOptions& proto, const TrainingOptions& base,
     absl::string_view path) {
@@ -273,7 +299,13 @@ absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
   ROBOEMU_OVERRIDE_(max_threads);
   ROBOEMU_OVERRIDE_(report_every);
   ROBOEMU_OVERRIDE_(evaluate_test_at_reports);
+  ROBOEMU_OVERRIDE_(hidden_layers);
+  ROBOEMU_OVERRIDE_(checkpoint_every);
 #undef ROBOEMU_OVERRIDE_
+  if (proto.has_encoding()) {
+    ASSIGN_OR_RETURN(o.encoding, EncodingFromProto(proto.encoding(), o.encoding,
+                                                   Join(path, "encoding")));
+  }
   RETURN_IF_ERROR(RenameField(ValidateTrainingOptions(o), "training", path));
   return o;
 }
@@ -397,6 +429,10 @@ absl::StatusOr<ResolvedJob> ResolveStartJobRequest(
   }
   ASSIGN_OR_RETURN(job.options, TrainingOptionsFromProto(
                                     request.options(), job.options, "options"));
+  // Whether an encoding applies depends on the emulator (e.g. the straight
+  // flag is for dynamics only) and the algorithm.
+  RETURN_IF_ERROR(RenameField(ValidateEmulatorTraining(job.spec, job.options),
+                              "training", "options"));
   return job;
 }
 
@@ -487,6 +523,26 @@ void EmulatorSpecToProto(const EmulatorSpec& spec, v1::EmulatorSpec* proto) {
   range(spec.obstacle_theta, proto->mutable_obstacle_theta());
   DynamicsToProto(spec.dynamics, proto->mutable_dynamics());
   proto->set_zero_angle_probability(spec.zero_angle_probability);
+}
+
+void EncodingToProto(const EmulatorEncoding& encoding,
+                     v1::EmulatorEncoding* proto) {
+  proto->set_form(encoding.form == EmulatorForm::kPerSensor
+                      ? v1::EMULATOR_FORM_PER_SENSOR
+                      : v1::EMULATOR_FORM_WHOLE_VEHICLE);
+  proto->set_heading_cos_sin(encoding.heading_cos_sin);
+  proto->set_relative_obstacles(encoding.relative_obstacles);
+  proto->set_straight_flag(encoding.straight_flag);
+}
+
+void NetworkShapeToProto(const TrainedEmulator& emulator, v1::Model* model) {
+  model->set_num_inputs(emulator.num_inputs());
+  model->set_num_outputs(emulator.num_outputs());
+  model->set_hidden_units(emulator.network().hidden_units);
+  model->set_hidden_layers(emulator.network().hidden_layers);
+  model->set_network_inputs(emulator.network().num_inputs);
+  model->set_network_outputs(emulator.network().num_outputs);
+  EncodingToProto(emulator.encoding(), model->mutable_encoding());
 }
 
 void PoseToProto(const Pose& pose, v1::Pose* proto) {

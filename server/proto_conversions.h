@@ -20,7 +20,9 @@
 #include "core/dynamics.h"
 #include "core/eigen.h"
 #include "core/emulator_spec.h"
+#include "core/encoding.h"
 #include "core/environment.h"
+#include "core/trained_emulator.h"
 #include "core/trainer.h"
 #include "core/vehicle.h"
 #include "roboemu/v1/emulators.pb.h"
@@ -52,6 +54,11 @@ absl::StatusOr<DynamicsOptions> DynamicsFromProto(
 // Walls if given, else the named layout ("straight" when empty).
 absl::StatusOr<Environment> EnvironmentFromProto(const v1::Environment& proto,
                                                  absl::string_view path);
+// Unset fields keep `base`'s. Whether the encoding fits an emulator is
+// checked by ValidateEncoding (ResolveStartJobRequest does).
+absl::StatusOr<EmulatorEncoding> EncodingFromProto(
+    const v1::EmulatorEncoding& proto, const EmulatorEncoding& base,
+    absl::string_view path);
 absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
     const v1::TrainingOptions& proto, const TrainingOptions& base,
     absl::string_view path);
@@ -88,6 +95,13 @@ void EnvironmentToProto(const Environment& environment, double wall_thickness,
                         v1::Environment* proto);
 void EmulatorSpecToProto(const EmulatorSpec& spec, v1::EmulatorSpec* proto);
 void PoseToProto(const Pose& pose, v1::Pose* proto);
+// Every field set.
+void EncodingToProto(const EmulatorEncoding& encoding,
+                     v1::EmulatorEncoding* proto);
+// Sets the query widths (num_inputs, num_outputs), the network's shape
+// (hidden_units, hidden_layers, network_inputs, network_outputs) and the
+// encoding of `model`.
+void NetworkShapeToProto(const TrainedEmulator& emulator, v1::Model* model);
 v1::Algorithm AlgorithmToProto(Algorithm algorithm);
 v1::StopReason StopReasonToProto(StopReason reason);
 void CurvePointToProto(const CycleReport& point, v1::CurvePoint* proto);

@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "core/network.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
@@ -314,6 +315,119 @@ TEST(TimeTest, TimestampRoundTripAndUnset) {
   TimeToProto(absl::InfinitePast(), &ts);
   EXPECT_EQ(ts.seconds(), 0);
   EXPECT_EQ(TimeFromProto(ts), absl::InfinitePast());
+}
+
+TEST(ResolveStartJobRequestTest, MapsDepthCheckpointsAndEncoding) {
+  v1::StartJobRequest r;
+  r.set_preset("en3v1");
+  r.mutable_options()->set_algorithm(v1::ALGORITHM_ADAM);
+  r.mutable_options()->set_hidden_layers(2);
+  r.mutable_options()->set_checkpoint_every(500);
+  v1::EmulatorEncoding* e = r.mutable_options()->mutable_encoding();
+  e->set_form(v1::EMULATOR_FORM_PER_SENSOR);
+  e->set_relative_obstacles(true);
+  auto job = ResolveStartJobRequest(r);
+  ASSERT_THAT(job, IsOk());
+  EXPECT_EQ(job->options.hidden_layers, 2);
+  EXPECT_EQ(job->options.checkpoint_every, 500);
+  EXPECT_EQ(job->options.encoding.form, EmulatorForm::kPerSensor);
+  EXPECT_TRUE(job->options.encoding.relative_obstacles);
+  EXPECT_FALSE(job->options.encoding.heading_cos_sin);  // unset: the base's
+
+  // Unset everything: the seed's encoding, one layer, no checkpoints.
+  v1::StartJobRequest plain;
+  plain.set_preset("en3v1");
+  auto seed = ResolveStartJobRequest(plain);
+  ASSERT_THAT(seed, IsOk());
+  EXPECT_TRUE(IsSeedEncoding(seed->options.encoding));
+  EXPECT_EQ(seed->options.hidden_layers, 1);
+  EXPECT_EQ(seed->options.checkpoint_every, 0);
+
+  // An override changes only the fields it sets.
+  EmulatorEncoding base;
+  base.form = EmulatorForm::kPerSensor;
+  base.heading_cos_sin = true;
+  v1::EmulatorEncoding only_relative;
+  only_relative.set_relative_obstacles(true);
+  auto merged = EncodingFromProto(only_relative, base, "options.encoding");
+  ASSERT_THAT(merged, IsOk());
+  EXPECT_EQ(merged->form, EmulatorForm::kPerSensor);
+  EXPECT_TRUE(merged->heading_cos_sin);
+  EXPECT_TRUE(merged->relative_obstacles);
+
+  v1::EmulatorEncoding proto;
+  EncodingToProto(*merged, &proto);
+  auto back = EncodingFromProto(proto, EmulatorEncoding{}, "");
+  ASSERT_THAT(back, IsOk());
+  EXPECT_EQ(*back, *merged);
+}
+
+TEST(ResolveStartJobRequestTest, RejectsBadDepthCheckpointsAndEncodings) {
+  {
+    v1::StartJobRequest r = ValidRequest();
+    r.mutable_options()->set_hidden_layers(7);
+    ExpectRejects(r, "options.hidden_layers");
+  }
+  {
+    v1::StartJobRequest r = ValidRequest();
+    r.mutable_options()->set_checkpoint_every(-1);
+    ExpectRejects(r, "options.checkpoint_every");
+  }
+  {
+    v1::StartJobRequest r = ValidRequest();
+    r.mutable_options()->mutable_encoding()->set_form(
+        static_cast<v1::EmulatorForm>(9));
+    EXPECT_THAT(ResolveStartJobRequest(r),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         "options.encoding.form: unknown value 9"));
+  }
+  {
+    // The straight flag is for dynamics; en1v4 emulates sensors.
+    v1::StartJobRequest r = ValidRequest();
+    r.mutable_options()->mutable_encoding()->set_straight_flag(true);
+    ExpectRejects(r, "options.encoding.straight_flag");
+  }
+  {
+    v1::StartJobRequest r;
+    r.set_preset("dyn1v1");
+    r.mutable_options()->mutable_encoding()->set_form(
+        v1::EMULATOR_FORM_PER_SENSOR);
+    ExpectRejects(r, "options.encoding.form");
+  }
+  {
+    v1::StartJobRequest r;
+    r.set_preset("en1v1");  // online on fresh patterns
+    r.mutable_options()->mutable_encoding()->set_form(
+        v1::EMULATOR_FORM_PER_SENSOR);
+    ExpectRejects(r, "options.encoding.form");
+  }
+}
+
+TEST(NetworkShapeToProtoTest, ReportsQueryWidthsShapeAndEncoding) {
+  EmulatorEncoding encoding;
+  encoding.form = EmulatorForm::kPerSensor;
+  encoding.heading_cos_sin = true;
+  NetworkWeights net;
+  net.num_inputs = 4;
+  net.hidden_units = 3;
+  net.num_outputs = 1;
+  net.hidden_layers = 2;
+  net.weights = VectorXd::Constant(NumNetworkParameters(4, 3, 1, 2), 0.1);
+  auto emulator =
+      TrainedEmulator::Create(*StandardEmulatorSpec("en1"), encoding, net);
+  ASSERT_THAT(emulator, IsOk());
+  v1::Model model;
+  NetworkShapeToProto(**emulator, &model);
+  EXPECT_EQ(model.num_inputs(), 3);
+  EXPECT_EQ(model.num_outputs(), 34);
+  EXPECT_EQ(model.network_inputs(), 4);
+  EXPECT_EQ(model.network_outputs(), 1);
+  EXPECT_EQ(model.hidden_units(), 3);
+  EXPECT_EQ(model.hidden_layers(), 2);
+  EXPECT_EQ(model.encoding().form(), v1::EMULATOR_FORM_PER_SENSOR);
+  EXPECT_TRUE(model.encoding().heading_cos_sin());
+  EXPECT_TRUE(model.encoding().has_relative_obstacles());
+  EXPECT_FALSE(model.encoding().relative_obstacles());
 }
 
 }  // namespace

@@ -7,9 +7,11 @@
 
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/status_macros.h"
+#include "server/rpc_log_interceptor.h"
 #include "server/sqlite_job_store.h"
 
 namespace roboemu::server {
@@ -37,6 +39,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   manager_options.max_queued_jobs = options.max_queued_jobs;
   manager_options.max_hidden_units = options.max_hidden_units;
   manager_options.max_patterns_per_set = options.max_patterns_per_set;
+  manager_options.max_stored_jobs = options.max_stored_jobs;
+  manager_options.max_curve_points_per_job = options.max_curve_points_per_job;
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(
@@ -46,8 +50,11 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
                                                       server->store_.get());
   TrainerServiceImpl::Options trainer_options;
   trainer_options.watch_poll = options.watch_poll;
+  server->status_ = std::make_unique<ServerStatusReporter>(
+      ROBOEMU_VERSION, server->pool_.get(), server->manager_.get(),
+      server->store_.get());
   server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
-      trainer_options, server->manager_.get());
+      trainer_options, server->manager_.get(), server->status_.get());
   server->emulators_service_ =
       std::make_unique<EmulatorsServiceImpl>(server->registry_.get(),
                                              options.max_query_rows);
@@ -61,6 +68,11 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
                              &server->port_);
   }
   builder.SetMaxReceiveMessageSize(options.max_receive_message_bytes);
+  std::vector<
+      std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>>
+      interceptors;
+  interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   builder.RegisterService(server->trainer_service_.get());
   builder.RegisterService(server->emulators_service_.get());
   builder.RegisterService(server->simulator_service_.get());

@@ -20,6 +20,7 @@
 #include "server/job_manager.h"
 #include "server/job_store.h"
 #include "server/model_registry.h"
+#include "server/server_status.h"
 #include "server/simulator_service.h"
 #include "server/trainer_service.h"
 
@@ -54,12 +55,17 @@ class Server {
     // InvalidArgument naming the limit beyond them.
     int max_hidden_units = 4096;
     int max_patterns_per_set = 1000000;
+    // Jobs the store may hold (StartJob: ResourceExhausted at this many)
+    // and curve points kept per job (JobManager::Options).
+    int64_t max_stored_jobs = 10000;
+    int64_t max_curve_points_per_job = 100000;
     // Rows per Emulators.Query call (InvalidArgument beyond).
     int max_query_rows = EmulatorsServiceImpl::kMaxQueryRows;
   };
 
-  // Opens the store (recovering unfinished jobs), starts the runners and
-  // the gRPC server. Unavailable if the address can't be bound;
+  // Opens the store (recovering unfinished jobs; FailedPrecondition when it
+  // is not writable), starts the runners and the gRPC server. Unavailable
+  // if the address can't be bound;
   // FailedPrecondition / InvalidArgument from CheckSecurity().
   static absl::StatusOr<std::unique_ptr<Server>> Start(const Options& options);
 
@@ -91,6 +97,7 @@ class Server {
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<JobManager> manager_;
   std::unique_ptr<ModelRegistry> registry_;
+  std::unique_ptr<ServerStatusReporter> status_;
   std::unique_ptr<TrainerServiceImpl> trainer_service_;
   std::unique_ptr<EmulatorsServiceImpl> emulators_service_;
   std::unique_ptr<SimulatorServiceImpl> simulator_service_;

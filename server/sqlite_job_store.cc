@@ -3,9 +3,12 @@
 #include <sqlite3.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <string>
 #include <limits>
 #include <utility>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/status_macros.h"
 
@@ -48,6 +51,10 @@ CREATE TABLE IF NOT EXISTS models (
   metadata BLOB NOT NULL,
   emulator TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS models_by_time ON models (create_us DESC, id DESC);
+CREATE TABLE IF NOT EXISTS checkpoints (
+  job_id TEXT PRIMARY KEY,
+  cycle INTEGER NOT NULL,
+  data BLOB NOT NULL);
 )sql";
 
 constexpr const char* kStatements[] = {
@@ -91,7 +98,16 @@ constexpr const char* kStatements[] = {
     " WHERE create_us < ?1 OR (create_us = ?1 AND id < ?2)"
     " ORDER BY create_us DESC, id DESC LIMIT ?3",
     "DELETE FROM models WHERE id=?",
+    "INSERT OR REPLACE INTO checkpoints (job_id, cycle, data) VALUES (?,?,?)",
+    "SELECT cycle, data FROM checkpoints WHERE job_id=?",
+    "DELETE FROM checkpoints WHERE job_id=?1",
+    "DELETE FROM curves WHERE job_id=?1 AND cycle > ?2",
+    "SELECT COUNT(*) FROM jobs",
+    "SELECT COUNT(*) FROM models",
+    "SELECT page_count * page_size FROM pragma_page_count(),"
+    " pragma_page_size()",
 };
+
 
 // Unset times are InfinitePast; they sort below any set one.
 int64_t ToMicros(absl::Time t) {
@@ -162,8 +178,16 @@ absl::StatusOr<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(
     return absl::UnavailableError(
         absl::StrCat("store: cannot open ", options.path, ": ", message));
   }
-  std::unique_ptr<SqliteJobStore> store(new SqliteJobStore(db));
-  RETURN_IF_ERROR(store->Init(options));
+  std::unique_ptr<SqliteJobStore> store(new SqliteJobStore(db, options.path));
+  absl::Status status = store->Init(options);
+  if (!status.ok()) {
+    // Start-up prints this one line: it must say which file.
+    if (!absl::StrContains(status.message(), options.path)) {
+      status = absl::Status(status.code(), absl::StrCat(status.message(), " (",
+                                                        options.path, ")"));
+    }
+    return status;
+  }
   return store;
 }
 
@@ -227,7 +251,24 @@ absl::Status SqliteJobStore::Init(const Options& options) {
       return Error(absl::StrCat("store: preparing ", kStatements[i]));
     }
   }
-  return absl::OkStatus();
+  return ProbeWritable();
+}
+
+absl::Status SqliteJobStore::ProbeWritable() {
+  // An existing database needs no schema write, so without this probe a
+  // read-only file would open fine and fail at the first job.
+  char* message = nullptr;
+  const int rc = sqlite3_exec(
+      db_,
+      "BEGIN IMMEDIATE; INSERT OR REPLACE INTO meta (key, value) VALUES "
+      "('write_probe', '1'); DELETE FROM meta WHERE key='write_probe'; COMMIT",
+      nullptr, nullptr, &message);
+  if (rc == SQLITE_OK) return absl::OkStatus();
+  std::string text = message != nullptr ? message : sqlite3_errstr(rc);
+  sqlite3_free(message);
+  sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  return absl::FailedPreconditionError(
+      absl::StrCat("store: ", path_, " is not writable: ", text));
 }
 
 SqliteJobStore::~SqliteJobStore() {
@@ -322,6 +363,8 @@ absl::Status SqliteJobStore::FinishJob(const JobRecord& job,
   absl::MutexLock lock(&mu_);
   return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     RETURN_IF_ERROR(WriteJob(kUpdateJob, job));
+    RETURN_IF_ERROR(
+        StepWithId(kDeleteCheckpoint, job.id, "store: delete checkpoint"));
     if (model != nullptr) RETURN_IF_ERROR(InsertModel(*model));
     return absl::OkStatus();
   });
@@ -397,11 +440,8 @@ absl::Status SqliteJobStore::DeleteJob(absl::string_view id) {
         return absl::NotFoundError(absl::StrCat("job ", id));
       }
     }
-    sqlite3_stmt* stmt = stmts_[kDeleteCurve];
-    StmtReset reset(stmt);
-    BindText(stmt, 1, id);
-    if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: delete curve");
-    return absl::OkStatus();
+    RETURN_IF_ERROR(StepWithId(kDeleteCurve, id, "store: delete curve"));
+    return StepWithId(kDeleteCheckpoint, id, "store: delete checkpoint");
   });
 }
 
@@ -485,6 +525,113 @@ absl::StatusOr<std::vector<CycleReport>> SqliteJobStore::ReadCurve(
   }
   if (rc != SQLITE_DONE) return Error("store: read curve");
   return points;
+}
+
+absl::Status SqliteJobStore::StepWithId(Stmt which, absl::string_view id,
+                                        absl::string_view what) {
+  sqlite3_stmt* stmt = stmts_[which];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, id);
+  if (sqlite3_step(stmt) != SQLITE_DONE) return Error(what);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<int64_t> SqliteJobStore::QueryInt(Stmt which,
+                                                 absl::string_view what) {
+  sqlite3_stmt* stmt = stmts_[which];
+  StmtReset reset(stmt);
+  if (sqlite3_step(stmt) != SQLITE_ROW) return Error(what);
+  return sqlite3_column_int64(stmt, 0);
+}
+
+absl::Status SqliteJobStore::PutCheckpoint(const CheckpointRecord& checkpoint) {
+  absl::MutexLock lock(&mu_);
+  {
+    sqlite3_stmt* stmt = stmts_[kJobExists];
+    StmtReset reset(stmt);
+    BindText(stmt, 1, checkpoint.job_id);
+    const int rc = sqlite3_step(stmt);
+    if (rc == SQLITE_DONE)
+      return absl::NotFoundError(absl::StrCat("job ", checkpoint.job_id));
+    if (rc != SQLITE_ROW) return Error("store: put checkpoint");
+  }
+  // One statement is one transaction: the previous checkpoint is replaced
+  // atomically, never lost before the new one is durable.
+  sqlite3_stmt* stmt = stmts_[kPutCheckpoint];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, checkpoint.job_id);
+  sqlite3_bind_int64(stmt, 2, checkpoint.cycle);
+  BindBlob(stmt, 3, checkpoint.data);
+  if (sqlite3_step(stmt) != SQLITE_DONE) {
+    return Error(absl::StrCat("store: writing checkpoint of ",
+                              checkpoint.job_id));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<CheckpointRecord> SqliteJobStore::GetCheckpoint(
+    absl::string_view job_id) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kGetCheckpoint];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, job_id);
+  const int rc = sqlite3_step(stmt);
+  if (rc == SQLITE_DONE) {
+    return absl::NotFoundError(absl::StrCat("checkpoint of job ", job_id));
+  }
+  if (rc != SQLITE_ROW) return Error("store: read checkpoint");
+  CheckpointRecord checkpoint;
+  checkpoint.job_id = std::string(job_id);
+  checkpoint.cycle = sqlite3_column_int64(stmt, 0);
+  checkpoint.data = ColumnText(stmt, 1);
+  return checkpoint;
+}
+
+absl::Status SqliteJobStore::ResumeJob(const JobRecord& job,
+                                       int64_t after_cycle) {
+  absl::MutexLock lock(&mu_);
+  return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
+    RETURN_IF_ERROR(WriteJob(kUpdateJob, job));
+    sqlite3_stmt* stmt = stmts_[kTruncateCurve];
+    StmtReset reset(stmt);
+    BindText(stmt, 1, job.id);
+    sqlite3_bind_int64(stmt, 2, after_cycle);
+    if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: trim curve");
+    return absl::OkStatus();
+  });
+}
+
+absl::StatusOr<StoreStats> SqliteJobStore::Stats() {
+  absl::MutexLock lock(&mu_);
+  StoreStats stats;
+  ASSIGN_OR_RETURN(stats.jobs, QueryInt(kCountJobs, "store: count jobs"));
+  ASSIGN_OR_RETURN(stats.models, QueryInt(kCountModels, "store: count models"));
+  const bool on_disk = !path_.empty() && path_ != ":memory:" &&
+                       path_.rfind("file:", 0) != 0;
+  if (!on_disk) {
+    ASSIGN_OR_RETURN(stats.bytes, QueryInt(kPageBytes, "store: page count"));
+    return stats;
+  }
+  for (const std::string& file : {path_, path_ + "-wal"}) {
+    std::error_code error;
+    const std::uintmax_t size = std::filesystem::file_size(file, error);
+    if (!error) stats.bytes += static_cast<int64_t>(size);
+  }
+  return stats;
+}
+
+absl::Status SqliteJobStore::CheckIntegrity() {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db_, "PRAGMA integrity_check", -1, &stmt, nullptr) !=
+      SQLITE_OK) {
+    return Error("store: integrity check");
+  }
+  std::string first;
+  if (sqlite3_step(stmt) == SQLITE_ROW) first = ColumnText(stmt, 0);
+  sqlite3_finalize(stmt);
+  if (first == "ok") return absl::OkStatus();
+  return absl::DataLossError(absl::StrCat("store: integrity check: ", first));
 }
 
 absl::Status SqliteJobStore::PutModel(const ModelRecord& model) {

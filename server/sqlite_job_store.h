@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/base/thread_annotations.h"
@@ -63,6 +64,18 @@ class SqliteJobStore : public JobStore {
                                                      int64_t from_cycle,
                                                      int limit) override
       ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<CheckpointRecord> GetCheckpoint(
+      absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // Bytes: the database file plus its -wal file; pages in use for
+  // ":memory:".
+  absl::StatusOr<StoreStats> Stats() override ABSL_LOCKS_EXCLUDED(mu_);
+  // Runs PRAGMA integrity_check; OK when it answers "ok", DataLoss with its
+  // first complaint otherwise.
+  absl::Status CheckIntegrity() ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status PutModel(const ModelRecord& model) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<ModelRecord> GetModel(absl::string_view id) override
@@ -94,10 +107,18 @@ class SqliteJobStore : public JobStore {
     kGetModel,
     kListModels,
     kDeleteModel,
+    kPutCheckpoint,
+    kGetCheckpoint,
+    kDeleteCheckpoint,
+    kTruncateCurve,
+    kCountJobs,
+    kCountModels,
+    kPageBytes,
     kNumStmts
   };
 
-  explicit SqliteJobStore(sqlite3* db) : db_(db) {}
+  SqliteJobStore(sqlite3* db, std::string path)
+      : path_(std::move(path)), db_(db) {}
   absl::Status Init(const Options& options) ABSL_LOCKS_EXCLUDED(mu_);
 
   absl::Status Error(absl::string_view what) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -113,6 +134,18 @@ class SqliteJobStore : public JobStore {
   absl::Status Transaction(Fn body) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::StatusOr<std::vector<JobRecord>> ReadJobs(sqlite3_stmt* stmt)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Runs a statement that binds `id` as ?1 and returns no rows.
+  absl::Status StepWithId(Stmt which, absl::string_view id,
+                          absl::string_view what)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Runs a statement that returns one integer.
+  absl::StatusOr<int64_t> QueryInt(Stmt which, absl::string_view what)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The writability probe of Open(): a write transaction that changes
+  // nothing, so a read-only file or a full disk fails at start-up.
+  absl::Status ProbeWritable() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  const std::string path_;
 
   absl::Mutex mu_;
   sqlite3* const db_ ABSL_PT_GUARDED_BY(mu_);

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -232,6 +233,75 @@ TEST_P(JobStoreContractTest, InterruptsQueuedAndRunningOnly) {
   EXPECT_EQ(store_->GetJob("s")->state, v1::JOB_STATE_SUCCEEDED);
 }
 
+TEST_P(JobStoreContractTest, CheckpointReplacesThePreviousAndEndsWithTheJob) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 1)), IsOk());
+  EXPECT_THAT(store_->GetCheckpoint("job-c"),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->PutCheckpoint({"job-unknown", 1, "x"}),
+              StatusIs(absl::StatusCode::kNotFound));
+  const std::string bytes("\x00\x01binary\xff", 9);
+  ASSERT_THAT(store_->PutCheckpoint({"job-c", 10, "first"}), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-c", 20, bytes}), IsOk());
+  auto checkpoint = store_->GetCheckpoint("job-c");
+  ASSERT_THAT(checkpoint, IsOk());
+  EXPECT_EQ(checkpoint->job_id, "job-c");
+  EXPECT_EQ(checkpoint->cycle, 20);
+  EXPECT_EQ(checkpoint->data, bytes);
+  JobRecord done = MakeJob("job-c", 1, v1::JOB_STATE_SUCCEEDED);
+  ASSERT_THAT(store_->FinishJob(done, nullptr), IsOk());
+  EXPECT_THAT(store_->GetCheckpoint("job-c"),
+              StatusIs(absl::StatusCode::kNotFound));
+  // DeleteJob drops it too.
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-d", 2)), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-d", 5, "x"}), IsOk());
+  ASSERT_THAT(store_->DeleteJob("job-d"), IsOk());
+  EXPECT_THAT(store_->GetCheckpoint("job-d"),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, ResumeJobRequeuesAndTrimsTheCurve) {
+  ASSERT_THAT(
+      store_->CreateJob(MakeJob("job-r", 1, v1::JOB_STATE_INTERRUPTED)),
+      IsOk());
+  std::vector<CycleReport> points = {Point(1), Point(2), Point(3), Point(4)};
+  ASSERT_THAT(store_->AppendCurve("job-r", points), IsOk());
+  JobRecord requeued = MakeJob("job-r", 1, v1::JOB_STATE_QUEUED);
+  requeued.cycles = 2;
+  ASSERT_THAT(store_->ResumeJob(requeued, 2), IsOk());
+  EXPECT_EQ(store_->GetJob("job-r")->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(store_->GetJob("job-r")->cycles, 2);
+  auto curve = store_->ReadCurve("job-r", 0, 10);
+  ASSERT_THAT(curve, IsOk());
+  ASSERT_THAT(*curve, SizeIs(2));
+  EXPECT_EQ((*curve)[1].cycle, 2);
+  // The resumed run's points append after them.
+  std::vector<CycleReport> more = {Point(3)};
+  EXPECT_THAT(store_->AppendCurve("job-r", more), IsOk());
+  EXPECT_THAT(store_->ResumeJob(MakeJob("job-x", 1), 0),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, StatsCountJobsAndModels) {
+  auto empty = store_->Stats();
+  ASSERT_THAT(empty, IsOk());
+  EXPECT_EQ(empty->jobs, 0);
+  EXPECT_EQ(empty->models, 0);
+  for (const char* id : {"job-1", "job-2", "job-3"}) {
+    ASSERT_THAT(store_->CreateJob(MakeJob(id, 1)), IsOk());
+  }
+  ASSERT_THAT(store_->PutModel({"model-1", "job-1", absl::FromUnixMicros(2),
+                                "meta", std::string(100000, 'w')}),
+              IsOk());
+  ASSERT_THAT(store_->DeleteJob("job-3"), IsOk());
+  auto stats = store_->Stats();
+  ASSERT_THAT(stats, IsOk());
+  EXPECT_EQ(stats->jobs, 2);
+  EXPECT_EQ(stats->models, 1);
+  // The model's text alone is 100000 bytes.
+  EXPECT_GE(stats->bytes, 100000);
+  EXPECT_GT(stats->bytes, empty->bytes);
+}
+
 INSTANTIATE_TEST_SUITE_P(Stores, JobStoreContractTest,
                          ::testing::Values("memory", "sqlite_memory",
                                            "sqlite_file"));
@@ -296,6 +366,38 @@ TEST(SqliteJobStoreTest, OpenFailsForAnUnreachablePath) {
   options.path = "/nonexistent-dir/for/sure/jobs.db";
   EXPECT_THAT(SqliteJobStore::Open(options),
               StatusIs(absl::StatusCode::kUnavailable));
+}
+
+TEST(SqliteJobStoreTest, StatsBytesAreTheFileAndItsWal) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("size.db");
+  auto store = SqliteJobStore::Open(options);
+  ASSERT_THAT(store, IsOk());
+  ASSERT_THAT((*store)->CreateJob(MakeJob("job-s", 1)), IsOk());
+  auto stats = (*store)->Stats();
+  ASSERT_THAT(stats, IsOk());
+  std::error_code ignored;
+  const auto wal = std::filesystem::file_size(options.path + "-wal", ignored);
+  const int64_t expected =
+      static_cast<int64_t>(std::filesystem::file_size(options.path)) +
+      (ignored ? 0 : static_cast<int64_t>(wal));
+  EXPECT_EQ(stats->bytes, expected);
+  EXPECT_THAT((*store)->CheckIntegrity(), IsOk());
+}
+
+TEST(SqliteJobStoreTest, OpenErrorsNameThePath) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("garbage2.db");
+  {
+    FILE* f = std::fopen(options.path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(std::string(200, 'g').c_str(), f);
+    std::fclose(f);
+  }
+  EXPECT_THAT(SqliteJobStore::Open(options),
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr(options.path)));
 }
 
 }  // namespace

@@ -9,11 +9,9 @@
 
 namespace roboemu::server {
 
-grpc::Status FinishRpc(absl::string_view method, const absl::Status& status) {
-  if (!status.ok()) {
-    std::fprintf(stderr, "rpc %s failed: %s\n", std::string(method).c_str(),
-                 status.ToString().c_str());
-  }
+grpc::Status FinishRpc(absl::string_view /*method*/,
+                       const absl::Status& status) {
+  // Failed calls are logged by RpcLogInterceptor, which also knows the peer.
   return ToGrpcStatus(status);
 }
 
@@ -115,6 +113,28 @@ grpc::Status TrainerServiceImpl::DeleteJob(grpc::ServerContext*,
   absl::Status status = RequireId(request->job_id(), "job_id");
   if (status.ok()) status = manager_->Delete(request->job_id());
   return FinishRpc("DeleteJob", status);
+}
+
+grpc::Status TrainerServiceImpl::ResumeJob(
+    grpc::ServerContext*, const v1::ResumeJobRequest* request,
+    v1::Job* response) {
+  absl::Status status = [&]() -> absl::Status {
+    RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
+    ASSIGN_OR_RETURN(JobRecord record, manager_->Resume(request->job_id()));
+    ASSIGN_OR_RETURN(*response, JobToProto(record));
+    return absl::OkStatus();
+  }();
+  return FinishRpc("ResumeJob", status);
+}
+
+grpc::Status TrainerServiceImpl::ServerStatus(
+    grpc::ServerContext*, const v1::ServerStatusRequest*,
+    v1::ServerStatusResponse* response) {
+  absl::Status status =
+      status_ == nullptr
+          ? absl::UnimplementedError("ServerStatus: not configured")
+          : status_->Fill(response);
+  return FinishRpc("ServerStatus", status);
 }
 
 grpc::Status TrainerServiceImpl::WatchJob(

@@ -5,6 +5,7 @@
 #include "absl/time/time.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "server/job_manager.h"
+#include "server/server_status.h"
 
 namespace roboemu::server {
 
@@ -19,9 +20,11 @@ class TrainerServiceImpl final : public v1::Trainer::Service {
     int watch_batch = 256;
   };
 
-  // `manager` is not owned.
-  TrainerServiceImpl(const Options& options, JobManager* manager)
-      : options_(options), manager_(manager) {}
+  // `manager` and `status` are not owned; without `status` ServerStatus is
+  // UNIMPLEMENTED.
+  TrainerServiceImpl(const Options& options, JobManager* manager,
+                     ServerStatusReporter* status = nullptr)
+      : options_(options), manager_(manager), status_(status) {}
 
   grpc::Status StartJob(grpc::ServerContext* context,
                         const v1::StartJobRequest* request,
@@ -41,13 +44,20 @@ class TrainerServiceImpl final : public v1::Trainer::Service {
   grpc::Status WatchJob(
       grpc::ServerContext* context, const v1::WatchJobRequest* request,
       grpc::ServerWriter<v1::WatchJobResponse>* writer) override;
+  grpc::Status ResumeJob(grpc::ServerContext* context,
+                         const v1::ResumeJobRequest* request,
+                         v1::Job* response) override;
+  grpc::Status ServerStatus(grpc::ServerContext* context,
+                            const v1::ServerStatusRequest* request,
+                            v1::ServerStatusResponse* response) override;
 
  private:
   const Options options_;
-  JobManager* const manager_;  // Not owned.
+  JobManager* const manager_;           // Not owned.
+  ServerStatusReporter* const status_;  // Not owned; may be null.
 };
 
-// Writes one stderr line for a failed RPC; returns `status` converted.
+// Returns `status` converted (RpcLogInterceptor logs the failures).
 grpc::Status FinishRpc(absl::string_view method, const absl::Status& status);
 
 // Page sizes: 0 -> 50, capped at 1000; negative is InvalidArgument.

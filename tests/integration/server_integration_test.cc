@@ -37,7 +37,9 @@ v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed = 1) {
   request.mutable_options()->set_training_patterns(100);
   request.mutable_options()->set_test_patterns(100);
   request.mutable_options()->set_max_cycles(cycles);
-  request.mutable_options()->set_report_every(1);
+  // A "forever" job reports sparsely enough to fit the server's
+  // max_curve_points_per_job (100000 by default).
+  request.mutable_options()->set_report_every(cycles > 100000 ? 1000 : 1);
   request.mutable_options()->set_seed(seed);
   return request;
 }

@@ -33,6 +33,9 @@ v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed = 1) {
   request.mutable_options()->set_training_patterns(40);
   request.mutable_options()->set_test_patterns(40);
   request.mutable_options()->set_max_cycles(cycles);
+  // A "forever" job reports sparsely enough to fit the server's
+  // max_curve_points_per_job (100000 by default).
+  request.mutable_options()->set_report_every(cycles > 100000 ? 1000 : 1);
   request.mutable_options()->set_seed(seed);
   request.set_display_name("small");
   return request;
@@ -689,6 +692,147 @@ TEST_F(EmulatorsTest, ConcurrentClientsGetConsistentAnswers) {
   }
   for (std::thread& thread : threads) thread.join();
   for (int t = 0; t < 8; ++t) EXPECT_EQ(failures[t], 0) << "client " << t;
+}
+
+void DeleteJob(v1::Trainer::Stub* stub, const std::string& id) {
+  grpc::ClientContext context;
+  v1::DeleteJobRequest request;
+  request.set_job_id(id);
+  v1::DeleteJobResponse response;
+  EXPECT_THAT(Rpc(stub->DeleteJob(&context, request, &response)), IsOk());
+}
+
+v1::ServerStatusResponse ServerStatus(v1::Trainer::Stub* stub) {
+  grpc::ClientContext context;
+  v1::ServerStatusResponse response;
+  EXPECT_THAT(Rpc(stub->ServerStatus(&context, v1::ServerStatusRequest(),
+                                     &response)),
+              IsOk());
+  return response;
+}
+
+TEST(ServerLimitsTest, StoredJobsLimitIsResourceExhaustedUntilADelete) {
+  server::Server::Options options = TestServer::DefaultOptions();
+  options.max_stored_jobs = 2;
+  TestServer server(options);
+  auto trainer = server.trainer();
+  const std::string first = StartJob(trainer.get(), SmallJob(3, 1));
+  const std::string second = StartJob(trainer.get(), SmallJob(3, 2));
+  WaitForState(trainer.get(), first, v1::JOB_STATE_SUCCEEDED);
+  WaitForState(trainer.get(), second, v1::JOB_STATE_SUCCEEDED);
+  {
+    grpc::ClientContext context;
+    v1::StartJobResponse response;
+    EXPECT_THAT(
+        Rpc(trainer->StartJob(&context, SmallJob(3, 3), &response)),
+        StatusIs(absl::StatusCode::kResourceExhausted,
+                 HasSubstr("max_stored_jobs (2)")));
+  }
+  DeleteJob(trainer.get(), first);
+  const std::string third = StartJob(trainer.get(), SmallJob(3, 3));
+  EXPECT_EQ(WaitForState(trainer.get(), third, v1::JOB_STATE_SUCCEEDED).id(),
+            third);
+}
+
+TEST(ServerLimitsTest, CurvePointsLimitRejectsFineReportsAtStartJob) {
+  server::Server::Options options = TestServer::DefaultOptions();
+  options.max_curve_points_per_job = 50;
+  TestServer server(options);
+  auto trainer = server.trainer();
+  v1::StartJobRequest request = SmallJob(100);
+  request.mutable_options()->set_report_every(1);  // 100 points
+  {
+    grpc::ClientContext context;
+    v1::StartJobResponse response;
+    EXPECT_THAT(Rpc(trainer->StartJob(&context, request, &response)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("options.report_every")));
+  }
+  request.mutable_options()->set_report_every(2);  // 50 points: at the limit
+  const std::string id = StartJob(trainer.get(), request);
+  v1::Job final_job;
+  const std::vector<v1::CurvePoint> points =
+      Watch(trainer.get(), id, 0, &final_job);
+  EXPECT_EQ(final_job.state(), v1::JOB_STATE_SUCCEEDED);
+  ASSERT_THAT(points, SizeIs(50));
+  EXPECT_EQ(points.back().cycle(), 100);
+}
+
+TEST(ServerStatusTest, ReportsPoolJobsAndStore) {
+  server::Server::Options options = TestServer::DefaultOptions();
+  options.pool_threads = 3;
+  options.max_running_jobs = 1;
+  TestServer server(options);
+  auto trainer = server.trainer();
+  const v1::ServerStatusResponse idle = ServerStatus(trainer.get());
+  EXPECT_THAT(idle.version(), ::testing::MatchesRegex("[0-9]+\\.[0-9]+\\.[0-9]+"));
+  EXPECT_EQ(idle.pool_threads(), 3);
+  EXPECT_EQ(idle.max_running_jobs(), 1);
+  EXPECT_EQ(idle.running_jobs(), 0);
+  EXPECT_EQ(idle.queued_jobs(), 0);
+  EXPECT_EQ(idle.stored_jobs(), 0);
+  EXPECT_EQ(idle.cycles_per_second(), 0.0);
+  EXPECT_GT(idle.store_bytes(), 0);  // the schema's pages
+
+  const std::string running = StartJob(trainer.get(), SmallJob(100000000, 1));
+  const std::string queued = StartJob(trainer.get(), SmallJob(100000000, 2));
+  WaitForState(trainer.get(), running, v1::JOB_STATE_RUNNING);
+  const absl::Time deadline = absl::Now() + absl::Seconds(60);
+  while (GetJob(trainer.get(), running).cycles() == 0 &&
+         absl::Now() < deadline) {
+    absl::SleepFor(absl::Milliseconds(10));
+  }
+  const v1::ServerStatusResponse busy = ServerStatus(trainer.get());
+  EXPECT_EQ(busy.running_jobs(), 1);
+  EXPECT_EQ(busy.queued_jobs(), 1);
+  EXPECT_EQ(busy.stored_jobs(), 2);
+  EXPECT_GT(busy.cycles_per_second(), 0.0);
+  EXPECT_GE(busy.pool_utilization(), 0.0);
+  EXPECT_LE(busy.pool_utilization(), 1.0);
+  EXPECT_GE(busy.uptime_seconds(), idle.uptime_seconds());
+  // The window runs from the previous call, so it is within the uptime
+  // between the two.
+  EXPECT_LE(busy.utilization_window_seconds(),
+            busy.uptime_seconds() - idle.uptime_seconds() + 1e-3);
+  EXPECT_EQ(busy.start_time().seconds(), idle.start_time().seconds());
+  for (const std::string& id : {queued, running}) {
+    grpc::ClientContext context;
+    v1::StopJobRequest request;
+    request.set_job_id(id);
+    v1::Job job;
+    EXPECT_THAT(Rpc(trainer->StopJob(&context, request, &job)), IsOk());
+  }
+  WaitForState(trainer.get(), running, v1::JOB_STATE_STOPPED);
+}
+
+TEST(ServerResumeTest, ErrorsForUnknownAndUninterruptedJobs) {
+  TestServer server;
+  auto trainer = server.trainer();
+  {
+    grpc::ClientContext context;
+    v1::ResumeJobRequest request;
+    request.set_job_id("job-0000000000000000");
+    v1::Job job;
+    EXPECT_THAT(Rpc(trainer->ResumeJob(&context, request, &job)),
+                StatusIs(absl::StatusCode::kNotFound));
+  }
+  const std::string id = StartJob(trainer.get(), SmallJob(3));
+  WaitForState(trainer.get(), id, v1::JOB_STATE_SUCCEEDED);
+  {
+    grpc::ClientContext context;
+    v1::ResumeJobRequest request;
+    request.set_job_id(id);
+    v1::Job job;
+    EXPECT_THAT(Rpc(trainer->ResumeJob(&context, request, &job)),
+                StatusIs(absl::StatusCode::kFailedPrecondition,
+                         HasSubstr("only an INTERRUPTED job")));
+  }
+  {
+    grpc::ClientContext context;
+    v1::Job job;
+    EXPECT_THAT(Rpc(trainer->ResumeJob(&context, v1::ResumeJobRequest(), &job)),
+                StatusIs(absl::StatusCode::kInvalidArgument, "job_id: must not be empty"));
+  }
 }
 
 }  // namespace

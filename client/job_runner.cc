@@ -1,0 +1,249 @@
+#include "client/job_runner.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+
+namespace roboemu::client {
+namespace {
+
+std::string Pct(double v) {
+  return std::isfinite(v) ? absl::StrFormat("%.4g%%", v) : "-";
+}
+
+bool Finished(v1::JobState state) {
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED ||
+         state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_INTERRUPTED;
+}
+
+}  // namespace
+
+absl::StatusOr<JobRunner> JobRunner::Open(const RemoteFlags& flags) {
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = Connect(flags);
+  if (!channel.ok()) return channel.status();
+  JobRunner runner;
+  runner.flags_ = flags;
+  runner.channel_ = *channel;
+  runner.trainer_ = v1::Trainer::NewStub(runner.channel_);
+  runner.emulators_ = v1::Emulators::NewStub(runner.channel_);
+  return runner;
+}
+
+absl::StatusOr<std::vector<JobOutcome>> JobRunner::Run(
+    const std::vector<JobSpec>& jobs, bool export_models,
+    std::ostream& progress) {
+  std::vector<std::string> ids;
+  for (const JobSpec& spec : jobs) {
+    grpc::ClientContext context;
+    SetDeadline(flags_, &context);
+    v1::StartJobResponse started;
+    absl::Status status =
+        FromGrpc(trainer_->StartJob(&context, spec.request, &started));
+    if (!status.ok()) {
+      return absl::Status(status.code(), absl::StrCat("starting job ",
+                                                      spec.label, ": ",
+                                                      status.message()));
+    }
+    ids.push_back(started.job_id());
+  }
+  progress << "submitted " << ids.size() << " jobs\n" << std::flush;
+  std::vector<JobOutcome> outcomes;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    absl::StatusOr<JobOutcome> outcome =
+        Follow(jobs[i], ids[i], export_models, progress);
+    if (!outcome.ok()) return outcome.status();
+    outcomes.push_back(*std::move(outcome));
+  }
+  return outcomes;
+}
+
+absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
+                                             const std::string& job_id,
+                                             bool export_models,
+                                             std::ostream& progress) {
+  JobOutcome outcome;
+  outcome.label = spec.label;
+  outcome.curve.label = spec.label;
+  {
+    // No deadline: a watch lasts as long as the job.
+    grpc::ClientContext context;
+    v1::WatchJobRequest request;
+    request.set_job_id(job_id);
+    auto reader = trainer_->WatchJob(&context, request);
+    v1::WatchJobResponse event;
+    while (reader->Read(&event)) {
+      if (!event.has_point()) continue;
+      const v1::CurvePoint& p = event.point();
+      outcome.curve.cycle.push_back(static_cast<double>(p.cycle()));
+      outcome.curve.train_rms_pct.push_back(p.train_rms_pct());
+      outcome.curve.test_rms_pct.push_back(p.test_rms_pct());
+      progress << absl::StrFormat("[%s] cycle %d  train %s  test %s  %.1fs\n",
+                                  spec.label, p.cycle(),
+                                  Pct(p.train_rms_pct()),
+                                  Pct(p.test_rms_pct()), p.elapsed_seconds())
+               << std::flush;
+    }
+    absl::Status status = FromGrpc(reader->Finish());
+    if (!status.ok()) return status;
+  }
+  // The final state as GetJob reports it (what the report must agree with).
+  grpc::ClientContext context;
+  SetDeadline(flags_, &context);
+  v1::GetJobRequest get;
+  get.set_job_id(job_id);
+  absl::Status status = FromGrpc(trainer_->GetJob(&context, get, &outcome.job));
+  if (!status.ok()) return status;
+  if (!Finished(outcome.job.state())) {
+    return absl::InternalError(
+        absl::StrCat("job ", job_id, " (", spec.label, ") still unfinished"));
+  }
+  if (outcome.job.state() == v1::JOB_STATE_FAILED ||
+      outcome.job.state() == v1::JOB_STATE_INTERRUPTED) {
+    return absl::InternalError(absl::StrCat("job ", job_id, " (", spec.label,
+                                            ") failed: ", outcome.job.error()));
+  }
+  progress << absl::StrFormat(
+                  "[%s] done: job %s, %d cycles, train %s, test %s, %.1fs\n",
+                  spec.label, job_id, outcome.job.cycles(),
+                  Pct(outcome.job.train_rms_pct()),
+                  Pct(outcome.job.test_rms_pct()),
+                  outcome.job.elapsed_seconds())
+           << std::flush;
+  if (outcome.job.model_id().empty()) return outcome;
+  grpc::ClientContext model_context;
+  SetDeadline(flags_, &model_context);
+  v1::GetModelRequest model_request;
+  model_request.set_model_id(outcome.job.model_id());
+  status = FromGrpc(
+      emulators_->GetModel(&model_context, model_request, &outcome.model));
+  if (!status.ok()) return status;
+  if (export_models) {
+    grpc::ClientContext export_context;
+    SetDeadline(flags_, &export_context);
+    v1::ExportModelRequest export_request;
+    export_request.set_model_id(outcome.job.model_id());
+    v1::ExportModelResponse exported;
+    status = FromGrpc(emulators_->ExportModel(&export_context, export_request,
+                                              &exported));
+    if (!status.ok()) return status;
+    outcome.serialized = exported.serialized();
+  }
+  return outcome;
+}
+
+absl::StatusOr<std::unique_ptr<EmbeddedServer>> EmbeddedServer::Start(
+    const std::string& binary, int threads) {
+  std::string path = binary;
+  if (path.empty()) {
+    std::error_code error;
+    const std::filesystem::path self =
+        std::filesystem::read_symlink("/proc/self/exe", error);
+    if (error) {
+      return absl::FailedPreconditionError(
+          "--server-binary: cannot locate this executable; pass the path of "
+          "roboemu-server");
+    }
+    for (const std::filesystem::path& candidate :
+         {self.parent_path() / "roboemu-server",
+          self.parent_path().parent_path() / "server" / "roboemu-server"}) {
+      if (std::filesystem::exists(candidate)) {
+        path = candidate.string();
+        break;
+      }
+    }
+    if (path.empty()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "--server-binary: no roboemu-server beside ", self.string(),
+          "; pass its path or --server ADDR"));
+    }
+  }
+  const char* tmp = std::getenv("TMPDIR");
+  std::string dir_pattern = absl::StrCat(
+      tmp != nullptr && *tmp != '\0' ? tmp : "/tmp", "/roboemu-embedded.XXXXXX");
+  if (mkdtemp(dir_pattern.data()) == nullptr) {
+    return absl::InternalError(absl::StrCat("mkdtemp: ", std::strerror(errno)));
+  }
+  std::unique_ptr<EmbeddedServer> server(new EmbeddedServer());
+  server->dir_ = dir_pattern;
+  const std::string port_file = server->dir_ + "/port";
+  std::vector<std::string> args = {
+      path, "--listen=127.0.0.1:0", absl::StrCat("--port_file=", port_file),
+      absl::StrCat("--db=", server->dir_, "/store.db"),
+      absl::StrCat("--threads=", threads)};
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  server->pid_ = fork();
+  if (server->pid_ < 0) {
+    return absl::InternalError(absl::StrCat("fork: ", std::strerror(errno)));
+  }
+  if (server->pid_ == 0) {
+    // The server's log would interleave with the progress lines.
+    std::freopen((server->dir_ + "/server.log").c_str(), "w", stderr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  const absl::Time deadline = absl::Now() + absl::Seconds(30);
+  int port = 0;
+  while (true) {
+    std::ifstream in(port_file);
+    if (in >> port && port > 0) break;
+    int status = 0;
+    if (waitpid(server->pid_, &status, WNOHANG) == server->pid_) {
+      server->pid_ = -1;
+      return absl::UnavailableError(
+          absl::StrCat(path, " exited before serving, status ", status));
+    }
+    if (absl::Now() > deadline) {
+      return absl::UnavailableError(absl::StrCat(path, " did not start"));
+    }
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  server->address_ = absl::StrCat("127.0.0.1:", port);
+  return server;
+}
+
+EmbeddedServer::~EmbeddedServer() {
+  if (pid_ > 0) {
+    kill(pid_, SIGTERM);
+    const absl::Time deadline = absl::Now() + absl::Seconds(30);
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) == 0) {
+      if (absl::Now() > deadline) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+        break;
+      }
+      absl::SleepFor(absl::Milliseconds(20));
+    }
+  }
+  if (!dir_.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double at = q * (values.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(at));
+  const size_t hi = std::min(values.size() - 1, lo + 1);
+  return values[lo] + (at - lo) * (values[hi] - values[lo]);
+}
+
+}  // namespace roboemu::client

@@ -1,0 +1,96 @@
+// Runs batches of training jobs for `reproduce` and `sweep`: submits them
+// all (the server queues and schedules them), follows each one's curve with
+// a progress line per report, and fetches the trained model and its
+// portable text. Also the embedded server those commands start when no
+// --server is given.
+#ifndef ROBOEMU_CLIENT_JOB_RUNNER_H_
+#define ROBOEMU_CLIENT_JOB_RUNNER_H_
+
+#include <sys/types.h>
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "client/connection.h"
+#include "client/terminal_chart.h"
+#include "roboemu/v1/emulators.grpc.pb.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
+
+namespace roboemu::client {
+
+// One job to run: the request and a short label for progress lines.
+struct JobSpec {
+  std::string label;
+  v1::StartJobRequest request;
+};
+
+// A finished job as the server reports it.
+struct JobOutcome {
+  std::string label;
+  v1::Job job;       // GetJob after the end
+  Curve curve;       // every recorded point
+  v1::Model model;   // empty when no model was published
+  std::string serialized;  // ExportModel text; empty without a model
+};
+
+// The stubs of one connection. Not thread-safe.
+class JobRunner {
+ public:
+  static absl::StatusOr<JobRunner> Open(const RemoteFlags& flags);
+
+  // Submits every job, then follows them in order, printing to `progress`
+  // "[label] cycle N  train X%  test Y%  Zs" per curve point and a summary
+  // per job. Fetches the model (and with `export_models` its text) of each.
+  // A failed StartJob or watch is returned at once; a job that ends FAILED
+  // or INTERRUPTED is an Internal error naming it.
+  absl::StatusOr<std::vector<JobOutcome>> Run(const std::vector<JobSpec>& jobs,
+                                              bool export_models,
+                                              std::ostream& progress);
+
+ private:
+  JobRunner() = default;
+  absl::StatusOr<JobOutcome> Follow(const JobSpec& spec,
+                                    const std::string& job_id,
+                                    bool export_models,
+                                    std::ostream& progress);
+
+  RemoteFlags flags_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::Trainer::Stub> trainer_;
+  std::unique_ptr<v1::Emulators::Stub> emulators_;
+};
+
+// A roboemu-server child process on a free loopback port with its SQLite
+// store in a fresh temporary directory; the destructor stops it (SIGTERM,
+// then SIGKILL after 30 s) and removes the directory. Not thread-safe.
+class EmbeddedServer {
+ public:
+  // `binary` empty: roboemu-server beside this executable, or in
+  // ../server/ (the build tree's layout).
+  static absl::StatusOr<std::unique_ptr<EmbeddedServer>> Start(
+      const std::string& binary, int threads);
+  ~EmbeddedServer();
+  EmbeddedServer(const EmbeddedServer&) = delete;
+  EmbeddedServer& operator=(const EmbeddedServer&) = delete;
+
+  // "127.0.0.1:PORT".
+  const std::string& address() const { return address_; }
+
+ private:
+  EmbeddedServer() = default;
+
+  pid_t pid_ = -1;
+  std::string dir_;
+  std::string address_;
+};
+
+// Statistics used by the reports. Quantile: linear interpolation between
+// order statistics (q in [0, 1]); NaN for an empty sample.
+double Quantile(std::vector<double> values, double q);
+
+}  // namespace roboemu::client
+
+#endif  // ROBOEMU_CLIENT_JOB_RUNNER_H_

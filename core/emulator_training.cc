@@ -1,0 +1,86 @@
+#include "core/emulator_training.h"
+
+#include <memory>
+
+#include "absl/strings/str_cat.h"
+#include "core/encoding.h"
+#include "core/metrics.h"
+#include "core/patterns.h"
+#include "core/random.h"
+#include "core/sensor_patterns.h"
+#include "core/status_macros.h"
+#include "core/trained_emulator.h"
+
+namespace roboemu {
+namespace {
+
+// Replaces the per-output test errors of a per-sensor result (one network
+// output) by the vehicle-level ones.
+absl::Status VehicleLevelTestErrors(const EmulatorSpec& spec,
+                                    const TrainingOptions& options,
+                                    const EmulatorPatternSource& vehicle,
+                                    TrainingResult* result) {
+  if (options.test_patterns == 0) {
+    result->test_rms_pct_per_output.resize(0);
+    return absl::OkStatus();
+  }
+  // Train's draw order: the training set, then the test set.
+  Rng rng(options.seed);
+  MatrixXd inputs, targets;
+  vehicle.DrawPhysical(options.training_patterns, rng, &inputs, &targets);
+  vehicle.DrawPhysical(options.test_patterns, rng, &inputs, &targets);
+  ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                   TrainedEmulator::Create(spec, options.encoding,
+                                           result->network));
+  MatrixXd outputs;
+  RETURN_IF_ERROR(emulator->Query(inputs.transpose(), &outputs, nullptr));
+  const LinearScaling& scaling = vehicle.output_scaling();
+  result->test_rms_pct_per_output = RmsPctPerOutput(
+      scaling.ToScaled(targets), scaling.ToScaled(outputs.transpose()));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateEmulatorTraining(const EmulatorSpec& spec,
+                                      const TrainingOptions& options) {
+  RETURN_IF_ERROR(ValidateTrainingOptions(options));
+  const absl::Status encoding = ValidateEncoding(spec, options.encoding);
+  if (!encoding.ok()) {
+    return absl::Status(encoding.code(),
+                        absl::StrCat("training.", encoding.message()));
+  }
+  // A fresh draw of P patterns per cycle would expand again: the per-sensor
+  // form trains on a fixed set.
+  if (options.encoding.form == EmulatorForm::kPerSensor &&
+      options.algorithm == Algorithm::kOnlineFresh) {
+    return absl::InvalidArgumentError(
+        "training.encoding.form: per_sensor needs a fixed training set, got "
+        "algorithm online_fresh");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<TrainingResult> TrainEmulator(const EmulatorSpec& spec,
+                                             const TrainingOptions& options,
+                                             ThreadPool* pool,
+                                             const TrainingHooks& hooks) {
+  RETURN_IF_ERROR(ValidateEmulatorSpec(spec));
+  RETURN_IF_ERROR(ValidateEmulatorTraining(spec, options));
+  if (IsSeedEncoding(options.encoding)) {
+    ASSIGN_OR_RETURN(std::unique_ptr<EmulatorPatternSource> source,
+                     EmulatorPatternSource::Create(spec));
+    return Train(*source, options, pool, hooks);
+  }
+  ASSIGN_OR_RETURN(std::unique_ptr<EncodedPatternSource> source,
+                   EncodedPatternSource::Create(spec, options.encoding));
+  ASSIGN_OR_RETURN(TrainingResult result,
+                   Train(*source, options, pool, hooks));
+  if (options.encoding.form == EmulatorForm::kPerSensor) {
+    RETURN_IF_ERROR(VehicleLevelTestErrors(spec, options,
+                                           source->vehicle_source(), &result));
+  }
+  return result;
+}
+
+}  // namespace roboemu

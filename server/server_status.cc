@@ -1,0 +1,63 @@
+#include "server/server_status.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/time/clock.h"
+#include "core/status_macros.h"
+
+namespace roboemu::server {
+
+ServerStatusReporter::ServerStatusReporter(std::string version,
+                                           ThreadPool* pool,
+                                           JobManager* manager,
+                                           JobStore* store)
+    : version_(std::move(version)),
+      pool_(pool),
+      manager_(manager),
+      store_(store),
+      start_time_(absl::Now()),
+      last_time_(start_time_),
+      last_busy_seconds_(pool->BusySeconds()) {}
+
+absl::Status ServerStatusReporter::Fill(v1::ServerStatusResponse* response) {
+  ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
+  const JobManager::Activity activity = manager_->CurrentActivity();
+  const absl::Time now = absl::Now();
+  const double busy = pool_->BusySeconds();
+  double window = 0.0, busy_delta = 0.0;
+  {
+    absl::MutexLock lock(&mu_);
+    window = absl::ToDoubleSeconds(now - last_time_);
+    busy_delta = busy - last_busy_seconds_;
+    last_time_ = now;
+    last_busy_seconds_ = busy;
+  }
+  const int threads = pool_->size();
+  // BusySeconds counts ParallelFor callers' chunks too, so it can pass
+  // threads x window; the fraction is of the pool's capacity.
+  const double utilization =
+      window > 0 ? std::clamp(busy_delta / (threads * window), 0.0, 1.0) : 0.0;
+
+  response->set_version(version_);
+  const int64_t start_us = absl::ToUnixMicros(start_time_);
+  response->mutable_start_time()->set_seconds(start_us / 1000000);
+  response->mutable_start_time()->set_nanos(
+      static_cast<int32_t>(start_us % 1000000) * 1000);
+  response->set_uptime_seconds(absl::ToDoubleSeconds(now - start_time_));
+  response->set_pool_threads(threads);
+  response->set_pool_utilization(utilization);
+  response->set_utilization_window_seconds(window);
+  response->set_running_jobs(activity.running_jobs);
+  response->set_queued_jobs(activity.queued_jobs);
+  response->set_max_running_jobs(manager_->options().max_running_jobs);
+  response->set_max_queued_jobs(manager_->options().max_queued_jobs);
+  response->set_cycles_per_second(activity.cycles_per_second);
+  response->set_stored_jobs(stats.jobs);
+  response->set_stored_models(stats.models);
+  response->set_store_bytes(stats.bytes);
+  response->set_max_stored_jobs(manager_->options().max_stored_jobs);
+  return absl::OkStatus();
+}
+
+}  // namespace roboemu::server

@@ -1,0 +1,30 @@
+#include "tests/fuzz/fixed_models.h"
+
+#include <utility>
+
+#include "core/emulator_spec.h"
+#include "core/network.h"
+#include "core/random.h"
+#include "core/status_macros.h"
+
+namespace roboemu::fuzz {
+
+absl::StatusOr<std::shared_ptr<const TrainedEmulator>> FixedEmulator(
+    absl::string_view name, int hidden_units) {
+  ASSIGN_OR_RETURN(EmulatorSpec spec, StandardEmulatorSpec(name));
+  NetworkWeights network;
+  network.num_inputs = NumInputs(spec);
+  network.hidden_units = hidden_units;
+  network.num_outputs = NumOutputs(spec);
+  network.weights.resize(NumNetworkParameters(
+      network.num_inputs, network.hidden_units, network.num_outputs));
+  // Small weights keep the tanh units out of saturation, so the outputs
+  // and Jacobians depend on the inputs.
+  Rng rng(20260101);
+  for (Eigen::Index i = 0; i < network.weights.size(); ++i) {
+    network.weights[i] = Uniform(rng, -0.5, 0.5);
+  }
+  return TrainedEmulator::Create(std::move(spec), std::move(network));
+}
+
+}  // namespace roboemu::fuzz

@@ -1,0 +1,22 @@
+// Small trained-looking emulators built without training, for the fuzz
+// targets and their corpus generator: the standard specs with deterministic
+// weights, so every run of a target queries the same models.
+#ifndef ROBOEMU_TESTS_FUZZ_FIXED_MODELS_H_
+#define ROBOEMU_TESTS_FUZZ_FIXED_MODELS_H_
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "core/trained_emulator.h"
+
+namespace roboemu::fuzz {
+
+// Returns the standard emulator `name` ("en1", "en3", "dyn1", ...) with
+// `hidden_units` hidden units and weights drawn from a fixed seed.
+absl::StatusOr<std::shared_ptr<const TrainedEmulator>> FixedEmulator(
+    absl::string_view name, int hidden_units);
+
+}  // namespace roboemu::fuzz
+
+#endif  // ROBOEMU_TESTS_FUZZ_FIXED_MODELS_H_
