@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/encoding.h"
 
 namespace roboemu {
 namespace {
@@ -28,28 +29,66 @@ Preset Transfer(const TrainingOptions& en1v10, std::string name,
               o);
 }
 
-// Our best quick recipe: Adam with a decaying rate on a wide network.
-Preset Best(std::string name, std::string emulator, int hidden,
-            int patterns) {
+// Our best recipes (issue 5): Adam with a halving rate on an encoding that
+// removes what a plain whole-vehicle network cannot fit (the heading's jump
+// at +/-pi, the dynamics' jump at angle 0) and, for the sensors, one shared
+// per-sensor network that every pattern teaches num_sensors times.
+struct BestRecipe {
+  EmulatorEncoding encoding;
+  int hidden_units;
+  int hidden_layers;
+  int training_patterns;
+  int minibatches;
+  int64_t decay_cycles;  // the rate halves every this many cycles
+  double max_seconds;
+  double target_rms_pct = 0.0;  // training rms_pct that ends the run early
+};
+
+Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
   TrainingOptions o;
   o.algorithm = Algorithm::kAdam;
-  o.hidden_units = hidden;
-  o.training_patterns = patterns;
+  o.encoding = r.encoding;
+  o.hidden_units = r.hidden_units;
+  o.hidden_layers = r.hidden_layers;
+  o.training_patterns = r.training_patterns;
   o.hidden_init_scale = 2.0;
   o.output_init_range = 0.05;
   o.adam_learning_rate = 3e-3;
   o.adam_decay = 0.5;
-  o.adam_decay_cycles = 1500;
+  o.adam_decay_cycles = r.decay_cycles;
   o.adam_min_learning_rate = 1e-5;
-  o.adam_minibatches = 8;
-  o.max_cycles = 10000;
+  o.adam_minibatches = r.minibatches;
+  o.max_cycles = 100'000'000;  // the time budget ends the run
+  o.max_seconds = r.max_seconds;
+  o.target_rms_pct = r.target_rms_pct;
+  o.report_every = 20;
   return Make(std::move(name), emulator,
-              absl::StrCat("Adam lr 3e-3 x0.5 every 1500 cycles (floor 1e-5), "
-                           "8 minibatches, ",
-                           hidden, " hidden, P = ", patterns,
-                           ", Nguyen-Widrow x2, output init 0.05, "
-                           "max_cycles 10000"),
+              absl::StrCat(DescribeEncoding(r.encoding), "; ", r.hidden_layers,
+                           " x ", r.hidden_units, " tanh, P = ",
+                           r.training_patterns, ", Adam lr 3e-3 x0.5 every ",
+                           r.decay_cycles, " cycles (floor 1e-5), ",
+                           r.minibatches,
+                           " minibatches, Nguyen-Widrow x2, output init 0.05, ",
+                           r.max_seconds, " s",
+                           r.target_rms_pct > 0
+                               ? absl::StrCat(" or training rms_pct ",
+                                              r.target_rms_pct)
+                               : ""),
               o);
+}
+
+EmulatorEncoding PerSensor(bool relative_obstacles) {
+  EmulatorEncoding e;
+  e.form = EmulatorForm::kPerSensor;
+  e.heading_cos_sin = true;
+  e.relative_obstacles = relative_obstacles;
+  return e;
+}
+
+EmulatorEncoding StraightFlag() {
+  EmulatorEncoding e;
+  e.straight_flag = true;
+  return e;
 }
 
 std::vector<Preset> BuildPresets() {
@@ -109,11 +148,16 @@ std::vector<Preset> BuildPresets() {
   presets.push_back(Transfer(en1v10, "en4v1", "en4", 40, 54801));
   presets.push_back(Transfer(en1v10, "dyn1v1", "dyn1", 20, 118088));
 
-  presets.push_back(Best("best_en1", "en1", 160, 4000));
-  presets.push_back(Best("best_en2", "en2", 240, 6000));
-  presets.push_back(Best("best_en3", "en3", 320, 8000));
-  presets.push_back(Best("best_en4", "en4", 320, 8000));
-  presets.push_back(Best("best_dyn1", "dyn1", 40, 2000));
+  presets.push_back(Best("best_en1", "en1",
+                         {PerSensor(false), 64, 2, 12000, 24, 400, 300}));
+  presets.push_back(Best("best_en2", "en2",
+                         {PerSensor(false), 64, 2, 12000, 24, 400, 300}));
+  presets.push_back(Best("best_en3", "en3",
+                         {PerSensor(true), 96, 2, 8000, 16, 400, 300}));
+  presets.push_back(Best("best_en4", "en4",
+                         {PerSensor(true), 96, 2, 8000, 16, 400, 300}));
+  presets.push_back(Best("best_dyn1", "dyn1",
+                         {StraightFlag(), 64, 2, 8000, 16, 3000, 90, 0.05}));
   return presets;
 }
 

@@ -19,8 +19,12 @@
 //   en2v1, en3v1, en4v1, dyn1v1: en1v10's options on "en2", "en3", "en4",
 //          "dyn1" (dyn1: 20 hidden, P = 200); max_cycles 65366, 63242,
 //          54801, 118088 (Table 4.1).
-// Best recipes best_en1 ... best_dyn1: Adam on a larger network and set; see
-// each preset's description for every value.
+// Best recipes best_en1 ... best_dyn1 (issue 5): Adam with a halving rate,
+// Nguyen-Widrow x2, ended by a time budget; the sensors emulators as one
+// shared per-sensor network of 2 x 64 (en1, en2) or 2 x 96 tanh units (en3,
+// en4: obstacles relative to the sensor), cos/sin headings; dyn1 as a
+// whole-vehicle 2 x 64 network with the straight-motion flag. Each preset's
+// description names every value.
 #ifndef ROBOEMU_CORE_PRESETS_H_
 #define ROBOEMU_CORE_PRESETS_H_
 
