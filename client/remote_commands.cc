@@ -814,7 +814,11 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
       [cli](const std::string& v) { cli->train_request.set_display_name(v); },
       "display name");
   t->add_option_function<int>(
-      "--hidden", [o](int v) { o->set_hidden_units(v); }, "hidden units");
+      "--hidden", [o](int v) { o->set_hidden_units(v); },
+      "hidden units (per hidden layer)");
+  t->add_option_function<int>(
+      "--layers", [o](int v) { o->set_hidden_layers(v); },
+      "tanh hidden layers, 1-4 (above 1: batch, rprop or adam)");
   t->add_option_function<std::string>(
        "--algorithm",
        [o](const std::string& v) { o->set_algorithm(AlgorithmNames().at(v)); },
@@ -842,7 +846,7 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
       "stop after this many cycles");
   t->add_option_function<double>(
       "--target-rms", [o](double v) { o->set_target_rms_pct(v); },
-      "stop at this test rms_pct (0 disables)");
+      "stop at this training rms_pct (0 disables)");
   t->add_option_function<double>(
       "--max-seconds", [o](double v) { o->set_max_seconds(v); },
       "stop after this many seconds (0 disables)");
@@ -885,6 +889,9 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
   t->add_option_function<int>(
       "--report-every", [o](int v) { o->set_report_every(v); },
       "curve point every this many cycles");
+  t->add_option_function<int64_t>(
+      "--checkpoint-every", [o](int64_t v) { o->set_checkpoint_every(v); },
+      "checkpoint every this many cycles, for `resume` (0 = never)");
   // A custom emulator: the base's spec with these overrides.
   v1::EmulatorSpec* spec = &cli->custom_spec;
   bool* custom = &cli->use_custom_spec;

@@ -78,9 +78,14 @@ std::vector<JobSpec> ModelJobs(const ReproduceOptions& o,
     if (max_cycles > 0) options->set_max_cycles(max_cycles);
     options->set_max_seconds(seconds);
     options->set_test_patterns(o.test_patterns);
-    options->set_report_every(static_cast<int32_t>(
-        std::max<int64_t>(1, cycles / kPointsPerCurve)));
-    if (test_curve) options->set_evaluate_test_at_reports(true);
+    if (test_curve) {
+      // The best recipes end on their time budgets, at cycle counts nobody
+      // knows beforehand: their presets' report_every gives the curve.
+      options->set_evaluate_test_at_reports(true);
+    } else {
+      options->set_report_every(static_cast<int32_t>(
+          std::max<int64_t>(1, cycles / kPointsPerCurve)));
+    }
     jobs.push_back({row.preset, request});
   }
   return jobs;

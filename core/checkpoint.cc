@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/checksum.h"
 #include "core/status_macros.h"
 
 namespace roboemu {
@@ -16,15 +17,6 @@ constexpr absl::string_view kMagic = "roboemu-ckpt";
 // Magic, version, payload length before the payload; checksum after it.
 constexpr size_t kHeaderBytes = kMagic.size() + 4 + 8;
 constexpr size_t kTrailerBytes = 8;
-
-uint64_t Fnv1a(absl::string_view bytes) {
-  uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
 
 // The run's identity: every option that changes the sequence of weights,
 // by name, and the source's sizes. The seed is stored apart (a u64 may not
@@ -310,7 +302,7 @@ std::string EncodeCheckpoint(const TrainingOptions& options, int num_inputs,
   out += header.Take();
   out += body;
   Writer trailer;
-  trailer.U64(Fnv1a(out));
+  trailer.U64(Fnv1a64(out));
   out += trailer.Take();
   return out;
 }
@@ -335,7 +327,7 @@ absl::Status DecodeCheckpoint(absl::string_view bytes,
         payload_size, bytes.size() - kHeaderBytes - kTrailerBytes));
   }
   const absl::string_view checked = bytes.substr(0, bytes.size() - 8);
-  if (Fnv1a(checked) != LittleEndian(bytes.substr(bytes.size() - 8))) {
+  if (Fnv1a64(checked) != LittleEndian(bytes.substr(bytes.size() - 8))) {
     return absl::DataLossError(
         "resume_from: checkpoint checksum mismatch (corrupt)");
   }

@@ -58,7 +58,7 @@ Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
   o.adam_decay_cycles = r.decay_cycles;
   o.adam_min_learning_rate = 1e-5;
   o.adam_minibatches = r.minibatches;
-  o.max_cycles = 100'000'000;  // the time budget ends the run
+  o.max_cycles = 1'000'000;  // in practice the time budget ends the run
   o.max_seconds = r.max_seconds;
   o.target_rms_pct = r.target_rms_pct;
   o.report_every = 20;

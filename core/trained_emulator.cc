@@ -13,6 +13,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/checksum.h"
 #include "core/geometry.h"
 #include "core/network.h"
 #include "core/status_macros.h"
@@ -31,14 +32,12 @@ constexpr absl::string_view kMagic = "roboemu-emulator";
 // encoding and hidden_layers.
 constexpr int kSeedVersion = 1;
 constexpr int kVersion = 2;
+// The model text's checksum starts from this basis (the standard one with
+// its last digit dropped): every stored model carries it, so it stays.
+constexpr uint64_t kModelChecksumBasis = 1469598103934665603ULL;
 
-uint64_t Fnv1a(absl::string_view text) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
+uint64_t ModelChecksum(absl::string_view text) {
+  return Fnv1a64(text, kModelChecksumBasis);
 }
 
 std::string Hex(double v) { return absl::StrFormat("%a", v); }
@@ -335,7 +334,7 @@ std::string TrainedEmulator::Serialize() const {
   for (Eigen::Index i = 0; i < network_.weights.size(); ++i) {
     absl::StrAppend(&t, Hex(network_.weights[i]), "\n");
   }
-  absl::StrAppend(&t, absl::StrFormat("checksum %016x\n", Fnv1a(t)));
+  absl::StrAppend(&t, absl::StrFormat("checksum %016x\n", ModelChecksum(t)));
   return t;
 }
 
@@ -352,7 +351,7 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
   if (sum_text.size() != 16 || !absl::SimpleHexAtoi(sum_text, &sum)) {
     return absl::DataLossError("emulator text: malformed checksum line");
   }
-  if (sum != Fnv1a(text.substr(0, pos))) {
+  if (sum != ModelChecksum(text.substr(0, pos))) {
     return absl::DataLossError("emulator text: checksum mismatch");
   }
 

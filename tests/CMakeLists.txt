@@ -41,3 +41,16 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/deploy_test.py)
       --server $<TARGET_FILE:roboemu-server>
       --cli $<TARGET_FILE:roboemu>)
 endif()
+
+# Operations against the real binaries: resume after kill -9, kill -9 while
+# jobs finish, bad store paths at start-up, `roboemu status`.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/operations_test.cc)
+  roboemu_add_test(integration_operations_test
+    SOURCES integration/operations_test.cc
+    LIBS roboemu_testing)
+  target_compile_definitions(integration_operations_test PRIVATE
+    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>"
+    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
+    ROBOEMU_EXPECTED_VERSION="${PROJECT_VERSION}")
+  add_dependencies(integration_operations_test roboemu-server roboemu)
+endif()
