@@ -1,6 +1,7 @@
 # roboemu_client_lib: the CLI's commands; roboemu: the binary (main.cc only
 # parses flags and dispatches).
 add_library(roboemu_client_lib
+  algorithm_names.cc
   csv.cc
   model_flags.cc
   render_command.cc
@@ -48,4 +49,19 @@ if(TARGET roboemu-server)
     ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
     ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
   add_dependencies(client_remote_cli_test roboemu roboemu-server)
+endif()
+
+# reproduce and sweep: their pure functions, then both commands end to end.
+roboemu_add_test(client_sweep_command_test SOURCES sweep_command_test.cc
+  LIBS roboemu_client_lib)
+roboemu_add_test(client_reproduce_report_test SOURCES reproduce_report_test.cc
+  LIBS roboemu_client_lib roboemu_testing)
+if(TARGET roboemu-server)
+  # The real binaries, smallest settings (a few seconds).
+  roboemu_add_test(client_reproduce_cli_test SOURCES reproduce_cli_test.cc
+    LIBS roboemu_client_lib roboemu_testing)
+  target_compile_definitions(client_reproduce_cli_test PRIVATE
+    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
+    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
+  add_dependencies(client_reproduce_cli_test roboemu roboemu-server)
 endif()

@@ -17,6 +17,7 @@
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/algorithm_names.h"
 #include "client/csv.h"
 #include "client/plot_command.h"
 #include "client/render_command.h"
@@ -38,17 +39,6 @@ using RowMatrixXd =
 
 // Rows per Query request: keeps each message well under the size limits.
 constexpr int kQueryBatchRows = 4096;
-
-const std::map<std::string, v1::Algorithm>& AlgorithmNames() {
-  static const auto* names = new std::map<std::string, v1::Algorithm>{
-      {"online_fresh", v1::ALGORITHM_ONLINE_FRESH},
-      {"online_cycled", v1::ALGORITHM_ONLINE_CYCLED},
-      {"batch", v1::ALGORITHM_BATCH},
-      {"rprop", v1::ALGORITHM_RPROP},
-      {"adam", v1::ALGORITHM_ADAM},
-      {"lm", v1::ALGORITHM_LEVENBERG_MARQUARDT}};
-  return *names;
-}
 
 const std::map<std::string, v1::JobState>& StateNames() {
   static const auto* names = new std::map<std::string, v1::JobState>{

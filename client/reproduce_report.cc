@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "absl/strings/str_cat.h"
@@ -14,6 +15,7 @@
 #include "client/plot_command.h"
 #include "client/report_charts.h"
 #include "core/error_breakdown.h"
+#include "core/trained_emulator.h"
 
 namespace roboemu::client {
 namespace {
@@ -40,7 +42,24 @@ std::string StopName(v1::StopReason reason) {
   }
 }
 
-std::string Shape(const v1::Model& m) {
+// The network's shape, inputs-hidden[-hidden...]-outputs. From the exported
+// text when there is one: the server's model metadata leaves hidden_layers
+// and network_inputs / network_outputs unset, so a per-sensor or deep
+// network would read as a one-layer whole-vehicle one.
+std::string Shape(const JobOutcome& outcome) {
+  if (!outcome.serialized.empty()) {
+    absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
+        TrainedEmulator::Parse(outcome.serialized);
+    if (emulator.ok()) {
+      const NetworkWeights& n = (*emulator)->network();
+      std::string shape = absl::StrCat(n.num_inputs);
+      for (int l = 0; l < std::max(1, n.hidden_layers); ++l) {
+        absl::StrAppend(&shape, "-", n.hidden_units);
+      }
+      return absl::StrCat(shape, "-", n.num_outputs);
+    }
+  }
+  const v1::Model& m = outcome.model;
   return absl::StrCat(m.num_inputs(), "-", m.hidden_units(), "-",
                       m.num_outputs());
 }
@@ -145,7 +164,7 @@ std::string Table41Markdown(const ReproduceReport& r) {
         &md,
         absl::StrFormat("| %s | %s | %s | %d | %d | %s | %.1f | %s | %s | %s "
                         "(%s) |\n",
-                        m.preset, Shape(m.outcome.model),
+                        m.preset, Shape(m.outcome),
                         Num(m.reference_rms_pct), m.seed_cycles, job.cycles(),
                         StopName(job.stop_reason()), job.elapsed_seconds(),
                         Num(job.train_rms_pct()), Num(job.test_rms_pct()),
@@ -168,7 +187,7 @@ std::string ModelsCsv(const std::vector<EvaluatedModel>& models,
         &csv,
         absl::StrJoin(
             {Field(m.preset), Field(job.id()), Field(job.model_id()),
-             Field(m.emulator), Shape(m.outcome.model),
+             Field(m.emulator), Shape(m.outcome),
              absl::StrCat(job.cycles()), StopName(job.stop_reason()),
              FormatNumber(job.elapsed_seconds()),
              FormatNumber(job.train_rms_pct()),
@@ -361,7 +380,7 @@ std::string BestMarkdown(const ReproduceReport& r) {
     absl::StrAppend(
         &md, absl::StrFormat("| %s | %s | %s | <= %s | %s | %s | %d | %s | "
                              "%.1f | %s |\n",
-                             m.preset, Shape(m.outcome.model),
+                             m.preset, Shape(m.outcome),
                              Num(job.test_rms_pct()), Num(m.reference_rms_pct),
                              job.test_rms_pct() <= m.reference_rms_pct ? "yes"
                                                                        : "no",

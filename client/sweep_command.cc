@@ -1,8 +1,11 @@
 #include "client/sweep_command.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 
@@ -10,47 +13,21 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "client/algorithm_names.h"
 #include "client/csv.h"
 #include "client/report_charts.h"
 #include "core/emulator_spec.h"
 #include "core/presets.h"
+#include "core/trained_emulator.h"
 
 namespace roboemu::client {
 namespace {
 
-const std::map<std::string, v1::Algorithm>& Algorithms() {
-  static const auto* names = new std::map<std::string, v1::Algorithm>{
-      {"online_fresh", v1::ALGORITHM_ONLINE_FRESH},
-      {"online_cycled", v1::ALGORITHM_ONLINE_CYCLED},
-      {"batch", v1::ALGORITHM_BATCH},
-      {"rprop", v1::ALGORITHM_RPROP},
-      {"adam", v1::ALGORITHM_ADAM},
-      {"lm", v1::ALGORITHM_LEVENBERG_MARQUARDT},
-      {"levenberg_marquardt", v1::ALGORITHM_LEVENBERG_MARQUARDT}};
-  return *names;
-}
-
-v1::EmulatorEncoding Encoding(bool per_sensor, bool cos_sin, bool relative,
-                              bool straight_flag) {
-  v1::EmulatorEncoding e;
-  e.set_form(per_sensor ? v1::EMULATOR_FORM_PER_SENSOR
-                        : v1::EMULATOR_FORM_WHOLE_VEHICLE);
-  if (cos_sin) e.set_heading_cos_sin(true);
-  if (relative) e.set_relative_obstacles(true);
-  if (straight_flag) e.set_straight_flag(true);
-  return e;
-}
-
-const std::map<std::string, v1::EmulatorEncoding>& Encodings() {
-  static const auto* names = new std::map<std::string, v1::EmulatorEncoding>{
-      {"seed", Encoding(false, false, false, false)},
-      {"cos_sin", Encoding(false, true, false, false)},
-      {"relative", Encoding(false, true, true, false)},
-      {"per_sensor", Encoding(true, false, false, false)},
-      {"per_sensor_relative", Encoding(true, false, true, false)},
-      {"straight_flag", Encoding(false, false, false, true)}};
-  return *names;
-}
+// The tokens of an --encodings item, in canonical order.
+constexpr const char* kEncodingTokens[] = {"per_sensor", "cos_sin", "relative",
+                                           "straight_flag"};
+constexpr int kNumEncodingTokens = 4;
 
 // One grid point's coordinates; -1 / "" = the base's value.
 struct GridPoint {
@@ -68,15 +45,36 @@ std::string Label(const std::string& emulator, const GridPoint& g) {
   return absl::StrJoin(parts, " ");
 }
 
-// Weights and biases of the network the model describes.
-int64_t Parameters(const v1::Model& m) {
+// The trained network's hidden layers and parameter count (weights and
+// biases). From the exported text when there is one: the server's model
+// metadata leaves hidden_layers and network_inputs / network_outputs unset,
+// which would count a per-sensor or deep network as a one-layer
+// whole-vehicle one.
+struct NetworkSize {
+  int layers = 1;
+  int64_t parameters = 0;
+};
+NetworkSize SizeOf(const JobOutcome& r) {
+  NetworkSize size;
+  if (!r.serialized.empty()) {
+    absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
+        TrainedEmulator::Parse(r.serialized);
+    if (emulator.ok()) {
+      size.layers = std::max(1, (*emulator)->network().hidden_layers);
+      size.parameters = (*emulator)->network().weights.size();
+      return size;
+    }
+  }
+  const v1::Model& m = r.model;
   const int64_t in = m.network_inputs() > 0 ? m.network_inputs()
                                             : m.num_inputs();
   const int64_t out = m.network_outputs() > 0 ? m.network_outputs()
                                               : m.num_outputs();
   const int64_t h = m.hidden_units();
-  const int64_t layers = std::max(1, m.hidden_layers());
-  return in * h + h + (layers - 1) * (h * h + h) + h * out + out;
+  size.layers = std::max(1, m.hidden_layers());
+  size.parameters =
+      in * h + h + (size.layers - 1) * (h * h + h) + h * out + out;
+  return size;
 }
 
 std::string Num(double v) {
@@ -90,10 +88,56 @@ std::vector<T> OrUnset(const std::vector<T>& axis, T unset) {
 
 }  // namespace
 
-std::vector<std::string> SweepEncodingNames() {
-  std::vector<std::string> names;
-  for (const auto& [name, e] : Encodings()) names.push_back(name);
-  return names;
+std::vector<std::string> SweepEncodingTokens() {
+  return std::vector<std::string>(std::begin(kEncodingTokens),
+                                  std::end(kEncodingTokens));
+}
+
+absl::StatusOr<v1::EmulatorEncoding> ParseSweepEncoding(absl::string_view item) {
+  const std::string allowed = absl::StrCat(
+      "\"seed\" or a '+'-joined set of ",
+      absl::StrJoin(SweepEncodingTokens(), ", "));
+  bool set[kNumEncodingTokens] = {false, false, false, false};
+  if (item != "seed") {
+    for (absl::string_view token : absl::StrSplit(item, '+')) {
+      if (token.empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--encodings: empty token in \"", item, "\" (each item is ",
+            allowed, ")"));
+      }
+      int k = 0;
+      while (k < kNumEncodingTokens && token != kEncodingTokens[k]) ++k;
+      if (k == kNumEncodingTokens) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--encodings: unknown token \"", token, "\" in \"", item,
+            "\" (each item is ", allowed, ")"));
+      }
+      if (set[k]) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--encodings: repeated token \"", token, "\" in \"", item,
+            "\" (each item is ", allowed, ")"));
+      }
+      set[k] = true;
+    }
+  }
+  // Every field set, false included: a grid point's encoding is exactly the
+  // named one, whatever the preset's.
+  v1::EmulatorEncoding e;
+  e.set_form(set[0] ? v1::EMULATOR_FORM_PER_SENSOR
+                    : v1::EMULATOR_FORM_WHOLE_VEHICLE);
+  e.set_heading_cos_sin(set[1]);
+  e.set_relative_obstacles(set[2]);
+  e.set_straight_flag(set[3]);
+  return e;
+}
+
+std::string SweepEncodingName(const v1::EmulatorEncoding& e) {
+  std::vector<std::string> tokens;
+  if (e.form() == v1::EMULATOR_FORM_PER_SENSOR) tokens.push_back("per_sensor");
+  if (e.heading_cos_sin()) tokens.push_back("cos_sin");
+  if (e.relative_obstacles()) tokens.push_back("relative");
+  if (e.straight_flag()) tokens.push_back("straight_flag");
+  return tokens.empty() ? "seed" : absl::StrJoin(tokens, "+");
 }
 
 void AddSweepCommand(CLI::App* app, SweepOptions* o) {
@@ -129,8 +173,10 @@ void AddSweepCommand(CLI::App* app, SweepOptions* o) {
       ->delimiter(',')
       ->check(CLI::Range(1, 4));
   cmd->add_option("--encodings", o->encodings,
-                  absl::StrCat(absl::StrJoin(SweepEncodingNames(), "|"),
-                               ", comma-separated"))
+                  absl::StrCat("input encodings, comma-separated; each is "
+                               "seed or a '+'-joined set of ",
+                               absl::StrJoin(SweepEncodingTokens(), ", "),
+                               " (e.g. per_sensor+cos_sin+relative)"))
       ->delimiter(',');
   cmd->add_option("--max-seconds", o->max_seconds, "time budget per job")
       ->capture_default_str()
@@ -158,27 +204,28 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
     if (emulator.empty()) emulator = preset->emulator;
   }
   for (const std::string& a : o.algorithms) {
-    if (Algorithms().count(a) == 0) {
+    if (AlgorithmNames().count(a) == 0) {
       return absl::InvalidArgumentError(absl::StrCat(
           "--algorithms: unknown algorithm \"", a, "\" (one of ",
           "online_fresh, online_cycled, batch, rprop, adam, lm)"));
     }
   }
-  for (const std::string& e : o.encodings) {
-    if (Encodings().count(e) == 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--encodings: unknown encoding \"", e, "\" (one of ",
-                       absl::StrJoin(SweepEncodingNames(), ", "), ")"));
-    }
+  // Each item parsed once, with its canonical name.
+  std::vector<std::pair<std::string, v1::EmulatorEncoding>> encodings;
+  for (const std::string& item : o.encodings) {
+    absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding(item);
+    if (!e.ok()) return e.status();
+    encodings.push_back({SweepEncodingName(*e), *e});
   }
+  if (encodings.empty()) encodings.push_back({"", v1::EmulatorEncoding()});
   std::vector<JobSpec> jobs;
   for (int hidden : OrUnset(o.hidden, -1)) {
     for (int patterns : OrUnset(o.patterns, -1)) {
       for (const std::string& algorithm : OrUnset(o.algorithms, std::string())) {
         for (int layers : OrUnset(o.layers, -1)) {
-          for (const std::string& encoding :
-               OrUnset(o.encodings, std::string())) {
-            const GridPoint g{hidden, patterns, layers, algorithm, encoding};
+          for (const auto& [encoding_name, encoding] : encodings) {
+            const GridPoint g{hidden, patterns, layers, algorithm,
+                              encoding_name};
             JobSpec job;
             job.label = Label(emulator, g);
             v1::StartJobRequest& r = job.request;
@@ -188,11 +235,9 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
             v1::TrainingOptions* t = r.mutable_options();
             if (hidden > 0) t->set_hidden_units(hidden);
             if (patterns > 0) t->set_training_patterns(patterns);
-            if (!algorithm.empty()) t->set_algorithm(Algorithms().at(algorithm));
+            if (!algorithm.empty()) t->set_algorithm(AlgorithmNames().at(algorithm));
             if (layers > 0) t->set_hidden_layers(layers);
-            if (!encoding.empty()) {
-              *t->mutable_encoding() = Encodings().at(encoding);
-            }
+            if (!encoding_name.empty()) *t->mutable_encoding() = encoding;
             t->set_max_seconds(o.max_seconds);
             if (o.max_cycles > 0) t->set_max_cycles(o.max_cycles);
             t->set_test_patterns(o.test_patterns);
@@ -223,7 +268,7 @@ int RunSweep(const SweepOptions& o) {
   absl::StatusOr<JobRunner> runner = JobRunner::Open(flags);
   if (!runner.ok()) return ReportError(ServerError(runner.status()));
   absl::StatusOr<std::vector<JobOutcome>> outcomes =
-      runner->Run(*jobs, /*export_models=*/false, progress);
+      runner->Run(*jobs, /*export_models=*/true, progress);
   if (!outcomes.ok()) return ReportError(ServerError(outcomes.status()));
 
   std::string csv =
@@ -240,13 +285,9 @@ int RunSweep(const SweepOptions& o) {
     const v1::Job& job = r.job;
     const v1::Model& m = r.model;
     const v1::TrainingOptions& t = (*jobs)[i].request.options();
-    std::string encoding = "preset";
-    for (const auto& [name, e] : Encodings()) {
-      if (t.has_encoding() &&
-          e.SerializeAsString() == t.encoding().SerializeAsString()) {
-        encoding = name;
-      }
-    }
+    const std::string encoding =
+        t.has_encoding() ? SweepEncodingName(t.encoding()) : "preset";
+    const NetworkSize size = SizeOf(r);
     const std::string algorithm =
         v1::Algorithm_Name(m.algorithm()).substr(std::string("ALGORITHM_").size());
     const std::vector<std::string> fields = {
@@ -254,11 +295,11 @@ int RunSweep(const SweepOptions& o) {
         job.id(),
         m.spec().name(),
         encoding,
-        absl::StrCat(std::max(1, m.hidden_layers())),
+        absl::StrCat(size.layers),
         absl::StrCat(m.hidden_units()),
         absl::StrCat(t.has_training_patterns() ? t.training_patterns() : 0),
         absl::AsciiStrToLower(algorithm),
-        absl::StrCat(Parameters(m)),
+        absl::StrCat(size.parameters),
         absl::StrCat(job.cycles()),
         FormatNumber(job.elapsed_seconds()),
         FormatNumber(job.train_rms_pct()),

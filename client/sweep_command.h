@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "client/connection.h"
 #include "client/job_runner.h"
 
@@ -42,13 +43,27 @@ struct SweepOptions {
 void AddSweepCommand(CLI::App* app, SweepOptions* options);
 
 // The grid's jobs, in row-major order of the axes (hidden outermost, then
-// patterns, algorithms, layers, encodings). InvalidArgument naming the flag
-// for an unknown algorithm or encoding, or no --emulator / --preset.
+// patterns, algorithms, layers, encodings). Labels and the report's
+// encoding column use the canonical encoding names. InvalidArgument naming
+// the flag for an unknown algorithm or encoding, or no --emulator / --preset.
 absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& options);
 
-// Encoding names of --encodings: seed, cos_sin, relative, per_sensor,
-// per_sensor_relative, straight_flag.
-std::vector<std::string> SweepEncodingNames();
+// The tokens of an --encodings item, in canonical order: per_sensor,
+// cos_sin, relative, straight_flag (v1::EmulatorEncoding's form =
+// PER_SENSOR, heading_cos_sin, relative_obstacles, straight_flag).
+std::vector<std::string> SweepEncodingTokens();
+
+// One --encodings item: "seed" (the seed's encoding) or a '+'-joined set of
+// tokens, in any order, e.g. "per_sensor+cos_sin+relative". Every field of
+// the result is set (false included), so the grid point's encoding is
+// exactly the named one whatever the preset's. InvalidArgument
+// "--encodings: ..." naming an unknown, empty or repeated token and the
+// allowed ones.
+absl::StatusOr<v1::EmulatorEncoding> ParseSweepEncoding(absl::string_view item);
+
+// The canonical name of an encoding: its set tokens in the order of
+// SweepEncodingTokens() joined by '+', or "seed" when none is set.
+std::string SweepEncodingName(const v1::EmulatorEncoding& encoding);
 
 // Returns the exit status: 0, 2 usage error, 1 server or I/O error.
 int RunSweep(const SweepOptions& options);

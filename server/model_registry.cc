@@ -18,9 +18,7 @@ v1::Model DescribeEmulator(const TrainedEmulator& emulator) {
   EmulatorSpecToProto(spec, model.mutable_spec());
   model.set_environment(
       spec.kind == EmulatorKind::kSensors ? spec.environment.name : "");
-  model.set_num_inputs(emulator.num_inputs());
-  model.set_hidden_units(emulator.network().hidden_units);
-  model.set_num_outputs(emulator.num_outputs());
+  NetworkShapeToProto(emulator, &model);
   for (const std::string& name : InputNames(spec)) model.add_input_names(name);
   for (const std::string& name : OutputNames(spec))
     model.add_output_names(name);

@@ -363,6 +363,10 @@ TEST_F(EmulatorsTest, ListGetQueryWithJacobian) {
   EXPECT_EQ(model.num_inputs(), 3);
   EXPECT_EQ(model.hidden_units(), 4);
   EXPECT_EQ(model.num_outputs(), 34);
+  EXPECT_EQ(model.hidden_layers(), 1);
+  EXPECT_EQ(model.network_inputs(), 3);
+  EXPECT_EQ(model.network_outputs(), 34);
+  EXPECT_EQ(model.encoding().form(), v1::EMULATOR_FORM_WHOLE_VEHICLE);
   EXPECT_EQ(model.preset(), "en1v4");
   EXPECT_EQ(model.algorithm(), v1::ALGORITHM_BATCH);
   EXPECT_EQ(model.cycles(), 10);
@@ -383,6 +387,50 @@ TEST_F(EmulatorsTest, ListGetQueryWithJacobian) {
   // The en1 readings don't depend on x; a network's do only weakly, but
   // every entry is finite.
   for (double v : response.jacobians(2).values()) EXPECT_TRUE(std::isfinite(v));
+}
+
+// GetModel and ListModels describe the network that was trained: a shared
+// per-sensor network of two layers has 4 features (x, y and the beam's cos
+// and sin) and 1 output, while the model is still queried with 3 inputs for
+// 34 readings.
+TEST_F(TestServerTest, ModelsDescribeDeepPerSensorNetworks) {
+  auto trainer = server_.trainer();
+  v1::StartJobRequest request = SmallJob(5);
+  request.mutable_options()->set_algorithm(v1::ALGORITHM_ADAM);
+  request.mutable_options()->set_hidden_layers(2);
+  v1::EmulatorEncoding* encoding =
+      request.mutable_options()->mutable_encoding();
+  encoding->set_form(v1::EMULATOR_FORM_PER_SENSOR);
+  encoding->set_heading_cos_sin(true);
+  const std::string id = StartJob(trainer.get(), request);
+  const std::string model_id =
+      WaitForState(trainer.get(), id, v1::JOB_STATE_SUCCEEDED).model_id();
+  ASSERT_FALSE(model_id.empty());
+  auto emulators = server_.emulators();
+  v1::Model model;
+  {
+    grpc::ClientContext context;
+    v1::GetModelRequest get;
+    get.set_model_id(model_id);
+    ASSERT_THAT(Rpc(emulators->GetModel(&context, get, &model)), IsOk());
+  }
+  grpc::ClientContext context;
+  v1::ListModelsResponse list;
+  ASSERT_THAT(Rpc(emulators->ListModels(&context, v1::ListModelsRequest(),
+                                        &list)),
+              IsOk());
+  ASSERT_THAT(list.models(), SizeIs(1));
+  for (const v1::Model& m : {model, list.models(0)}) {
+    EXPECT_EQ(m.num_inputs(), 3);
+    EXPECT_EQ(m.num_outputs(), 34);
+    EXPECT_EQ(m.hidden_units(), 4);
+    EXPECT_EQ(m.hidden_layers(), 2);
+    EXPECT_EQ(m.network_inputs(), 4);
+    EXPECT_EQ(m.network_outputs(), 1);
+    EXPECT_EQ(m.encoding().form(), v1::EMULATOR_FORM_PER_SENSOR);
+    EXPECT_TRUE(m.encoding().heading_cos_sin());
+    EXPECT_FALSE(m.encoding().relative_obstacles());
+  }
 }
 
 TEST_F(EmulatorsTest, QueryErrors) {
