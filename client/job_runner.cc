@@ -1,6 +1,7 @@
 #include "client/job_runner.h"
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -192,6 +193,9 @@ absl::StatusOr<std::unique_ptr<EmbeddedServer>> EmbeddedServer::Start(
     return absl::InternalError(absl::StrCat("fork: ", std::strerror(errno)));
   }
   if (server->pid_ == 0) {
+    // If this process dies without running the destructor (Ctrl-C, kill),
+    // the server goes with it instead of training on alone.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
     // The server's log would interleave with the progress lines.
     std::freopen((server->dir_ + "/server.log").c_str(), "w", stderr);
     execv(argv[0], argv.data());

@@ -148,14 +148,16 @@ std::vector<Preset> BuildPresets() {
   presets.push_back(Transfer(en1v10, "en4v1", "en4", 40, 54801));
   presets.push_back(Transfer(en1v10, "dyn1v1", "dyn1", 20, 118088));
 
+  // Minibatches of 500 vehicles (17,000 sensor patterns): a larger set
+  // costs no more per update and overfits less.
   presets.push_back(Best("best_en1", "en1",
-                         {PerSensor(false), 64, 2, 12000, 24, 400, 300}));
+                         {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
   presets.push_back(Best("best_en2", "en2",
-                         {PerSensor(false), 64, 2, 12000, 24, 400, 300}));
+                         {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
   presets.push_back(Best("best_en3", "en3",
-                         {PerSensor(true), 96, 2, 8000, 16, 400, 300}));
+                         {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
   presets.push_back(Best("best_en4", "en4",
-                         {PerSensor(true), 96, 2, 8000, 16, 400, 300}));
+                         {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
   presets.push_back(Best("best_dyn1", "dyn1",
                          {StraightFlag(), 64, 2, 8000, 16, 3000, 90, 0.05}));
   return presets;

@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "core/emulator_spec.h"
+#include "core/encoding.h"
 #include "core/network.h"
 #include "core/thread_pool.h"
 #include "core/trained_emulator.h"
@@ -38,15 +39,21 @@ using roboemu::TrainingResult;
 auto UntrainedNetwork = [](const EmulatorSpec& spec,
                            const TrainingOptions& options,
                            auto&&...) -> absl::StatusOr<TrainingResult> {
+  // The network's widths follow the encoding (e.g. one output per sensor
+  // for the per-sensor form); the per-output errors are vehicle-level.
+  absl::StatusOr<roboemu::FeatureEncoder> encoder =
+      roboemu::FeatureEncoder::Create(spec, options.encoding);
+  if (!encoder.ok()) return encoder.status();
   TrainingResult result;
-  result.network.num_inputs = roboemu::NumInputs(spec);
+  result.network.num_inputs = encoder->num_features();
   result.network.hidden_units = options.hidden_units;
-  result.network.num_outputs = roboemu::NumOutputs(spec);
+  result.network.hidden_layers = options.hidden_layers;
+  result.network.num_outputs = encoder->num_network_outputs();
   result.network.weights = roboemu::VectorXd::Zero(roboemu::NumNetworkParameters(
       result.network.num_inputs, result.network.hidden_units,
-      result.network.num_outputs));
+      result.network.num_outputs, options.hidden_layers));
   result.test_rms_pct_per_output =
-      roboemu::VectorXd::Zero(result.network.num_outputs);
+      roboemu::VectorXd::Zero(roboemu::NumOutputs(spec));
   return result;
 };
 

@@ -34,6 +34,7 @@
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/trainer_calls.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::testing {
@@ -210,33 +211,16 @@ class OperationsTest : public ::testing::Test {
   }
 
   std::string Start(const v1::StartJobRequest& request) {
-    grpc::ClientContext context;
-    v1::StartJobResponse response;
-    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)), IsOk());
-    return response.job_id();
+    return StartJob(trainer_.get(), request);
   }
 
-  v1::Job Get(const std::string& id) {
-    grpc::ClientContext context;
-    v1::GetJobRequest request;
-    request.set_job_id(id);
-    v1::Job job;
-    EXPECT_THAT(Rpc(trainer_->GetJob(&context, request, &job)), IsOk()) << id;
-    return job;
-  }
+  v1::Job Get(const std::string& id) { return GetJob(trainer_.get(), id); }
 
   // Polls GetJob every 10 ms until `done` or the deadline.
   v1::Job WaitUntil(const std::string& id,
                     const std::function<bool(const v1::Job&)>& done,
                     absl::Duration timeout = absl::Seconds(60)) {
-    const absl::Time deadline = absl::Now() + timeout;
-    v1::Job job = Get(id);
-    while (!done(job) && absl::Now() < deadline) {
-      absl::SleepFor(absl::Milliseconds(10));
-      job = Get(id);
-    }
-    EXPECT_TRUE(done(job)) << "timed out waiting: " << job.ShortDebugString();
-    return job;
+    return testing::WaitUntil(trainer_.get(), id, done, timeout);
   }
 
   v1::Job WaitFinished(const std::string& id) {

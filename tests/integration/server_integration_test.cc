@@ -20,6 +20,7 @@
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/trainer_calls.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::testing {
@@ -77,48 +78,19 @@ class ServerIntegrationTest : public ::testing::Test {
   }
 
   std::string Start(const v1::StartJobRequest& request) {
-    grpc::ClientContext context;
-    v1::StartJobResponse response;
-    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)), IsOk());
-    return response.job_id();
+    return StartJob(trainer_.get(), request);
   }
 
-  v1::Job Get(const std::string& id) {
-    grpc::ClientContext context;
-    v1::GetJobRequest request;
-    request.set_job_id(id);
-    v1::Job job;
-    EXPECT_THAT(Rpc(trainer_->GetJob(&context, request, &job)), IsOk());
-    return job;
-  }
+  v1::Job Get(const std::string& id) { return GetJob(trainer_.get(), id); }
 
   v1::Job WaitUntil(const std::string& id,
                     const std::function<bool(const v1::Job&)>& done) {
-    const absl::Time deadline = absl::Now() + absl::Seconds(120);
-    v1::Job job = Get(id);
-    while (!done(job) && absl::Now() < deadline) {
-      absl::SleepFor(absl::Milliseconds(20));
-      job = Get(id);
-    }
-    EXPECT_TRUE(done(job)) << job.ShortDebugString();
-    return job;
+    return testing::WaitUntil(trainer_.get(), id, done, absl::Seconds(120));
   }
 
   std::vector<v1::CurvePoint> Watch(v1::Trainer::Stub* stub,
                                     const std::string& id, v1::Job* final_job) {
-    grpc::ClientContext context;
-    context.set_deadline(absl::ToChronoTime(absl::Now() + absl::Seconds(120)));
-    v1::WatchJobRequest request;
-    request.set_job_id(id);
-    auto reader = stub->WatchJob(&context, request);
-    std::vector<v1::CurvePoint> points;
-    v1::WatchJobResponse message;
-    while (reader->Read(&message)) {
-      if (message.has_point()) points.push_back(message.point());
-      if (message.has_final_job()) *final_job = message.final_job();
-    }
-    EXPECT_THAT(Rpc(reader->Finish()), IsOk());
-    return points;
+    return testing::Watch(stub, id, 0, final_job);
   }
 
   std::string Export(const std::string& model_id) {

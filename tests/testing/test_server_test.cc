@@ -17,6 +17,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/trainer_calls.h"
 
 namespace roboemu::testing {
 namespace {
@@ -39,55 +40,6 @@ v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed = 1) {
   request.mutable_options()->set_seed(seed);
   request.set_display_name("small");
   return request;
-}
-
-std::string StartJob(v1::Trainer::Stub* stub,
-                     const v1::StartJobRequest& request) {
-  grpc::ClientContext context;
-  v1::StartJobResponse response;
-  EXPECT_THAT(Rpc(stub->StartJob(&context, request, &response)), IsOk());
-  return response.job_id();
-}
-
-// Watches from `from_cycle` to the end; returns the points and the final job.
-std::vector<v1::CurvePoint> Watch(v1::Trainer::Stub* stub,
-                                  const std::string& id, int64_t from_cycle,
-                                  v1::Job* final_job) {
-  grpc::ClientContext context;
-  context.set_deadline(absl::ToChronoTime(absl::Now() + absl::Seconds(60)));
-  v1::WatchJobRequest request;
-  request.set_job_id(id);
-  request.set_from_cycle(from_cycle);
-  auto reader = stub->WatchJob(&context, request);
-  std::vector<v1::CurvePoint> points;
-  v1::WatchJobResponse message;
-  while (reader->Read(&message)) {
-    if (message.has_point()) points.push_back(message.point());
-    if (message.has_final_job()) *final_job = message.final_job();
-  }
-  EXPECT_THAT(Rpc(reader->Finish()), IsOk());
-  return points;
-}
-
-v1::Job GetJob(v1::Trainer::Stub* stub, const std::string& id) {
-  grpc::ClientContext context;
-  v1::GetJobRequest request;
-  request.set_job_id(id);
-  v1::Job job;
-  EXPECT_THAT(Rpc(stub->GetJob(&context, request, &job)), IsOk());
-  return job;
-}
-
-v1::Job WaitForState(v1::Trainer::Stub* stub, const std::string& id,
-                     v1::JobState state) {
-  const absl::Time deadline = absl::Now() + absl::Seconds(60);
-  v1::Job job = GetJob(stub, id);
-  while (job.state() != state && absl::Now() < deadline) {
-    absl::SleepFor(absl::Milliseconds(10));
-    job = GetJob(stub, id);
-  }
-  EXPECT_EQ(job.state(), state) << job.ShortDebugString();
-  return job;
 }
 
 class TestServerTest : public ::testing::Test {
