@@ -36,7 +36,9 @@ if(ROBOEMU_FUZZ)
     message(FATAL_ERROR "ROBOEMU_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
   endif()
   # Coverage instrumentation everywhere; only the fuzz binaries link libFuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Not pointer-overflow: Eigen 3.4 offsets the null data pointer of an empty
+  # matrix when it takes a block of it (clang's UBSan reports it, GCC's not).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=pointer-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(ROBOEMU_TSAN)

@@ -54,14 +54,12 @@ class ThreadPool {
 
   // Returns the number of worker threads (>= 1).
   int num_threads() const { return static_cast<int>(workers_.size()); }
-  // Same as num_threads().
-  int size() const { return num_threads(); }
 
   // Returns the thread-seconds spent running work for this pool so far: the
   // workers' time inside tasks plus the time callers of ParallelFor
   // (core/parallel_for.h) spent running chunks themselves (reported through
   // AddBusyTime). Time spent waiting for work is not counted. Divided by
-  // (size() x wall-clock seconds) it is the pool's utilisation; it can
+  // (num_threads() x wall-clock seconds) it is the pool's utilisation; it can
   // exceed that product while several ParallelFor callers run chunks at
   // once. Cheap and thread-safe; never decreases.
   double BusySeconds() const {

@@ -20,7 +20,6 @@ TEST(ThreadPoolTest, ZeroMeansHardwareConcurrency) {
   EXPECT_GE(pool.num_threads(), 1);
   ThreadPool three(3);
   EXPECT_EQ(three.num_threads(), 3);
-  EXPECT_EQ(three.size(), 3);
 }
 
 TEST(ThreadPoolTest, DestructorDrainsQueue) {

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz with clang, ASan and UBSan (in
-# build-fuzz/) and runs each for a bounded time on a temporary copy of its
-# committed corpus, tests/fuzz/corpus/<target>/ (never written here: new
-# inputs stay in the copy). Fails on any crash, leak, timeout or
+# build-asan/, shared with scripts/test.sh --sanitize) and runs each for a
+# bounded time on a temporary copy of its committed corpus,
+# tests/fuzz/corpus/<target>/ (never written here: new inputs stay in the
+# copy). Fails on any crash, leak, timeout or
 # out-of-memory, printing the reproducer's path and its replay.
 #   scripts/fuzz.sh [--seconds N] [--targets "start_job query emulator_text csv"]
-# N defaults to 60 per target. Replay one input: build-fuzz/tests/fuzz/fuzz_<target> FILE
+# N defaults to 60 per target. Replay one input: build-asan/tests/fuzz/fuzz_<target> FILE
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,13 +24,11 @@ if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
   exit 2
 fi
 
-dir=build-fuzz
-launcher=()
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-# -O1 -g: fast enough to fuzz, and stacks that name the lines.
-cmake -S . -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" \
-  -DROBOEMU_FUZZ=ON -DROBOEMU_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
+# The sanitized build of scripts/test.sh --sanitize: after that, only the
+# fuzz binaries are left to link.
+source scripts/sanitize_flags.sh
+dir=build-asan
+cmake -S . -B "$dir" -G Ninja "${sanitize_flags[@]}" >/dev/null
 build_targets=()
 for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
 cmake --build "$dir" -j "$(nproc)" --target "${build_targets[@]}"

@@ -33,7 +33,7 @@ absl::Status ServerStatusReporter::Fill(v1::ServerStatusResponse* response) {
     last_time_ = now;
     last_busy_seconds_ = busy;
   }
-  const int threads = pool_->size();
+  const int threads = pool_->num_threads();
   // BusySeconds counts ParallelFor callers' chunks too, so it can pass
   // threads x window; the fraction is of the pool's capacity.
   const double utilization =
