@@ -251,7 +251,11 @@ TEST(CheckpointTest, StopThenResumeWithOtherRunOptions) {
   ASSERT_EQ(resumed->curve.size(), 4u);
   EXPECT_EQ(resumed->curve[0].cycle, 14);
   EXPECT_EQ(resumed->curve[3].cycle, 30);
-  EXPECT_GE(resumed->elapsed_seconds, stopped->elapsed_seconds);
+  // The resumed run counts the time before the checkpoint (taken after the
+  // cycle-10 report), not the stopped run's work after it.
+  ASSERT_FALSE(stopped->curve.empty());
+  EXPECT_EQ(stopped->curve.back().cycle, 10);
+  EXPECT_GE(resumed->elapsed_seconds, stopped->curve.back().elapsed_seconds);
 }
 
 TEST(CheckpointTest, ResumeAtTheLastCycleAddsNoReport) {
