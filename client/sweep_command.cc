@@ -26,8 +26,9 @@ namespace {
 
 // The tokens of an --encodings item, in canonical order.
 constexpr const char* kEncodingTokens[] = {"per_sensor", "cos_sin", "relative",
-                                           "straight_flag"};
-constexpr int kNumEncodingTokens = 4;
+                                           "straight_flag", "wall_flags",
+                                           "obstacle_flags"};
+constexpr int kNumEncodingTokens = 6;
 
 // One grid point's coordinates; -1 / "" = the base's value.
 struct GridPoint {
@@ -97,7 +98,7 @@ absl::StatusOr<v1::EmulatorEncoding> ParseSweepEncoding(absl::string_view item) 
   const std::string allowed = absl::StrCat(
       "\"seed\" or a '+'-joined set of ",
       absl::StrJoin(SweepEncodingTokens(), ", "));
-  bool set[kNumEncodingTokens] = {false, false, false, false};
+  bool set[kNumEncodingTokens] = {};
   if (item != "seed") {
     for (absl::string_view token : absl::StrSplit(item, '+')) {
       if (token.empty()) {
@@ -128,6 +129,8 @@ absl::StatusOr<v1::EmulatorEncoding> ParseSweepEncoding(absl::string_view item) 
   e.set_heading_cos_sin(set[1]);
   e.set_relative_obstacles(set[2]);
   e.set_straight_flag(set[3]);
+  e.set_wall_flags(set[4]);
+  e.set_obstacle_flags(set[5]);
   return e;
 }
 
@@ -137,6 +140,8 @@ std::string SweepEncodingName(const v1::EmulatorEncoding& e) {
   if (e.heading_cos_sin()) tokens.push_back("cos_sin");
   if (e.relative_obstacles()) tokens.push_back("relative");
   if (e.straight_flag()) tokens.push_back("straight_flag");
+  if (e.wall_flags()) tokens.push_back("wall_flags");
+  if (e.obstacle_flags()) tokens.push_back("obstacle_flags");
   return tokens.empty() ? "seed" : absl::StrJoin(tokens, "+");
 }
 

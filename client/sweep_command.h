@@ -49,8 +49,9 @@ void AddSweepCommand(CLI::App* app, SweepOptions* options);
 absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& options);
 
 // The tokens of an --encodings item, in canonical order: per_sensor,
-// cos_sin, relative, straight_flag (v1::EmulatorEncoding's form =
-// PER_SENSOR, heading_cos_sin, relative_obstacles, straight_flag).
+// cos_sin, relative, straight_flag, wall_flags, obstacle_flags
+// (v1::EmulatorEncoding's form = PER_SENSOR and the fields of those names;
+// relative = relative_obstacles, cos_sin = heading_cos_sin).
 std::vector<std::string> SweepEncodingTokens();
 
 // One --encodings item: "seed" (the seed's encoding) or a '+'-joined set of

@@ -19,12 +19,14 @@ using ::testing::StartsWith;
 auto NamesAllowedTokens() {
   return AllOf(HasSubstr("\"seed\""), HasSubstr("per_sensor"),
                HasSubstr("cos_sin"), HasSubstr("relative"),
-               HasSubstr("straight_flag"));
+               HasSubstr("straight_flag"), HasSubstr("wall_flags"),
+               HasSubstr("obstacle_flags"));
 }
 
 TEST(SweepEncodingTest, TokensInCanonicalOrder) {
   EXPECT_THAT(SweepEncodingTokens(),
-              ElementsAre("per_sensor", "cos_sin", "relative", "straight_flag"));
+              ElementsAre("per_sensor", "cos_sin", "relative", "straight_flag",
+                          "wall_flags", "obstacle_flags"));
 }
 
 TEST(SweepEncodingTest, SeedIsTheWholeVehicleFormWithEveryFlagFalse) {
@@ -35,6 +37,8 @@ TEST(SweepEncodingTest, SeedIsTheWholeVehicleFormWithEveryFlagFalse) {
   ASSERT_TRUE(e->has_heading_cos_sin());
   ASSERT_TRUE(e->has_relative_obstacles());
   ASSERT_TRUE(e->has_straight_flag());
+  ASSERT_TRUE(e->has_wall_flags());
+  ASSERT_TRUE(e->has_obstacle_flags());
   EXPECT_FALSE(e->heading_cos_sin());
   EXPECT_FALSE(e->relative_obstacles());
   EXPECT_FALSE(e->straight_flag());
@@ -45,22 +49,29 @@ TEST(SweepEncodingTest, EachTokenSetsItsOwnFieldOnly) {
   struct Case {
     const char* item;
     v1::EmulatorForm form;
-    bool cos_sin, relative, straight_flag;
+    // heading_cos_sin, relative_obstacles, straight_flag, wall_flags,
+    // obstacle_flags
+    bool fields[5];
   };
+  constexpr v1::EmulatorForm kWhole = v1::EMULATOR_FORM_WHOLE_VEHICLE;
   const Case cases[] = {
-      {"per_sensor", v1::EMULATOR_FORM_PER_SENSOR, false, false, false},
-      {"cos_sin", v1::EMULATOR_FORM_WHOLE_VEHICLE, true, false, false},
-      {"relative", v1::EMULATOR_FORM_WHOLE_VEHICLE, false, true, false},
-      {"straight_flag", v1::EMULATOR_FORM_WHOLE_VEHICLE, false, false, true},
+      {"per_sensor", v1::EMULATOR_FORM_PER_SENSOR, {}},
+      {"cos_sin", kWhole, {true, false, false, false, false}},
+      {"relative", kWhole, {false, true, false, false, false}},
+      {"straight_flag", kWhole, {false, false, true, false, false}},
+      {"wall_flags", kWhole, {false, false, false, true, false}},
+      {"obstacle_flags", kWhole, {false, false, false, false, true}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.item);
     absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding(c.item);
     ASSERT_TRUE(e.ok()) << e.status();
     EXPECT_EQ(e->form(), c.form);
-    EXPECT_EQ(e->heading_cos_sin(), c.cos_sin);
-    EXPECT_EQ(e->relative_obstacles(), c.relative);
-    EXPECT_EQ(e->straight_flag(), c.straight_flag);
+    EXPECT_EQ(e->heading_cos_sin(), c.fields[0]);
+    EXPECT_EQ(e->relative_obstacles(), c.fields[1]);
+    EXPECT_EQ(e->straight_flag(), c.fields[2]);
+    EXPECT_EQ(e->wall_flags(), c.fields[3]);
+    EXPECT_EQ(e->obstacle_flags(), c.fields[4]);
     EXPECT_EQ(SweepEncodingName(*e), c.item);
   }
 }
@@ -82,6 +93,11 @@ TEST(SweepEncodingTest, CombinationsInAnyOrderHaveTheCanonicalName) {
   e = ParseSweepEncoding("straight_flag+relative+cos_sin+per_sensor");
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(SweepEncodingName(*e), "per_sensor+cos_sin+relative+straight_flag");
+
+  e = ParseSweepEncoding("obstacle_flags+relative+wall_flags+cos_sin+per_sensor");
+  ASSERT_TRUE(e.ok()) << e.status();
+  EXPECT_EQ(SweepEncodingName(*e),
+            "per_sensor+cos_sin+relative+wall_flags+obstacle_flags");
 }
 
 TEST(SweepEncodingTest, NameOfAnUnsetEncodingIsSeed) {

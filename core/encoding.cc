@@ -8,10 +8,14 @@
 #include "absl/strings/str_join.h"
 #include "core/dynamics.h"
 #include "core/geometry.h"
+#include "core/sensors.h"
 #include "core/status_macros.h"
 
 namespace roboemu {
 namespace {
+
+// Corner sides of the beam, then the sensor's side of each body side.
+constexpr int kFlagsPerObstacle = 8;
 
 absl::Status Invalid(absl::string_view field, absl::string_view why) {
   return absl::InvalidArgumentError(absl::StrCat("encoding.", field, ": ", why));
@@ -77,7 +81,8 @@ class ColumnWriter {
 bool operator==(const EmulatorEncoding& a, const EmulatorEncoding& b) {
   return a.form == b.form && a.heading_cos_sin == b.heading_cos_sin &&
          a.relative_obstacles == b.relative_obstacles &&
-         a.straight_flag == b.straight_flag;
+         a.straight_flag == b.straight_flag && a.wall_flags == b.wall_flags &&
+         a.obstacle_flags == b.obstacle_flags;
 }
 
 bool IsSeedEncoding(const EmulatorEncoding& encoding) {
@@ -96,6 +101,8 @@ std::string DescribeEncoding(const EmulatorEncoding& e) {
   if (e.heading_cos_sin) parts.push_back("cos/sin headings");
   if (e.relative_obstacles) parts.push_back("relative obstacles");
   if (e.straight_flag) parts.push_back("straight flag");
+  if (e.wall_flags) parts.push_back("wall flags");
+  if (e.obstacle_flags) parts.push_back("obstacle flags");
   return absl::StrJoin(parts, ", ");
 }
 
@@ -116,8 +123,21 @@ absl::Status ValidateEncoding(const EmulatorSpec& spec,
     if (e.relative_obstacles) {
       return Invalid("relative_obstacles", "only for sensors emulators");
     }
+    if (e.wall_flags) {
+      return Invalid("wall_flags", "only for sensors emulators");
+    }
+    if (e.obstacle_flags) {
+      return Invalid("obstacle_flags", "only for sensors emulators");
+    }
   } else if (e.straight_flag) {
     return Invalid("straight_flag", "only for dynamics emulators");
+  } else if (e.wall_flags && e.form != EmulatorForm::kPerSensor) {
+    return Invalid("wall_flags", "needs form per_sensor (one beam per column)");
+  } else if (e.obstacle_flags && e.form != EmulatorForm::kPerSensor) {
+    return Invalid("obstacle_flags",
+                   "needs form per_sensor (one beam per column)");
+  } else if (e.obstacle_flags && spec.num_obstacles == 0) {
+    return Invalid("obstacle_flags", "the spec has no obstructing vehicles");
   }
   return absl::OkStatus();
 }
@@ -193,6 +213,14 @@ absl::StatusOr<FeatureEncoder> FeatureEncoder::Create(
         heading(spec.obstacle_theta);
       }
     }
+    if (e.wall_flags) {
+      for (size_t i = 0; i < spec.environment.walls.size(); ++i) r.AddUnit();
+    }
+    if (e.obstacle_flags) {
+      for (int i = 0; i < kFlagsPerObstacle * spec.num_obstacles; ++i) {
+        r.AddUnit();
+      }
+    }
   }
   const Eigen::Index n = static_cast<Eigen::Index>(r.lo.size());
   ASSIGN_OR_RETURN(LinearScaling scaling,
@@ -260,6 +288,28 @@ void FeatureEncoder::RawColumn(const double* in, int column, double* raw,
     const double rel = otheta - theta - offset;
     w.Add(std::cos(rel), {{i + 2, -std::sin(rel)}, {2, std::sin(rel)}});
     w.Add(std::sin(rel), {{i + 2, std::cos(rel)}, {2, -std::cos(rel)}});
+  }
+  // Flags are piecewise constant: derivative 0. In the per-sensor form, ref
+  // and dir are the sensor's position and beam.
+  auto flag = [&w](bool set) { w.Add(set ? 1.0 : -1.0, {}); };
+  if (e.wall_flags) {
+    for (const Wall& wall : spec_.environment.walls) {
+      flag(Dot(wall.normal, dir) < -SensorModel::kEps);
+    }
+  }
+  if (e.obstacle_flags) {
+    const VehicleGeometry& g = spec_.vehicle;
+    for (int k = 0; k < spec_.num_obstacles; ++k) {
+      const Pose obstacle{in[3 + 3 * k], in[4 + 3 * k], in[5 + 3 * k]};
+      Vec2 corners[4];
+      VehicleCorners(g, obstacle, corners);
+      for (const Vec2& corner : corners) flag(Cross(dir, corner - ref) > 0.0);
+      const Vec2 q = WorldToBody(obstacle, ref);
+      flag(q.x > -g.dist_axle_rear);
+      flag(q.x < g.dist_axle_front);
+      flag(q.y > -0.5 * g.width);
+      flag(q.y < 0.5 * g.width);
+    }
   }
 }
 

@@ -49,6 +49,19 @@ struct EmulatorEncoding {
   // (straight motion, SPEC §5) else -1, so the jump at angle 0 is not asked
   // of a smooth function.
   bool straight_flag = false;
+  // Sensors, per-sensor form: one extra input per wall, +1 when the beam
+  // points into that wall (a . u < -eps, SPEC §4) else -1. A beam inside a
+  // wall jumps from -R to +R as it turns past parallel; with the flag each
+  // side of that jump is a continuous function.
+  bool wall_flags = false;
+  // Sensors, per-sensor form: eight extra inputs per obstructing vehicle,
+  // each +1 or -1: for each of its four corners (VehicleCorners order),
+  // whether it lies left of the beam's line; for each of its four sides
+  // (rear, front, right, left), whether the sensor is strictly on the
+  // inner side. A beam grazing a corner jumps between a distance and R, and
+  // a sensor leaving a vehicle from minus a chord to a distance; with the
+  // flags each of those jumps is an input.
+  bool obstacle_flags = false;
 };
 
 bool operator==(const EmulatorEncoding& a, const EmulatorEncoding& b);
@@ -99,7 +112,7 @@ class FeatureEncoder {
               MatrixXd* features) const;
   // For one scene: resizes *jacobians to columns_per_scene matrices, each
   // num_features x num_inputs, d scaled feature / d physical input (the
-  // straight flag, piecewise constant, has derivative 0).
+  // flags, piecewise constant, have derivative 0).
   void EncodeJacobian(const Eigen::Ref<const VectorXd>& physical,
                       std::vector<MatrixXd>* jacobians) const;
 

@@ -7,6 +7,8 @@
 #include "core/geometry.h"
 #include "core/random.h"
 #include "core/scaling.h"
+#include "core/sensors.h"
+#include "core/vehicle.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -22,6 +24,16 @@ EmulatorEncoding Encoding(EmulatorForm form, bool cos_sin, bool relative) {
   e.form = form;
   e.heading_cos_sin = cos_sin;
   e.relative_obstacles = relative;
+  return e;
+}
+
+// Per-sensor, cos/sin, relative obstacles (when there are any), and every
+// flag that applies.
+EmulatorEncoding Flagged(const char* spec_name) {
+  const bool obstacles = Spec(spec_name).num_obstacles > 0;
+  EmulatorEncoding e = Encoding(EmulatorForm::kPerSensor, true, obstacles);
+  e.wall_flags = true;
+  e.obstacle_flags = obstacles;
   return e;
 }
 
@@ -82,6 +94,10 @@ TEST(EncodingTest, FeatureCounts) {
       {"en3", Encoding(EmulatorForm::kPerSensor, true, true), 8, 1, 34},
       {"en3", Encoding(EmulatorForm::kPerSensor, false, true), 7, 1, 34},
       {"dyn1", flag, 4, 3, 1},
+      {"en1", Flagged("en1"), 5, 1, 34},
+      {"en2", Flagged("en2"), 6, 1, 34},
+      {"en3", Flagged("en3"), 17, 1, 34},  // 4 + 4 relative + 1 + 8
+      {"en4", Flagged("en4"), 18, 1, 34},
   };
   for (const Case& c : cases) {
     auto encoder = FeatureEncoder::Create(Spec(c.spec), c.encoding);
@@ -176,6 +192,101 @@ TEST(EncodingTest, StraightFlag) {
   EXPECT_EQ(features.topRows(3), InputScaling(spec).ToScaled(controls));
 }
 
+// en3's front sensor 24 (body (0.5, -0.4), beam +u) of the vehicle at
+// (1, 2, 0): world (1.5, 1.6), beam (1, 0). The other vehicle at
+// (4, 1.6, 0) covers x in [2, 4.5], y in [1.1, 2.1]; its corners from the
+// rear-right, counter-clockwise: (2, 1.1) and (4.5, 1.1) right of the beam,
+// (4.5, 2.1) and (2, 2.1) left of it. The sensor, at body (-2.5, 0) of the
+// other vehicle, is behind its rear side and inside the other three.
+TEST(EncodingTest, FlagsByHand) {
+  const EmulatorSpec spec = Spec("en3");
+  auto encoder = FeatureEncoder::Create(spec, Flagged("en3"));
+  ASSERT_TRUE(encoder.ok()) << encoder.status();
+  MatrixXd scene(6, 1);
+  scene << 1, 2, 0, 4, 1.6, 0;
+  MatrixXd features;
+  encoder->Encode(scene, &features);
+  const VectorXd sensor24 = features.col(24);
+  EXPECT_EQ(sensor24[8], -1.0);  // beam (1, 0) does not point into y < WT
+  const double expected[8] = {-1, -1, 1, 1, -1, 1, 1, 1};
+  for (int f = 0; f < 8; ++f) {
+    EXPECT_EQ(sensor24[9 + f], expected[f]) << "obstacle flag " << f;
+  }
+  // Right sensors point along -y, into the wall.
+  EXPECT_EQ(features(8, 0), 1.0);
+  EXPECT_EQ(features(8, 12), -1.0);  // left sensors: +y
+  // Flags have no derivative; the other features keep theirs.
+  std::vector<MatrixXd> jacobians;
+  encoder->EncodeJacobian(scene.col(0), &jacobians);
+  ASSERT_EQ(jacobians.size(), 34u);
+  EXPECT_TRUE(jacobians[24].bottomRows(9).isZero());
+  EXPECT_FALSE(jacobians[24].topRows(8).isZero());
+}
+
+// The flags expose exactly the jumps of SPEC §4, checked against the sensor
+// model on random en4 scenes (both walls, one other vehicle):
+// - a sensor inside a wall reads below 0 iff it points into a wall it is in
+//   (rule 1), so its reading flips sign with that wall's flag;
+// - a sensor strictly inside the other vehicle (all four side flags set)
+//   reads below 0 with the vehicle alone (rule 2), and only then;
+// - a beam with every corner of the other vehicle on one side of its line
+//   never meets it: with the vehicle alone it reads R.
+TEST(EncodingTest, FlagsMarkTheReadingRulesJumps) {
+  const EmulatorSpec spec = Spec("en4");
+  auto encoder = FeatureEncoder::Create(spec, Flagged("en4"));
+  ASSERT_TRUE(encoder.ok()) << encoder.status();
+  auto walls_only = SensorModel::Create(spec.vehicle, spec.environment);
+  auto vehicle_only = SensorModel::Create(spec.vehicle, Environment{"none", {}});
+  ASSERT_TRUE(walls_only.ok() && vehicle_only.ok());
+  const std::vector<Sensor> sensors = SensorLayout(spec.vehicle);
+  const double range = spec.vehicle.sensor_range;
+  Rng rng(11);
+  int in_wall = 0, in_vehicle = 0, corners_one_side = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    MatrixXd scene(6, 1);
+    scene << Uniform(rng, spec.x.lo, spec.x.hi),
+        Uniform(rng, spec.y.lo, spec.y.hi), Uniform(rng, -kPi, kPi),
+        Uniform(rng, spec.obstacle_x.lo, spec.obstacle_x.hi),
+        Uniform(rng, spec.obstacle_y.lo, spec.obstacle_y.hi),
+        Uniform(rng, -kPi, kPi);
+    const Pose main{scene(0), scene(1), scene(2)};
+    const Pose other{scene(3), scene(4), scene(5)};
+    MatrixXd f;
+    encoder->Encode(scene, &f);
+    for (size_t c = 0; c < sensors.size(); ++c) {
+      const Vec2 p = BodyToWorld(main, sensors[c].position);
+      const Vec2 u = BodyDirectionToWorld(main, sensors[c].direction);
+      const double wall_reading = walls_only->ReadBeam(p, u, {});
+      bool inside_a_wall = false, rule1 = false;
+      for (int i = 0; i < 2; ++i) {
+        const Wall& w = spec.environment.walls[i];
+        const bool inside = Dot(w.normal, p) < w.offset;
+        inside_a_wall |= inside;
+        rule1 |= inside && f(8 + i, c) == 1.0;
+      }
+      if (inside_a_wall) {
+        ++in_wall;
+        EXPECT_EQ(wall_reading < 0.0, rule1);
+      }
+      const Pose obstacles[1] = {other};
+      const double vehicle_reading = vehicle_only->ReadBeam(p, u, obstacles);
+      const auto flags = f.col(c).segment(10, 8);
+      const bool inside_vehicle = (flags.tail(4).array() == 1.0).all();
+      in_vehicle += inside_vehicle;
+      EXPECT_EQ(vehicle_reading < 0.0, inside_vehicle);
+      const bool one_side = (flags.head(4).array() == flags[0]).all();
+      if (one_side) {
+        ++corners_one_side;
+        EXPECT_EQ(vehicle_reading, range);
+      }
+    }
+  }
+  // Every case was met often enough to mean something.
+  EXPECT_GT(in_wall, 1000);
+  EXPECT_GT(in_vehicle, 100);
+  EXPECT_GT(corners_one_side, 10000);
+}
+
 TEST(EncodingTest, RejectsEncodingsThatDoNotApply) {
   EmulatorEncoding flag;
   flag.straight_flag = true;
@@ -196,6 +307,18 @@ TEST(EncodingTest, RejectsEncodingsThatDoNotApply) {
   s = ValidateEncoding(Spec("en1"), bad);
   EXPECT_THAT(s.message(), HasSubstr("encoding.form: unknown value 7"));
   EXPECT_FALSE(FeatureEncoder::Create(Spec("en1"), flag).ok());
+  EmulatorEncoding walls = Encoding(EmulatorForm::kWholeVehicle, true, false);
+  walls.wall_flags = true;
+  s = ValidateEncoding(Spec("en1"), walls);
+  EXPECT_THAT(s.message(), HasSubstr("encoding.wall_flags: needs form per_sensor"));
+  EmulatorEncoding obstacles = Flagged("en1");
+  obstacles.obstacle_flags = true;
+  s = ValidateEncoding(Spec("en1"), obstacles);
+  EXPECT_THAT(s.message(), HasSubstr("encoding.obstacle_flags: the spec has no"));
+  EmulatorEncoding only_walls;
+  only_walls.wall_flags = true;
+  s = ValidateEncoding(Spec("dyn1"), only_walls);
+  EXPECT_THAT(s.message(), HasSubstr("encoding.wall_flags: only for sensors"));
 }
 
 }  // namespace

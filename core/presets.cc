@@ -77,11 +77,15 @@ Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
               o);
 }
 
-EmulatorEncoding PerSensor(bool relative_obstacles) {
+// Every jump of SPEC §4 an input: the walls' flags, and with obstacles
+// their pose relative to the beam and their flags.
+EmulatorEncoding PerSensor(bool obstacles) {
   EmulatorEncoding e;
   e.form = EmulatorForm::kPerSensor;
   e.heading_cos_sin = true;
-  e.relative_obstacles = relative_obstacles;
+  e.relative_obstacles = obstacles;
+  e.wall_flags = true;
+  e.obstacle_flags = obstacles;
   return e;
 }
 

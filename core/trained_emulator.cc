@@ -21,7 +21,7 @@
 namespace roboemu {
 namespace {
 
-// Text format, versions 1 and 2 (see Serialize() in the header):
+// Text format, versions 1 to 3 (see Serialize() in the header):
 //   roboemu-emulator <version>
 //   <key> <value>            one per line, in the fixed order written below
 //   weights <count>
@@ -29,9 +29,18 @@ namespace {
 //   checksum <16 hex digits> FNV-1a 64 of every byte before this line
 constexpr absl::string_view kMagic = "roboemu-emulator";
 // Version 1: the seed's encoding and one hidden layer. Version 2 adds the
-// encoding and hidden_layers.
+// encoding and hidden_layers, version 3 the wall and obstacle flags. Each model is
+// written in the lowest version that holds it, so older texts stay
+// byte-identical.
 constexpr int kSeedVersion = 1;
-constexpr int kVersion = 2;
+constexpr int kEncodingVersion = 2;
+constexpr int kVersion = 3;
+
+int TextVersion(const EmulatorEncoding& e, int hidden_layers) {
+  if (e.wall_flags || e.obstacle_flags) return kVersion;
+  if (!IsSeedEncoding(e) || hidden_layers != 1) return kEncodingVersion;
+  return kSeedVersion;
+}
 // The model text's checksum starts from this basis (the standard one with
 // its last digit dropped): every stored model carries it, so it stays.
 constexpr uint64_t kModelChecksumBasis = 1469598103934665603ULL;
@@ -268,9 +277,9 @@ void TrainedEmulator::QueryEncoded(const MatrixXd& physical_in,
 std::string TrainedEmulator::Serialize() const {
   const EmulatorSpec& s = spec_;
   const EmulatorEncoding& e = encoding();
-  const bool v1 = IsSeedEncoding(e) && network_.hidden_layers == 1;
-  std::string t =
-      absl::StrCat(kMagic, " ", v1 ? kSeedVersion : kVersion, "\n");
+  const int version = TextVersion(e, network_.hidden_layers);
+  const bool v1 = version == kSeedVersion;
+  std::string t = absl::StrCat(kMagic, " ", version, "\n");
   absl::StrAppend(&t, "name ", absl::CEscape(s.name), "\n");
   absl::StrAppend(&t, "kind ", KindName(s.kind), "\n");
   absl::StrAppend(&t, "vehicle.width ", Hex(s.vehicle.width), "\n");
@@ -323,6 +332,11 @@ std::string TrainedEmulator::Serialize() const {
     absl::StrAppend(&t, "encoding.straight_flag ", e.straight_flag ? 1 : 0,
                     "\n");
   }
+  if (version >= kVersion) {
+    absl::StrAppend(&t, "encoding.wall_flags ", e.wall_flags ? 1 : 0, "\n");
+    absl::StrAppend(&t, "encoding.obstacle_flags ", e.obstacle_flags ? 1 : 0,
+                    "\n");
+  }
   absl::StrAppend(&t, "network.num_inputs ", network_.num_inputs, "\n");
   absl::StrAppend(&t, "network.hidden_units ", network_.hidden_units, "\n");
   if (!v1) {
@@ -358,9 +372,9 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
   Reader in(text.substr(0, pos));
   EmulatorSpec s;
   ASSIGN_OR_RETURN(int version, in.Int(kMagic));
-  if (version != kSeedVersion && version != kVersion) {
+  if (version < kSeedVersion || version > kVersion) {
     return absl::DataLossError(absl::StrFormat(
-        "emulator text: unsupported version %d (this build reads %d and %d)",
+        "emulator text: unsupported version %d (this build reads %d to %d)",
         version, kSeedVersion, kVersion));
   }
   ASSIGN_OR_RETURN(absl::string_view name, in.Value("name"));
@@ -441,6 +455,11 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
     ASSIGN_OR_RETURN(encoding.relative_obstacles,
                      in.Bool("encoding.relative_obstacles"));
     ASSIGN_OR_RETURN(encoding.straight_flag, in.Bool("encoding.straight_flag"));
+  }
+  if (version >= 3) {
+    ASSIGN_OR_RETURN(encoding.wall_flags, in.Bool("encoding.wall_flags"));
+    ASSIGN_OR_RETURN(encoding.obstacle_flags,
+                     in.Bool("encoding.obstacle_flags"));
   }
   ASSIGN_OR_RETURN(net.num_inputs, in.Int("network.num_inputs"));
   ASSIGN_OR_RETURN(net.hidden_units, in.Int("network.hidden_units"));

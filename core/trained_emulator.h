@@ -57,7 +57,7 @@ class TrainedEmulator {
 
   // Returns the versioned, portable text form. Version 1 for the seed's
   // encoding with one hidden layer (byte-identical to earlier builds),
-  // version 2 otherwise. One item per line in this fixed order:
+  // version 3 with wall or obstacle flags, version 2 otherwise. One item per line in this fixed order:
   //   roboemu-emulator 1
   //   name <C-escaped>            kind sensors|dynamics
   //   vehicle.width ... vehicle.rear_sensors    (SPEC §2 fields)
@@ -71,6 +71,7 @@ class TrainedEmulator {
   //   (version 2) encoding.form whole_vehicle|per_sensor,
   //   encoding.heading_cos_sin, encoding.relative_obstacles,
   //   encoding.straight_flag (each 0|1),
+  //   (version 3) encoding.wall_flags, encoding.obstacle_flags (0|1),
   //   network.num_inputs, network.hidden_units,
   //   (version 2) network.hidden_layers, network.num_outputs
   //   weights <count>             then one weight per line (NetworkWeights

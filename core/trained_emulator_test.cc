@@ -318,6 +318,13 @@ TEST(TrainedEmulatorTest, EncodedJacobiansMatchFiniteDifferences) {
     }
     cases.push_back({"en2", MakeEncoding(form, true, false), 2});
   }
+  EmulatorEncoding flagged =
+      MakeEncoding(EmulatorForm::kPerSensor, true, true);
+  flagged.wall_flags = true;
+  flagged.obstacle_flags = true;
+  cases.push_back({"en3", flagged, 2});
+  flagged.relative_obstacles = false;
+  cases.push_back({"en4", flagged, 1});
   cases.push_back({"dyn1", MakeEncoding(EmulatorForm::kWholeVehicle, false,
                                         false, true), 1});
   for (const Case& c : cases) {
@@ -443,6 +450,36 @@ TEST(TrainedEmulatorTest, Version2RoundTripKeepsEncodingAndDepth) {
           .status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
   EXPECT_THAT(std::string(s.message()), HasSubstr("encoding.straight_flag"));
+}
+
+// Flags need version 3; the text keeps them and gives back the same bits.
+TEST(TrainedEmulatorTest, Version3RoundTripKeepsFlags) {
+  EmulatorEncoding flagged = MakeEncoding(EmulatorForm::kPerSensor, true, true);
+  flagged.wall_flags = true;
+  flagged.obstacle_flags = true;
+  auto e = RandomEmulator("en4", flagged, 2);
+  ASSERT_NE(e, nullptr);
+  const std::string text = e->Serialize();
+  EXPECT_EQ(text.rfind("roboemu-emulator 3\n", 0), 0u);
+  EXPECT_THAT(text, HasSubstr("\nencoding.straight_flag 0\n"
+                              "encoding.wall_flags 1\n"
+                              "encoding.obstacle_flags 1\n"));
+  auto back = TrainedEmulator::Parse(text);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ((*back)->encoding(), flagged);
+  EXPECT_EQ((*back)->Serialize(), text);
+  MatrixXd in(2, 6);
+  in << 1.0, 2.0, 0.3, 3.0, 1.0, -1.0,  //
+      0.4, 0.2, -2.9, 1.0, 0.1, 2.0;
+  MatrixXd a, b;
+  ASSERT_TRUE(e->Query(in, &a, nullptr).ok());
+  ASSERT_TRUE((*back)->Query(in, &b, nullptr).ok());
+  EXPECT_EQ(a, b);
+  // Without flags the text stays version 2.
+  flagged.wall_flags = flagged.obstacle_flags = false;
+  EXPECT_EQ(RandomEmulator("en4", flagged, 2)->Serialize().rfind(
+                "roboemu-emulator 2\n", 0),
+            0u);
 }
 
 TEST(TrainedEmulatorTest, CreateRejectsNetworkThatDoesNotFitTheEncoding) {

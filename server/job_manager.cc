@@ -41,11 +41,13 @@ void LogStoreError(absl::string_view job_id, const absl::Status& status) {
       .Emit();
 }
 
+// ceil(a / b) for a >= 0, b > 0; no overflow even when a is near INT64_MAX.
+int64_t CeilDiv(int64_t a, int64_t b) { return a / b + (a % b != 0); }
+
 // Curve points a run of `options` reports: every report_every cycles and
 // after the last.
 int64_t CurvePoints(const TrainingOptions& options) {
-  const int64_t every = std::max(options.report_every, 1);
-  return (options.max_cycles + every - 1) / every;
+  return CeilDiv(options.max_cycles, std::max(options.report_every, 1));
 }
 
 // Truncated to the store's resolution so page tokens compare exactly.
@@ -155,14 +157,13 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
   // Bounds the store's curve table: a client can't ask for a billion points.
   if (CurvePoints(options) > options_.max_curve_points_per_job) {
     const int64_t needed =
-        (options.max_cycles + options_.max_curve_points_per_job - 1) /
-        options_.max_curve_points_per_job;
+        CeilDiv(options.max_cycles, options_.max_curve_points_per_job);
     return absl::InvalidArgumentError(absl::StrCat(
         "options.report_every: max_cycles ", options.max_cycles,
         " / report_every ", options.report_every, " gives ",
         CurvePoints(options), " curve points, more than the server's "
         "max_curve_points_per_job (", options_.max_curve_points_per_job,
-        "); use report_every >= ", needed));
+        "); use report_every >= ", needed, " or fewer max_cycles"));
   }
   return absl::OkStatus();
 }

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -513,6 +514,20 @@ TEST_F(JobManagerTest, CurvePointLimitRejectsTooFineReports) {
                        HasSubstr("options.report_every")));
   request.mutable_options()->set_report_every(5);  // exactly 1000
   EXPECT_THAT(manager_->Submit(request), IsOk());
+}
+
+// Found by the start_job fuzzer: max_cycles near INT64_MAX overflowed the
+// ceiling division and the limit check passed a negative point count.
+TEST_F(JobManagerTest, CurvePointLimitHoldsForHugeMaxCycles) {
+  StartManager();  // max_curve_points_per_job = 1000
+  v1::StartJobRequest request = Request(1);
+  request.mutable_options()->set_max_cycles(
+      std::numeric_limits<int64_t>::max());
+  request.mutable_options()->set_report_every(1);
+  // ceil((2^63 - 1) / 1000) = 9223372036854776.
+  EXPECT_THAT(manager_->Submit(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("use report_every >= 9223372036854776")));
 }
 
 TEST_F(JobManagerTest, ActivityCountsRunningAndQueuedJobs) {

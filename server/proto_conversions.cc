@@ -208,6 +208,8 @@ absl::StatusOr<EmulatorEncoding> EncodingFromProto(
   if (proto.has_relative_obstacles())
     e.relative_obstacles = proto.relative_obstacles();
   if (proto.has_straight_flag()) e.straight_flag = proto.straight_flag();
+  if (proto.has_wall_flags()) e.wall_flags = proto.wall_flags();
+  if (proto.has_obstacle_flags()) e.obstacle_flags = proto.obstacle_flags();
   return e;
 }
 
@@ -533,6 +535,8 @@ void EncodingToProto(const EmulatorEncoding& encoding,
   proto->set_heading_cos_sin(encoding.heading_cos_sin);
   proto->set_relative_obstacles(encoding.relative_obstacles);
   proto->set_straight_flag(encoding.straight_flag);
+  proto->set_wall_flags(encoding.wall_flags);
+  proto->set_obstacle_flags(encoding.obstacle_flags);
 }
 
 void NetworkShapeToProto(const TrainedEmulator& emulator, v1::Model* model) {

@@ -354,6 +354,15 @@ TEST(ResolveStartJobRequestTest, MapsDepthCheckpointsAndEncoding) {
   EXPECT_EQ(merged->form, EmulatorForm::kPerSensor);
   EXPECT_TRUE(merged->heading_cos_sin);
   EXPECT_TRUE(merged->relative_obstacles);
+  EXPECT_FALSE(merged->wall_flags);
+  v1::EmulatorEncoding flags;
+  flags.set_wall_flags(true);
+  flags.set_obstacle_flags(true);
+  merged = EncodingFromProto(flags, *merged, "options.encoding");
+  ASSERT_THAT(merged, IsOk());
+  EXPECT_TRUE(merged->relative_obstacles);
+  EXPECT_TRUE(merged->wall_flags);
+  EXPECT_TRUE(merged->obstacle_flags);
 
   v1::EmulatorEncoding proto;
   EncodingToProto(*merged, &proto);
@@ -386,6 +395,25 @@ TEST(ResolveStartJobRequestTest, RejectsBadDepthCheckpointsAndEncodings) {
     v1::StartJobRequest r = ValidRequest();
     r.mutable_options()->mutable_encoding()->set_straight_flag(true);
     ExpectRejects(r, "options.encoding.straight_flag");
+  }
+  {
+    // Flags are for one beam per column: en3v1 is whole-vehicle.
+    v1::StartJobRequest r;
+    r.set_preset("en3v1");
+    r.mutable_options()->set_algorithm(v1::ALGORITHM_ADAM);
+    r.mutable_options()->mutable_encoding()->set_obstacle_flags(true);
+    ExpectRejects(r, "options.encoding.obstacle_flags");
+    r.mutable_options()->mutable_encoding()->set_form(
+        v1::EMULATOR_FORM_PER_SENSOR);
+    EXPECT_THAT(ResolveStartJobRequest(r), IsOk());
+    r.set_preset("en1v10");  // no other vehicle
+    ExpectRejects(r, "options.encoding.obstacle_flags");
+  }
+  {
+    v1::StartJobRequest r;
+    r.set_preset("dyn1v1");
+    r.mutable_options()->mutable_encoding()->set_wall_flags(true);
+    ExpectRejects(r, "options.encoding.wall_flags");
   }
   {
     v1::StartJobRequest r;
