@@ -44,6 +44,20 @@ absl::StatusOr<JobRunner> JobRunner::Open(const RemoteFlags& flags) {
   return runner;
 }
 
+absl::StatusOr<JobRunner> JobRunner::OpenOrStartEmbedded(
+    RemoteFlags flags, bool server_given, const std::string& binary,
+    int threads, std::ostream& progress) {
+  if (server_given) return Open(flags);
+  absl::StatusOr<std::unique_ptr<EmbeddedServer>> server =
+      EmbeddedServer::Start(binary, threads);
+  if (!server.ok()) return server.status();
+  flags.server = (*server)->address();
+  progress << "embedded server on " << flags.server << "\n";
+  absl::StatusOr<JobRunner> runner = Open(flags);
+  if (runner.ok()) runner->embedded_ = *std::move(server);
+  return runner;
+}
+
 absl::StatusOr<std::vector<JobOutcome>> JobRunner::Run(
     const std::vector<JobSpec>& jobs, bool export_models,
     std::ostream& progress) {

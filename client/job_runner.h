@@ -36,10 +36,19 @@ struct JobOutcome {
   std::string serialized;  // ExportModel text; empty without a model
 };
 
+class EmbeddedServer;
+
 // The stubs of one connection. Not thread-safe.
 class JobRunner {
  public:
   static absl::StatusOr<JobRunner> Open(const RemoteFlags& flags);
+  // Open(flags) when `server_given` (--server was on the command line),
+  // else starts an EmbeddedServer from `binary` with `threads` compute
+  // threads, says so on `progress`, and connects to it; the server lives
+  // as long as the runner.
+  static absl::StatusOr<JobRunner> OpenOrStartEmbedded(
+      RemoteFlags flags, bool server_given, const std::string& binary,
+      int threads, std::ostream& progress);
 
   // Submits every job, then follows them in order, printing to `progress`
   // "[label] cycle N  train X%  test Y%  Zs" per curve point and a summary
@@ -57,6 +66,8 @@ class JobRunner {
                                     bool export_models,
                                     std::ostream& progress);
 
+  // Declared first so it outlives the channel; null with --server.
+  std::shared_ptr<EmbeddedServer> embedded_;
   RemoteFlags flags_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::Trainer::Stub> trainer_;

@@ -30,9 +30,6 @@ std::string RenderCurvesSvg(const std::vector<Curve>& curves,
 // 100,000 cycles draws as it would in full with a few thousand points.
 std::vector<Vec2> DecimateForDrawing(const std::vector<Vec2>& points);
 
-// Returns "nice" tick positions (1, 2 or 5 times a power of ten apart)
-// covering [0, max], at most about `target` of them, starting at 0.
-std::vector<double> LinearTicks(double max, int target);
 
 }  // namespace roboemu::client
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "client/log_chart.h"
+
 namespace roboemu::client {
 
 // One line of a band chart: x[i] with median[i] drawn as a line and
@@ -15,12 +17,6 @@ namespace roboemu::client {
 struct BandSeries {
   std::string label;
   std::vector<double> x, median, lo, hi;
-};
-
-struct ChartLabels {
-  std::string title;
-  std::string x_axis;
-  std::string y_axis;
 };
 
 // One <polyline class="median"> and one <polygon class="band"> per series

@@ -292,6 +292,7 @@ void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
     EXPECT_EQ(row[3], "per_sensor+cos_sin");
     EXPECT_EQ(row[4], "1");
     EXPECT_EQ(row[5], absl::StrCat(hidden[k]));
+    EXPECT_EQ(row[6], "400");  // no preset, no --patterns: the engine's P
     EXPECT_EQ(row[8], absl::StrCat(5 * hidden[k] + hidden[k] + 1));
     EXPECT_EQ(row[9], "20");  // --max-cycles
     const double seconds = Number(row[10]);
@@ -303,8 +304,8 @@ void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
     }
   }
   const std::string md = Slurp(absl::StrCat(out, "/sweep.md"));
-  EXPECT_THAT(md, HasSubstr("| en1 | per_sensor+cos_sin | 1 | 4 | preset |"));
-  EXPECT_THAT(md, HasSubstr("| en1 | per_sensor+cos_sin | 1 | 8 | preset |"));
+  EXPECT_THAT(md, HasSubstr("| en1 | per_sensor+cos_sin | 1 | 4 | 400 |"));
+  EXPECT_THAT(md, HasSubstr("| en1 | per_sensor+cos_sin | 1 | 8 | 400 |"));
   const std::vector<std::string> points =
       SvgElements(dir, absl::StrCat(out, "/sweep.svg"));
   ASSERT_EQ(points.size(), 2u) << ::testing::PrintToString(points);

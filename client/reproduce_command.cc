@@ -186,16 +186,9 @@ int RunReproduce(ReproduceOptions o) {
   // With --json the progress goes to stderr and stdout gets one JSON line.
   std::ostream& progress = o.flags.json ? std::cerr : std::cout;
   const absl::Time start = absl::Now();
-  std::unique_ptr<EmbeddedServer> embedded;
-  if (o.server_option == nullptr || o.server_option->count() == 0) {
-    absl::StatusOr<std::unique_ptr<EmbeddedServer>> server =
-        EmbeddedServer::Start(o.server_binary, o.server_threads);
-    if (!server.ok()) return ReportError(ServerError(server.status()));
-    embedded = *std::move(server);
-    o.flags.server = embedded->address();
-    progress << "embedded server on " << o.flags.server << "\n";
-  }
-  absl::StatusOr<JobRunner> runner = JobRunner::Open(o.flags);
+  absl::StatusOr<JobRunner> runner = JobRunner::OpenOrStartEmbedded(
+      o.flags, o.server_option != nullptr && o.server_option->count() > 0,
+      o.server_binary, o.server_threads, progress);
   if (!runner.ok()) return ReportError(ServerError(runner.status()));
 
   ReproduceReport report;

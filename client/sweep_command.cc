@@ -256,21 +256,28 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
   return jobs;
 }
 
+namespace {
+
+// The training set size the server uses for `request`: its own, else its
+// preset's, else the engine default (as the server resolves it).
+int TrainingPatterns(const v1::StartJobRequest& request) {
+  if (request.options().has_training_patterns()) {
+    return request.options().training_patterns();
+  }
+  absl::StatusOr<Preset> preset = FindPreset(request.preset());
+  return preset.ok() ? preset->options.training_patterns
+                     : TrainingOptions{}.training_patterns;
+}
+
+}  // namespace
+
 int RunSweep(const SweepOptions& o) {
   absl::StatusOr<std::vector<JobSpec>> jobs = BuildSweepJobs(o);
   if (!jobs.ok()) return ReportError(UsageError(jobs.status()));
   std::ostream& progress = o.flags.json ? std::cerr : std::cout;
-  RemoteFlags flags = o.flags;
-  std::unique_ptr<EmbeddedServer> embedded;
-  if (o.server_option == nullptr || o.server_option->count() == 0) {
-    absl::StatusOr<std::unique_ptr<EmbeddedServer>> server =
-        EmbeddedServer::Start(o.server_binary, o.server_threads);
-    if (!server.ok()) return ReportError(ServerError(server.status()));
-    embedded = *std::move(server);
-    flags.server = embedded->address();
-    progress << "embedded server on " << flags.server << "\n";
-  }
-  absl::StatusOr<JobRunner> runner = JobRunner::Open(flags);
+  absl::StatusOr<JobRunner> runner = JobRunner::OpenOrStartEmbedded(
+      o.flags, o.server_option != nullptr && o.server_option->count() > 0,
+      o.server_binary, o.server_threads, progress);
   if (!runner.ok()) return ReportError(ServerError(runner.status()));
   absl::StatusOr<std::vector<JobOutcome>> outcomes =
       runner->Run(*jobs, /*export_models=*/true, progress);
@@ -302,7 +309,7 @@ int RunSweep(const SweepOptions& o) {
         encoding,
         absl::StrCat(size.layers),
         absl::StrCat(m.hidden_units()),
-        absl::StrCat(t.has_training_patterns() ? t.training_patterns() : 0),
+        absl::StrCat(TrainingPatterns((*jobs)[i].request)),
         absl::AsciiStrToLower(algorithm),
         absl::StrCat(size.parameters),
         absl::StrCat(job.cycles()),
@@ -314,7 +321,7 @@ int RunSweep(const SweepOptions& o) {
         &md, absl::StrFormat("| %s | %s | %s | %s | %s | %s | %s | %d | %.1f | "
                              "%s | %s |\n",
                              fields[2], fields[3], fields[4], fields[5],
-                             t.has_training_patterns() ? fields[6] : "preset",
+                             fields[6],
                              fields[7], fields[8], job.cycles(),
                              job.elapsed_seconds(), Num(job.train_rms_pct()),
                              Num(job.test_rms_pct())));

@@ -5,13 +5,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/log_chart.h"
 
 namespace roboemu::client {
-namespace {
-
-bool Drawable(double v) { return std::isfinite(v) && v > 0; }
-
-}  // namespace
 
 bool LogRange(const std::vector<const Curve*>& curves, double* lo, double* hi) {
   double mn = HUGE_VAL, mx = -HUGE_VAL;

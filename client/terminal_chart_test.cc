@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "absl/strings/str_split.h"
+#include "client/log_chart.h"
 #include "client/plot_command.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

@@ -8,14 +8,17 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "core/encoding.h"
 #include "core/trained_emulator.h"
 
 namespace roboemu::fuzz {
 
 // Returns the standard emulator `name` ("en1", "en3", "dyn1", ...) with
-// `hidden_units` hidden units and weights drawn from a fixed seed.
+// `hidden_units` hidden units in each of `hidden_layers` layers, inputs
+// encoded by `encoding`, and weights drawn from a fixed seed.
 absl::StatusOr<std::shared_ptr<const TrainedEmulator>> FixedEmulator(
-    absl::string_view name, int hidden_units);
+    absl::string_view name, int hidden_units,
+    const EmulatorEncoding& encoding = {}, int hidden_layers = 1);
 
 }  // namespace roboemu::fuzz
 

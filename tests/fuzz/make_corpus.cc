@@ -129,6 +129,17 @@ void StartJobSeeds(CorpusWriter& out) {
     spec->mutable_dynamics()->set_wheelbase(1.2);
     spec->set_zero_angle_probability(0.25);
   });
+  variant("encoding_flags", [](v1::StartJobRequest& r) {
+    r.set_preset("en4v1");
+    r.mutable_options()->set_algorithm(v1::ALGORITHM_ADAM);
+    r.mutable_options()->set_hidden_layers(2);
+    v1::EmulatorEncoding* e = r.mutable_options()->mutable_encoding();
+    e->set_form(v1::EMULATOR_FORM_PER_SENSOR);
+    e->set_heading_cos_sin(true);
+    e->set_relative_obstacles(true);
+    e->set_wall_flags(true);
+    e->set_obstacle_flags(true);
+  });
   // Near-valid: one field wrong each.
   variant("bad_preset", [](v1::StartJobRequest& r) { r.set_preset("en9v9"); });
   variant("bad_no_emulator", [](v1::StartJobRequest& r) { r.clear_preset(); });
@@ -237,6 +248,22 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
       if (name == "en1" && hidden == 1) en1 = text;
       out.Write(absl::StrCat(name, "_h", hidden), text);
     }
+  }
+  // Versions 2 and 3: encoded inputs, two hidden layers.
+  roboemu::EmulatorEncoding encoding;
+  encoding.form = roboemu::EmulatorForm::kPerSensor;
+  encoding.heading_cos_sin = true;
+  encoding.relative_obstacles = true;
+  for (bool flags : {false, true}) {
+    encoding.wall_flags = encoding.obstacle_flags = flags;
+    absl::StatusOr<std::shared_ptr<const roboemu::TrainedEmulator>> emulator =
+        roboemu::fuzz::FixedEmulator("en4", 3, encoding, 2);
+    if (!emulator.ok()) {
+      std::fprintf(stderr, "%s\n", emulator.status().ToString().c_str());
+      return false;
+    }
+    out.Write(flags ? "en4_per_sensor_flags" : "en4_per_sensor",
+              (*emulator)->Serialize());
   }
   // Near-valid (the target also re-checksums each input, so the edited
   // ones reach the field parsers).
