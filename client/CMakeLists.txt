@@ -10,6 +10,7 @@ add_library(roboemu_client_lib
   # The server-backed subcommands.
   connection.cc
   health_command.cc
+  encoding_names.cc
   log_chart.cc
   plot_command.cc
   remote_commands.cc

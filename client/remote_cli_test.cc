@@ -136,6 +136,48 @@ TEST_F(RemoteCliTest, TrainWithoutWaitPrintsTheJobId) {
   EXPECT_THAT(job.out, HasSubstr(absl::StrCat("id: ", id)));
 }
 
+// --encoding names the encoding exactly (every field set); the server
+// builds the network for it: en3 per-sensor with cos/sin, the other vehicle
+// relative to the beam, one wall flag and 8 obstacle flags has
+// 2 + 2 + 4 + 1 + 8 = 17 network inputs and one output per beam.
+TEST_F(RemoteCliTest, TrainWithEncodingBuildsThatNetwork) {
+  CliResult r = Run(
+      "train --preset en3v1 --algorithm adam --encoding "
+      "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
+      "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::Job job;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())
+      << r.out;
+  EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
+  const v1::EmulatorEncoding& asked = job.request().options().encoding();
+  EXPECT_EQ(asked.form(), v1::EMULATOR_FORM_PER_SENSOR);
+  EXPECT_TRUE(asked.has_straight_flag());
+  EXPECT_FALSE(asked.straight_flag());
+  EXPECT_TRUE(asked.wall_flags());
+  EXPECT_TRUE(asked.obstacle_flags());
+  CliResult json = Run(absl::StrCat("model --json ", job.model_id()));
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  v1::Model model;
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(json.out, &model).ok());
+  EXPECT_EQ(model.num_inputs(), 6);
+  EXPECT_EQ(model.num_outputs(), 34);
+  EXPECT_EQ(model.network_inputs(), 17);
+  EXPECT_EQ(model.network_outputs(), 1);
+  EXPECT_TRUE(model.encoding().wall_flags());
+  EXPECT_TRUE(model.encoding().obstacle_flags());
+
+  CliResult bad = Run("train --preset en3v1 --encoding per_sensor+flags");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--encoding: unknown token \"flags\""));
+  // Well-formed but not for this emulator: the server names the field.
+  CliResult misfit = Run("train --preset en3v1 --encoding wall_flags");
+  EXPECT_EQ(misfit.exit_code, 1);
+  EXPECT_THAT(misfit.err, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(misfit.err, HasSubstr("options.encoding.wall_flags"));
+}
+
 TEST_F(RemoteCliTest, JobsJobModelsModel) {
   const v1::Job job = TrainTiny();
   CliResult jobs = Run("jobs");

@@ -18,6 +18,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "client/algorithm_names.h"
+#include "client/encoding_names.h"
 #include "client/csv.h"
 #include "client/plot_command.h"
 #include "client/render_command.h"
@@ -335,6 +336,12 @@ int RunTrain(RemoteCli& cli) {
   if (!request.preset().empty()) {
     auto preset = FindPreset(request.preset());
     if (!preset.ok()) return Usage(preset.status());
+  }
+  if (!cli.train_encoding.empty()) {
+    absl::StatusOr<v1::EmulatorEncoding> encoding =
+        ParseEncodingName(cli.train_encoding, "--encoding");
+    if (!encoding.ok()) return Usage(encoding.status());
+    *request.mutable_options()->mutable_encoding() = *encoding;
   }
   if (cli.use_custom_spec) {
     v1::EmulatorSpec spec = cli.custom_spec;
@@ -809,6 +816,10 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
   t->add_option_function<int>(
       "--layers", [o](int v) { o->set_hidden_layers(v); },
       "tanh hidden layers, 1-4 (above 1: batch, rprop or adam)");
+  t->add_option("--encoding", cli->train_encoding,
+                absl::StrCat("input encoding: seed or a '+'-joined set of ",
+                             absl::StrJoin(EncodingTokens(), ", "),
+                             " (default: the preset's)"));
   t->add_option_function<std::string>(
        "--algorithm",
        [o](const std::string& v) { o->set_algorithm(AlgorithmNames().at(v)); },

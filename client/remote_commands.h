@@ -28,6 +28,7 @@ struct RemoteCli {
   v1::EmulatorSpec custom_spec;  // geometry flags, when any is given
   bool use_custom_spec = false;
   std::string train_emulator;
+  std::string train_encoding;  // an encoding name; empty: the preset's
   bool train_watch = false;
   bool train_wait = false;
 

@@ -16,6 +16,7 @@
 #include "absl/strings/str_split.h"
 #include "client/algorithm_names.h"
 #include "client/csv.h"
+#include "client/encoding_names.h"
 #include "client/report_charts.h"
 #include "core/emulator_spec.h"
 #include "core/presets.h"
@@ -24,11 +25,6 @@
 namespace roboemu::client {
 namespace {
 
-// The tokens of an --encodings item, in canonical order.
-constexpr const char* kEncodingTokens[] = {"per_sensor", "cos_sin", "relative",
-                                           "straight_flag", "wall_flags",
-                                           "obstacle_flags"};
-constexpr int kNumEncodingTokens = 6;
 
 // One grid point's coordinates; -1 / "" = the base's value.
 struct GridPoint {
@@ -89,62 +85,6 @@ std::vector<T> OrUnset(const std::vector<T>& axis, T unset) {
 
 }  // namespace
 
-std::vector<std::string> SweepEncodingTokens() {
-  return std::vector<std::string>(std::begin(kEncodingTokens),
-                                  std::end(kEncodingTokens));
-}
-
-absl::StatusOr<v1::EmulatorEncoding> ParseSweepEncoding(absl::string_view item) {
-  const std::string allowed = absl::StrCat(
-      "\"seed\" or a '+'-joined set of ",
-      absl::StrJoin(SweepEncodingTokens(), ", "));
-  bool set[kNumEncodingTokens] = {};
-  if (item != "seed") {
-    for (absl::string_view token : absl::StrSplit(item, '+')) {
-      if (token.empty()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "--encodings: empty token in \"", item, "\" (each item is ",
-            allowed, ")"));
-      }
-      int k = 0;
-      while (k < kNumEncodingTokens && token != kEncodingTokens[k]) ++k;
-      if (k == kNumEncodingTokens) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "--encodings: unknown token \"", token, "\" in \"", item,
-            "\" (each item is ", allowed, ")"));
-      }
-      if (set[k]) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "--encodings: repeated token \"", token, "\" in \"", item,
-            "\" (each item is ", allowed, ")"));
-      }
-      set[k] = true;
-    }
-  }
-  // Every field set, false included: a grid point's encoding is exactly the
-  // named one, whatever the preset's.
-  v1::EmulatorEncoding e;
-  e.set_form(set[0] ? v1::EMULATOR_FORM_PER_SENSOR
-                    : v1::EMULATOR_FORM_WHOLE_VEHICLE);
-  e.set_heading_cos_sin(set[1]);
-  e.set_relative_obstacles(set[2]);
-  e.set_straight_flag(set[3]);
-  e.set_wall_flags(set[4]);
-  e.set_obstacle_flags(set[5]);
-  return e;
-}
-
-std::string SweepEncodingName(const v1::EmulatorEncoding& e) {
-  std::vector<std::string> tokens;
-  if (e.form() == v1::EMULATOR_FORM_PER_SENSOR) tokens.push_back("per_sensor");
-  if (e.heading_cos_sin()) tokens.push_back("cos_sin");
-  if (e.relative_obstacles()) tokens.push_back("relative");
-  if (e.straight_flag()) tokens.push_back("straight_flag");
-  if (e.wall_flags()) tokens.push_back("wall_flags");
-  if (e.obstacle_flags()) tokens.push_back("obstacle_flags");
-  return tokens.empty() ? "seed" : absl::StrJoin(tokens, "+");
-}
-
 void AddSweepCommand(CLI::App* app, SweepOptions* o) {
   CLI::App* cmd = app->add_subcommand(
       "sweep", "train a grid of jobs and tabulate accuracy vs size vs time");
@@ -180,7 +120,7 @@ void AddSweepCommand(CLI::App* app, SweepOptions* o) {
   cmd->add_option("--encodings", o->encodings,
                   absl::StrCat("input encodings, comma-separated; each is "
                                "seed or a '+'-joined set of ",
-                               absl::StrJoin(SweepEncodingTokens(), ", "),
+                               absl::StrJoin(EncodingTokens(), ", "),
                                " (e.g. per_sensor+cos_sin+relative)"))
       ->delimiter(',');
   cmd->add_option("--max-seconds", o->max_seconds, "time budget per job")
@@ -218,9 +158,9 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
   // Each item parsed once, with its canonical name.
   std::vector<std::pair<std::string, v1::EmulatorEncoding>> encodings;
   for (const std::string& item : o.encodings) {
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding(item);
+    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(item, "--encodings");
     if (!e.ok()) return e.status();
-    encodings.push_back({SweepEncodingName(*e), *e});
+    encodings.push_back({EncodingName(*e), *e});
   }
   if (encodings.empty()) encodings.push_back({"", v1::EmulatorEncoding()});
   std::vector<JobSpec> jobs;
@@ -298,7 +238,7 @@ int RunSweep(const SweepOptions& o) {
     const v1::Model& m = r.model;
     const v1::TrainingOptions& t = (*jobs)[i].request.options();
     const std::string encoding =
-        t.has_encoding() ? SweepEncodingName(t.encoding()) : "preset";
+        t.has_encoding() ? EncodingName(t.encoding()) : "preset";
     const NetworkSize size = SizeOf(r);
     const std::string algorithm =
         v1::Algorithm_Name(m.algorithm()).substr(std::string("ALGORITHM_").size());

@@ -48,24 +48,6 @@ void AddSweepCommand(CLI::App* app, SweepOptions* options);
 // the flag for an unknown algorithm or encoding, or no --emulator / --preset.
 absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& options);
 
-// The tokens of an --encodings item, in canonical order: per_sensor,
-// cos_sin, relative, straight_flag, wall_flags, obstacle_flags
-// (v1::EmulatorEncoding's form = PER_SENSOR and the fields of those names;
-// relative = relative_obstacles, cos_sin = heading_cos_sin).
-std::vector<std::string> SweepEncodingTokens();
-
-// One --encodings item: "seed" (the seed's encoding) or a '+'-joined set of
-// tokens, in any order, e.g. "per_sensor+cos_sin+relative". Every field of
-// the result is set (false included), so the grid point's encoding is
-// exactly the named one whatever the preset's. InvalidArgument
-// "--encodings: ..." naming an unknown, empty or repeated token and the
-// allowed ones.
-absl::StatusOr<v1::EmulatorEncoding> ParseSweepEncoding(absl::string_view item);
-
-// The canonical name of an encoding: its set tokens in the order of
-// SweepEncodingTokens() joined by '+', or "seed" when none is set.
-std::string SweepEncodingName(const v1::EmulatorEncoding& encoding);
-
 // Returns the exit status: 0, 2 usage error, 1 server or I/O error.
 int RunSweep(const SweepOptions& options);
 

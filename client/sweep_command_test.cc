@@ -1,4 +1,5 @@
 // BuildSweepJobs (the grid) and the --encodings grammar of `roboemu sweep`.
+#include "client/encoding_names.h"
 #include "client/sweep_command.h"
 
 #include <string>
@@ -24,13 +25,13 @@ auto NamesAllowedTokens() {
 }
 
 TEST(SweepEncodingTest, TokensInCanonicalOrder) {
-  EXPECT_THAT(SweepEncodingTokens(),
+  EXPECT_THAT(EncodingTokens(),
               ElementsAre("per_sensor", "cos_sin", "relative", "straight_flag",
                           "wall_flags", "obstacle_flags"));
 }
 
 TEST(SweepEncodingTest, SeedIsTheWholeVehicleFormWithEveryFlagFalse) {
-  absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding("seed");
+  absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName("seed", "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(e->form(), v1::EMULATOR_FORM_WHOLE_VEHICLE);
   // Set explicitly to false, so a preset's own encoding is overridden.
@@ -42,7 +43,7 @@ TEST(SweepEncodingTest, SeedIsTheWholeVehicleFormWithEveryFlagFalse) {
   EXPECT_FALSE(e->heading_cos_sin());
   EXPECT_FALSE(e->relative_obstacles());
   EXPECT_FALSE(e->straight_flag());
-  EXPECT_EQ(SweepEncodingName(*e), "seed");
+  EXPECT_EQ(EncodingName(*e), "seed");
 }
 
 TEST(SweepEncodingTest, EachTokenSetsItsOwnFieldOnly) {
@@ -64,7 +65,7 @@ TEST(SweepEncodingTest, EachTokenSetsItsOwnFieldOnly) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.item);
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding(c.item);
+    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(c.item, "--encodings");
     ASSERT_TRUE(e.ok()) << e.status();
     EXPECT_EQ(e->form(), c.form);
     EXPECT_EQ(e->heading_cos_sin(), c.fields[0]);
@@ -72,60 +73,60 @@ TEST(SweepEncodingTest, EachTokenSetsItsOwnFieldOnly) {
     EXPECT_EQ(e->straight_flag(), c.fields[2]);
     EXPECT_EQ(e->wall_flags(), c.fields[3]);
     EXPECT_EQ(e->obstacle_flags(), c.fields[4]);
-    EXPECT_EQ(SweepEncodingName(*e), c.item);
+    EXPECT_EQ(EncodingName(*e), c.item);
   }
 }
 
 TEST(SweepEncodingTest, CombinationsInAnyOrderHaveTheCanonicalName) {
   absl::StatusOr<v1::EmulatorEncoding> e =
-      ParseSweepEncoding("relative+cos_sin+per_sensor");
+      ParseEncodingName("relative+cos_sin+per_sensor", "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(e->form(), v1::EMULATOR_FORM_PER_SENSOR);
   EXPECT_TRUE(e->heading_cos_sin());
   EXPECT_TRUE(e->relative_obstacles());
   EXPECT_FALSE(e->straight_flag());
-  EXPECT_EQ(SweepEncodingName(*e), "per_sensor+cos_sin+relative");
+  EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin+relative");
 
-  e = ParseSweepEncoding("cos_sin+per_sensor");
+  e = ParseEncodingName("cos_sin+per_sensor", "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_EQ(SweepEncodingName(*e), "per_sensor+cos_sin");
+  EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin");
 
-  e = ParseSweepEncoding("straight_flag+relative+cos_sin+per_sensor");
+  e = ParseEncodingName("straight_flag+relative+cos_sin+per_sensor", "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_EQ(SweepEncodingName(*e), "per_sensor+cos_sin+relative+straight_flag");
+  EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin+relative+straight_flag");
 
-  e = ParseSweepEncoding("obstacle_flags+relative+wall_flags+cos_sin+per_sensor");
+  e = ParseEncodingName("obstacle_flags+relative+wall_flags+cos_sin+per_sensor", "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_EQ(SweepEncodingName(*e),
+  EXPECT_EQ(EncodingName(*e),
             "per_sensor+cos_sin+relative+wall_flags+obstacle_flags");
 }
 
 TEST(SweepEncodingTest, NameOfAnUnsetEncodingIsSeed) {
-  EXPECT_EQ(SweepEncodingName(v1::EmulatorEncoding()), "seed");
+  EXPECT_EQ(EncodingName(v1::EmulatorEncoding()), "seed");
 }
 
 TEST(SweepEncodingTest, UnknownTokenIsInvalidArgumentNamingIt) {
   for (const char* item : {"per_sensor_relative", "per_sensor+cossin", "Seed",
                            "seed+cos_sin", "preset"}) {
     SCOPED_TRACE(item);
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding(item);
+    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(item, "--encodings");
     ASSERT_FALSE(e.ok());
     EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_THAT(std::string(e.status().message()), StartsWith("--encodings: unknown token"));
     EXPECT_THAT(std::string(e.status().message()), NamesAllowedTokens());
   }
   absl::StatusOr<v1::EmulatorEncoding> e =
-      ParseSweepEncoding("per_sensor+cossin");
+      ParseEncodingName("per_sensor+cossin", "--encodings");
   EXPECT_THAT(std::string(e.status().message()),
               HasSubstr("unknown token \"cossin\" in \"per_sensor+cossin\""));
   // "seed" stands alone: inside a combination it is an unknown token.
-  e = ParseSweepEncoding("seed+cos_sin");
+  e = ParseEncodingName("seed+cos_sin", "--encodings");
   EXPECT_THAT(std::string(e.status().message()), HasSubstr("unknown token \"seed\""));
 }
 
 TEST(SweepEncodingTest, RepeatedTokenIsInvalidArgumentNamingIt) {
   absl::StatusOr<v1::EmulatorEncoding> e =
-      ParseSweepEncoding("cos_sin+per_sensor+cos_sin");
+      ParseEncodingName("cos_sin+per_sensor+cos_sin", "--encodings");
   ASSERT_FALSE(e.ok());
   EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(e.status().message()),
@@ -137,7 +138,7 @@ TEST(SweepEncodingTest, RepeatedTokenIsInvalidArgumentNamingIt) {
 TEST(SweepEncodingTest, EmptyTokenIsInvalidArgument) {
   for (const char* item : {"", "+", "per_sensor+", "+cos_sin", "cos_sin++relative"}) {
     SCOPED_TRACE(item);
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseSweepEncoding(item);
+    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(item, "--encodings");
     ASSERT_FALSE(e.ok());
     EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_THAT(std::string(e.status().message()), StartsWith("--encodings: empty token"));
@@ -188,7 +189,7 @@ TEST(BuildSweepJobsTest, CartesianProductInRowMajorOrder) {
                                        : v1::ALGORITHM_LEVENBERG_MARQUARDT);
           EXPECT_FALSE(t.has_hidden_layers());  // no --layers: the base's
           ASSERT_TRUE(t.has_encoding());
-          EXPECT_EQ(SweepEncodingName(t.encoding()), encoding);
+          EXPECT_EQ(EncodingName(t.encoding()), encoding);
           EXPECT_EQ(t.encoding().form(), std::string(encoding) == "seed"
                                              ? v1::EMULATOR_FORM_WHOLE_VEHICLE
                                              : v1::EMULATOR_FORM_PER_SENSOR);
