@@ -279,19 +279,11 @@ class OperationsTest : public ::testing::Test {
     return response;
   }
 
+  // The whole curve of a finished job (the shared Watch from cycle 0).
   std::vector<v1::CurvePoint> Curve(const std::string& id) {
-    grpc::ClientContext context;
-    context.set_deadline(absl::ToChronoTime(absl::Now() + absl::Seconds(30)));
-    v1::WatchJobRequest request;
-    request.set_job_id(id);
-    auto reader = trainer_->WatchJob(&context, request);
-    std::vector<v1::CurvePoint> points;
-    v1::WatchJobResponse message;
-    while (reader->Read(&message)) {
-      if (message.has_point()) points.push_back(message.point());
-    }
-    EXPECT_THAT(Rpc(reader->Finish()), IsOk());
-    return points;
+    v1::Job final_job;
+    return testing::Watch(trainer_.get(), id, 0, &final_job,
+                          absl::Seconds(30));
   }
 
   TempDir dir_;
