@@ -56,7 +56,7 @@ else()
 endif()
 
 # Query latency/throughput against a real roboemu-server, from a separate
-# client process (issue 4 §5). Not a test: run it by hand, e.g.
+# client process. Not a test: run it by hand, e.g.
 #   build/bench/roboemu_query_benchmark --calls 5000 --batches 50
 if(TARGET roboemu-server AND TARGET roboemu_proto)
   add_executable(roboemu_query_benchmark query_benchmark.cc)

@@ -28,7 +28,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "core/random.h"
+#include "core/base/random.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 

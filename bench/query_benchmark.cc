@@ -1,5 +1,5 @@
 // Query latency and throughput of roboemu-server, measured from a separate
-// client process over loopback (issue 4 §5): p50/p99 of one-row Query calls
+// client process over loopback: p50/p99 of one-row Query calls
 // and rows per second of batched calls. It trains a tiny model through the
 // server first. Without --server it starts the roboemu-server binary itself
 // on a free port with a temporary store and stops it (SIGTERM) at the end.
@@ -26,7 +26,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "core/random.h"
+#include "core/base/random.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 
@@ -107,7 +107,7 @@ double Percentile(std::vector<double> v, double q) {
 }
 
 void AddRandomPose(roboemu::Rng& rng, v1::QueryRequest* request) {
-  // en1's pose region (SPEC §6): x in [0, 6), y in [0, 4.5), any heading.
+  // en1's pose region (docs/model.md §6): x in [0, 6), y in [0, 4.5), any heading.
   v1::Row* row = request->add_inputs();
   row->add_values(roboemu::Uniform(rng, 0, 6));
   row->add_values(roboemu::Uniform(rng, 0, 4.5));

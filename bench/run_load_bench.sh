@@ -1,5 +1,5 @@
 #!/bin/bash
-# The load run of issue 6 §4 (a bench, not a test): starts roboemu-server on
+# The load run (a bench, not a test): starts roboemu-server on
 # a free loopback port with a temporary store, trains a small model to
 # query, starts two long training jobs to watch, runs several
 # roboemu_load_bench client processes at once for --seconds, and prints one

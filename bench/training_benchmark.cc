@@ -1,4 +1,4 @@
-// Benchmarks of one batch training cycle (SPEC §8), the forward pass alone
+// Benchmarks of one batch training cycle (docs/model.md §8), the forward pass alone
 // and the single-core GEMM peak. bench/README.md says what is measured and
 // how the flops are counted; bench/run_training_bench.sh compares the
 // results with the PyTorch and FANN peers.
@@ -16,14 +16,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "benchmark/benchmark.h"
-#include "core/batch_gradient.h"
-#include "core/eigen.h"
-#include "core/mlp.h"
-#include "core/network.h"
-#include "core/pattern_source.h"
-#include "core/random.h"
-#include "core/thread_pool.h"
-#include "core/trainer.h"
+#include "core/nn/batch_gradient.h"
+#include "core/base/eigen.h"
+#include "core/nn/mlp.h"
+#include "core/nn/network.h"
+#include "core/nn/pattern_source.h"
+#include "core/base/random.h"
+#include "core/base/thread_pool.h"
+#include "core/training/trainer.h"
 
 namespace roboemu {
 namespace {
@@ -64,7 +64,7 @@ double ForwardFlops(const Shape& s, int n) {
   return n * (2 * i * h + h + 2 * h * o + o);
 }
 
-// Random scaled patterns in [-1, 1] (SPEC §6); the values do not change the
+// Random scaled patterns in [-1, 1] (docs/model.md §6); the values do not change the
 // speed of the cycle.
 PatternSet RandomPatterns(const Shape& s, int n, Rng& rng) {
   PatternSet set;
@@ -135,7 +135,7 @@ void BM_ForwardMlp(benchmark::State& state, Shape shape, int n) {
   SetCounters(state, n, ForwardFlops(shape, n));
 }
 
-// The query path: EvaluateNetwork (core/network.h) on a published network.
+// The query path: EvaluateNetwork (core/nn/network.h) on a published network.
 void BM_ForwardEvaluateNetwork(benchmark::State& state, Shape shape, int n) {
   Rng rng(3);
   const PatternSet patterns = RandomPatterns(shape, n, rng);

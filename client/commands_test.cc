@@ -6,8 +6,8 @@
 #include "client/render_command.h"
 #include "client/simulate_command.h"
 #include "client/svg.h"
-#include "core/dynamics.h"
-#include "core/sensors.h"
+#include "core/world/dynamics.h"
+#include "core/world/sensors.h"
 
 namespace roboemu::client {
 namespace {

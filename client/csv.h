@@ -8,7 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/eigen.h"
+#include "core/base/eigen.h"
 
 namespace roboemu::client {
 

@@ -6,10 +6,10 @@
 
 #include "absl/strings/str_format.h"
 #include "client/job_runner.h"
-#include "core/patterns.h"
-#include "core/random.h"
-#include "core/status_macros.h"
-#include "core/trained_emulator.h"
+#include "core/emulator/patterns.h"
+#include "core/base/random.h"
+#include "core/base/status_macros.h"
+#include "core/emulator/trained_emulator.h"
 
 namespace roboemu::client {
 namespace {

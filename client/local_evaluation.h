@@ -1,7 +1,7 @@
 // Evaluates an exported emulator on the client, away from the server's own
-// test set: rms_pct (SPEC §7) on fresh patterns drawn with another seed, the
+// test set: rms_pct (docs/model.md §7) on fresh patterns drawn with another seed, the
 // seed's 10-pattern protocol as a distribution over many draws, and where
-// the error sits (core/error_breakdown.h).
+// the error sits (core/emulator/error_breakdown.h).
 #ifndef ROBOEMU_CLIENT_LOCAL_EVALUATION_H_
 #define ROBOEMU_CLIENT_LOCAL_EVALUATION_H_
 
@@ -10,7 +10,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/error_breakdown.h"
+#include "core/emulator/error_breakdown.h"
 
 namespace roboemu::client {
 

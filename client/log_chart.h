@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "client/svg.h"
-#include "core/geometry.h"
+#include "core/base/geometry.h"
 
 namespace roboemu::client {
 

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("simulate", "run the analytical models over a CSV");
   simulate->require_subcommand(1);
   CLI::App* sensors =
-      simulate->add_subcommand("sensors", "sensor readings (SPEC §4)");
+      simulate->add_subcommand("sensors", "sensor readings (docs/model.md §4)");
   sensors->add_option("--env", sim.env, "environment")
       ->required()
       ->check(CLI::IsMember({"straight", "l_shape"}));
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   client::AddGeometryFlags(sensors, &sim.model);
   CLI::App* dynamics =
-      simulate->add_subcommand("dynamics", "movement vectors (SPEC §5)");
+      simulate->add_subcommand("dynamics", "movement vectors (docs/model.md §5)");
   client::AddDynamicsFlags(dynamics, &sim.model);
   for (CLI::App* sub : {sensors, dynamics}) {
     sub->add_option("--input,-i", sim.input, "input CSV, - for stdin")

@@ -1,7 +1,7 @@
 #include "client/model_flags.h"
 
 #include "absl/strings/str_format.h"
-#include "core/status_macros.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::client {
 

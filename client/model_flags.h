@@ -1,4 +1,4 @@
-// Command-line flags for the model parameters (SPEC §2, §5), shared by the
+// Command-line flags for the model parameters (docs/model.md §2, §5), shared by the
 // offline subcommands and the server-backed ones.
 #ifndef ROBOEMU_CLIENT_MODEL_FLAGS_H_
 #define ROBOEMU_CLIENT_MODEL_FLAGS_H_
@@ -8,13 +8,13 @@
 #include <CLI/CLI.hpp>
 
 #include "absl/status/status.h"
-#include "core/dynamics.h"
-#include "core/emulator_spec.h"
-#include "core/vehicle.h"
+#include "core/world/dynamics.h"
+#include "core/emulator/emulator_spec.h"
+#include "core/world/vehicle.h"
 
 namespace roboemu::client {
 
-// Flag values; the defaults are the SPEC defaults of the core structs.
+// Flag values; the defaults are docs/model.md's defaults of the core structs.
 struct ModelFlags {
   VehicleGeometry vehicle;
   double wall_thickness = EmulatorSpec().wall_thickness;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "client/terminal_chart.h"
-#include "core/geometry.h"
+#include "core/base/geometry.h"
 
 namespace roboemu::client {
 

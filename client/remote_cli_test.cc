@@ -49,7 +49,7 @@ std::vector<std::string> SensorNames(int n) {
   return names;
 }
 
-// en1: 12 + 12 + 5 + 5 sensors (SPEC §2 defaults).
+// en1: 12 + 12 + 5 + 5 sensors (docs/model.md §2 defaults).
 constexpr int kEn1Sensors = 34;
 
 class RemoteCliTest : public ::testing::Test {

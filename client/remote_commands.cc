@@ -25,10 +25,10 @@
 #include "client/simulate_command.h"
 #include "client/svg.h"
 #include "client/terminal_chart.h"
-#include "core/environment.h"
-#include "core/presets.h"
-#include "core/sensors.h"
-#include "core/vehicle.h"
+#include "core/world/environment.h"
+#include "core/emulator/presets.h"
+#include "core/world/sensors.h"
+#include "core/world/vehicle.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 
@@ -803,7 +803,7 @@ void AddRemoteCommands(CLI::App* app, RemoteCli* cli) {
   t->add_option_function<std::string>(
       "--preset",
       [cli](const std::string& v) { cli->train_request.set_preset(v); },
-      "preset of SPEC §8 (en1v4, en1v10, dyn1v1, ...)");
+      "preset of docs/model.md §8 (en1v4, en1v10, dyn1v1, ...)");
   t->add_option("--emulator", cli->train_emulator,
                 "standard emulator (en1..en4, dyn1, en1_wide)");
   t->add_option_function<std::string>(

@@ -10,10 +10,10 @@
 #include "absl/strings/strip.h"
 #include "client/simulate_command.h"
 #include "client/svg.h"
-#include "core/environment.h"
-#include "core/sensors.h"
-#include "core/status_macros.h"
-#include "core/vehicle.h"
+#include "core/world/environment.h"
+#include "core/world/sensors.h"
+#include "core/base/status_macros.h"
+#include "core/world/vehicle.h"
 
 namespace roboemu::client {
 namespace {

@@ -10,9 +10,9 @@
 #include "absl/strings/string_view.h"
 #include "client/model_flags.h"
 #include "client/svg.h"
-#include "core/environment.h"
-#include "core/geometry.h"
-#include "core/vehicle.h"
+#include "core/world/environment.h"
+#include "core/base/geometry.h"
+#include "core/world/vehicle.h"
 
 namespace roboemu::client {
 

@@ -5,7 +5,7 @@
 
 #include "client/log_chart.h"
 #include "client/svg.h"
-#include "core/geometry.h"
+#include "core/base/geometry.h"
 
 namespace roboemu::client {
 

@@ -11,12 +11,12 @@
 #include "client/job_runner.h"
 #include "client/local_evaluation.h"
 #include "client/reproduce_report.h"
-#include "core/presets.h"
+#include "core/emulator/presets.h"
 
 namespace roboemu::client {
 namespace {
 
-// Figure 4.1's series (SPEC §9; en1v9 is not a preset: SPEC §8).
+// Figure 4.1's series (docs/model.md §9; en1v9 is not a preset: docs/model.md §8).
 const std::vector<std::string>& FigurePresets() {
   static const auto* presets = new std::vector<std::string>{
       "en1v4", "en1v5", "en1v6", "en1v7", "en1v8", "en1v10"};

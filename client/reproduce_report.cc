@@ -14,8 +14,8 @@
 #include "client/csv.h"
 #include "client/plot_command.h"
 #include "client/report_charts.h"
-#include "core/error_breakdown.h"
-#include "core/trained_emulator.h"
+#include "core/emulator/error_breakdown.h"
+#include "core/emulator/trained_emulator.h"
 
 namespace roboemu::client {
 namespace {
@@ -275,10 +275,10 @@ std::string PlainWords(const ReproduceReport& r, const FigureTable& figure) {
   absl::StrAppend(
       &md,
       absl::StrFormat(
-          "- **How we measure.** rms_pct as SPEC §7 reads it strictly: the "
+          "- **How we measure.** rms_pct as docs/model.md §7 reads it strictly: the "
           "scaled error as a percentage of a modulus range of width 1 (the "
           "lenient reading, the full [-1, 1] range, would halve every "
-          "figure), on %d fresh patterns drawn uniformly over the SPEC's "
+          "figure), on %d fresh patterns drawn uniformly over the model's "
           "whole domain, which includes poses overlapping the wall and the "
           "other vehicle (negative readings, jumps). The seed reported 10 "
           "test patterns.\n",

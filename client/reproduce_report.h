@@ -62,7 +62,7 @@ FigureTable BuildFigureTable(const std::vector<FigureSeries>& figure);
 absl::Status WriteReproduceReport(const ReproduceReport& report,
                                   const std::string& dir);
 
-// The seed's Table 4.1 (SPEC §9): test rms_pct on 10 patterns.
+// The seed's Table 4.1 (docs/model.md §9): test rms_pct on 10 patterns.
 struct SeedResult {
   const char* preset;
   const char* emulator;

@@ -10,10 +10,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/csv.h"
-#include "core/dynamics.h"
-#include "core/environment.h"
-#include "core/sensors.h"
-#include "core/status_macros.h"
+#include "core/world/dynamics.h"
+#include "core/world/environment.h"
+#include "core/world/sensors.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::client {
 

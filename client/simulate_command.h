@@ -1,5 +1,5 @@
 // `roboemu simulate sensors|dynamics`: the analytical models over a CSV of
-// inputs (SPEC §4, §5).
+// inputs (docs/model.md §4, §5).
 #ifndef ROBOEMU_CLIENT_SIMULATE_COMMAND_H_
 #define ROBOEMU_CLIENT_SIMULATE_COMMAND_H_
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "absl/strings/string_view.h"
-#include "core/geometry.h"
+#include "core/base/geometry.h"
 
 namespace roboemu::client {
 

@@ -18,9 +18,9 @@
 #include "client/csv.h"
 #include "client/encoding_names.h"
 #include "client/report_charts.h"
-#include "core/emulator_spec.h"
-#include "core/presets.h"
-#include "core/trained_emulator.h"
+#include "core/emulator/emulator_spec.h"
+#include "core/emulator/presets.h"
+#include "core/emulator/trained_emulator.h"
 
 namespace roboemu::client {
 namespace {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the report under docs/results/ (linked from the README): the
 # seed's Figure 4.1 and Table 4.1 through an embedded roboemu-server, then the
-# best recipes best_en1 ... best_dyn1 against issue 5's bars. Builds the two
+# best recipes best_en1 ... best_dyn1 against their accuracy bars. Builds the two
 # binaries (Release, in build/) if needed. About 20 minutes on 2 cores.
 #
 #   scripts/reproduce.sh [--out DIR] [extra `roboemu reproduce` flags]

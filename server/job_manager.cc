@@ -6,8 +6,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "core/status_macros.h"
-#include "core/trained_emulator.h"
+#include "core/base/status_macros.h"
+#include "core/emulator/trained_emulator.h"
 #include "server/log.h"
 #include "server/model_registry.h"
 
@@ -383,7 +383,7 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
         .Emit();
   };
   absl::StatusOr<TrainingResult> result =
-      train_(job->resolved.spec, job->resolved.options, pool_, hooks);
+      train_(job->resolved, pool_, hooks);
   flush();
 
   record.end_time = NowMicros();
@@ -396,7 +396,7 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
   }
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
       TrainedEmulator::Create(job->resolved.spec,
-                              job->resolved.options.encoding, result->network);
+                              job->resolved.encoding, result->network);
   if (!emulator.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error =

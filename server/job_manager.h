@@ -18,9 +18,9 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
-#include "core/emulator_spec.h"
-#include "core/thread_pool.h"
-#include "core/trainer.h"
+#include "core/emulator/emulator_spec.h"
+#include "core/base/thread_pool.h"
+#include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "server/id_generator.h"
 #include "server/job_store.h"
@@ -28,15 +28,14 @@
 
 namespace roboemu::server {
 
-// The training function a job runs: roboemu::Train on the spec's patterns in
-// production (DefaultTrainFunction()), a fake in tests. `hooks` carries the
-// progress and checkpoint callbacks, the stop flag and, for a resumed job,
-// the checkpoint to continue from.
+// The training function a job runs: TrainEmulator on the job's spec,
+// encoding and options in production (DefaultTrainFunction()), a fake in
+// tests. `hooks` carries the progress and checkpoint callbacks, the stop flag
+// and, for a resumed job, the checkpoint to continue from.
 using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
-    const EmulatorSpec& spec, const TrainingOptions& options, ThreadPool* pool,
-    const TrainingHooks& hooks)>;
+    const ResolvedJob& job, ThreadPool* pool, const TrainingHooks& hooks)>;
 
-// Returns Train() on an EmulatorPatternSource of the spec (default_train.cc).
+// Returns TrainEmulator for the job (default_train.cc).
 TrainFunction DefaultTrainFunction();
 
 // Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->

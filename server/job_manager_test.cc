@@ -9,7 +9,7 @@
 
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
-#include "core/emulator_spec.h"
+#include "core/emulator/emulator_spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/in_memory_job_store.h"
@@ -29,9 +29,10 @@ using ::testing::HasSubstr;
 class FakeTraining {
  public:
   TrainFunction Function() {
-    return [this](const EmulatorSpec& spec, const TrainingOptions& options,
-                  ThreadPool*, const TrainingHooks& hooks)
-               -> absl::StatusOr<TrainingResult> {
+    return [this](const ResolvedJob& job, ThreadPool*,
+                  const TrainingHooks& hooks) -> absl::StatusOr<TrainingResult> {
+      const EmulatorSpec& spec = job.spec;
+      const TrainingOptions& options = job.options;
       const ProgressCallback& progress = hooks.progress;
       const std::atomic<bool>* stop = hooks.stop;
       // A fake checkpoint is "ckpt:<cycle>"; resuming continues after it.

@@ -15,7 +15,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "absl/types/span.h"
-#include "core/trainer.h"
+#include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
 
 namespace roboemu::server {
@@ -51,7 +51,7 @@ struct ModelRecord {
   std::string emulator;
 };
 
-// A job's latest training checkpoint (core/trainer.h: an opaque, versioned
+// A job's latest training checkpoint (core/training/trainer.h: an opaque, versioned
 // byte string from which training resumes at cycle + 1).
 struct CheckpointRecord {
   std::string job_id;

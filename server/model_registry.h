@@ -11,7 +11,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
-#include "core/trained_emulator.h"
+#include "core/emulator/trained_emulator.h"
 #include "roboemu/v1/emulators.pb.h"
 #include "server/id_generator.h"
 #include "server/job_store.h"

@@ -11,9 +11,9 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "core/emulator_training.h"
-#include "core/presets.h"
-#include "core/status_macros.h"
+#include "core/emulator/emulator_training.h"
+#include "core/emulator/presets.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::server {
 namespace {
@@ -304,10 +304,6 @@ absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
   ROBOEMU_OVERRIDE_(hidden_layers);
   ROBOEMU_OVERRIDE_(checkpoint_every);
 #undef ROBOEMU_OVERRIDE_
-  if (proto.has_encoding()) {
-    ASSIGN_OR_RETURN(o.encoding, EncodingFromProto(proto.encoding(), o.encoding,
-                                                   Join(path, "encoding")));
-  }
   RETURN_IF_ERROR(RenameField(ValidateTrainingOptions(o), "training", path));
   return o;
 }
@@ -393,6 +389,7 @@ absl::StatusOr<ResolvedJob> ResolveStartJobRequest(
     }
     job.preset = preset->name;
     job.options = preset->options;
+    job.encoding = preset->encoding;
     absl::StatusOr<EmulatorSpec> spec = StandardEmulatorSpec(preset->emulator);
     if (!spec.ok()) {
       return absl::InternalError(
@@ -431,9 +428,14 @@ absl::StatusOr<ResolvedJob> ResolveStartJobRequest(
   }
   ASSIGN_OR_RETURN(job.options, TrainingOptionsFromProto(
                                     request.options(), job.options, "options"));
+  if (request.options().has_encoding()) {
+    ASSIGN_OR_RETURN(job.encoding,
+                     EncodingFromProto(request.options().encoding(),
+                                       job.encoding, "options.encoding"));
+  }
   // Whether an encoding applies depends on the emulator (e.g. the straight
   // flag is for dynamics only) and the algorithm.
-  RETURN_IF_ERROR(RenameField(ValidateEmulatorTraining(job.spec, job.options),
+  RETURN_IF_ERROR(RenameField(ValidateEmulatorTraining(job.spec, job.encoding, job.options),
                               "training", "options"));
   return job;
 }

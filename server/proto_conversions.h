@@ -17,14 +17,14 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
-#include "core/dynamics.h"
-#include "core/eigen.h"
-#include "core/emulator_spec.h"
-#include "core/encoding.h"
-#include "core/environment.h"
-#include "core/trained_emulator.h"
-#include "core/trainer.h"
-#include "core/vehicle.h"
+#include "core/world/dynamics.h"
+#include "core/base/eigen.h"
+#include "core/emulator/emulator_spec.h"
+#include "core/emulator/encoding.h"
+#include "core/world/environment.h"
+#include "core/emulator/trained_emulator.h"
+#include "core/training/trainer.h"
+#include "core/world/vehicle.h"
 #include "roboemu/v1/emulators.pb.h"
 #include "roboemu/v1/simulator.pb.h"
 #include "roboemu/v1/trainer.pb.h"
@@ -59,6 +59,7 @@ absl::StatusOr<Environment> EnvironmentFromProto(const v1::Environment& proto,
 absl::StatusOr<EmulatorEncoding> EncodingFromProto(
     const v1::EmulatorEncoding& proto, const EmulatorEncoding& base,
     absl::string_view path);
+// Every field but `encoding` (see EncodingFromProto).
 absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
     const v1::TrainingOptions& proto, const TrainingOptions& base,
     absl::string_view path);
@@ -74,6 +75,7 @@ absl::StatusOr<Control> ControlFromProto(const v1::Control& proto,
 struct ResolvedJob {
   EmulatorSpec spec;
   TrainingOptions options;
+  EmulatorEncoding encoding;  // options.encoding of the request
   std::string preset;  // empty without one
 };
 absl::StatusOr<ResolvedJob> ResolveStartJobRequest(

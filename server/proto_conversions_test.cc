@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "core/network.h"
+#include "core/nn/network.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
@@ -258,7 +258,7 @@ TEST(EnvironmentFromProtoTest, DefaultsToTheStraightWall) {
   auto env = EnvironmentFromProto(v1::Environment(), "environment");
   ASSERT_THAT(env, IsOk());
   ASSERT_EQ(env->walls.size(), 1u);
-  // SPEC §3: a = (0, 1), b = WT = 0.5.
+  // docs/model.md §3: a = (0, 1), b = WT = 0.5.
   EXPECT_EQ(env->walls[0].normal.x, 0.0);
   EXPECT_EQ(env->walls[0].normal.y, 1.0);
   EXPECT_EQ(env->walls[0].offset, 0.5);
@@ -330,16 +330,16 @@ TEST(ResolveStartJobRequestTest, MapsDepthCheckpointsAndEncoding) {
   ASSERT_THAT(job, IsOk());
   EXPECT_EQ(job->options.hidden_layers, 2);
   EXPECT_EQ(job->options.checkpoint_every, 500);
-  EXPECT_EQ(job->options.encoding.form, EmulatorForm::kPerSensor);
-  EXPECT_TRUE(job->options.encoding.relative_obstacles);
-  EXPECT_FALSE(job->options.encoding.heading_cos_sin);  // unset: the base's
+  EXPECT_EQ(job->encoding.form, EmulatorForm::kPerSensor);
+  EXPECT_TRUE(job->encoding.relative_obstacles);
+  EXPECT_FALSE(job->encoding.heading_cos_sin);  // unset: the base's
 
   // Unset everything: the seed's encoding, one layer, no checkpoints.
   v1::StartJobRequest plain;
   plain.set_preset("en3v1");
   auto seed = ResolveStartJobRequest(plain);
   ASSERT_THAT(seed, IsOk());
-  EXPECT_TRUE(IsSeedEncoding(seed->options.encoding));
+  EXPECT_TRUE(IsSeedEncoding(seed->encoding));
   EXPECT_EQ(seed->options.hidden_layers, 1);
   EXPECT_EQ(seed->options.checkpoint_every, 0);
 

@@ -14,7 +14,7 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
-#include "core/thread_pool.h"
+#include "core/base/thread_pool.h"
 #include "server/auth.h"
 #include "server/emulators_service.h"
 #include "server/job_manager.h"

@@ -9,7 +9,7 @@
 #include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
-#include "core/thread_pool.h"
+#include "core/base/thread_pool.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "server/job_manager.h"
 #include "server/job_store.h"

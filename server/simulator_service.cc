@@ -4,10 +4,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "core/dynamics.h"
-#include "core/sensors.h"
-#include "core/status_macros.h"
-#include "core/vehicle.h"
+#include "core/world/dynamics.h"
+#include "core/world/sensors.h"
+#include "core/base/status_macros.h"
+#include "core/world/vehicle.h"
 #include "server/proto_conversions.h"
 #include "server/trainer_service.h"
 

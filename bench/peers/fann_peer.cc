@@ -1,6 +1,6 @@
 // FANN peer of bench/training_benchmark.cc: one batch training cycle.
 //
-// The same network as ours (SPEC §6): I inputs, H tanh hidden units
+// The same network as ours (docs/model.md §6): I inputs, H tanh hidden units
 // (FANN_SIGMOID_SYMMETRIC with steepness 1, which is exactly tanh), O linear
 // outputs, a bias neuron on both layers; trained with FANN_TRAIN_BATCH, one
 // fann_train_epoch() per cycle (forward, backward and slope accumulation over
@@ -65,7 +65,7 @@ bool ParseShape(const std::string& s, Shape* shape) {
 }
 
 // A tiny deterministic generator (SplitMix64), values in [-1, 1] like the
-// scaled patterns of SPEC §6; the values do not affect FANN's speed.
+// scaled patterns of docs/model.md §6; the values do not affect FANN's speed.
 class Values {
  public:
   explicit Values(uint64_t seed) : state_(seed) {}

@@ -68,7 +68,7 @@ class OpenBlas:
 def make_data(n_in, n_out, n, dtype, seed):
     gen = torch.Generator().manual_seed(seed)
     # Patterns are rows here (torch is row-major); inputs and targets in
-    # [-1, 1] like the scaled patterns of SPEC §6.
+    # [-1, 1] like the scaled patterns of docs/model.md §6.
     x = torch.rand(n, n_in, generator=gen, dtype=dtype) * 2 - 1
     t = torch.rand(n, n_out, generator=gen, dtype=dtype) * 2 - 1
     return x, t

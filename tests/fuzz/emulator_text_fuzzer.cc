@@ -9,12 +9,12 @@
 
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
-#include "core/trained_emulator.h"
+#include "core/emulator/trained_emulator.h"
 #include "tests/fuzz/fuzz_check.h"
 
 namespace {
 
-// FNV-1a 64, the checksum of the text format (core/trained_emulator.h).
+// FNV-1a 64, the checksum of the text format (core/emulator/trained_emulator.h).
 uint64_t Fnv1a(absl::string_view text) {
   uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) {

@@ -2,10 +2,10 @@
 
 #include <utility>
 
-#include "core/emulator_spec.h"
-#include "core/network.h"
-#include "core/random.h"
-#include "core/status_macros.h"
+#include "core/emulator/emulator_spec.h"
+#include "core/nn/network.h"
+#include "core/base/random.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::fuzz {
 

@@ -8,8 +8,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/encoding.h"
-#include "core/trained_emulator.h"
+#include "core/emulator/encoding.h"
+#include "core/emulator/trained_emulator.h"
 
 namespace roboemu::fuzz {
 

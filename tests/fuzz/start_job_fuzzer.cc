@@ -13,12 +13,12 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
-#include "core/emulator_spec.h"
-#include "core/encoding.h"
-#include "core/network.h"
-#include "core/thread_pool.h"
-#include "core/trained_emulator.h"
-#include "core/trainer.h"
+#include "core/emulator/emulator_spec.h"
+#include "core/emulator/encoding.h"
+#include "core/nn/network.h"
+#include "core/base/thread_pool.h"
+#include "core/emulator/trained_emulator.h"
+#include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "server/in_memory_job_store.h"
 #include "server/job_manager.h"
@@ -36,13 +36,14 @@ using roboemu::TrainingResult;
 // Stands in for training: zero weights of the requested shape, no cycles.
 // Generic in its trailing arguments so it fits the manager's TrainFunction
 // whatever hooks that passes after the spec and options.
-auto UntrainedNetwork = [](const EmulatorSpec& spec,
-                           const TrainingOptions& options,
+auto UntrainedNetwork = [](const roboemu::server::ResolvedJob& job,
                            auto&&...) -> absl::StatusOr<TrainingResult> {
+  const EmulatorSpec& spec = job.spec;
+  const TrainingOptions& options = job.options;
   // The network's widths follow the encoding (e.g. one output per sensor
   // for the per-sensor form); the per-output errors are vehicle-level.
   absl::StatusOr<roboemu::FeatureEncoder> encoder =
-      roboemu::FeatureEncoder::Create(spec, options.encoding);
+      roboemu::FeatureEncoder::Create(spec, job.encoding);
   if (!encoder.ok()) return encoder.status();
   TrainingResult result;
   result.network.num_inputs = encoder->num_features();

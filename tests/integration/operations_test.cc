@@ -1,4 +1,4 @@
-// Operations and reliability against the real binaries (issue 6 §3, §4):
+// Operations and reliability against the real binaries:
 // resume after kill -9, kill -9 while jobs finish and publish models, bad
 // store paths at start-up, and `roboemu status`.
 #include <grpcpp/client_context.h>
@@ -25,7 +25,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
-#include "core/random.h"
+#include "core/base/random.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
@@ -313,7 +313,7 @@ void ExpectSameBits(const v1::QueryResponse& a, const v1::QueryResponse& b) {
   EXPECT_EQ(differing, 0) << "values differing in their bits";
 }
 
-// issue 6 §3: a job killed with the server after a checkpoint, resumed with
+// A job killed with the server after a checkpoint, resumed with
 // `roboemu resume`, ends with the weights of a run never interrupted.
 TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   ASSERT_NO_FATAL_FAILURE(StartServer({"--threads=2", "--max_running_jobs=2"}));
@@ -399,7 +399,7 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   EXPECT_EQ(mismatches, 0);
 }
 
-// issue 6 §4: kill -9 at several moments while short jobs finish (curve,
+// Kill -9 at several moments while short jobs finish (curve,
 // checkpoint and model writes): after each restart the store is intact,
 // every job is in a valid state, every SUCCEEDED job's model is there and
 // answers, and nothing seen SUCCEEDED before a kill is lost.
@@ -513,7 +513,7 @@ TEST_F(OperationsTest, KillNineWhileJobsFinishLosesNothingCommitted) {
                kills_with_unfinished);
 }
 
-// issue 6 §4: a store that cannot be opened or written stops the server at
+// A store that cannot be opened or written stops the server at
 // start-up, quickly, with a message naming --db; no crash, no serving.
 TEST_F(OperationsTest, BadStorePathFailsAtStartUp) {
   const bool root = geteuid() == 0;
@@ -608,7 +608,7 @@ std::string HumanBytes(int64_t bytes) {
   return absl::StrFormat("%.1f %s", value, unit);
 }
 
-// issue 6 §3: `roboemu status` while one job trains and one waits, then
+// `roboemu status` while one job trains and one waits, then
 // once both are stopped and the store is quiet.
 TEST_F(OperationsTest, StatusReportsVersionPoolJobsAndStore) {
   ASSERT_NO_FATAL_FAILURE(

@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/geometry.h"
-#include "core/random.h"
+#include "core/base/geometry.h"
+#include "core/base/random.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
@@ -140,7 +140,7 @@ TEST_F(ServerIntegrationTest, TrainWatchQueryAFitBetterThanAConstant) {
   EXPECT_EQ(stored.train_rms_pct(), final_job.train_rms_pct());
   EXPECT_EQ(stored.test_rms_pct(), final_job.test_rms_pct());
 
-  // Random poses from en1's region (SPEC §6, WT = 0.5).
+  // Random poses from en1's region (docs/model.md §6, WT = 0.5).
   Rng rng(7);
   v1::QueryRequest query;
   query.set_model_id(final_job.model_id());
@@ -173,7 +173,7 @@ TEST_F(ServerIntegrationTest, TrainWatchQueryAFitBetterThanAConstant) {
   }
   ASSERT_THAT(predicted.outputs(), SizeIs(kPoses));
   ASSERT_THAT(truth.readings(), SizeIs(kPoses));
-  // SPEC §7 on scaled outputs (readings / R); the constant is the best one,
+  // docs/model.md §7 on scaled outputs (readings / R); the constant is the best one,
   // each output's mean over these poses.
   const double kRange = 3.0;
   std::vector<double> mean(34, 0.0);

@@ -523,7 +523,7 @@ TEST_F(TestServerTest, DescribeVehicleFollowsTheSpecLayout) {
               IsOk());
   ASSERT_THAT(response.sensors(), SizeIs(34));
   EXPECT_EQ(response.vehicle().width(), 1.0);
-  // SPEC §2: sensor 0 at u = -2 + sep/2 with sep = 2.5/12, v = -W/2, beam
+  // docs/model.md §2: sensor 0 at u = -2 + sep/2 with sep = 2.5/12, v = -W/2, beam
   // (0,-1).
   const v1::Sensor& s0 = response.sensors(0);
   EXPECT_EQ(s0.face(), v1::FACE_RIGHT);
@@ -592,7 +592,7 @@ TEST_F(TestServerTest, SimulateDynamicsAndRollout) {
               IsOk());
   ASSERT_THAT(response.movements(), SizeIs(2));
   EXPECT_EQ(response.movements(0).forward(), 0.0);
-  EXPECT_EQ(response.movements(1).forward(), 0.25);  // SPEC §5: (s, 0, 0)
+  EXPECT_EQ(response.movements(1).forward(), 0.25);  // docs/model.md §5: (s, 0, 0)
   EXPECT_EQ(response.movements(1).dtheta(), 0.0);
 
   request.mutable_controls(0)->set_go(2);

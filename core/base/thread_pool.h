@@ -1,0 +1,104 @@
+// A fixed-size pool of worker threads for the chunked gradients (docs/model.md §8).
+//
+// Modelled on Ceres' internal ThreadPool: Schedule() queues a task, workers
+// run tasks in FIFO order, and the destructor drains the queue (every task
+// already scheduled still runs) and joins the workers. Thread-safe: any
+// number of threads may call Schedule() concurrently. Tasks must not block
+// waiting on other tasks of the same pool; ParallelFor (core/base/parallel_for.h)
+// keeps that rule by having its caller work on chunks too.
+#ifndef ROBOEMU_CORE_BASE_THREAD_POOL_H_
+#define ROBOEMU_CORE_BASE_THREAD_POOL_H_
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <thread>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
+
+namespace roboemu {
+
+// Spins until done() returns true or `limit` has passed and returns done()'s
+// last value. For waits that usually end within microseconds (the next
+// cycle's task, a helper's last chunk): blocking on a futex there costs more
+// wake-up latency than the spin costs CPU. Pauses between polls so a
+// sibling hyperthread keeps running.
+template <typename Done>
+bool SpinUntil(Done done, std::chrono::nanoseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (true) {
+    // Reading the clock costs ~20 ns; poll a few times between readings.
+    for (int i = 0; i < 16; ++i) {
+      if (done()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return done();
+  }
+}
+
+class ThreadPool {
+ public:
+  // Starts `num_threads` workers; 0 means std::thread::hardware_concurrency()
+  // (at least 1). Negative values are treated as 0.
+  explicit ThreadPool(int num_threads);
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  // Runs every queued task, then joins the workers.
+  ~ThreadPool();
+
+  // Returns the number of worker threads (>= 1).
+  int num_threads() const { return static_cast<int>(workers_.size()); }
+
+  // Returns the thread-seconds spent running work for this pool so far: the
+  // workers' time inside tasks plus the time callers of ParallelFor
+  // (core/base/parallel_for.h) spent running chunks themselves (reported through
+  // AddBusyTime). Time spent waiting for work is not counted. Divided by
+  // (num_threads() x wall-clock seconds) it is the pool's utilisation; it can
+  // exceed that product while several ParallelFor callers run chunks at
+  // once. Cheap and thread-safe; never decreases.
+  double BusySeconds() const {
+    return static_cast<double>(busy_nanos_.load(std::memory_order_relaxed)) *
+           1e-9;
+  }
+
+  // Adds `nanoseconds` (>= 0) of work done for the pool outside its
+  // workers, e.g. by a ParallelFor caller running its share of the chunks.
+  void AddBusyTime(int64_t nanoseconds) {
+    busy_nanos_.fetch_add(nanoseconds, std::memory_order_relaxed);
+  }
+
+  // Queues `task` to run on some worker. Never blocks on running tasks.
+  void Schedule(std::function<void()> task) ABSL_LOCKS_EXCLUDED(mu_);
+
+  // How long an idle worker spins for a new task before it blocks: long
+  // enough to bridge the serial tail of a training cycle between two
+  // ParallelFor calls, short enough to be no real cost to other processes.
+  static constexpr std::chrono::microseconds kIdleSpin{100};
+
+ private:
+  void WorkerLoop() ABSL_LOCKS_EXCLUDED(mu_);
+
+  // Constant after construction.
+  std::vector<std::thread> workers_;
+
+  // Cumulative busy time, BusySeconds(); atomic, needs no lock.
+  std::atomic<int64_t> busy_nanos_{0};
+  // queue_.size(), readable without mu_ by spinning workers; changed only
+  // under mu_.
+  std::atomic<int> queued_{0};
+
+  // State below is protected by mu_.
+  absl::Mutex mu_;
+  std::deque<std::function<void()>> queue_ ABSL_GUARDED_BY(mu_);
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+};
+
+}  // namespace roboemu
+
+#endif  // ROBOEMU_CORE_BASE_THREAD_POOL_H_

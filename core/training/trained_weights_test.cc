@@ -1,0 +1,82 @@
+// The trainer's saved weights evaluate exactly as its own forward pass did.
+#include <cmath>
+
+#include "core/base/random.h"
+#include "core/nn/mlp.h"
+#include "core/nn/network.h"
+#include "core/nn/pattern_source.h"
+#include "core/training/trainer.h"
+#include "gtest/gtest.h"
+
+namespace roboemu {
+namespace {
+
+// A self-contained source for the round trip: y = (x0 x1, sin x0).
+class ProductSource : public PatternSource {
+ public:
+  int num_inputs() const override { return 2; }
+  int num_outputs() const override { return 2; }
+  void Draw(int count, Rng& rng, PatternSet* out) const override {
+    out->inputs.resize(2, count);
+    out->targets.resize(2, count);
+    for (int p = 0; p < count; ++p) {
+      const double a = Uniform(rng, -1, 1), b = Uniform(rng, -1, 1);
+      out->inputs.col(p) << a, b;
+      out->targets.col(p) << a * b, std::sin(a);
+    }
+  }
+};
+
+
+TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
+  ProductSource source;
+  TrainingOptions o;
+  o.precision = Precision::kDouble;
+  o.hidden_units = 6;
+  o.training_patterns = 100;
+  o.test_patterns = 50;
+  o.max_cycles = 50;
+  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status();
+  const NetworkWeights saved = r->network;  // the saved form
+  ASSERT_TRUE(ValidateNetworkWeights(saved).ok());
+  Rng rng(77);
+  PatternSet queries;
+  source.Draw(300, rng, &queries);
+  Mlp<double> mlp(2, 6, 2);
+  mlp.SetParameters(saved.weights);
+  Mlp<double>::Workspace ws(mlp, 300);
+  mlp.Forward(queries.inputs, &ws);
+  MatrixXd outputs;
+  EvaluateNetwork(saved, queries.inputs, &outputs);
+  EXPECT_EQ(outputs, ws.output);
+}
+
+
+TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
+  ProductSource source;
+  TrainingOptions o;
+  o.precision = Precision::kDouble;
+  o.hidden_units = 6;
+  o.hidden_layers = 2;
+  o.training_patterns = 100;
+  o.test_patterns = 50;
+  o.max_cycles = 50;
+  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_TRUE(ValidateNetworkWeights(r->network).ok());
+  // The reported test error is that of EvaluateNetwork on the test set.
+  Rng rng(o.seed);
+  PatternSet train, test;
+  source.Draw(o.training_patterns, rng, &train);
+  source.Draw(o.test_patterns, rng, &test);
+  MatrixXd outputs;
+  EvaluateNetwork(r->network, test.inputs, &outputs);
+  const double rms = 100.0 * std::sqrt((outputs - test.targets).squaredNorm() /
+                                       static_cast<double>(outputs.size()));
+  EXPECT_NEAR(rms, r->test_rms_pct, 1e-12 * rms);
+}
+
+
+}  // namespace
+}  // namespace roboemu

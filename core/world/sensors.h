@@ -1,0 +1,62 @@
+// The sensor model of docs/model.md §4 (the seed's Table 2.1 made exact).
+#ifndef ROBOEMU_CORE_WORLD_SENSORS_H_
+#define ROBOEMU_CORE_WORLD_SENSORS_H_
+
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/base/eigen.h"
+#include "core/world/environment.h"
+#include "core/base/geometry.h"
+#include "core/world/vehicle.h"
+
+namespace roboemu {
+
+// Computes sensor readings of a vehicle among walls and obstructing vehicles
+// (each the same rectangle as the main vehicle). Immutable after Create and
+// safe for concurrent use from any number of threads.
+class SensorModel {
+ public:
+  // Tolerance of docs/model.md §4.
+  static constexpr double kEps = 1e-12;
+
+  // Returns InvalidArgument if the geometry or the environment is invalid.
+  static absl::StatusOr<SensorModel> Create(const VehicleGeometry& geometry,
+                                            const Environment& environment);
+
+  int num_sensors() const { return static_cast<int>(sensors_.size()); }
+  const VehicleGeometry& geometry() const { return geometry_; }
+  const Environment& environment() const { return environment_; }
+  const std::vector<Sensor>& sensors() const { return sensors_; }
+
+  // Returns the reading of one beam from `p` (world) along unit `u`, docs/model.md §4
+  // rules 1-4 then clamped to [-R, R]. `obstacles` are the poses of the
+  // obstructing vehicles (the main vehicle is not among them).
+  double ReadBeam(Vec2 p, Vec2 u, absl::Span<const Pose> obstacles) const;
+
+  // Writes the num_sensors() readings of the vehicle at `main` into
+  // `readings` (size num_sensors()), in docs/model.md §2 order.
+  void ComputeReadings(const Pose& main, absl::Span<const Pose> obstacles,
+                       absl::Span<double> readings) const;
+
+  // scenes: (3 + 3N) x S, one scene per column: main pose (x, y, theta), then
+  // N obstacle poses. readings: num_sensors() x S. No allocation per reading
+  // (N <= kMaxInlineObstacles allocates nothing at all).
+  void ComputeReadingsBatch(const Eigen::Ref<const MatrixXd>& scenes,
+                            Eigen::Ref<MatrixXd> readings) const;
+
+  static constexpr int kMaxInlineObstacles = 16;
+
+ private:
+  SensorModel(const VehicleGeometry& geometry, const Environment& environment);
+
+  // Constant after construction.
+  VehicleGeometry geometry_;
+  Environment environment_;
+  std::vector<Sensor> sensors_;
+};
+
+}  // namespace roboemu
+
+#endif  // ROBOEMU_CORE_WORLD_SENSORS_H_
