@@ -123,7 +123,17 @@ def peer_env(args):
     return env
 
 
+def torch_installed():
+    return subprocess.run(["/usr/bin/python3", "-c", "import torch"],
+                          stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL).returncode == 0
+
+
 def run_torch(args):
+    if not torch_installed():
+        log("torch: PyTorch is not installed for /usr/bin/python3 "
+            "(scripts/setup.sh --bench installs it); peer skipped")
+        return {}, {}
     cmd = ["/usr/bin/python3", os.path.join(BENCH_DIR, "peers", "torch_peer.py"),
            "--shapes", args.shapes, "--patterns", args.patterns,
            "--threads", args.threads, "--precisions", args.precisions,
@@ -154,7 +164,8 @@ def run_fann(build_dir, args):
     for precision in args.precisions.split(","):
         binary = os.path.join(build_dir, "bench", "fann_peer_" + precision)
         if not os.path.exists(binary):
-            log("fann: %s not built, skipped" % binary)
+            log("fann: %s not built (FANN missing: scripts/setup.sh --bench "
+                "installs it, then re-run cmake); peer skipped" % binary)
             continue
         cmd = [binary, "--shapes=" + args.shapes,
                "--patterns=" + args.patterns,

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that roboemu's build, tests and benchmarks
-# need. Idempotent; runs apt-get as root, through sudo when not root. Used by the README,
-# .ci/run and deploy/Dockerfile.
-#   scripts/setup.sh           build, tests and benchmark peers
-#   scripts/setup.sh --build   build and tests only (deploy/Dockerfile)
+# Installs the Debian 12 packages roboemu needs. Idempotent; runs apt-get as
+# root, through sudo when not root. Used by the README, .ci/run and
+# deploy/Dockerfile.
+#   scripts/setup.sh           build, the main job and every test
+#   scripts/setup.sh --bench   the same plus the benchmark peers (PyTorch on
+#                              OpenBLAS, FANN: a few hundred MB)
+#   scripts/setup.sh --build   build only (deploy/Dockerfile)
 #   scripts/setup.sh --runtime only what the binaries need to run
 set -euo pipefail
 
@@ -12,7 +14,10 @@ build_packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev
+)
+test_packages=(
+  # The sanitizer and fuzz builds; scripts/format.sh --check.
+  clang libclang-rt-14-dev clang-format
   python3 python3-grpcio python3-numpy
   # tests/integration: security_test makes certificates, deploy_test reads
   # the compose file and Kubernetes manifests.
@@ -24,8 +29,9 @@ runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 ca-certificates)
 case "${1:-}" in
   --runtime) packages=("${runtime_packages[@]}") ;;
   --build) packages=("${build_packages[@]}") ;;
-  "") packages=("${build_packages[@]}" "${peer_packages[@]}") ;;
-  *) echo "usage: $0 [--build|--runtime]" >&2; exit 2 ;;
+  --bench) packages=("${build_packages[@]}" "${test_packages[@]}" "${peer_packages[@]}") ;;
+  "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
+  *) echo "usage: $0 [--bench|--build|--runtime]" >&2; exit 2 ;;
 esac
 
 sudo_cmd=()
