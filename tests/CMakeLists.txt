@@ -55,3 +55,17 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/operations_test.cc)
     ROBOEMU_EXPECTED_VERSION="${PROJECT_VERSION}")
   add_dependencies(integration_operations_test roboemu-server roboemu)
 endif()
+
+# The Python client (clients/python) against the real server. Its stubs come
+# from the roboemu_python_stubs target, built by default.
+if(EXISTS ${PROJECT_SOURCE_DIR}/clients/python/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/clients/python
+    ${CMAKE_BINARY_DIR}/clients/python)
+  add_test(NAME python_client_test
+    COMMAND /usr/bin/python3
+      ${PROJECT_SOURCE_DIR}/clients/python/tests/client_test.py
+      --server $<TARGET_FILE:roboemu-server>
+      --stubs $<TARGET_PROPERTY:roboemu_python_stubs,STUBS_DIR>)
+  set_tests_properties(python_client_test PROPERTIES TIMEOUT 300
+    ENVIRONMENT "TEST_TMPDIR=${ROBOEMU_TEST_TMPDIR}")
+endif()
