@@ -19,10 +19,11 @@ if [ ! -f "$proto_dir/roboemu/v1/trainer.proto" ]; then
   echo "$0: no roboemu/v1/trainer.proto under $proto_dir (set PROTO_DIR)" >&2
   exit 1
 fi
+plugin=${GRPC_PYTHON_PLUGIN:-/usr/bin/grpc_python_plugin}
 mkdir -p "$out/roboemu/v1"
 "${PROTOC:-protoc}" \
   --python_out="$out" --grpc_python_out="$out" \
-  --plugin=protoc-gen-grpc_python="${GRPC_PYTHON_PLUGIN:-/usr/bin/grpc_python_plugin}" \
+  --plugin=protoc-gen-grpc_python="$plugin" \
   -I "$proto_dir" "$proto_dir"/roboemu/v1/*.proto
 # roboemu.v1 is a regular package; OUTDIR/roboemu deliberately has no
 # __init__.py, so the source package's own __init__.py stays the one that runs.

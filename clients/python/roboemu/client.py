@@ -129,7 +129,8 @@ class Client:
         return self._pages(self._trainer.ListJobs, request, "jobs")
 
     def stop_job(self, job_id):
-        """Stops the job; returns it (a running one stops at its next cycle)."""
+        """Stops the job and returns it; a running one stops at its next
+        cycle."""
         return self._call(self._trainer.StopJob,
                           trainer_pb2.StopJobRequest(job_id=job_id))
 

@@ -129,7 +129,8 @@ class ClientTest(ServerTestCase):
         self.assertIsInstance(self.job, roboemu.Job)
         self.assertEqual(self.job.id, self.job_id)
         self.assertEqual(self.job.state, trainer_pb2.JOB_STATE_SUCCEEDED)
-        self.assertEqual(self.job.stop_reason, trainer_pb2.STOP_REASON_MAX_CYCLES)
+        self.assertEqual(self.job.stop_reason,
+                         trainer_pb2.STOP_REASON_MAX_CYCLES)
         self.assertEqual(self.job.cycles, 20)
         self.assertTrue(self.job.model_id)
         self.assertEqual(self.watch.final_job, self.job)
@@ -326,6 +327,20 @@ class ClientTest(ServerTestCase):
                                  self.client.describe_vehicle,
                                  {"width": -1.0})
         self.assertIn("width", error.message)
+
+    def test_example_script_runs(self):
+        # With the PYTHONPATH line of README.md.
+        env = dict(os.environ, PYTHONPATH=f"{PACKAGE_DIR}:{ARGS.stubs}")
+        run = subprocess.run(
+            [sys.executable, os.path.join(PACKAGE_DIR, "examples",
+                                          "train_en1.py"),
+             "--server", self.server.address, "--cycles", "5",
+             "--plot", os.path.join(self.dir, "curve.png")],
+            env=env, capture_output=True, text=True, timeout=TIMEOUT,
+            check=False)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        self.assertIn("JOB_STATE_SUCCEEDED after 5 cycles", run.stdout)
+        self.assertIn("sensor 0: emulated", run.stdout)
 
 
 class WatchResumeTest(ServerTestCase):
