@@ -18,7 +18,7 @@ build_packages=(
 test_packages=(
   # The sanitizer and fuzz builds; scripts/format.sh --check.
   clang libclang-rt-14-dev clang-format
-  python3 python3-grpcio python3-numpy
+  python3 python3-grpcio python3-protobuf python3-numpy
   # tests/integration: security_test makes certificates, deploy_test reads
   # the compose file and Kubernetes manifests.
   openssl python3-yaml
