@@ -73,7 +73,7 @@ endfunction()
 include_directories(${PROJECT_SOURCE_DIR})
 
 add_subdirectory(core)
-foreach(dir proto server client tests bench)
+foreach(dir proto api server client tests bench)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if(NOT dir STREQUAL "bench" OR ROBOEMU_BUILD_BENCH)
       add_subdirectory(${dir})

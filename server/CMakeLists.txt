@@ -3,12 +3,13 @@ add_library(roboemu_server_lib
   auth.cc
   default_train.cc
   emulators_service.cc
-  grpc_status.cc
   in_memory_job_store.cc
   job_manager.cc
   log.cc
   model_registry.cc
-  proto_conversions.cc
+  page_tokens.cc
+  record_views.cc
+  resolved_job.cc
   rpc_log_interceptor.cc
   server.cc
   server_status.cc
@@ -16,7 +17,7 @@ add_library(roboemu_server_lib
   sqlite_job_store.cc
   trainer_service.cc)
 target_link_libraries(roboemu_server_lib PUBLIC
-  roboemu_core roboemu_proto
+  roboemu_api roboemu_core roboemu_proto
   gRPC::grpc++ gRPC::grpc++_reflection protobuf::libprotobuf SQLite::SQLite3
   absl::status absl::statusor absl::strings absl::str_format
   absl::synchronization absl::time absl::flat_hash_map)
@@ -28,8 +29,7 @@ target_compile_definitions(roboemu_server_lib PRIVATE
 add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
-foreach(name auth grpc_status log proto_conversions sqlite_job_store
-    job_manager)
+foreach(name auth log page_tokens resolved_job sqlite_job_store job_manager)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

@@ -4,9 +4,11 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/grpc_status.h"
+#include "api/query_conversions.h"
+#include "api/time_conversions.h"
 #include "core/base/status_macros.h"
-#include "server/proto_conversions.h"
-#include "server/trainer_service.h"
+#include "server/page_tokens.h"
 
 namespace roboemu::server {
 namespace {
@@ -35,11 +37,11 @@ grpc::Status EmulatorsServiceImpl::ListModels(
     if (more) {
       const v1::Model& last = response->models(limit - 1);
       response->set_next_page_token(
-          CursorToPageToken(TimeFromProto(last.create_time()), last.id()));
+          CursorToPageToken(api::TimeFromProto(last.create_time()), last.id()));
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("ListModels", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
@@ -50,7 +52,7 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
     ASSIGN_OR_RETURN(*response, registry_->GetMetadata(request->model_id()));
     return absl::OkStatus();
   }();
-  return FinishRpc("GetModel", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
@@ -65,25 +67,20 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
     }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      registry_->Get(request->model_id()));
-    ASSIGN_OR_RETURN(
-        MatrixXd inputs,
-        MatrixFromRows(request->inputs(), emulator->num_inputs(), "inputs"));
+    ASSIGN_OR_RETURN(MatrixXd inputs,
+                     api::MatrixFromRows(request->inputs(),
+                                         emulator->num_inputs(), "inputs"));
     MatrixXd outputs;
     std::vector<MatrixXd> jacobians;
     RETURN_IF_ERROR(emulator->Query(
         inputs, &outputs, request->want_jacobian() ? &jacobians : nullptr));
-    MatrixToRows(outputs, response->mutable_outputs());
+    api::MatrixToRows(outputs, response->mutable_outputs());
     for (const MatrixXd& jacobian : jacobians) {
-      v1::Row* row = response->add_jacobians();
-      for (Eigen::Index o = 0; o < jacobian.rows(); ++o) {
-        for (Eigen::Index i = 0; i < jacobian.cols(); ++i) {
-          row->add_values(jacobian(o, i));
-        }
-      }
+      api::MatrixToFlatRow(jacobian, response->mutable_jacobians());
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("Query", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status EmulatorsServiceImpl::DeleteModel(
@@ -91,7 +88,7 @@ grpc::Status EmulatorsServiceImpl::DeleteModel(
     v1::DeleteModelResponse*) {
   absl::Status status = RequireId(request->model_id());
   if (status.ok()) status = registry_->Delete(request->model_id());
-  return FinishRpc("DeleteModel", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status EmulatorsServiceImpl::ExportModel(
@@ -105,7 +102,7 @@ grpc::Status EmulatorsServiceImpl::ExportModel(
                      registry_->Export(request->model_id()));
     return absl::OkStatus();
   }();
-  return FinishRpc("ExportModel", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status EmulatorsServiceImpl::ImportModel(
@@ -119,7 +116,7 @@ grpc::Status EmulatorsServiceImpl::ImportModel(
                                                   request->display_name()));
     return absl::OkStatus();
   }();
-  return FinishRpc("ImportModel", status);
+  return api::ToGrpcStatus(status);
 }
 
 }  // namespace roboemu::server

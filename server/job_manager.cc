@@ -4,15 +4,23 @@
 #include <cstdio>
 #include <utility>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "api/model_conversions.h"
+#include "api/names.h"
+#include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "core/emulator/trained_emulator.h"
 #include "server/log.h"
-#include "server/model_registry.h"
 
 namespace roboemu::server {
 namespace {
+
+// The state as log lines and error messages spell it ("RUNNING").
+std::string StateWord(v1::JobState state) {
+  return absl::AsciiStrToUpper(api::JobStateName(state));
+}
 
 // One "job_finished" line (or "job_failed" for FAILED) with the figures.
 void LogFinished(const JobRecord& job) {
@@ -26,7 +34,7 @@ void LogFinished(const JobRecord& job) {
   }
   LogLine line("job_finished");
   line.Add("job", job.id)
-      .Add("state", JobStateName(job.state))
+      .Add("state", StateWord(job.state))
       .Add("cycles", job.cycles)
       .Add("rms_pct", job.train_rms_pct)
       .Add("test_rms_pct", job.test_rms_pct)
@@ -37,7 +45,9 @@ void LogFinished(const JobRecord& job) {
 }
 
 void LogStoreError(absl::string_view job_id, const absl::Status& status) {
-  LogLine("store_error").Add("job", job_id).Add("error", status.ToString())
+  LogLine("store_error")
+      .Add("job", job_id)
+      .Add("error", status.ToString())
       .Emit();
 }
 
@@ -56,30 +66,6 @@ absl::Time NowMicros() {
 }
 
 }  // namespace
-
-absl::string_view JobStateName(v1::JobState state) {
-  switch (state) {
-    case v1::JOB_STATE_QUEUED:
-      return "QUEUED";
-    case v1::JOB_STATE_RUNNING:
-      return "RUNNING";
-    case v1::JOB_STATE_SUCCEEDED:
-      return "SUCCEEDED";
-    case v1::JOB_STATE_STOPPED:
-      return "STOPPED";
-    case v1::JOB_STATE_FAILED:
-      return "FAILED";
-    case v1::JOB_STATE_INTERRUPTED:
-      return "INTERRUPTED";
-    default:
-      return "UNSPECIFIED";
-  }
-}
-
-bool IsTerminal(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED ||
-         state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_INTERRUPTED;
-}
 
 absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
     const Options& options, JobStore* store, ThreadPool* pool,
@@ -161,9 +147,11 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
     return absl::InvalidArgumentError(absl::StrCat(
         "options.report_every: max_cycles ", options.max_cycles,
         " / report_every ", options.report_every, " gives ",
-        CurvePoints(options), " curve points, more than the server's "
-        "max_curve_points_per_job (", options_.max_curve_points_per_job,
-        "); use report_every >= ", needed, " or fewer max_cycles"));
+        CurvePoints(options),
+        " curve points, more than the server's "
+        "max_curve_points_per_job (",
+        options_.max_curve_points_per_job, "); use report_every >= ", needed,
+        " or fewer max_cycles"));
   }
   return absl::OkStatus();
 }
@@ -187,9 +175,10 @@ absl::StatusOr<JobRecord> JobManager::Submit(
     ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
     if (stats.jobs >= options_.max_stored_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
-          "the store holds ", stats.jobs, " jobs, the server's "
-          "max_stored_jobs (", options_.max_stored_jobs,
-          "); delete finished jobs to make room"));
+          "the store holds ", stats.jobs,
+          " jobs, the server's "
+          "max_stored_jobs (",
+          options_.max_stored_jobs, "); delete finished jobs to make room"));
     }
     JobRecord& record = job->record;
     record.id = ids_.Next("job");
@@ -227,22 +216,23 @@ absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
     if (shutting_down_)
       return absl::UnavailableError("the server is shutting down");
     if (auto it = active_.find(id); it != active_.end()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id, " is ",
-          JobStateName(it->second->running ? v1::JOB_STATE_RUNNING
-                                           : v1::JOB_STATE_QUEUED),
-          "; only an INTERRUPTED job can be resumed"));
+      return absl::FailedPreconditionError(
+          absl::StrCat("job ", id, " is ",
+                       StateWord(it->second->running ? v1::JOB_STATE_RUNNING
+                                                     : v1::JOB_STATE_QUEUED),
+                       "; only an INTERRUPTED job can be resumed"));
     }
     ASSIGN_OR_RETURN(JobRecord record, store_->GetJob(id));
     if (record.state != v1::JOB_STATE_INTERRUPTED) {
       return absl::FailedPreconditionError(
-          absl::StrCat("job ", id, " is ", JobStateName(record.state),
+          absl::StrCat("job ", id, " is ", StateWord(record.state),
                        "; only an INTERRUPTED job can be resumed"));
     }
     absl::StatusOr<CheckpointRecord> checkpoint = store_->GetCheckpoint(id);
     if (absl::IsNotFound(checkpoint.status())) {
       return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id, " has no checkpoint (it ran without "
+          "job ", id,
+          " has no checkpoint (it ran without "
           "options.checkpoint_every or stopped before its first one)"));
     }
     RETURN_IF_ERROR(checkpoint.status());
@@ -382,8 +372,7 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
         .Add("bytes", static_cast<int64_t>(data.size()))
         .Emit();
   };
-  absl::StatusOr<TrainingResult> result =
-      train_(job->resolved, pool_, hooks);
+  absl::StatusOr<TrainingResult> result = train_(job->resolved, pool_, hooks);
   flush();
 
   record.end_time = NowMicros();
@@ -395,8 +384,8 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     return;
   }
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
-      TrainedEmulator::Create(job->resolved.spec,
-                              job->resolved.encoding, result->network);
+      TrainedEmulator::Create(job->resolved.spec, job->resolved.encoding,
+                              result->network);
   if (!emulator.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error =
@@ -408,7 +397,7 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
   record.train_rms_pct = result->train_rms_pct;
   record.test_rms_pct = result->test_rms_pct;
   record.elapsed_seconds = result->elapsed_seconds;
-  record.stop_reason = StopReasonToProto(result->stop_reason);
+  record.stop_reason = api::StopReasonToProto(result->stop_reason);
   record.state = result->stop_reason == StopReason::kStopRequested
                      ? v1::JOB_STATE_STOPPED
                      : v1::JOB_STATE_SUCCEEDED;
@@ -418,9 +407,10 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
                                             : "stopped on request";
   }
 
-  v1::Model metadata = DescribeEmulator(**emulator);
+  v1::Model metadata = api::DescribeEmulator(**emulator);
   metadata.set_display_name(record.display_name);
-  metadata.set_algorithm(AlgorithmToProto(job->resolved.options.algorithm));
+  metadata.set_algorithm(
+      api::AlgorithmToProto(job->resolved.options.algorithm));
   metadata.set_preset(job->resolved.preset);
   metadata.set_train_rms_pct(result->train_rms_pct);
   metadata.set_test_rms_pct(result->test_rms_pct);
@@ -500,8 +490,8 @@ absl::Status JobManager::Delete(absl::string_view id) {
   if (it != active_.end()) {
     return absl::FailedPreconditionError(
         absl::StrCat("job ", id, " is ",
-                     JobStateName(it->second->running ? v1::JOB_STATE_RUNNING
-                                                      : v1::JOB_STATE_QUEUED),
+                     StateWord(it->second->running ? v1::JOB_STATE_RUNNING
+                                                   : v1::JOB_STATE_QUEUED),
                      "; stop it first"));
   }
   RETURN_IF_ERROR(store_->DeleteJob(id));
@@ -530,7 +520,8 @@ JobManager::Activity JobManager::CurrentActivity() {
     const double seconds = absl::ToDoubleSeconds(now - job->run_start);
     const int64_t cycles =
         job->progress_cycle.load(std::memory_order_relaxed) - job->resume_cycle;
-    if (seconds > 0 && cycles > 0) activity.cycles_per_second += cycles / seconds;
+    if (seconds > 0 && cycles > 0)
+      activity.cycles_per_second += cycles / seconds;
   }
   return activity;
 }

@@ -24,7 +24,7 @@
 #include "roboemu/v1/trainer.pb.h"
 #include "server/id_generator.h"
 #include "server/job_store.h"
-#include "server/proto_conversions.h"
+#include "server/resolved_job.h"
 
 namespace roboemu::server {
 
@@ -202,11 +202,6 @@ class JobManager {
   absl::flat_hash_map<std::string, std::shared_ptr<ActiveJob>> active_
       ABSL_GUARDED_BY(mu_);
 };
-
-// Returns the state's name ("RUNNING").
-absl::string_view JobStateName(v1::JobState state);
-// Returns true for SUCCEEDED, STOPPED, FAILED and INTERRUPTED.
-bool IsTerminal(v1::JobState state);
 
 }  // namespace roboemu::server
 

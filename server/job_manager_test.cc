@@ -9,6 +9,7 @@
 
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
+#include "api/names.h"
 #include "core/emulator/emulator_spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -187,7 +188,7 @@ class JobManagerTest : public ::testing::Test {
       EXPECT_THAT(job, IsOk());
       if (!job.ok() || job->state == state || absl::Now() > deadline) {
         EXPECT_TRUE(job.ok() && job->state == state)
-            << id << " never reached " << JobStateName(state);
+            << id << " never reached " << api::JobStateName(state);
         return job.ok() ? *job : JobRecord();
       }
       seen = manager_->WaitForUpdate(seen, absl::Milliseconds(50));

@@ -4,26 +4,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "api/model_conversions.h"
 #include "core/base/status_macros.h"
-#include "server/proto_conversions.h"
+#include "server/record_views.h"
 
 namespace roboemu::server {
-
-v1::Model DescribeEmulator(const TrainedEmulator& emulator) {
-  v1::Model model;
-  const EmulatorSpec& spec = emulator.spec();
-  model.set_kind(spec.kind == EmulatorKind::kSensors
-                     ? v1::EMULATOR_KIND_SENSORS
-                     : v1::EMULATOR_KIND_DYNAMICS);
-  EmulatorSpecToProto(spec, model.mutable_spec());
-  model.set_environment(
-      spec.kind == EmulatorKind::kSensors ? spec.environment.name : "");
-  NetworkShapeToProto(emulator, &model);
-  for (const std::string& name : InputNames(spec)) model.add_input_names(name);
-  for (const std::string& name : OutputNames(spec))
-    model.add_output_names(name);
-  return model;
-}
 
 ModelRegistry::ModelRegistry(const Options& options, JobStore* store)
     : options_(options), store_(store) {}
@@ -76,7 +61,7 @@ absl::StatusOr<v1::Model> ModelRegistry::Import(
     absl::string_view text, absl::string_view display_name) {
   ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                    TrainedEmulator::Parse(text));
-  v1::Model metadata = DescribeEmulator(*emulator);
+  v1::Model metadata = api::DescribeEmulator(*emulator);
   metadata.set_display_name(std::string(display_name));
   ModelRecord record;
   record.id = ids_.Next("model");

@@ -18,10 +18,6 @@
 
 namespace roboemu::server {
 
-// Returns the metadata that follows from the emulator alone: kind, spec,
-// environment, shape, input and output names.
-v1::Model DescribeEmulator(const TrainedEmulator& emulator);
-
 // Loads models lazily and caches them as immutable
 // std::shared_ptr<const TrainedEmulator>, swapped under a short lock;
 // queries run on the returned pointer outside it. Thread-safe.

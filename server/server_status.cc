@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/time/clock.h"
+#include "api/time_conversions.h"
 #include "core/base/status_macros.h"
 
 namespace roboemu::server {
@@ -40,10 +41,7 @@ absl::Status ServerStatusReporter::Fill(v1::ServerStatusResponse* response) {
       window > 0 ? std::clamp(busy_delta / (threads * window), 0.0, 1.0) : 0.0;
 
   response->set_version(version_);
-  const int64_t start_us = absl::ToUnixMicros(start_time_);
-  response->mutable_start_time()->set_seconds(start_us / 1000000);
-  response->mutable_start_time()->set_nanos(
-      static_cast<int32_t>(start_us % 1000000) * 1000);
+  api::TimeToProto(start_time_, response->mutable_start_time());
   response->set_uptime_seconds(absl::ToDoubleSeconds(now - start_time_));
   response->set_pool_threads(threads);
   response->set_pool_utilization(utilization);

@@ -4,12 +4,12 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/grpc_status.h"
+#include "api/world_conversions.h"
+#include "core/base/status_macros.h"
 #include "core/world/dynamics.h"
 #include "core/world/sensors.h"
-#include "core/base/status_macros.h"
 #include "core/world/vehicle.h"
-#include "server/proto_conversions.h"
-#include "server/trainer_service.h"
 
 namespace roboemu::server {
 namespace {
@@ -46,8 +46,9 @@ absl::StatusOr<std::vector<Pose>> Obstacles(
   }
   std::vector<Pose> out;
   for (int i = 0; i < poses.size(); ++i) {
-    ASSIGN_OR_RETURN(Pose pose, PoseFromProto(poses.Get(i),
-                                              absl::StrCat(path, "[", i, "]")));
+    ASSIGN_OR_RETURN(
+        Pose pose,
+        api::PoseFromProto(poses.Get(i), absl::StrCat(path, "[", i, "]")));
     out.push_back(pose);
   }
   return out;
@@ -59,10 +60,10 @@ grpc::Status SimulatorServiceImpl::DescribeVehicle(
     grpc::ServerContext*, const v1::DescribeVehicleRequest* request,
     v1::DescribeVehicleResponse* response) {
   absl::Status status = [&]() -> absl::Status {
-    ASSIGN_OR_RETURN(
-        VehicleGeometry vehicle,
-        VehicleFromProto(request->vehicle(), VehicleGeometry(), "vehicle"));
-    VehicleToProto(vehicle, response->mutable_vehicle());
+    ASSIGN_OR_RETURN(VehicleGeometry vehicle,
+                     api::VehicleFromProto(request->vehicle(),
+                                           VehicleGeometry(), "vehicle"));
+    api::VehicleToProto(vehicle, response->mutable_vehicle());
     const std::vector<Sensor> sensors = SensorLayout(vehicle);
     for (size_t i = 0; i < sensors.size(); ++i) {
       v1::Sensor* sensor = response->add_sensors();
@@ -76,7 +77,7 @@ grpc::Status SimulatorServiceImpl::DescribeVehicle(
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("DescribeVehicle", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status SimulatorServiceImpl::SimulateSensors(
@@ -84,19 +85,20 @@ grpc::Status SimulatorServiceImpl::SimulateSensors(
     v1::SimulateSensorsResponse* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(CheckBatch(request->scenes_size(), "scenes"));
-    ASSIGN_OR_RETURN(
-        VehicleGeometry vehicle,
-        VehicleFromProto(request->vehicle(), VehicleGeometry(), "vehicle"));
+    ASSIGN_OR_RETURN(VehicleGeometry vehicle,
+                     api::VehicleFromProto(request->vehicle(),
+                                           VehicleGeometry(), "vehicle"));
     ASSIGN_OR_RETURN(
         Environment environment,
-        EnvironmentFromProto(request->environment(), "environment"));
+        api::EnvironmentFromProto(request->environment(), "environment"));
     ASSIGN_OR_RETURN(SensorModel model,
                      SensorModel::Create(vehicle, environment));
     std::vector<double> readings(model.num_sensors());
     for (int s = 0; s < request->scenes_size(); ++s) {
       const v1::Scene& scene = request->scenes(s);
       const std::string path = absl::StrCat("scenes[", s, "]");
-      ASSIGN_OR_RETURN(Pose pose, PoseFromProto(scene.pose(), path + ".pose"));
+      ASSIGN_OR_RETURN(Pose pose,
+                       api::PoseFromProto(scene.pose(), path + ".pose"));
       ASSIGN_OR_RETURN(std::vector<Pose> obstacles,
                        Obstacles(scene.obstacles(), path + ".obstacles"));
       model.ComputeReadings(pose, obstacles, absl::MakeSpan(readings));
@@ -105,7 +107,7 @@ grpc::Status SimulatorServiceImpl::SimulateSensors(
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("SimulateSensors", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status SimulatorServiceImpl::SimulateDynamics(
@@ -113,13 +115,13 @@ grpc::Status SimulatorServiceImpl::SimulateDynamics(
     v1::SimulateDynamicsResponse* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(CheckBatch(request->controls_size(), "controls"));
-    ASSIGN_OR_RETURN(
-        DynamicsOptions dynamics,
-        DynamicsFromProto(request->dynamics(), DynamicsOptions(), "dynamics"));
+    ASSIGN_OR_RETURN(DynamicsOptions dynamics,
+                     api::DynamicsFromProto(request->dynamics(),
+                                            DynamicsOptions(), "dynamics"));
     for (int i = 0; i < request->controls_size(); ++i) {
-      ASSIGN_OR_RETURN(Control control,
-                       ControlFromProto(request->controls(i), dynamics,
-                                        absl::StrCat("controls[", i, "]")));
+      ASSIGN_OR_RETURN(Control control, api::ControlFromProto(
+                                            request->controls(i), dynamics,
+                                            absl::StrCat("controls[", i, "]")));
       const Movement movement = ComputeMovement(dynamics, control);
       v1::Movement* out = response->add_movements();
       out->set_forward(movement.forward);
@@ -128,7 +130,7 @@ grpc::Status SimulatorServiceImpl::SimulateDynamics(
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("SimulateDynamics", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status SimulatorServiceImpl::Rollout(grpc::ServerContext*,
@@ -136,29 +138,31 @@ grpc::Status SimulatorServiceImpl::Rollout(grpc::ServerContext*,
                                            v1::RolloutResponse* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(CheckBatch(request->controls_size(), "controls"));
-    ASSIGN_OR_RETURN(
-        VehicleGeometry vehicle,
-        VehicleFromProto(request->vehicle(), VehicleGeometry(), "vehicle"));
+    ASSIGN_OR_RETURN(VehicleGeometry vehicle,
+                     api::VehicleFromProto(request->vehicle(),
+                                           VehicleGeometry(), "vehicle"));
     DynamicsOptions base;
     base.vehicle_width = vehicle.width;
-    ASSIGN_OR_RETURN(DynamicsOptions dynamics,
-                     DynamicsFromProto(request->dynamics(), base, "dynamics"));
-    ASSIGN_OR_RETURN(Pose start, PoseFromProto(request->start(), "start"));
+    ASSIGN_OR_RETURN(
+        DynamicsOptions dynamics,
+        api::DynamicsFromProto(request->dynamics(), base, "dynamics"));
+    ASSIGN_OR_RETURN(Pose start, api::PoseFromProto(request->start(), "start"));
     std::vector<Control> controls;
     for (int i = 0; i < request->controls_size(); ++i) {
-      ASSIGN_OR_RETURN(Control control,
-                       ControlFromProto(request->controls(i), dynamics,
-                                        absl::StrCat("controls[", i, "]")));
+      ASSIGN_OR_RETURN(Control control, api::ControlFromProto(
+                                            request->controls(i), dynamics,
+                                            absl::StrCat("controls[", i, "]")));
       controls.push_back(control);
     }
     ASSIGN_OR_RETURN(std::vector<Pose> obstacles,
                      Obstacles(request->obstacles(), "obstacles"));
     const std::vector<Pose> poses = roboemu::Rollout(dynamics, start, controls);
-    for (const Pose& pose : poses) PoseToProto(pose, response->add_poses());
+    for (const Pose& pose : poses)
+      api::PoseToProto(pose, response->add_poses());
     if (request->has_environment()) {
       ASSIGN_OR_RETURN(
           Environment environment,
-          EnvironmentFromProto(request->environment(), "environment"));
+          api::EnvironmentFromProto(request->environment(), "environment"));
       ASSIGN_OR_RETURN(SensorModel model,
                        SensorModel::Create(vehicle, environment));
       std::vector<double> readings(model.num_sensors());
@@ -170,7 +174,7 @@ grpc::Status SimulatorServiceImpl::Rollout(grpc::ServerContext*,
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("Rollout", status);
+  return api::ToGrpcStatus(status);
 }
 
 }  // namespace roboemu::server

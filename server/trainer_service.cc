@@ -1,29 +1,16 @@
 #include "server/trainer_service.h"
 
-#include <cstdio>
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "api/grpc_status.h"
+#include "api/job_states.h"
+#include "api/training_conversions.h"
 #include "core/base/status_macros.h"
-#include "server/grpc_status.h"
+#include "server/page_tokens.h"
+#include "server/record_views.h"
 
 namespace roboemu::server {
-
-grpc::Status FinishRpc(absl::string_view /*method*/,
-                       const absl::Status& status) {
-  // Failed calls are logged by RpcLogInterceptor, which also knows the peer.
-  return ToGrpcStatus(status);
-}
-
-absl::StatusOr<int> PageSize(int requested, absl::string_view path) {
-  if (requested < 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": must be >= 0, got ", requested));
-  }
-  if (requested == 0) return 50;
-  return requested > 1000 ? 1000 : requested;
-}
-
 namespace {
 
 absl::Status RequireId(absl::string_view id, absl::string_view path) {
@@ -53,7 +40,7 @@ grpc::Status TrainerServiceImpl::StartJob(grpc::ServerContext*,
     ASSIGN_OR_RETURN(*response->mutable_job(), JobToProto(record));
     return absl::OkStatus();
   }();
-  return FinishRpc("StartJob", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status TrainerServiceImpl::StopJob(grpc::ServerContext*,
@@ -65,13 +52,13 @@ grpc::Status TrainerServiceImpl::StopJob(grpc::ServerContext*,
     ASSIGN_OR_RETURN(*response, JobToProto(record));
     return absl::OkStatus();
   }();
-  return FinishRpc("StopJob", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status TrainerServiceImpl::GetJob(grpc::ServerContext*,
                                         const v1::GetJobRequest* request,
                                         v1::Job* response) {
-  return FinishRpc("GetJob", DoGet(manager_, request->job_id(), response));
+  return api::ToGrpcStatus(DoGet(manager_, request->job_id(), response));
 }
 
 grpc::Status TrainerServiceImpl::ListJobs(grpc::ServerContext*,
@@ -104,7 +91,7 @@ grpc::Status TrainerServiceImpl::ListJobs(grpc::ServerContext*,
     }
     return absl::OkStatus();
   }();
-  return FinishRpc("ListJobs", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status TrainerServiceImpl::DeleteJob(grpc::ServerContext*,
@@ -112,19 +99,19 @@ grpc::Status TrainerServiceImpl::DeleteJob(grpc::ServerContext*,
                                            v1::DeleteJobResponse*) {
   absl::Status status = RequireId(request->job_id(), "job_id");
   if (status.ok()) status = manager_->Delete(request->job_id());
-  return FinishRpc("DeleteJob", status);
+  return api::ToGrpcStatus(status);
 }
 
-grpc::Status TrainerServiceImpl::ResumeJob(
-    grpc::ServerContext*, const v1::ResumeJobRequest* request,
-    v1::Job* response) {
+grpc::Status TrainerServiceImpl::ResumeJob(grpc::ServerContext*,
+                                           const v1::ResumeJobRequest* request,
+                                           v1::Job* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
     ASSIGN_OR_RETURN(JobRecord record, manager_->Resume(request->job_id()));
     ASSIGN_OR_RETURN(*response, JobToProto(record));
     return absl::OkStatus();
   }();
-  return FinishRpc("ResumeJob", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status TrainerServiceImpl::ServerStatus(
@@ -134,7 +121,7 @@ grpc::Status TrainerServiceImpl::ServerStatus(
       status_ == nullptr
           ? absl::UnimplementedError("ServerStatus: not configured")
           : status_->Fill(response);
-  return FinishRpc("ServerStatus", status);
+  return api::ToGrpcStatus(status);
 }
 
 grpc::Status TrainerServiceImpl::WatchJob(
@@ -159,7 +146,7 @@ grpc::Status TrainerServiceImpl::WatchJob(
       if (!points.empty()) {
         for (const CycleReport& point : points) {
           v1::WatchJobResponse message;
-          CurvePointToProto(point, message.mutable_point());
+          api::CurvePointToProto(point, message.mutable_point());
           if (!writer->Write(message)) {
             return absl::CancelledError("watcher went away");
           }
@@ -176,7 +163,7 @@ grpc::Status TrainerServiceImpl::WatchJob(
         return absl::OkStatus();
       }
       ASSIGN_OR_RETURN(JobRecord record, manager_->Get(request->job_id()));
-      if (IsTerminal(record.state)) {
+      if (api::IsTerminal(record.state)) {
         // Points are persisted before the final state, so one more read
         // after seeing it finds every remaining point.
         final_check = true;
@@ -185,7 +172,7 @@ grpc::Status TrainerServiceImpl::WatchJob(
       seen = manager_->WaitForUpdate(seen, options_.watch_poll);
     }
   }();
-  return FinishRpc("WatchJob", status);
+  return api::ToGrpcStatus(status);
 }
 
 }  // namespace roboemu::server

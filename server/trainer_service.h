@@ -9,7 +9,8 @@
 
 namespace roboemu::server {
 
-// Validates, calls the manager, converts the status. Never trains inline.
+// Validates, calls the manager, converts the status (RpcLogInterceptor
+// logs the failures). Never trains inline.
 // Thread-safe.
 class TrainerServiceImpl final : public v1::Trainer::Service {
  public:
@@ -56,12 +57,6 @@ class TrainerServiceImpl final : public v1::Trainer::Service {
   JobManager* const manager_;           // Not owned.
   ServerStatusReporter* const status_;  // Not owned; may be null.
 };
-
-// Returns `status` converted (RpcLogInterceptor logs the failures).
-grpc::Status FinishRpc(absl::string_view method, const absl::Status& status);
-
-// Page sizes: 0 -> 50, capped at 1000; negative is InvalidArgument.
-absl::StatusOr<int> PageSize(int requested, absl::string_view path);
 
 }  // namespace roboemu::server
 

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "api/query_conversions.h"
 #include "roboemu/v1/emulators.pb.h"
 #include "server/emulators_service.h"
 #include "server/in_memory_job_store.h"
 #include "server/model_registry.h"
-#include "server/proto_conversions.h"
 #include "tests/fuzz/fixed_models.h"
 #include "tests/fuzz/fuzz_check.h"
 
@@ -72,7 +72,7 @@ void CheckAnswer(const TrainedEmulator& emulator,
   ROBOEMU_FUZZ_CHECK(
       response.jacobians_size() == (request.want_jacobian() ? rows : 0),
       "one Jacobian per input row, only when asked");
-  absl::StatusOr<roboemu::MatrixXd> inputs = roboemu::server::MatrixFromRows(
+  absl::StatusOr<roboemu::MatrixXd> inputs = roboemu::api::MatrixFromRows(
       request.inputs(), emulator.num_inputs(), "inputs");
   ROBOEMU_FUZZ_CHECK(inputs.ok(), "the service accepted rows MatrixFromRows refuses");
   roboemu::MatrixXd outputs;

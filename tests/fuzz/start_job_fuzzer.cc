@@ -13,6 +13,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "api/job_states.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
 #include "core/nn/network.h"
@@ -22,7 +23,7 @@
 #include "roboemu/v1/trainer.pb.h"
 #include "server/in_memory_job_store.h"
 #include "server/job_manager.h"
-#include "server/proto_conversions.h"
+#include "server/resolved_job.h"
 #include "server/trainer_service.h"
 #include "tests/fuzz/fuzz_check.h"
 
@@ -65,7 +66,7 @@ roboemu::server::JobRecord AwaitEnd(roboemu::server::JobManager& manager,
     const uint64_t seen = manager.generation();
     absl::StatusOr<roboemu::server::JobRecord> record = manager.Get(id);
     ROBOEMU_FUZZ_CHECK(record.ok(), record.status().ToString().c_str());
-    if (roboemu::server::IsTerminal(record->state)) return *record;
+    if (roboemu::api::IsTerminal(record->state)) return *record;
     manager.WaitForUpdate(seen, absl::Milliseconds(100));
   }
   ROBOEMU_FUZZ_CHECK(false, "the job did not end within 60 s");

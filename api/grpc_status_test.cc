@@ -1,9 +1,9 @@
-#include "server/grpc_status.h"
+#include "api/grpc_status.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace roboemu::server {
+namespace roboemu::api {
 namespace {
 
 TEST(GrpcStatusTest, OkMapsToOk) {
@@ -53,4 +53,4 @@ TEST(GrpcStatusTest, EveryCodeMapsOneToOne) {
 }
 
 }  // namespace
-}  // namespace roboemu::server
+}  // namespace roboemu::api

@@ -1,8 +1,8 @@
-#include "server/grpc_status.h"
+#include "api/grpc_status.h"
 
 #include <string>
 
-namespace roboemu::server {
+namespace roboemu::api {
 
 grpc::Status ToGrpcStatus(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
@@ -16,4 +16,4 @@ absl::Status FromGrpcStatus(const grpc::Status& status) {
                       status.error_message());
 }
 
-}  // namespace roboemu::server
+}  // namespace roboemu::api

@@ -1,10 +1,8 @@
-#include "server/proto_conversions.h"
+#include "server/resolved_job.h"
 
-#include <cmath>
 #include <limits>
 #include <string>
 
-#include "core/nn/network.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
@@ -14,7 +12,6 @@ namespace {
 
 using ::roboemu::testing::IsOk;
 using ::roboemu::testing::StatusIs;
-using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -206,117 +203,6 @@ TEST(ResolveStartJobRequestTest, RejectsEachInvalidFieldByItsPath) {
   }
 }
 
-TEST(CheckFiniteTest, NamesNestedAndRepeatedFields) {
-  v1::SimulateSensorsRequest request;
-  request.add_scenes();
-  v1::Scene* scene = request.add_scenes();
-  scene->add_obstacles();
-  scene->add_obstacles()->set_theta(kNaN);
-  EXPECT_THAT(
-      CheckFinite(request, ""),
-      StatusIs(absl::StatusCode::kInvalidArgument,
-               StartsWith("scenes[1].obstacles[1].theta: must be finite")));
-  EXPECT_THAT(CheckFinite(v1::SimulateSensorsRequest(), ""), IsOk());
-}
-
-TEST(MatrixFromRowsTest, RejectsWrongWidthAndNonFiniteNamingTheRow) {
-  google::protobuf::RepeatedPtrField<v1::Row> rows;
-  for (int r = 0; r < 2; ++r) {
-    v1::Row* row = rows.Add();
-    for (int c = 0; c < 3; ++c) row->add_values(r * 10 + c);
-  }
-  auto matrix = MatrixFromRows(rows, 3, "inputs");
-  ASSERT_THAT(matrix, IsOk());
-  EXPECT_EQ(matrix->rows(), 2);
-  EXPECT_EQ((*matrix)(1, 2), 12.0);
-  rows.Mutable(1)->add_values(1.0);
-  EXPECT_THAT(MatrixFromRows(rows, 3, "inputs"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       "inputs[1]: must have 3 values, got 4"));
-  rows.Mutable(1)->mutable_values()->RemoveLast();
-  rows.Mutable(0)->set_values(2, kInf);
-  EXPECT_THAT(MatrixFromRows(rows, 3, "inputs"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       StartsWith("inputs[0].values[2]: must be finite")));
-}
-
-TEST(ControlFromProtoTest, NamesTheControl) {
-  v1::Control control;
-  control.set_go(2);
-  control.set_turn(1);
-  EXPECT_THAT(ControlFromProto(control, DynamicsOptions(), "controls[3]"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       StartsWith("controls[3].go: must be 0 or 1, got 2")));
-  control.set_go(1);
-  control.set_angle(5.0);
-  EXPECT_THAT(ControlFromProto(control, DynamicsOptions(), "controls[3]"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       StartsWith("controls[3].angle")));
-}
-
-TEST(EnvironmentFromProtoTest, DefaultsToTheStraightWall) {
-  auto env = EnvironmentFromProto(v1::Environment(), "environment");
-  ASSERT_THAT(env, IsOk());
-  ASSERT_EQ(env->walls.size(), 1u);
-  // docs/model.md §3: a = (0, 1), b = WT = 0.5.
-  EXPECT_EQ(env->walls[0].normal.x, 0.0);
-  EXPECT_EQ(env->walls[0].normal.y, 1.0);
-  EXPECT_EQ(env->walls[0].offset, 0.5);
-  v1::Environment open;
-  open.set_name("open");
-  EXPECT_TRUE(EnvironmentFromProto(open, "environment")->walls.empty());
-}
-
-TEST(VehicleRoundTripTest, ToProtoAndBackIsIdentity) {
-  VehicleGeometry vehicle;
-  vehicle.width = 1.25;
-  vehicle.rear_sensors = 2;
-  v1::VehicleGeometry proto;
-  VehicleToProto(vehicle, &proto);
-  auto back = VehicleFromProto(proto, VehicleGeometry(), "vehicle");
-  ASSERT_THAT(back, IsOk());
-  EXPECT_EQ(back->width, 1.25);
-  EXPECT_EQ(back->rear_sensors, 2);
-  EXPECT_EQ(back->dist_axle_front, vehicle.dist_axle_front);
-}
-
-TEST(EmulatorSpecRoundTripTest, ToProtoAndBackIsIdentity) {
-  auto spec = StandardEmulatorSpec("en3");
-  ASSERT_THAT(spec, IsOk());
-  v1::EmulatorSpec proto;
-  EmulatorSpecToProto(*spec, &proto);
-  proto.set_base("en3");
-  auto back = EmulatorSpecFromProto(proto, "spec");
-  ASSERT_THAT(back, IsOk());
-  EXPECT_EQ(back->num_obstacles, spec->num_obstacles);
-  EXPECT_EQ(back->obstacle_y.hi, spec->obstacle_y.hi);
-  EXPECT_EQ(back->environment.walls.size(), spec->environment.walls.size());
-  EXPECT_EQ(back->wall_thickness, spec->wall_thickness);
-}
-
-TEST(PageTokenTest, RoundTripsAndRejectsGarbage) {
-  const absl::Time t = absl::FromUnixMicros(1234567);
-  auto cursor =
-      CursorFromPageToken(CursorToPageToken(t, "job-1/x"), "page_token");
-  ASSERT_THAT(cursor, IsOk());
-  EXPECT_EQ(cursor->create_time, t);
-  EXPECT_EQ(cursor->id, "job-1/x");
-  EXPECT_THAT(
-      CursorFromPageToken("garbage", "page_token"),
-      StatusIs(absl::StatusCode::kInvalidArgument, StartsWith("page_token:")));
-}
-
-TEST(TimeTest, TimestampRoundTripAndUnset) {
-  google::protobuf::Timestamp ts;
-  TimeToProto(absl::FromUnixMicros(-1500001), &ts);
-  EXPECT_EQ(ts.seconds(), -2);
-  EXPECT_EQ(ts.nanos(), 499999000);
-  EXPECT_EQ(TimeFromProto(ts), absl::FromUnixMicros(-1500001));
-  TimeToProto(absl::InfinitePast(), &ts);
-  EXPECT_EQ(ts.seconds(), 0);
-  EXPECT_EQ(TimeFromProto(ts), absl::InfinitePast());
-}
-
 TEST(ResolveStartJobRequestTest, MapsDepthCheckpointsAndEncoding) {
   v1::StartJobRequest r;
   r.set_preset("en3v1");
@@ -342,33 +228,6 @@ TEST(ResolveStartJobRequestTest, MapsDepthCheckpointsAndEncoding) {
   EXPECT_TRUE(IsSeedEncoding(seed->encoding));
   EXPECT_EQ(seed->options.hidden_layers, 1);
   EXPECT_EQ(seed->options.checkpoint_every, 0);
-
-  // An override changes only the fields it sets.
-  EmulatorEncoding base;
-  base.form = EmulatorForm::kPerSensor;
-  base.heading_cos_sin = true;
-  v1::EmulatorEncoding only_relative;
-  only_relative.set_relative_obstacles(true);
-  auto merged = EncodingFromProto(only_relative, base, "options.encoding");
-  ASSERT_THAT(merged, IsOk());
-  EXPECT_EQ(merged->form, EmulatorForm::kPerSensor);
-  EXPECT_TRUE(merged->heading_cos_sin);
-  EXPECT_TRUE(merged->relative_obstacles);
-  EXPECT_FALSE(merged->wall_flags);
-  v1::EmulatorEncoding flags;
-  flags.set_wall_flags(true);
-  flags.set_obstacle_flags(true);
-  merged = EncodingFromProto(flags, *merged, "options.encoding");
-  ASSERT_THAT(merged, IsOk());
-  EXPECT_TRUE(merged->relative_obstacles);
-  EXPECT_TRUE(merged->wall_flags);
-  EXPECT_TRUE(merged->obstacle_flags);
-
-  v1::EmulatorEncoding proto;
-  EncodingToProto(*merged, &proto);
-  auto back = EncodingFromProto(proto, EmulatorEncoding{}, "");
-  ASSERT_THAT(back, IsOk());
-  EXPECT_EQ(*back, *merged);
 }
 
 TEST(ResolveStartJobRequestTest, RejectsBadDepthCheckpointsAndEncodings) {
@@ -429,33 +288,6 @@ TEST(ResolveStartJobRequestTest, RejectsBadDepthCheckpointsAndEncodings) {
         v1::EMULATOR_FORM_PER_SENSOR);
     ExpectRejects(r, "options.encoding.form");
   }
-}
-
-TEST(NetworkShapeToProtoTest, ReportsQueryWidthsShapeAndEncoding) {
-  EmulatorEncoding encoding;
-  encoding.form = EmulatorForm::kPerSensor;
-  encoding.heading_cos_sin = true;
-  NetworkWeights net;
-  net.num_inputs = 4;
-  net.hidden_units = 3;
-  net.num_outputs = 1;
-  net.hidden_layers = 2;
-  net.weights = VectorXd::Constant(NumNetworkParameters(4, 3, 1, 2), 0.1);
-  auto emulator =
-      TrainedEmulator::Create(*StandardEmulatorSpec("en1"), encoding, net);
-  ASSERT_THAT(emulator, IsOk());
-  v1::Model model;
-  NetworkShapeToProto(**emulator, &model);
-  EXPECT_EQ(model.num_inputs(), 3);
-  EXPECT_EQ(model.num_outputs(), 34);
-  EXPECT_EQ(model.network_inputs(), 4);
-  EXPECT_EQ(model.network_outputs(), 1);
-  EXPECT_EQ(model.hidden_units(), 3);
-  EXPECT_EQ(model.hidden_layers(), 2);
-  EXPECT_EQ(model.encoding().form(), v1::EMULATOR_FORM_PER_SENSOR);
-  EXPECT_TRUE(model.encoding().heading_cos_sin());
-  EXPECT_TRUE(model.encoding().has_relative_obstacles());
-  EXPECT_FALSE(model.encoding().relative_obstacles());
 }
 
 }  // namespace

@@ -1,0 +1,34 @@
+#include "api/model_conversions.h"
+
+#include <string>
+
+#include "api/training_conversions.h"
+#include "api/world_conversions.h"
+
+namespace roboemu::api {
+
+void NetworkShapeToProto(const TrainedEmulator& emulator, v1::Model* model) {
+  model->set_num_inputs(emulator.num_inputs());
+  model->set_num_outputs(emulator.num_outputs());
+  model->set_hidden_units(emulator.network().hidden_units);
+  model->set_hidden_layers(emulator.network().hidden_layers);
+  model->set_network_inputs(emulator.network().num_inputs);
+  model->set_network_outputs(emulator.network().num_outputs);
+  EncodingToProto(emulator.encoding(), model->mutable_encoding());
+}
+
+v1::Model DescribeEmulator(const TrainedEmulator& emulator) {
+  v1::Model model;
+  const EmulatorSpec& spec = emulator.spec();
+  model.set_kind(EmulatorKindToProto(spec.kind));
+  EmulatorSpecToProto(spec, model.mutable_spec());
+  model.set_environment(
+      spec.kind == EmulatorKind::kSensors ? spec.environment.name : "");
+  NetworkShapeToProto(emulator, &model);
+  for (const std::string& name : InputNames(spec)) model.add_input_names(name);
+  for (const std::string& name : OutputNames(spec))
+    model.add_output_names(name);
+  return model;
+}
+
+}  // namespace roboemu::api
