@@ -1,11 +1,13 @@
 # roboemu_server_lib: gRPC services, job manager, store. roboemu-server: main.
 add_library(roboemu_server_lib
   auth.cc
+  curve_writer.cc
   default_train.cc
   emulators_service.cc
   in_memory_job_store.cc
   job_manager.cc
   log.cc
+  model_record_builder.cc
   model_registry.cc
   page_tokens.cc
   record_views.cc
@@ -29,7 +31,8 @@ target_compile_definitions(roboemu_server_lib PRIVATE
 add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
-foreach(name auth log page_tokens resolved_job sqlite_job_store job_manager)
+foreach(name auth curve_writer job_manager log model_record_builder page_tokens
+    record_views resolved_job sqlite_job_store)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

@@ -7,12 +7,12 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "api/model_conversions.h"
 #include "api/names.h"
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
-#include "core/emulator/trained_emulator.h"
+#include "server/curve_writer.h"
 #include "server/log.h"
+#include "server/model_record_builder.h"
 
 namespace roboemu::server {
 namespace {
@@ -58,6 +58,19 @@ int64_t CeilDiv(int64_t a, int64_t b) { return a / b + (a % b != 0); }
 // after the last.
 int64_t CurvePoints(const TrainingOptions& options) {
   return CeilDiv(options.max_cycles, std::max(options.report_every, 1));
+}
+
+// Sets the record's figures (the best network's), stop reason and final
+// state (STOPPED when stopped, else SUCCEEDED) from a finished run.
+void RecordResult(const TrainingResult& result, JobRecord* record) {
+  record->cycles = result.cycles;
+  record->train_rms_pct = result.train_rms_pct;
+  record->test_rms_pct = result.test_rms_pct;
+  record->elapsed_seconds = result.elapsed_seconds;
+  record->stop_reason = api::StopReasonToProto(result.stop_reason);
+  record->state = result.stop_reason == StopReason::kStopRequested
+                      ? v1::JOB_STATE_STOPPED
+                      : v1::JOB_STATE_SUCCEEDED;
 }
 
 // Truncated to the store's resolution so page tokens compare exactly.
@@ -112,7 +125,12 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
 
 JobManager::JobManager(const Options& options, JobStore* store,
                        ThreadPool* pool, TrainFunction train)
-    : options_(options), store_(store), pool_(pool), train_(std::move(train)) {}
+    : options_(options),
+      curve_options_{options.curve_flush_points, options.curve_flush_interval,
+                     options.max_curve_points_per_job},
+      store_(store),
+      pool_(pool),
+      train_(std::move(train)) {}
 
 JobManager::~JobManager() { Shutdown(); }
 
@@ -297,83 +315,31 @@ void JobManager::RunnerLoop() {
 }
 
 void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
-  std::vector<CycleReport> pending;
-  absl::Time last_flush = absl::Now();
+  // The first store error of the run fails the job after training.
   absl::Status store_status;
-  // Points kept so far (those before a resumed run's checkpoint included);
-  // beyond the limit the curve is no longer persisted, the job's figures
-  // still are. A backstop: Submit already rejects jobs that would pass it.
-  int64_t kept_points =
-      job->resume_cycle > 0
-          ? (job->resume_cycle + job->resolved.options.report_every - 1) /
-                std::max(job->resolved.options.report_every, 1)
-          : 0;
-  bool capped = false;
   auto note = [&](const absl::Status& status) {
     if (!status.ok() && store_status.ok()) store_status = status;
   };
-  auto flush = [&] {
-    if (pending.empty()) return;
-    const CycleReport last = pending.back();
-    const int64_t room =
-        std::max<int64_t>(options_.max_curve_points_per_job - kept_points, 0);
-    if (static_cast<int64_t>(pending.size()) > room) {
-      pending.resize(room);
-      if (!capped) {
-        capped = true;
-        LogLine("curve_capped")
-            .Add("job", record.id)
-            .Add("points", options_.max_curve_points_per_job)
-            .Emit();
-      }
-    }
-    absl::Status status = pending.empty()
-                              ? absl::OkStatus()
-                              : store_->AppendCurve(record.id, pending);
-    kept_points += static_cast<int64_t>(pending.size());
-    record.cycles = last.cycle;
-    record.train_rms_pct = last.train_rms_pct;
-    record.test_rms_pct = last.test_rms_pct;
-    record.elapsed_seconds = last.elapsed_seconds;
-    if (status.ok()) status = store_->UpdateJob(record);
-    note(status);
-    pending.clear();
-    last_flush = absl::Now();
-    Bump();
-  };
+  // Points kept so far: those before a resumed run's checkpoint.
+  const int64_t kept_points = CeilDiv(
+      job->resume_cycle, std::max(job->resolved.options.report_every, 1));
+  CurveWriter curve(curve_options_, store_, &record, kept_points,
+                    [this] { Bump(); });
   TrainingHooks hooks;
   hooks.stop = &job->stop;
   hooks.resume_from = job->resume_from;
   hooks.progress = [&](const CycleReport& point) {
     job->progress_cycle.store(point.cycle, std::memory_order_relaxed);
-    pending.push_back(point);
-    if (static_cast<int>(pending.size()) >= options_.curve_flush_points ||
-        absl::Now() - last_flush >= options_.curve_flush_interval) {
-      flush();
-    }
+    note(curve.Add(point));
   };
   hooks.checkpoint = [&](int64_t cycle, const std::string& data) {
     // The curve up to `cycle` must be stored before the checkpoint that a
     // resume would continue after it.
-    flush();
-    CheckpointRecord checkpoint;
-    checkpoint.job_id = record.id;
-    checkpoint.cycle = cycle;
-    checkpoint.data = data;
-    absl::Status status = store_->PutCheckpoint(checkpoint);
-    note(status);
-    if (!status.ok()) {
-      LogStoreError(record.id, status);
-      return;
-    }
-    LogLine("job_checkpoint")
-        .Add("job", record.id)
-        .Add("cycle", cycle)
-        .Add("bytes", static_cast<int64_t>(data.size()))
-        .Emit();
+    note(curve.Flush());
+    note(SaveCheckpoint(record.id, cycle, data));
   };
   absl::StatusOr<TrainingResult> result = train_(job->resolved, pool_, hooks);
-  flush();
+  note(curve.Flush());
 
   record.end_time = NowMicros();
   if (result.ok() && !store_status.ok()) result = store_status;
@@ -383,50 +349,42 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     Finish(job, std::move(record), nullptr);
     return;
   }
-  absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
-      TrainedEmulator::Create(job->resolved.spec, job->resolved.encoding,
-                              result->network);
-  if (!emulator.ok()) {
+  absl::StatusOr<ModelRecord> model =
+      BuildModelRecord(job->resolved, record, *result, ids_.Next("model"));
+  if (!model.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error =
-        absl::StrCat("publishing the model: ", emulator.status().ToString());
+        absl::StrCat("publishing the model: ", model.status().ToString());
     Finish(job, std::move(record), nullptr);
     return;
   }
-  record.cycles = result->cycles;
-  record.train_rms_pct = result->train_rms_pct;
-  record.test_rms_pct = result->test_rms_pct;
-  record.elapsed_seconds = result->elapsed_seconds;
-  record.stop_reason = api::StopReasonToProto(result->stop_reason);
-  record.state = result->stop_reason == StopReason::kStopRequested
-                     ? v1::JOB_STATE_STOPPED
-                     : v1::JOB_STATE_SUCCEEDED;
+  RecordResult(*result, &record);
   if (record.state == v1::JOB_STATE_STOPPED) {
     absl::MutexLock lock(&mu_);
     record.error = job->stopped_by_shutdown ? "stopped by server shutdown"
                                             : "stopped on request";
   }
+  record.model_id = model->id;
+  Finish(job, std::move(record), &*model);
+}
 
-  v1::Model metadata = api::DescribeEmulator(**emulator);
-  metadata.set_display_name(record.display_name);
-  metadata.set_algorithm(
-      api::AlgorithmToProto(job->resolved.options.algorithm));
-  metadata.set_preset(job->resolved.preset);
-  metadata.set_train_rms_pct(result->train_rms_pct);
-  metadata.set_test_rms_pct(result->test_rms_pct);
-  for (Eigen::Index i = 0; i < result->test_rms_pct_per_output.size(); ++i) {
-    metadata.add_test_rms_pct_per_output(result->test_rms_pct_per_output(i));
+absl::Status JobManager::SaveCheckpoint(absl::string_view job_id, int64_t cycle,
+                                        const std::string& data) {
+  CheckpointRecord checkpoint;
+  checkpoint.job_id = std::string(job_id);
+  checkpoint.cycle = cycle;
+  checkpoint.data = data;
+  absl::Status status = store_->PutCheckpoint(checkpoint);
+  if (!status.ok()) {
+    LogStoreError(job_id, status);
+    return status;
   }
-  metadata.set_cycles(result->cycles);
-  metadata.set_wall_seconds(result->elapsed_seconds);
-  ModelRecord model;
-  model.id = ids_.Next("model");
-  model.job_id = record.id;
-  model.create_time = record.end_time;
-  model.metadata = metadata.SerializeAsString();
-  model.emulator = (*emulator)->Serialize();
-  record.model_id = model.id;
-  Finish(job, std::move(record), &model);
+  LogLine("job_checkpoint")
+      .Add("job", job_id)
+      .Add("cycle", cycle)
+      .Add("bytes", static_cast<int64_t>(data.size()))
+      .Emit();
+  return absl::OkStatus();
 }
 
 void JobManager::Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,

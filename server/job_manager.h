@@ -18,10 +18,11 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
-#include "core/emulator/emulator_spec.h"
 #include "core/base/thread_pool.h"
+#include "core/emulator/emulator_spec.h"
 #include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
+#include "server/curve_writer.h"
 #include "server/id_generator.h"
 #include "server/job_store.h"
 #include "server/resolved_job.h"
@@ -173,6 +174,10 @@ class JobManager {
   // Trains `job`; `record` is this thread's copy of its record.
   void Run(const std::shared_ptr<ActiveJob>& job, JobRecord record)
       ABSL_LOCKS_EXCLUDED(mu_);
+  // Stores `data` as the job's checkpoint of `cycle` and logs it; the
+  // store's error (logged) if that fails.
+  absl::Status SaveCheckpoint(absl::string_view job_id, int64_t cycle,
+                              const std::string& data);
   // Persists the job's final record (and model) and retires it.
   void Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
               const ModelRecord* model) ABSL_LOCKS_EXCLUDED(mu_);
@@ -183,6 +188,7 @@ class JobManager {
 
   // Constant after construction.
   const Options options_;
+  const CurveWriter::Options curve_options_;
   JobStore* const store_;   // Not owned.
   ThreadPool* const pool_;  // Not owned.
   const TrainFunction train_;

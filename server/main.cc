@@ -30,11 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("--threads", options.pool_threads, "compute pool threads")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--max_running_jobs", options.max_running_jobs,
+  app.add_option("--max_running_jobs", options.manager.max_running_jobs,
                  "jobs training at once")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--max_queued_jobs", options.max_queued_jobs,
+  app.add_option("--max_queued_jobs", options.manager.max_queued_jobs,
                  "jobs waiting to run")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -56,21 +56,22 @@ int main(int argc, char** argv) {
                  "largest request accepted (RESOURCE_EXHAUSTED beyond)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--max_hidden_units", options.max_hidden_units,
+  app.add_option("--max_hidden_units", options.manager.max_hidden_units,
                  "largest hidden layer a job may ask for")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--max_patterns_per_set", options.max_patterns_per_set,
+  app.add_option("--max_patterns_per_set",
+                 options.manager.max_patterns_per_set,
                  "most training (and test) patterns a job may ask for")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--max_stored_jobs", options.max_stored_jobs,
+  app.add_option("--max_stored_jobs", options.manager.max_stored_jobs,
                  "most jobs the store keeps (StartJob: RESOURCE_EXHAUSTED at "
                  "this many; delete finished jobs to make room)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--max_curve_points_per_job",
-                 options.max_curve_points_per_job,
+                 options.manager.max_curve_points_per_job,
                  "most curve points kept per job (StartJob: INVALID_ARGUMENT "
                  "when max_cycles / report_every exceeds it)")
       ->capture_default_str()

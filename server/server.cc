@@ -34,17 +34,10 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   store_options.path = options.store_path;
   ASSIGN_OR_RETURN(server->store_, SqliteJobStore::Open(store_options));
   server->pool_ = std::make_unique<ThreadPool>(options.pool_threads);
-  JobManager::Options manager_options;
-  manager_options.max_running_jobs = options.max_running_jobs;
-  manager_options.max_queued_jobs = options.max_queued_jobs;
-  manager_options.max_hidden_units = options.max_hidden_units;
-  manager_options.max_patterns_per_set = options.max_patterns_per_set;
-  manager_options.max_stored_jobs = options.max_stored_jobs;
-  manager_options.max_curve_points_per_job = options.max_curve_points_per_job;
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(
-          manager_options, server->store_.get(), server->pool_.get(),
+          options.manager, server->store_.get(), server->pool_.get(),
           options.train ? options.train : DefaultTrainFunction()));
   server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
                                                       server->store_.get());
@@ -55,9 +48,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
       server->store_.get());
   server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
       trainer_options, server->manager_.get(), server->status_.get());
-  server->emulators_service_ =
-      std::make_unique<EmulatorsServiceImpl>(server->registry_.get(),
-                                             options.max_query_rows);
+  server->emulators_service_ = std::make_unique<EmulatorsServiceImpl>(
+      server->registry_.get(), options.max_query_rows);
   server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -38,9 +38,10 @@ class Server {
     std::string store_path = "roboemu.db";
     // Threads of the shared compute pool.
     int pool_threads = 2;
-    // Jobs training at once and jobs waiting (JobManager::Options).
-    int max_running_jobs = 2;
-    int max_queued_jobs = 64;
+    // Jobs training at once and waiting, per-job limits (StartJob fails
+    // with InvalidArgument naming the limit beyond them), stored jobs and
+    // curve points.
+    JobManager::Options manager;
     // Training function; DefaultTrainFunction() when empty.
     TrainFunction train;
     // WatchJob's poll interval.
@@ -51,14 +52,6 @@ class Server {
     // Largest request message accepted, bytes; larger ones fail with
     // RESOURCE_EXHAUSTED before any handler runs. gRPC's own default.
     int max_receive_message_bytes = 4 << 20;
-    // Per-job limits (JobManager::Options): StartJob fails with
-    // InvalidArgument naming the limit beyond them.
-    int max_hidden_units = 4096;
-    int max_patterns_per_set = 1000000;
-    // Jobs the store may hold (StartJob: ResourceExhausted at this many)
-    // and curve points kept per job (JobManager::Options).
-    int64_t max_stored_jobs = 10000;
-    int64_t max_curve_points_per_job = 100000;
     // Rows per Emulators.Query call (InvalidArgument beyond).
     int max_query_rows = EmulatorsServiceImpl::kMaxQueryRows;
   };

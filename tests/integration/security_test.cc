@@ -266,8 +266,8 @@ TEST(ServerLimitsTest, JobsAboveTheLimitsAreRefusedNamingTheLimit) {
   options.listen_address = "";
   options.store_path = ":memory:";
   options.pool_threads = 1;
-  options.max_hidden_units = 10;
-  options.max_patterns_per_set = 100;
+  options.manager.max_hidden_units = 10;
+  options.manager.max_patterns_per_set = 100;
   absl::StatusOr<std::unique_ptr<server::Server>> server =
       server::Server::Start(options);
   ASSERT_THAT(server, IsOk());

@@ -15,8 +15,8 @@ server::Server::Options TestServer::DefaultOptions() {
   options.listen_address = "127.0.0.1:0";
   options.store_path = ":memory:";
   options.pool_threads = 2;
-  options.max_running_jobs = 2;
-  options.max_queued_jobs = 64;
+  options.manager.max_running_jobs = 2;
+  options.manager.max_queued_jobs = 64;
   options.watch_poll = absl::Milliseconds(50);
   return options;
 }

@@ -231,7 +231,7 @@ TEST_F(TestServerTest, TrainerErrors) {
 
 TEST(TestServerQueueTest, FullQueueIsResourceExhausted) {
   server::Server::Options options = TestServer::DefaultOptions();
-  options.max_queued_jobs = 0;
+  options.manager.max_queued_jobs = 0;
   TestServer server(options);
   auto trainer = server.trainer();
   grpc::ClientContext context;
@@ -713,7 +713,7 @@ v1::ServerStatusResponse ServerStatus(v1::Trainer::Stub* stub) {
 
 TEST(ServerLimitsTest, StoredJobsLimitIsResourceExhaustedUntilADelete) {
   server::Server::Options options = TestServer::DefaultOptions();
-  options.max_stored_jobs = 2;
+  options.manager.max_stored_jobs = 2;
   TestServer server(options);
   auto trainer = server.trainer();
   const std::string first = StartJob(trainer.get(), SmallJob(3, 1));
@@ -736,7 +736,7 @@ TEST(ServerLimitsTest, StoredJobsLimitIsResourceExhaustedUntilADelete) {
 
 TEST(ServerLimitsTest, CurvePointsLimitRejectsFineReportsAtStartJob) {
   server::Server::Options options = TestServer::DefaultOptions();
-  options.max_curve_points_per_job = 50;
+  options.manager.max_curve_points_per_job = 50;
   TestServer server(options);
   auto trainer = server.trainer();
   v1::StartJobRequest request = SmallJob(100);
@@ -761,7 +761,7 @@ TEST(ServerLimitsTest, CurvePointsLimitRejectsFineReportsAtStartJob) {
 TEST(ServerStatusTest, ReportsPoolJobsAndStore) {
   server::Server::Options options = TestServer::DefaultOptions();
   options.pool_threads = 3;
-  options.max_running_jobs = 1;
+  options.manager.max_running_jobs = 1;
   TestServer server(options);
   auto trainer = server.trainer();
   const v1::ServerStatusResponse idle = ServerStatus(trainer.get());

@@ -1,0 +1,41 @@
+#include "server/model_record_builder.h"
+
+#include <memory>
+#include <utility>
+
+#include "api/model_conversions.h"
+#include "api/training_conversions.h"
+#include "core/base/status_macros.h"
+#include "core/emulator/trained_emulator.h"
+#include "roboemu/v1/emulators.pb.h"
+
+namespace roboemu::server {
+
+absl::StatusOr<ModelRecord> BuildModelRecord(const ResolvedJob& job,
+                                             const JobRecord& record,
+                                             const TrainingResult& result,
+                                             std::string model_id) {
+  ASSIGN_OR_RETURN(
+      std::shared_ptr<const TrainedEmulator> emulator,
+      TrainedEmulator::Create(job.spec, job.encoding, result.network));
+  v1::Model metadata = api::DescribeEmulator(*emulator);
+  metadata.set_display_name(record.display_name);
+  metadata.set_algorithm(api::AlgorithmToProto(job.options.algorithm));
+  metadata.set_preset(job.preset);
+  metadata.set_train_rms_pct(result.train_rms_pct);
+  metadata.set_test_rms_pct(result.test_rms_pct);
+  for (Eigen::Index i = 0; i < result.test_rms_pct_per_output.size(); ++i) {
+    metadata.add_test_rms_pct_per_output(result.test_rms_pct_per_output(i));
+  }
+  metadata.set_cycles(result.cycles);
+  metadata.set_wall_seconds(result.elapsed_seconds);
+  ModelRecord model;
+  model.id = std::move(model_id);
+  model.job_id = record.id;
+  model.create_time = record.end_time;
+  model.metadata = metadata.SerializeAsString();
+  model.emulator = emulator->Serialize();
+  return model;
+}
+
+}  // namespace roboemu::server
