@@ -60,8 +60,8 @@ json_field() {
   /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin).get(sys.argv[1], ""))' "$1"
 }
 
-"$server_bin" --listen=127.0.0.1:0 --port_file="$tmp/port" --db="$tmp/load.db" \
-  --max_running_jobs=2 2>"$tmp/server.log" &
+"$server_bin" --listen=127.0.0.1:0 --port-file="$tmp/port" --db="$tmp/load.db" \
+  --max-running-jobs=2 2>"$tmp/server.log" &
 server_pid=$!
 for _ in $(seq 300); do
   [[ -s $tmp/port ]] && break

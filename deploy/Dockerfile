@@ -43,7 +43,7 @@ ENTRYPOINT ["/usr/local/bin/roboemu-server"]
 # secret /run/secrets/roboemu_token. shutdown_seconds stays below Docker's
 # default 10 s stop timeout.
 CMD ["--listen=0.0.0.0:50051", "--db=/var/lib/roboemu/roboemu.db", \
-     "--tls_cert=/etc/roboemu/tls/tls.crt", \
-     "--tls_key=/etc/roboemu/tls/tls.key", \
-     "--token_file=/run/secrets/roboemu_token", \
-     "--shutdown_seconds=8"]
+     "--tls-cert=/etc/roboemu/tls/tls.crt", \
+     "--tls-key=/etc/roboemu/tls/tls.key", \
+     "--token-file=/run/secrets/roboemu_token", \
+     "--shutdown-seconds=8"]

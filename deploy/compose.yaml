@@ -12,12 +12,12 @@ services:
     command:
       - --listen=0.0.0.0:50051
       - --db=/var/lib/roboemu/roboemu.db
-      - --tls_cert=/etc/roboemu/tls/tls.crt
-      - --tls_key=/etc/roboemu/tls/tls.key
-      - --token_file=/run/secrets/roboemu_token
-      - --max_running_jobs=2
-      - --max_queued_jobs=64
-      - --shutdown_seconds=20
+      - --tls-cert=/etc/roboemu/tls/tls.crt
+      - --tls-key=/etc/roboemu/tls/tls.key
+      - --token-file=/run/secrets/roboemu_token
+      - --max-running-jobs=2
+      - --max-queued-jobs=64
+      - --shutdown-seconds=20
     ports:
       - "50051:50051"
     volumes:
@@ -30,7 +30,7 @@ services:
     cap_drop: [ALL]
     security_opt:
       - no-new-privileges:true
-    # Longer than --shutdown_seconds, so running jobs are persisted STOPPED.
+    # Longer than --shutdown-seconds, so running jobs are persisted STOPPED.
     stop_grace_period: 30s
     restart: unless-stopped
     healthcheck:

@@ -64,7 +64,7 @@ trap 'exit 130' INT TERM
 
 [ -n "$db" ] || db="$tmp/store.db"
 step "Starting roboemu-server (store: $db)"
-"$server_bin" --listen=127.0.0.1:0 --port_file="$tmp/port" --db="$db" \
+"$server_bin" --listen=127.0.0.1:0 --port-file="$tmp/port" --db="$db" \
   >"$tmp/server.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 1 300); do

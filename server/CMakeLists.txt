@@ -14,6 +14,7 @@ add_library(roboemu_server_lib
   resolved_job.cc
   rpc_log_interceptor.cc
   server.cc
+  server_flags.cc
   server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
@@ -32,7 +33,7 @@ add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
 foreach(name auth curve_writer job_manager log model_record_builder page_tokens
-    record_views resolved_job sqlite_job_store)
+    record_views resolved_job server_flags sqlite_job_store)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

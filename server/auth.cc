@@ -81,8 +81,8 @@ absl::Status CheckSecurity(absl::string_view listen_address,
   }
   if (!options.token.empty() && !tls) {
     return absl::InvalidArgumentError(
-        "token_file / ROBOEMU_TOKEN: a bearer token needs TLS (--tls_cert "
-        "and --tls_key); it would travel in plaintext");
+        "token_file / ROBOEMU_TOKEN: a bearer token needs TLS (--tls-cert "
+        "and --tls-key); it would travel in plaintext");
   }
   if (listen_address.empty() || IsLoopbackAddress(listen_address) ||
       options.insecure) {
@@ -91,8 +91,8 @@ absl::Status CheckSecurity(absl::string_view listen_address,
   if (!tls || options.token.empty()) {
     return absl::FailedPreconditionError(absl::StrCat(
         "listen: ", listen_address,
-        " is not a loopback address; serving it needs TLS (--tls_cert, "
-        "--tls_key) and a token (--token_file or ROBOEMU_TOKEN), or "
+        " is not a loopback address; serving it needs TLS (--tls-cert, "
+        "--tls-key) and a token (--token-file or ROBOEMU_TOKEN), or "
         "--insecure to serve it unprotected"));
   }
   return absl::OkStatus();

@@ -1,5 +1,5 @@
-// roboemu-server: the gRPC training server. Flags only; everything else is
-// server::Server.
+// roboemu-server: the gRPC training server. Flags (server/server_flags.h)
+// and signals only; everything else is server::Server.
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -8,81 +8,26 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <optional>
 #include <string>
-#include <thread>
+#include <vector>
 
 #include "absl/time/clock.h"
 #include "server/server.h"
+#include "server/server_flags.h"
 
 int main(int argc, char** argv) {
-  roboemu::server::Server::Options options;
-  options.pool_threads = static_cast<int>(std::thread::hardware_concurrency());
-  if (options.pool_threads < 1) options.pool_threads = 1;
-  std::string port_file;
-  double shutdown_seconds = 10.0;
-  std::string token_file;
-
+  roboemu::server::ServerFlags flags;
   CLI::App app{"roboemu-server: trains and serves neural-network emulators"};
-  app.add_option("--listen", options.listen_address, "host:port to listen on")
-      ->capture_default_str();
-  app.add_option("--db", options.store_path, "SQLite database file")
-      ->capture_default_str();
-  app.add_option("--threads", options.pool_threads, "compute pool threads")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_running_jobs", options.manager.max_running_jobs,
-                 "jobs training at once")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_queued_jobs", options.manager.max_queued_jobs,
-                 "jobs waiting to run")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--port_file", port_file,
-                 "write the bound port here once serving (for --listen=...:0)");
-  app.add_option("--shutdown_seconds", shutdown_seconds,
-                 "grace period for open calls at shutdown")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--tls_cert", options.security.tls_cert_path,
-                 "PEM certificate chain; serves TLS (with --tls_key)");
-  app.add_option("--tls_key", options.security.tls_key_path,
-                 "PEM private key of --tls_cert");
-  app.add_option("--token_file", token_file,
-                 "file holding the bearer token every call must carry "
-                 "(default: env ROBOEMU_TOKEN); needs TLS");
-  app.add_option("--max_receive_message_bytes",
-                 options.max_receive_message_bytes,
-                 "largest request accepted (RESOURCE_EXHAUSTED beyond)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_hidden_units", options.manager.max_hidden_units,
-                 "largest hidden layer a job may ask for")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_patterns_per_set",
-                 options.manager.max_patterns_per_set,
-                 "most training (and test) patterns a job may ask for")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_stored_jobs", options.manager.max_stored_jobs,
-                 "most jobs the store keeps (StartJob: RESOURCE_EXHAUSTED at "
-                 "this many; delete finished jobs to make room)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_curve_points_per_job",
-                 options.manager.max_curve_points_per_job,
-                 "most curve points kept per job (StartJob: INVALID_ARGUMENT "
-                 "when max_cycles / report_every exceeds it)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max_query_rows", options.max_query_rows,
-                 "most input rows per Query call")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--insecure", options.security.insecure,
-               "allow a non-loopback --listen without TLS and a token");
-  CLI11_PARSE(app, argc, argv);
+  roboemu::server::AddServerFlags(&app, &flags);
+  if (std::optional<int> exit_code = roboemu::server::ParseServerFlags(
+          &app, std::vector<std::string>(argv, argv + argc), std::cerr)) {
+    return *exit_code;
+  }
+  roboemu::server::Server::Options& options = flags.options;
+  const std::string& port_file = flags.port_file;
+  const std::string& token_file = flags.token_file;
 
   // Usage errors (exit 2): an unreadable token file, or security flags that
   // don't fit --listen.
@@ -146,7 +91,7 @@ int main(int argc, char** argv) {
   sigwait(&signals, &signal_number);
   std::fprintf(stderr, "roboemu-server: signal %d, shutting down\n",
                signal_number);
-  (*server)->Shutdown(absl::Now() + absl::Seconds(shutdown_seconds));
+  (*server)->Shutdown(absl::Now() + absl::Seconds(flags.shutdown_seconds));
   server->reset();
   std::fprintf(stderr, "roboemu-server: stopped\n");
   return 0;

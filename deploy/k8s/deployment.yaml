@@ -18,7 +18,7 @@ spec:
       labels:
         app.kubernetes.io/name: roboemu
     spec:
-      # Longer than --shutdown_seconds: running jobs are stored STOPPED.
+      # Longer than --shutdown-seconds: running jobs are stored STOPPED.
       terminationGracePeriodSeconds: 30
       automountServiceAccountToken: false
       securityContext:
@@ -38,15 +38,15 @@ spec:
           # cluster: the Service is ClusterIP only, networkpolicy.yaml admits
           # only pods labelled roboemu-client=true, and a mesh (mTLS) can
           # wrap it. To serve TLS and a token instead, drop --insecure, add
-          # --tls_cert/--tls_key/--token_file from Secrets and replace the
+          # --tls-cert/--tls-key/--token-file from Secrets and replace the
           # probes by exec probes running `roboemu health --tls-ca ...`.
           args:
             - --listen=0.0.0.0:50051
             - --db=/var/lib/roboemu/roboemu.db
             - --insecure
-            - --max_running_jobs=2
-            - --max_queued_jobs=64
-            - --shutdown_seconds=20
+            - --max-running-jobs=2
+            - --max-queued-jobs=64
+            - --shutdown-seconds=20
           ports:
             - name: grpc
               containerPort: 50051

@@ -140,10 +140,10 @@ class DeployChecks(unittest.TestCase):
         self.assertEqual(host, "0.0.0.0", f"{where}: --listen {listen}")
         if require_tls_or_insecure:
             tls = all(f in flags for f in
-                      ("--tls_cert", "--tls_key", "--token_file"))
+                      ("--tls-cert", "--tls-key", "--token-file"))
             self.assertTrue(tls or "--insecure" in flags,
-                            f"{where}: 0.0.0.0 needs --tls_cert, --tls_key "
-                            f"and --token_file, or --insecure")
+                            f"{where}: 0.0.0.0 needs --tls-cert, --tls-key "
+                            f"and --token-file, or --insecure")
             self.assertFalse(tls and "--insecure" in flags,
                              f"{where}: both TLS and --insecure")
         for name in ("--insecure",):
@@ -163,12 +163,12 @@ class DeployChecks(unittest.TestCase):
         self.assertFalse(unknown, f"{where}: roboemu health has no {unknown}")
         self.assertEqual(flags.get("--server"), f"127.0.0.1:{PORT}", where)
         # TLS on the port means the probe must speak TLS, and vice versa.
-        self.assertEqual("--tls-ca" in flags, "--tls_cert" in server_flags,
+        self.assertEqual("--tls-ca" in flags, "--tls-cert" in server_flags,
                          f"{where}: probe and server disagree on TLS")
         if "--tls-ca" in flags:
             # The CA sits beside the server's certificate.
             self.assertEqual(posixpath.dirname(flags["--tls-ca"]),
-                             posixpath.dirname(server_flags["--tls_cert"]),
+                             posixpath.dirname(server_flags["--tls-cert"]),
                              where)
         # The health service is open: the probe carries no token.
         self.assertNotIn("--token-file", flags, where)
@@ -261,12 +261,12 @@ class DockerfileTest(DeployChecks):
                                    "--retries", "--start-interval"))
         self.check_health_args(exec_form(probe), "HEALTHCHECK", flags)
         # Docker stops with 10 s by default: the grace period must fit.
-        self.assertLess(float(flags.get("--shutdown_seconds", "10")), 10)
+        self.assertLess(float(flags.get("--shutdown-seconds", "10")), 10)
 
 
     def test_command_serves_and_healthcheck_passes(self):
         """Runs the CMD and the HEALTHCHECK for real, paths moved to a temp
-        dir and the port to a free one (0.0.0.0:0, read from --port_file)."""
+        dir and the port to a free one (0.0.0.0:0, read from --port-file)."""
         runtime = self.stages[-1]
         cmd = exec_form(self.instructions(runtime, "CMD")[-1])
         health = self.instructions(runtime, "HEALTHCHECK")[0]
@@ -296,7 +296,7 @@ class DockerfileTest(DeployChecks):
             port_file = f"{tmp}/port"
             server = subprocess.Popen(
                 [ARGS.server] + [move(a) for a in cmd] +
-                [f"--port_file={port_file}"], stderr=subprocess.PIPE,
+                [f"--port-file={port_file}"], stderr=subprocess.PIPE,
                 text=True)
             try:
                 deadline = time.time() + 30
@@ -343,19 +343,19 @@ class ComposeTest(DeployChecks):
             source, target = volume.split(":")[:2]
             mounts[target] = source
         self.assertIn(mounts.get(STORE_DIR), self.compose["volumes"])
-        self.assertEqual(mounts.get(posixpath.dirname(flags["--tls_cert"])),
+        self.assertEqual(mounts.get(posixpath.dirname(flags["--tls-cert"])),
                          "./tls")
-        self.assertEqual(posixpath.dirname(flags["--tls_key"]),
-                         posixpath.dirname(flags["--tls_cert"]))
+        self.assertEqual(posixpath.dirname(flags["--tls-key"]),
+                         posixpath.dirname(flags["--tls-cert"]))
         # Compose mounts secret NAME at /run/secrets/NAME.
-        secret = posixpath.basename(flags["--token_file"])
-        self.assertEqual(flags["--token_file"], f"/run/secrets/{secret}")
+        secret = posixpath.basename(flags["--token-file"])
+        self.assertEqual(flags["--token-file"], f"/run/secrets/{secret}")
         self.assertIn(secret, self.service["secrets"])
         self.assertIn(secret, self.compose["secrets"])
         self.assertNotIn(self.service["user"].split(":")[0], ("0", "root"))
-        # stop_grace_period (e.g. "30s") outlasts --shutdown_seconds.
+        # stop_grace_period (e.g. "30s") outlasts --shutdown-seconds.
         grace = float(self.service["stop_grace_period"].rstrip("s"))
-        self.assertGreater(grace, float(flags["--shutdown_seconds"]))
+        self.assertGreater(grace, float(flags["--shutdown-seconds"]))
 
     def test_healthcheck(self):
         flags = split_flags(self.service["command"])
@@ -395,12 +395,12 @@ class SystemdTest(DeployChecks):
                          STORE_DIR)
         # Credentials (%d) named by LoadCredential=NAME:PATH.
         credentials = {c.split(":")[0] for c in self.service["LoadCredential"]}
-        for name in ("--tls_cert", "--tls_key", "--token_file"):
+        for name in ("--tls-cert", "--tls-key", "--token-file"):
             value = flags[name]
             self.assertTrue(value.startswith("%d/"), f"{name}={value}")
             self.assertIn(value[3:], credentials, name)
         self.assertGreater(float(self.one("TimeoutStopSec")),
-                           float(flags["--shutdown_seconds"]))
+                           float(flags["--shutdown-seconds"]))
         # The server's usage-error exit status.
         self.assertEqual(self.one("RestartPreventExitStatus"), "2")
 
@@ -452,7 +452,7 @@ class KubernetesTest(DeployChecks):
         # The image's ENTRYPOINT is roboemu-server; args are its flags.
         self.assertNotIn("command", container)
         flags = self.check_server_args(container["args"], "k8s args")
-        self.assertLess(float(flags["--shutdown_seconds"]),
+        self.assertLess(float(flags["--shutdown-seconds"]),
                         spec["terminationGracePeriodSeconds"])
         ports = {p["name"]: p["containerPort"] for p in container["ports"]}
         self.assertEqual(ports, {"grpc": PORT})
@@ -460,7 +460,7 @@ class KubernetesTest(DeployChecks):
             self.assertEqual(container[probe]["grpc"]["port"], PORT, probe)
         # kubelet grpc: probes can't do TLS: the port must be plaintext.
         self.assertIn("--insecure", flags)
-        self.assertNotIn("--tls_cert", flags)
+        self.assertNotIn("--tls-cert", flags)
         context = container["securityContext"]
         self.assertFalse(context["allowPrivilegeEscalation"])
         self.assertTrue(context["readOnlyRootFilesystem"])

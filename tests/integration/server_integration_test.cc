@@ -1,11 +1,16 @@
 // Integration tests: the real roboemu-server binary, driven over TCP,
 // terminated with SIGTERM and restarted on the same store.
+#include <fcntl.h>
 #include <grpcpp/client_context.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,13 +25,14 @@
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
-#include "tests/testing/trainer_calls.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/trainer_calls.h"
 
 namespace roboemu::testing {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::SizeIs;
 using ::testing::StartsWith;
 
@@ -57,6 +63,31 @@ class ServerIntegrationTest : public ::testing::Test {
     trainer_ = v1::Trainer::NewStub(process_->channel());
     emulators_ = v1::Emulators::NewStub(process_->channel());
     simulator_ = v1::Simulator::NewStub(process_->channel());
+  }
+
+  // StartServer with the child's stderr going to the file `log_path` (the
+  // test's own stderr points there while the child starts, so it inherits
+  // it).
+  void StartServerLoggingTo(const std::string& log_path,
+                            const std::vector<std::string>& flags) {
+    const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ASSERT_GE(log, 0) << log_path;
+    std::fflush(stderr);
+    const int saved = dup(STDERR_FILENO);
+    dup2(log, STDERR_FILENO);
+    close(log);
+    StartServer(flags);
+    std::fflush(stderr);
+    dup2(saved, STDERR_FILENO);
+    close(saved);
+  }
+
+  // Returns the max_running_jobs the server reports.
+  int MaxRunningJobs() {
+    absl::StatusOr<v1::ServerStatusResponse> status = CallRpc(
+        *trainer_, &v1::Trainer::Stub::ServerStatus, v1::ServerStatusRequest());
+    EXPECT_THAT(status, IsOk());
+    return status.ok() ? status->max_running_jobs() : -1;
   }
 
   // Drops the stubs (an idle connected client makes gRPC's shutdown wait
@@ -173,8 +204,8 @@ TEST_F(ServerIntegrationTest, TrainWatchQueryAFitBetterThanAConstant) {
   }
   ASSERT_THAT(predicted.outputs(), SizeIs(kPoses));
   ASSERT_THAT(truth.readings(), SizeIs(kPoses));
-  // docs/model.md §7 on scaled outputs (readings / R); the constant is the best one,
-  // each output's mean over these poses.
+  // docs/model.md §7 on scaled outputs (readings / R); the constant is the best
+  // one, each output's mean over these poses.
   const double kRange = 3.0;
   std::vector<double> mean(34, 0.0);
   for (int i = 0; i < kPoses; ++i) {
@@ -334,6 +365,37 @@ TEST_F(ServerIntegrationTest, TenConcurrentJobsWithWatchersAndQueries) {
     EXPECT_THAT(Rpc(emulators_->Query(&context, query, &response)), IsOk())
         << i;
   }
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST_F(ServerIntegrationTest, DashedFlagsWork) {
+  ASSERT_NO_FATAL_FAILURE(StartServerLoggingTo(
+      dir_.File("server.log"), {"--threads=2", "--max-running-jobs=3"}));
+  EXPECT_EQ(MaxRunningJobs(), 3);
+  ASSERT_THAT(Terminate(), IsOk());
+  const std::string log = ReadFile(dir_.File("server.log"));
+  EXPECT_THAT(log, HasSubstr("listening on port"));
+  EXPECT_THAT(log, Not(HasSubstr("max_running_jobs")));
+}
+
+TEST_F(ServerIntegrationTest, UnderscoreFlagsStillWorkAndLogTheirDeprecation) {
+  ASSERT_NO_FATAL_FAILURE(StartServerLoggingTo(
+      dir_.File("server.log"), {"--threads=2", "--max_running_jobs=3"}));
+  EXPECT_EQ(MaxRunningJobs(), 3);
+  ASSERT_THAT(Terminate(), IsOk());
+  const std::string log = ReadFile(dir_.File("server.log"));
+  const std::string line =
+      "roboemu-server: --max_running_jobs is deprecated, use "
+      "--max-running-jobs\n";
+  ASSERT_THAT(log, HasSubstr(line));
+  // One line for the one use.
+  EXPECT_EQ(log.find(line), log.rfind(line));
 }
 
 TEST_F(ServerIntegrationTest, InvalidRequestsGetTheRightStatus) {

@@ -1,0 +1,126 @@
+#include "server/server_flags.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
+
+namespace roboemu::server {
+
+Server::Options ServerFlags::DefaultServerOptions() {
+  Server::Options options;
+  options.pool_threads =
+      std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return options;
+}
+
+void AddServerFlags(CLI::App* app, ServerFlags* flags) {
+  Server::Options& options = flags->options;
+  JobManager::Options& manager = options.manager;
+  app->add_option("--listen", options.listen_address, "host:port to listen on")
+      ->capture_default_str();
+  app->add_option("--db", options.store_path, "SQLite database file")
+      ->capture_default_str();
+  app->add_option("--threads", options.pool_threads, "compute pool threads")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-running-jobs", manager.max_running_jobs,
+                  "jobs training at once")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-queued-jobs", manager.max_queued_jobs,
+                  "jobs waiting to run")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app->add_option(
+      "--port-file", flags->port_file,
+      "write the bound port here once serving (for --listen=...:0)");
+  app->add_option("--shutdown-seconds", flags->shutdown_seconds,
+                  "grace period for open calls at shutdown")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--tls-cert", options.security.tls_cert_path,
+                  "PEM certificate chain; serves TLS (with --tls-key)");
+  app->add_option("--tls-key", options.security.tls_key_path,
+                  "PEM private key of --tls-cert");
+  app->add_option("--token-file", flags->token_file,
+                  "file holding the bearer token every call must carry "
+                  "(default: env ROBOEMU_TOKEN); needs TLS");
+  app->add_option("--max-receive-message-bytes",
+                  options.max_receive_message_bytes,
+                  "largest request accepted (RESOURCE_EXHAUSTED beyond)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-hidden-units", manager.max_hidden_units,
+                  "largest hidden layer a job may ask for")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-patterns-per-set", manager.max_patterns_per_set,
+                  "most training (and test) patterns a job may ask for")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-stored-jobs", manager.max_stored_jobs,
+                  "most jobs the store keeps (StartJob: RESOURCE_EXHAUSTED "
+                  "at this many; delete finished jobs to make room)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-curve-points-per-job",
+                  manager.max_curve_points_per_job,
+                  "most curve points kept per job (StartJob: "
+                  "INVALID_ARGUMENT when max_cycles / report_every exceeds "
+                  "it)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-query-rows", options.max_query_rows,
+                  "most input rows per Query call")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_flag("--insecure", options.security.insecure,
+                "allow a non-loopback --listen without TLS and a token");
+}
+
+std::vector<std::string> RenameDeprecatedFlags(
+    const CLI::App& app, const std::vector<std::string>& args,
+    std::ostream& log) {
+  std::vector<std::string> renamed;
+  renamed.reserve(args.size());
+  bool flags_ended = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (i == 0 || flags_ended || !absl::StartsWith(arg, "--")) {
+      renamed.push_back(arg);
+      continue;
+    }
+    if (arg == "--") flags_ended = true;
+    const size_t equals = arg.find('=');
+    const std::string name = arg.substr(2, equals - 2);
+    const std::string dashed = absl::StrReplaceAll(name, {{"_", "-"}});
+    if (dashed == name || app.get_option_no_throw("--" + dashed) == nullptr) {
+      renamed.push_back(arg);
+      continue;
+    }
+    log << "roboemu-server: --" << name << " is deprecated, use --" << dashed
+        << "\n";
+    renamed.push_back(absl::StrCat(
+        "--", dashed, equals == std::string::npos ? "" : arg.substr(equals)));
+  }
+  return renamed;
+}
+
+std::optional<int> ParseServerFlags(CLI::App* app,
+                                    const std::vector<std::string>& args,
+                                    std::ostream& log) {
+  std::vector<std::string> renamed = RenameDeprecatedFlags(*app, args, log);
+  std::vector<char*> argv;
+  for (std::string& arg : renamed) argv.push_back(arg.data());
+  try {
+    app->parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& error) {
+    return app->exit(error);
+  }
+  return std::nullopt;
+}
+
+}  // namespace roboemu::server
