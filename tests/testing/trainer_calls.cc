@@ -6,25 +6,45 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/grpc_matchers.h"
+#include "tests/testing/rpc_requests.h"
 #include "tests/testing/status_matchers.h"
 
 namespace roboemu::testing {
+namespace {
+
+// Returns the call's response, or an empty one after an EXPECT failure
+// naming `what`.
+template <typename Response>
+Response Expected(absl::StatusOr<Response> response, const std::string& what) {
+  EXPECT_THAT(response, IsOk()) << what;
+  return response.ok() ? *std::move(response) : Response();
+}
+
+}  // namespace
 
 std::string StartJob(v1::Trainer::Stub* trainer,
                      const v1::StartJobRequest& request) {
-  grpc::ClientContext context;
-  v1::StartJobResponse response;
-  EXPECT_THAT(Rpc(trainer->StartJob(&context, request, &response)), IsOk());
-  return response.job_id();
+  return Expected(CallRpc(*trainer, &v1::Trainer::Stub::StartJob, request),
+                  "StartJob")
+      .job_id();
 }
 
 v1::Job GetJob(v1::Trainer::Stub* trainer, const std::string& id) {
-  grpc::ClientContext context;
-  v1::GetJobRequest request;
-  request.set_job_id(id);
-  v1::Job job;
-  EXPECT_THAT(Rpc(trainer->GetJob(&context, request, &job)), IsOk()) << id;
-  return job;
+  return Expected(CallRpc(*trainer, &v1::Trainer::Stub::GetJob,
+                          WithJobId<v1::GetJobRequest>(id)),
+                  id);
+}
+
+v1::Job StopJob(v1::Trainer::Stub* trainer, const std::string& id) {
+  return Expected(CallRpc(*trainer, &v1::Trainer::Stub::StopJob,
+                          WithJobId<v1::StopJobRequest>(id)),
+                  id);
+}
+
+void DeleteJob(v1::Trainer::Stub* trainer, const std::string& id) {
+  Expected(CallRpc(*trainer, &v1::Trainer::Stub::DeleteJob,
+                   WithJobId<v1::DeleteJobRequest>(id)),
+           id);
 }
 
 v1::Job WaitUntil(v1::Trainer::Stub* trainer, const std::string& id,
@@ -42,8 +62,18 @@ v1::Job WaitUntil(v1::Trainer::Stub* trainer, const std::string& id,
 
 v1::Job WaitForState(v1::Trainer::Stub* trainer, const std::string& id,
                      v1::JobState state) {
-  return WaitUntil(trainer, id,
-                   [state](const v1::Job& job) { return job.state() == state; });
+  return WaitUntil(trainer, id, [state](const v1::Job& job) {
+    return job.state() == state;
+  });
+}
+
+std::string TrainModel(v1::Trainer::Stub* trainer,
+                       const v1::StartJobRequest& request) {
+  const std::string id = StartJob(trainer, request);
+  const std::string model_id =
+      WaitForState(trainer, id, v1::JOB_STATE_SUCCEEDED).model_id();
+  EXPECT_FALSE(model_id.empty()) << id;
+  return model_id;
 }
 
 std::vector<v1::CurvePoint> Watch(v1::Trainer::Stub* trainer,

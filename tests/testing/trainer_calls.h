@@ -18,6 +18,12 @@ std::string StartJob(v1::Trainer::Stub* trainer,
 
 v1::Job GetJob(v1::Trainer::Stub* trainer, const std::string& id);
 
+// StopJob; returns the job as the server answered.
+v1::Job StopJob(v1::Trainer::Stub* trainer, const std::string& id);
+
+// DeleteJob.
+void DeleteJob(v1::Trainer::Stub* trainer, const std::string& id);
+
 // Polls GetJob every 10 ms until done(job) or `timeout`; EXPECTs done.
 v1::Job WaitUntil(v1::Trainer::Stub* trainer, const std::string& id,
                   const std::function<bool(const v1::Job&)>& done,
@@ -26,6 +32,10 @@ v1::Job WaitUntil(v1::Trainer::Stub* trainer, const std::string& id,
 // WaitUntil the job is in `state`.
 v1::Job WaitForState(v1::Trainer::Stub* trainer, const std::string& id,
                      v1::JobState state);
+
+// Runs `request` to SUCCEEDED; returns its model's id.
+std::string TrainModel(v1::Trainer::Stub* trainer,
+                       const v1::StartJobRequest& request);
 
 // Watches from `from_cycle` to the end of the stream (deadline `timeout`);
 // returns the points and stores the final job in *final_job.

@@ -1,0 +1,28 @@
+#include "tests/testing/rpc_requests.h"
+
+namespace roboemu::testing {
+
+v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed) {
+  v1::StartJobRequest request;
+  request.set_preset("en1v4");
+  request.mutable_options()->set_hidden_units(4);
+  request.mutable_options()->set_training_patterns(40);
+  request.mutable_options()->set_test_patterns(40);
+  request.mutable_options()->set_max_cycles(cycles);
+  request.mutable_options()->set_report_every(cycles > 100000 ? 1000 : 1);
+  request.mutable_options()->set_seed(seed);
+  request.set_display_name("small");
+  return request;
+}
+
+v1::QueryRequest QueryRows(const std::string& model_id, int rows, int width) {
+  v1::QueryRequest request;
+  request.set_model_id(model_id);
+  for (int r = 0; r < rows; ++r) {
+    v1::Row* row = request.add_inputs();
+    for (int c = 0; c < width; ++c) row->add_values(0.5 + 0.25 * r + 0.1 * c);
+  }
+  return request;
+}
+
+}  // namespace roboemu::testing
