@@ -4,15 +4,23 @@
 #include <cstdio>
 #include <utility>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "api/names.h"
+#include "api/training_conversions.h"
 #include "core/base/status_macros.h"
-#include "core/emulator/trained_emulator.h"
+#include "server/curve_writer.h"
 #include "server/log.h"
-#include "server/model_registry.h"
+#include "server/model_record_builder.h"
 
 namespace roboemu::server {
 namespace {
+
+// The state as log lines and error messages spell it ("RUNNING").
+std::string StateWord(v1::JobState state) {
+  return absl::AsciiStrToUpper(api::JobStateName(state));
+}
 
 // One "job_finished" line (or "job_failed" for FAILED) with the figures.
 void LogFinished(const JobRecord& job) {
@@ -26,7 +34,7 @@ void LogFinished(const JobRecord& job) {
   }
   LogLine line("job_finished");
   line.Add("job", job.id)
-      .Add("state", JobStateName(job.state))
+      .Add("state", StateWord(job.state))
       .Add("cycles", job.cycles)
       .Add("rms_pct", job.train_rms_pct)
       .Add("test_rms_pct", job.test_rms_pct)
@@ -37,7 +45,9 @@ void LogFinished(const JobRecord& job) {
 }
 
 void LogStoreError(absl::string_view job_id, const absl::Status& status) {
-  LogLine("store_error").Add("job", job_id).Add("error", status.ToString())
+  LogLine("store_error")
+      .Add("job", job_id)
+      .Add("error", status.ToString())
       .Emit();
 }
 
@@ -50,36 +60,25 @@ int64_t CurvePoints(const TrainingOptions& options) {
   return CeilDiv(options.max_cycles, std::max(options.report_every, 1));
 }
 
+// Sets the record's figures (the best network's), stop reason and final
+// state (STOPPED when stopped, else SUCCEEDED) from a finished run.
+void RecordResult(const TrainingResult& result, JobRecord* record) {
+  record->cycles = result.cycles;
+  record->train_rms_pct = result.train_rms_pct;
+  record->test_rms_pct = result.test_rms_pct;
+  record->elapsed_seconds = result.elapsed_seconds;
+  record->stop_reason = api::StopReasonToProto(result.stop_reason);
+  record->state = result.stop_reason == StopReason::kStopRequested
+                      ? v1::JOB_STATE_STOPPED
+                      : v1::JOB_STATE_SUCCEEDED;
+}
+
 // Truncated to the store's resolution so page tokens compare exactly.
 absl::Time NowMicros() {
   return absl::FromUnixMicros(absl::ToUnixMicros(absl::Now()));
 }
 
 }  // namespace
-
-absl::string_view JobStateName(v1::JobState state) {
-  switch (state) {
-    case v1::JOB_STATE_QUEUED:
-      return "QUEUED";
-    case v1::JOB_STATE_RUNNING:
-      return "RUNNING";
-    case v1::JOB_STATE_SUCCEEDED:
-      return "SUCCEEDED";
-    case v1::JOB_STATE_STOPPED:
-      return "STOPPED";
-    case v1::JOB_STATE_FAILED:
-      return "FAILED";
-    case v1::JOB_STATE_INTERRUPTED:
-      return "INTERRUPTED";
-    default:
-      return "UNSPECIFIED";
-  }
-}
-
-bool IsTerminal(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED ||
-         state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_INTERRUPTED;
-}
 
 absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
     const Options& options, JobStore* store, ThreadPool* pool,
@@ -126,7 +125,12 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
 
 JobManager::JobManager(const Options& options, JobStore* store,
                        ThreadPool* pool, TrainFunction train)
-    : options_(options), store_(store), pool_(pool), train_(std::move(train)) {}
+    : options_(options),
+      curve_options_{options.curve_flush_points, options.curve_flush_interval,
+                     options.max_curve_points_per_job},
+      store_(store),
+      pool_(pool),
+      train_(std::move(train)) {}
 
 JobManager::~JobManager() { Shutdown(); }
 
@@ -161,9 +165,11 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
     return absl::InvalidArgumentError(absl::StrCat(
         "options.report_every: max_cycles ", options.max_cycles,
         " / report_every ", options.report_every, " gives ",
-        CurvePoints(options), " curve points, more than the server's "
-        "max_curve_points_per_job (", options_.max_curve_points_per_job,
-        "); use report_every >= ", needed, " or fewer max_cycles"));
+        CurvePoints(options),
+        " curve points, more than the server's "
+        "max_curve_points_per_job (",
+        options_.max_curve_points_per_job, "); use report_every >= ", needed,
+        " or fewer max_cycles"));
   }
   return absl::OkStatus();
 }
@@ -187,9 +193,10 @@ absl::StatusOr<JobRecord> JobManager::Submit(
     ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
     if (stats.jobs >= options_.max_stored_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
-          "the store holds ", stats.jobs, " jobs, the server's "
-          "max_stored_jobs (", options_.max_stored_jobs,
-          "); delete finished jobs to make room"));
+          "the store holds ", stats.jobs,
+          " jobs, the server's "
+          "max_stored_jobs (",
+          options_.max_stored_jobs, "); delete finished jobs to make room"));
     }
     JobRecord& record = job->record;
     record.id = ids_.Next("job");
@@ -227,22 +234,23 @@ absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
     if (shutting_down_)
       return absl::UnavailableError("the server is shutting down");
     if (auto it = active_.find(id); it != active_.end()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id, " is ",
-          JobStateName(it->second->running ? v1::JOB_STATE_RUNNING
-                                           : v1::JOB_STATE_QUEUED),
-          "; only an INTERRUPTED job can be resumed"));
+      return absl::FailedPreconditionError(
+          absl::StrCat("job ", id, " is ",
+                       StateWord(it->second->running ? v1::JOB_STATE_RUNNING
+                                                     : v1::JOB_STATE_QUEUED),
+                       "; only an INTERRUPTED job can be resumed"));
     }
     ASSIGN_OR_RETURN(JobRecord record, store_->GetJob(id));
     if (record.state != v1::JOB_STATE_INTERRUPTED) {
       return absl::FailedPreconditionError(
-          absl::StrCat("job ", id, " is ", JobStateName(record.state),
+          absl::StrCat("job ", id, " is ", StateWord(record.state),
                        "; only an INTERRUPTED job can be resumed"));
     }
     absl::StatusOr<CheckpointRecord> checkpoint = store_->GetCheckpoint(id);
     if (absl::IsNotFound(checkpoint.status())) {
       return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id, " has no checkpoint (it ran without "
+          "job ", id,
+          " has no checkpoint (it ran without "
           "options.checkpoint_every or stopped before its first one)"));
     }
     RETURN_IF_ERROR(checkpoint.status());
@@ -307,84 +315,31 @@ void JobManager::RunnerLoop() {
 }
 
 void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
-  std::vector<CycleReport> pending;
-  absl::Time last_flush = absl::Now();
+  // The first store error of the run fails the job after training.
   absl::Status store_status;
-  // Points kept so far (those before a resumed run's checkpoint included);
-  // beyond the limit the curve is no longer persisted, the job's figures
-  // still are. A backstop: Submit already rejects jobs that would pass it.
-  int64_t kept_points =
-      job->resume_cycle > 0
-          ? (job->resume_cycle + job->resolved.options.report_every - 1) /
-                std::max(job->resolved.options.report_every, 1)
-          : 0;
-  bool capped = false;
   auto note = [&](const absl::Status& status) {
     if (!status.ok() && store_status.ok()) store_status = status;
   };
-  auto flush = [&] {
-    if (pending.empty()) return;
-    const CycleReport last = pending.back();
-    const int64_t room =
-        std::max<int64_t>(options_.max_curve_points_per_job - kept_points, 0);
-    if (static_cast<int64_t>(pending.size()) > room) {
-      pending.resize(room);
-      if (!capped) {
-        capped = true;
-        LogLine("curve_capped")
-            .Add("job", record.id)
-            .Add("points", options_.max_curve_points_per_job)
-            .Emit();
-      }
-    }
-    absl::Status status = pending.empty()
-                              ? absl::OkStatus()
-                              : store_->AppendCurve(record.id, pending);
-    kept_points += static_cast<int64_t>(pending.size());
-    record.cycles = last.cycle;
-    record.train_rms_pct = last.train_rms_pct;
-    record.test_rms_pct = last.test_rms_pct;
-    record.elapsed_seconds = last.elapsed_seconds;
-    if (status.ok()) status = store_->UpdateJob(record);
-    note(status);
-    pending.clear();
-    last_flush = absl::Now();
-    Bump();
-  };
+  // Points kept so far: those before a resumed run's checkpoint.
+  const int64_t kept_points = CeilDiv(
+      job->resume_cycle, std::max(job->resolved.options.report_every, 1));
+  CurveWriter curve(curve_options_, store_, &record, kept_points,
+                    [this] { Bump(); });
   TrainingHooks hooks;
   hooks.stop = &job->stop;
   hooks.resume_from = job->resume_from;
   hooks.progress = [&](const CycleReport& point) {
     job->progress_cycle.store(point.cycle, std::memory_order_relaxed);
-    pending.push_back(point);
-    if (static_cast<int>(pending.size()) >= options_.curve_flush_points ||
-        absl::Now() - last_flush >= options_.curve_flush_interval) {
-      flush();
-    }
+    note(curve.Add(point));
   };
   hooks.checkpoint = [&](int64_t cycle, const std::string& data) {
     // The curve up to `cycle` must be stored before the checkpoint that a
     // resume would continue after it.
-    flush();
-    CheckpointRecord checkpoint;
-    checkpoint.job_id = record.id;
-    checkpoint.cycle = cycle;
-    checkpoint.data = data;
-    absl::Status status = store_->PutCheckpoint(checkpoint);
-    note(status);
-    if (!status.ok()) {
-      LogStoreError(record.id, status);
-      return;
-    }
-    LogLine("job_checkpoint")
-        .Add("job", record.id)
-        .Add("cycle", cycle)
-        .Add("bytes", static_cast<int64_t>(data.size()))
-        .Emit();
+    note(curve.Flush());
+    note(SaveCheckpoint(record.id, cycle, data));
   };
-  absl::StatusOr<TrainingResult> result =
-      train_(job->resolved, pool_, hooks);
-  flush();
+  absl::StatusOr<TrainingResult> result = train_(job->resolved, pool_, hooks);
+  note(curve.Flush());
 
   record.end_time = NowMicros();
   if (result.ok() && !store_status.ok()) result = store_status;
@@ -394,49 +349,42 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     Finish(job, std::move(record), nullptr);
     return;
   }
-  absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
-      TrainedEmulator::Create(job->resolved.spec,
-                              job->resolved.encoding, result->network);
-  if (!emulator.ok()) {
+  absl::StatusOr<ModelRecord> model =
+      BuildModelRecord(job->resolved, record, *result, ids_.Next("model"));
+  if (!model.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error =
-        absl::StrCat("publishing the model: ", emulator.status().ToString());
+        absl::StrCat("publishing the model: ", model.status().ToString());
     Finish(job, std::move(record), nullptr);
     return;
   }
-  record.cycles = result->cycles;
-  record.train_rms_pct = result->train_rms_pct;
-  record.test_rms_pct = result->test_rms_pct;
-  record.elapsed_seconds = result->elapsed_seconds;
-  record.stop_reason = StopReasonToProto(result->stop_reason);
-  record.state = result->stop_reason == StopReason::kStopRequested
-                     ? v1::JOB_STATE_STOPPED
-                     : v1::JOB_STATE_SUCCEEDED;
+  RecordResult(*result, &record);
   if (record.state == v1::JOB_STATE_STOPPED) {
     absl::MutexLock lock(&mu_);
     record.error = job->stopped_by_shutdown ? "stopped by server shutdown"
                                             : "stopped on request";
   }
+  record.model_id = model->id;
+  Finish(job, std::move(record), &*model);
+}
 
-  v1::Model metadata = DescribeEmulator(**emulator);
-  metadata.set_display_name(record.display_name);
-  metadata.set_algorithm(AlgorithmToProto(job->resolved.options.algorithm));
-  metadata.set_preset(job->resolved.preset);
-  metadata.set_train_rms_pct(result->train_rms_pct);
-  metadata.set_test_rms_pct(result->test_rms_pct);
-  for (Eigen::Index i = 0; i < result->test_rms_pct_per_output.size(); ++i) {
-    metadata.add_test_rms_pct_per_output(result->test_rms_pct_per_output(i));
+absl::Status JobManager::SaveCheckpoint(absl::string_view job_id, int64_t cycle,
+                                        const std::string& data) {
+  CheckpointRecord checkpoint;
+  checkpoint.job_id = std::string(job_id);
+  checkpoint.cycle = cycle;
+  checkpoint.data = data;
+  absl::Status status = store_->PutCheckpoint(checkpoint);
+  if (!status.ok()) {
+    LogStoreError(job_id, status);
+    return status;
   }
-  metadata.set_cycles(result->cycles);
-  metadata.set_wall_seconds(result->elapsed_seconds);
-  ModelRecord model;
-  model.id = ids_.Next("model");
-  model.job_id = record.id;
-  model.create_time = record.end_time;
-  model.metadata = metadata.SerializeAsString();
-  model.emulator = (*emulator)->Serialize();
-  record.model_id = model.id;
-  Finish(job, std::move(record), &model);
+  LogLine("job_checkpoint")
+      .Add("job", job_id)
+      .Add("cycle", cycle)
+      .Add("bytes", static_cast<int64_t>(data.size()))
+      .Emit();
+  return absl::OkStatus();
 }
 
 void JobManager::Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
@@ -500,8 +448,8 @@ absl::Status JobManager::Delete(absl::string_view id) {
   if (it != active_.end()) {
     return absl::FailedPreconditionError(
         absl::StrCat("job ", id, " is ",
-                     JobStateName(it->second->running ? v1::JOB_STATE_RUNNING
-                                                      : v1::JOB_STATE_QUEUED),
+                     StateWord(it->second->running ? v1::JOB_STATE_RUNNING
+                                                   : v1::JOB_STATE_QUEUED),
                      "; stop it first"));
   }
   RETURN_IF_ERROR(store_->DeleteJob(id));
@@ -530,7 +478,8 @@ JobManager::Activity JobManager::CurrentActivity() {
     const double seconds = absl::ToDoubleSeconds(now - job->run_start);
     const int64_t cycles =
         job->progress_cycle.load(std::memory_order_relaxed) - job->resume_cycle;
-    if (seconds > 0 && cycles > 0) activity.cycles_per_second += cycles / seconds;
+    if (seconds > 0 && cycles > 0)
+      activity.cycles_per_second += cycles / seconds;
   }
   return activity;
 }
