@@ -12,7 +12,7 @@ set -euo pipefail
 build_packages=(
   build-essential cmake ninja-build pkg-config git
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev
+  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 test_packages=(
@@ -24,7 +24,8 @@ test_packages=(
   openssl python3-yaml
 )
 peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
-runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 ca-certificates)
+runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 libcpp-httplib0.11
+  ca-certificates)
 
 case "${1:-}" in
   --runtime) packages=("${runtime_packages[@]}") ;;

@@ -1,25 +1,60 @@
-# roboemu_server_lib: gRPC services, job manager, store. roboemu-server: main.
+# roboemu_server_lib: gRPC services, job manager, store, the HTTP dashboard.
+# roboemu-server: main.
+
+# cpp-httplib from Debian (libcpp-httplib-dev): httplib.h and a compiled
+# part built with OpenSSL, zlib and Brotli, whose defines the header must
+# see too; its pkg-config file carries both.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
+find_path(HTTPLIB_INCLUDE_DIR httplib.h HINTS ${HTTPLIB_INCLUDE_DIRS})
+if(NOT HTTPLIB_FOUND OR NOT HTTPLIB_INCLUDE_DIR)
+  message(FATAL_ERROR
+    "cpp-httplib (httplib.h) not found: run scripts/setup.sh")
+endif()
+
+# server/web/ embedded as byte arrays (server/web_assets.h).
+set(ROBOEMU_WEB_FILES
+  index.html)
+set(ROBOEMU_WEB_DEPENDS ${ROBOEMU_WEB_FILES})
+list(TRANSFORM ROBOEMU_WEB_DEPENDS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/)
+string(REPLACE ";" "," ROBOEMU_WEB_LIST "${ROBOEMU_WEB_FILES}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  COMMAND ${CMAKE_COMMAND} -DBASE=${CMAKE_CURRENT_SOURCE_DIR}/web
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+    -DFILES=${ROBOEMU_WEB_LIST}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake ${ROBOEMU_WEB_DEPENDS}
+  COMMENT "Embedding server/web"
+  VERBATIM)
+
 add_library(roboemu_server_lib
   auth.cc
+  curve_follower.cc
   default_train.cc
   emulators_service.cc
   grpc_status.cc
+  http_api.cc
+  http_server.cc
   in_memory_job_store.cc
   job_manager.cc
   log.cc
   model_registry.cc
   proto_conversions.cc
   rpc_log_interceptor.cc
+  scene_svg.cc
   server.cc
   server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
-  trainer_service.cc)
+  trainer_service.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
 target_link_libraries(roboemu_server_lib PUBLIC
   roboemu_core roboemu_proto
   gRPC::grpc++ gRPC::grpc++_reflection protobuf::libprotobuf SQLite::SQLite3
   absl::status absl::statusor absl::strings absl::str_format
-  absl::synchronization absl::time absl::flat_hash_map)
+  absl::synchronization absl::time absl::flat_hash_map
+  PkgConfig::HTTPLIB)
 
 # ServerStatus reports it.
 target_compile_definitions(roboemu_server_lib PRIVATE

@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
                  "most input rows per Query call")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--http-listen", options.http_listen_address,
+                 "host:port of the web dashboard, its JSON API and /metrics "
+                 "(off by default; the TLS and token rules of --listen)");
   app.add_flag("--insecure", options.security.insecure,
                "allow a non-loopback --listen without TLS and a token");
   CLI11_PARSE(app, argc, argv);
@@ -98,12 +101,15 @@ int main(int argc, char** argv) {
              env != nullptr && *env != '\0') {
     options.security.token = env;
   }
-  if (absl::Status status = roboemu::server::CheckSecurity(
-          options.listen_address, options.security);
-      !status.ok()) {
-    std::fprintf(stderr, "roboemu-server: %s\n",
-                 std::string(status.message()).c_str());
-    return 2;
+  for (const std::string& address :
+       {options.listen_address, options.http_listen_address}) {
+    if (absl::Status status =
+            roboemu::server::CheckSecurity(address, options.security);
+        !status.ok()) {
+      std::fprintf(stderr, "roboemu-server: %s\n",
+                   std::string(status.message()).c_str());
+      return 2;
+    }
   }
 
   // Block the signals before any thread starts, so every thread inherits

@@ -27,6 +27,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
                      options.max_receive_message_bytes));
   }
   RETURN_IF_ERROR(CheckSecurity(options.listen_address, options.security));
+  RETURN_IF_ERROR(
+      CheckSecurity(options.http_listen_address, options.security));
   ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
                    MakeServerCredentials(options.security));
   std::unique_ptr<Server> server(new Server());
@@ -83,6 +85,23 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
     return absl::UnavailableError(
         absl::StrCat("listen: cannot bind ", options.listen_address));
   }
+  if (!options.http_listen_address.empty()) {
+    server->http_api_ = std::make_unique<HttpApi>(
+        server->trainer_service_.get(), server->emulators_service_.get(),
+        server->manager_.get(), server->registry_.get());
+    HttpServer::Options http_options;
+    http_options.listen_address = options.http_listen_address;
+    http_options.security = options.security;
+    http_options.watch_poll = options.watch_poll;
+    absl::StatusOr<std::unique_ptr<HttpServer>> http =
+        HttpServer::Start(http_options, server->http_api_.get(),
+                          server->manager_.get());
+    if (!http.ok()) {
+      server->Shutdown();
+      return http.status();
+    }
+    server->http_server_ = *std::move(http);
+  }
   return server;
 }
 
@@ -100,6 +119,7 @@ void Server::Shutdown(absl::Time deadline) {
   // Jobs first, so open WatchJob streams see final states and end before
   // the deadline cancels them.
   if (manager_ != nullptr) manager_->Shutdown();
+  if (http_server_ != nullptr) http_server_->Stop();
   if (grpc_server_ != nullptr) {
     grpc_server_->Shutdown(absl::ToChronoTime(deadline));
     grpc_server_->Wait();

@@ -17,6 +17,8 @@
 #include "core/base/thread_pool.h"
 #include "server/auth.h"
 #include "server/emulators_service.h"
+#include "server/http_api.h"
+#include "server/http_server.h"
 #include "server/job_manager.h"
 #include "server/job_store.h"
 #include "server/model_registry.h"
@@ -61,6 +63,9 @@ class Server {
     int64_t max_curve_points_per_job = 100000;
     // Rows per Emulators.Query call (InvalidArgument beyond).
     int max_query_rows = EmulatorsServiceImpl::kMaxQueryRows;
+    // host:port of the dashboard's HTTP port (server/http_server.h), under
+    // the same CheckSecurity() rules and TLS files; empty serves none.
+    std::string http_listen_address;
   };
 
   // Opens the store (recovering unfinished jobs; FailedPrecondition when it
@@ -76,9 +81,14 @@ class Server {
 
   // Returns the bound port (0 without a listen address).
   int port() const { return port_; }
+  // Returns the bound HTTP port (0 without an HTTP listen address).
+  int http_port() const {
+    return http_server_ == nullptr ? 0 : http_server_->port();
+  }
 
   // Refuses new jobs and stops running ones at their next cycle (they are
-  // persisted STOPPED with their models), then stops the gRPC server,
+  // persisted STOPPED with their models), stops the HTTP port, then the
+  // gRPC server,
   // cancelling calls still open at `deadline`, and joins every thread.
   void Shutdown(absl::Time deadline = absl::Now() + absl::Seconds(5))
       ABSL_LOCKS_EXCLUDED(mu_);
@@ -101,6 +111,8 @@ class Server {
   std::unique_ptr<TrainerServiceImpl> trainer_service_;
   std::unique_ptr<EmulatorsServiceImpl> emulators_service_;
   std::unique_ptr<SimulatorServiceImpl> simulator_service_;
+  std::unique_ptr<HttpApi> http_api_;
+  std::unique_ptr<HttpServer> http_server_;
   std::unique_ptr<grpc::Server> grpc_server_;
   int port_ = 0;
 
