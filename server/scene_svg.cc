@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_replace.h"
 #include "core/base/status_macros.h"
 #include "core/world/sensors.h"
 #include "core/world/vehicle.h"
@@ -31,12 +32,18 @@ struct Box {
 // SVG user space is y-down: world (x, y) is drawn at (x, -y).
 std::string Point(Vec2 p) { return absl::StrFormat("%.4f,%.4f", p.x, -p.y); }
 
+// Returns `text` safe inside an XML element.
+std::string XmlEscape(absl::string_view text) {
+  return absl::StrReplaceAll(text, {{"&", "&amp;"}, {"<", "&lt;"},
+                                    {">", "&gt;"}});
+}
+
 std::string LineElement(Vec2 a, Vec2 b, absl::string_view attributes,
                         absl::string_view title) {
   return absl::StrFormat(
       "<line x1=\"%.4f\" y1=\"%.4f\" x2=\"%.4f\" y2=\"%.4f\" %s>"
       "<title>%s</title></line>\n",
-      a.x, -a.y, b.x, -b.y, attributes, title);
+      a.x, -a.y, b.x, -b.y, attributes, XmlEscape(title));
 }
 
 // The part of the wall's face {q : normal.q = offset} inside `box`, by
@@ -75,7 +82,7 @@ std::string VehicleElement(const VehicleGeometry& geometry, const Pose& pose,
       "<polygon class=\"vehicle\" points=\"%s %s %s %s\" fill=\"%s\" "
       "stroke=\"#222\" stroke-width=\"0.03\"><title>%s</title></polygon>\n",
       Point(corners[0]), Point(corners[1]), Point(corners[2]),
-      Point(corners[3]), fill, title);
+      Point(corners[3]), fill, XmlEscape(title));
 }
 
 }  // namespace
