@@ -42,12 +42,14 @@ add_library(roboemu_server_lib
   log.cc
   model_registry.cc
   proto_conversions.cc
+  roles.cc
   rpc_log_interceptor.cc
   scene_svg.cc
   server.cc
   server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
+  token_table.cc
   trainer_service.cc
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
 target_link_libraries(roboemu_server_lib PUBLIC
@@ -65,7 +67,7 @@ add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
 foreach(name auth grpc_status log proto_conversions sqlite_job_store
-    job_manager)
+    job_manager roles)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

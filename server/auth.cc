@@ -9,12 +9,12 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "server/grpc_status.h"
 
 namespace roboemu::server {
 namespace {
 
 constexpr absl::string_view kHealthPrefix = "/grpc.health.v1.Health/";
-constexpr absl::string_view kBearer = "Bearer ";
 
 absl::StatusOr<std::string> ReadFile(const std::string& flag,
                                      const std::string& path) {
@@ -79,7 +79,8 @@ absl::Status CheckSecurity(absl::string_view listen_address,
     return absl::InvalidArgumentError(
         "tls_cert, tls_key: must be given together");
   }
-  if (!options.token.empty() && !tls) {
+  const bool has_token = !options.token.empty() || !options.tokens.empty();
+  if (has_token && !tls) {
     return absl::InvalidArgumentError(
         "token_file / ROBOEMU_TOKEN: a bearer token needs TLS (--tls_cert "
         "and --tls_key); it would travel in plaintext");
@@ -88,7 +89,7 @@ absl::Status CheckSecurity(absl::string_view listen_address,
       options.insecure) {
     return absl::OkStatus();
   }
-  if (!tls || options.token.empty()) {
+  if (!tls || !has_token) {
     return absl::FailedPreconditionError(absl::StrCat(
         "listen: ", listen_address,
         " is not a loopback address; serving it needs TLS (--tls_cert, "
@@ -110,39 +111,55 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
   ssl.pem_key_cert_pairs.push_back({*std::move(key), *std::move(cert)});
   std::shared_ptr<grpc::ServerCredentials> credentials =
       grpc::SslServerCredentials(ssl);
-  if (!options.token.empty()) {
+  TokenTable tokens = EffectiveTokens(options);
+  if (!tokens.empty()) {
     credentials->SetAuthMetadataProcessor(
-        std::make_shared<TokenAuthProcessor>(options.token));
+        std::make_shared<TokenAuthProcessor>(std::move(tokens)));
   }
   return credentials;
 }
 
+TokenTable EffectiveTokens(const SecurityOptions& options) {
+  TokenTable tokens = options.tokens;
+  if (!options.token.empty() && !tokens.Find(options.token).has_value()) {
+    tokens.Add(options.token, Role::kAdmin).IgnoreError();
+  }
+  return tokens;
+}
+
+TokenAuthProcessor::TokenAuthProcessor(std::string token)
+    : tokens_([&] {
+        TokenTable tokens;
+        tokens.Add(std::move(token), Role::kAdmin).IgnoreError();
+        return tokens;
+      }()) {}
+
 grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata,
-                                         grpc::AuthContext* /*context*/,
+                                         grpc::AuthContext* context,
                                          OutputMetadata* consumed_auth_metadata,
                                          OutputMetadata* /*response_metadata*/) {
   // The server auth filter passes the request's pseudo-headers too.
   const auto path = auth_metadata.find(":path");
-  if (path != auth_metadata.end() &&
-      absl::StartsWith(absl::string_view(path->second.data(),
-                                         path->second.size()),
-                       kHealthPrefix)) {
-    return grpc::Status::OK;
-  }
+  const absl::string_view method =
+      path == auth_metadata.end()
+          ? absl::string_view()
+          : absl::string_view(path->second.data(), path->second.size());
+  if (absl::StartsWith(method, kHealthPrefix)) return grpc::Status::OK;
   const auto header = auth_metadata.find("authorization");
-  if (header == auth_metadata.end()) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        "missing bearer token (authorization metadata)");
+  std::string value;
+  if (header != auth_metadata.end()) {
+    value.assign(header->second.data(), header->second.size());
   }
-  const absl::string_view value(header->second.data(), header->second.size());
-  if (!absl::StartsWith(value, kBearer) ||
-      !ConstantTimeEquals(value.substr(kBearer.size()), token_)) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        "invalid bearer token");
+  absl::StatusOr<Role> role =
+      tokens_.Authenticate(header == auth_metadata.end() ? nullptr : &value);
+  absl::Status allowed =
+      role.ok() ? CheckRole(*role, method) : role.status();
+  if (!allowed.ok()) return ToGrpcStatus(allowed);
+  consumed_auth_metadata->insert(std::make_pair(
+      std::string(header->first.data(), header->first.size()), value));
+  if (context != nullptr) {
+    context->AddProperty(kRoleProperty, std::string(RoleName(*role)));
   }
-  consumed_auth_metadata->insert(
-      std::make_pair(std::string(header->first.data(), header->first.size()),
-                     std::string(value)));
   return grpc::Status::OK;
 }
 

@@ -13,6 +13,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "server/token_table.h"
 
 namespace roboemu::server {
 
@@ -23,7 +24,11 @@ struct SecurityOptions {
   std::string tls_key_path;
   // Bearer token every call (except grpc.health.v1) must carry as
   // "authorization: Bearer <token>"; empty accepts calls without one.
+  // It carries the admin role.
   std::string token;
+  // More tokens, each with its role (a --token_file of "TOKEN ROLE"
+  // lines); calls need one of these or `token`.
+  TokenTable tokens;
   // Allows a non-loopback listen address without TLS and a token.
   bool insecure = false;
 };
@@ -50,12 +55,23 @@ absl::Status CheckSecurity(absl::string_view listen_address,
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     const SecurityOptions& options);
 
-// Accepts a call whose "authorization" metadata is "Bearer <token>", and
-// every call to grpc.health.v1.Health (probes carry no credentials);
-// UNAUTHENTICATED otherwise.
+// Returns options.tokens plus options.token as admin: every token the
+// server accepts. Empty when calls need none.
+TokenTable EffectiveTokens(const SecurityOptions& options);
+
+// The auth property that holds the caller's role name ("viewer").
+inline constexpr char kRoleProperty[] = "roboemu-role";
+
+// Accepts a call whose "authorization" metadata is "Bearer <token>" for a
+// token whose role may call the method (server/roles.h), and every call to
+// grpc.health.v1.Health (probes carry no credentials). UNAUTHENTICATED
+// without a valid token, PERMISSION_DENIED naming the role and the method
+// when the role is too weak. Sets kRoleProperty on the call.
 class TokenAuthProcessor : public grpc::AuthMetadataProcessor {
  public:
-  explicit TokenAuthProcessor(std::string token) : token_(std::move(token)) {}
+  explicit TokenAuthProcessor(TokenTable tokens) : tokens_(std::move(tokens)) {}
+  // One admin token.
+  explicit TokenAuthProcessor(std::string token);
 
   bool IsBlocking() const override { return false; }
   grpc::Status Process(const InputMetadata& auth_metadata,
@@ -64,7 +80,7 @@ class TokenAuthProcessor : public grpc::AuthMetadataProcessor {
                        OutputMetadata* response_metadata) override;
 
  private:
-  const std::string token_;
+  const TokenTable tokens_;
 };
 
 // Reads a token file: its content without surrounding whitespace.

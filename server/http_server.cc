@@ -20,8 +20,6 @@
 namespace roboemu::server {
 namespace {
 
-constexpr absl::string_view kBearer = "Bearer ";
-
 struct HostPort {
   std::string host;
   int port = 0;
@@ -135,7 +133,8 @@ HttpServer::HttpServer(const Options& options, HttpApi* api,
     : options_(options),
       api_(api),
       manager_(manager),
-      metrics_(std::move(metrics)) {}
+      metrics_(std::move(metrics)),
+      tokens_(EffectiveTokens(options.security)) {}
 
 HttpServer::~HttpServer() { Stop(); }
 
@@ -146,20 +145,14 @@ void HttpServer::Stop() {
 }
 
 absl::Status HttpServer::Authorize(const httplib::Request& request,
-                                   absl::string_view /*method*/) const {
-  const std::string& token = options_.security.token;
-  if (token.empty()) return absl::OkStatus();
-  if (!request.has_header("Authorization")) {
-    return absl::UnauthenticatedError(
-        "missing bearer token (Authorization header)");
-  }
-  const std::string header = request.get_header_value("Authorization");
-  const absl::string_view value(header);
-  if (!absl::StartsWith(value, kBearer) ||
-      !ConstantTimeEquals(value.substr(kBearer.size()), token)) {
-    return absl::UnauthenticatedError("invalid bearer token");
-  }
-  return absl::OkStatus();
+                                   absl::string_view method) const {
+  if (tokens_.empty()) return absl::OkStatus();
+  std::string header;
+  const bool has_header = request.has_header("Authorization");
+  if (has_header) header = request.get_header_value("Authorization");
+  ASSIGN_OR_RETURN(const Role role,
+                   tokens_.Authenticate(has_header ? &header : nullptr));
+  return CheckRole(role, method);
 }
 
 void HttpServer::AddRoutes() {
@@ -167,7 +160,7 @@ void HttpServer::AddRoutes() {
   struct Route {
     const char* verb;
     const char* pattern;
-    const char* method;  // the RPC it stands for (server/auth.h roles)
+    const char* method;  // the RPC it stands for (server/roles.h)
     Handler handler;
   };
   static constexpr char kId[] = "([^/]+)";
@@ -218,7 +211,7 @@ void HttpServer::AddRoutes() {
   if (metrics_) {
     http_->Get("/metrics", [this](const httplib::Request& request,
                                   httplib::Response& response) {
-      const absl::Status allowed = Authorize(request, "GET /metrics");
+      const absl::Status allowed = Authorize(request, kMetricsMethod);
       HttpReply reply;
       if (allowed.ok()) {
         reply.content_type = "text/plain; version=0.0.4; charset=utf-8";

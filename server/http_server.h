@@ -75,8 +75,9 @@ class HttpServer {
 
   // Installs every route on http_.
   void AddRoutes();
-  // Answers `method` for the caller of `request`: Unauthenticated without a
-  // valid token.
+  // Checks that the caller of `request` may call `method` (server/roles.h):
+  // Unauthenticated without a valid token, PermissionDenied when its role
+  // is too weak. OK for everyone when the server has no tokens.
   absl::Status Authorize(const httplib::Request& request,
                          absl::string_view method) const;
   // Serves GET /api/jobs/{id}/events.
@@ -88,6 +89,7 @@ class HttpServer {
   HttpApi* const api_;          // Not owned.
   JobManager* const manager_;   // Not owned.
   const MetricsFunction metrics_;
+  const TokenTable tokens_;
   std::unique_ptr<httplib::Server> http_;
   std::thread listener_;
   int port_ = 0;

@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
   app.add_option("--tls_key", options.security.tls_key_path,
                  "PEM private key of --tls_cert");
   app.add_option("--token_file", token_file,
-                 "file holding the bearer token every call must carry "
-                 "(default: env ROBOEMU_TOKEN); needs TLS");
+                 "file of the bearer tokens calls must carry: one token "
+                 "(admin) or \"TOKEN ROLE\" lines, ROLE viewer, trainer "
+                 "or admin (default: env ROBOEMU_TOKEN, admin); needs TLS");
   app.add_option("--max_receive_message_bytes",
                  options.max_receive_message_bytes,
                  "largest request accepted (RESOURCE_EXHAUSTED beyond)")
@@ -89,14 +90,14 @@ int main(int argc, char** argv) {
   // Usage errors (exit 2): an unreadable token file, or security flags that
   // don't fit --listen.
   if (!token_file.empty()) {
-    absl::StatusOr<std::string> token =
-        roboemu::server::ReadTokenFile(token_file);
-    if (!token.ok()) {
+    absl::StatusOr<roboemu::server::TokenTable> tokens =
+        roboemu::server::TokenTable::ReadFile(token_file);
+    if (!tokens.ok()) {
       std::fprintf(stderr, "roboemu-server: %s\n",
-                   std::string(token.status().message()).c_str());
+                   std::string(tokens.status().message()).c_str());
       return 2;
     }
-    options.security.token = *std::move(token);
+    options.security.tokens = *std::move(tokens);
   } else if (const char* env = std::getenv("ROBOEMU_TOKEN");
              env != nullptr && *env != '\0') {
     options.security.token = env;

@@ -4,6 +4,7 @@ add_library(roboemu_testing
   testing/server_process.cc
   testing/temp_dir.cc
   testing/test_server.cc
+  testing/tls_files.cc
   testing/trainer_calls.cc)
 target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib GTest::gmock)
 
@@ -54,4 +55,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/operations_test.cc)
     ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
     ROBOEMU_EXPECTED_VERSION="${PROJECT_VERSION}")
   add_dependencies(integration_operations_test roboemu-server roboemu)
+endif()
+
+# Token roles on the gRPC and the HTTP port of one TLS server.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/roles_test.cc)
+  roboemu_add_test(integration_roles_test
+    SOURCES integration/roles_test.cc
+    LIBS roboemu_testing)
 endif()

@@ -25,6 +25,7 @@
 #include "server/server.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/tls_files.h"
 
 namespace roboemu::testing {
 namespace {
@@ -51,15 +52,10 @@ int RunShell(const std::string& command) {
 class SecurityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    cert_ = dir_.File("cert.pem");
-    key_ = dir_.File("key.pem");
-    ASSERT_EQ(RunShell(absl::StrCat(
-                  "openssl req -x509 -newkey rsa:2048 -nodes -days 1 "
-                  "-subj /CN=localhost "
-                  "-addext subjectAltName=IP:127.0.0.1,DNS:localhost "
-                  "-keyout ",
-                  key_, " -out ", cert_, " 2>/dev/null")),
-              0);
+    absl::StatusOr<TlsFiles> tls = MakeTlsFiles(dir_);
+    ASSERT_THAT(tls, IsOk());
+    cert_ = tls->cert;
+    key_ = tls->key;
     std::ofstream(dir_.File("token")) << kToken << "\n";
     std::ofstream(dir_.File("wrong")) << "correct-horse-battery-stapl3\n";
     server::Server::Options options;
