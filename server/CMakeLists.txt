@@ -40,12 +40,14 @@ add_library(roboemu_server_lib
   in_memory_job_store.cc
   job_manager.cc
   log.cc
+  metrics.cc
   model_registry.cc
   proto_conversions.cc
   roles.cc
   rpc_log_interceptor.cc
   scene_svg.cc
   server.cc
+  server_metrics.cc
   server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
@@ -67,7 +69,7 @@ add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
 foreach(name auth grpc_status log proto_conversions sqlite_job_store
-    job_manager roles)
+    job_manager roles metrics)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "core/base/status_macros.h"
 #include "server/proto_conversions.h"
 #include "server/trainer_service.h"
@@ -56,6 +57,7 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
 grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          const v1::QueryRequest* request,
                                          v1::QueryResponse* response) {
+  const absl::Time start = absl::Now();
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
     if (request->inputs_size() > max_query_rows_) {
@@ -80,6 +82,11 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
           row->add_values(jacobian(o, i));
         }
       }
+    }
+    if (metrics_.rows != nullptr) metrics_.rows->Increment(inputs.rows());
+    if (metrics_.duration_seconds != nullptr) {
+      metrics_.duration_seconds->Observe(
+          absl::ToDoubleSeconds(absl::Now() - start));
     }
     return absl::OkStatus();
   }();

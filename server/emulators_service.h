@@ -3,9 +3,17 @@
 #define ROBOEMU_SERVER_EMULATORS_SERVICE_H_
 
 #include "roboemu/v1/emulators.grpc.pb.h"
+#include "server/metrics.h"
 #include "server/model_registry.h"
 
 namespace roboemu::server {
+
+// Where Emulators.Query counts the calls it answers; neither owned, either
+// may be null.
+struct QueryMetrics {
+  Histogram* duration_seconds = nullptr;
+  Counter* rows = nullptr;
+};
 
 // Thread-safe; queries run concurrently on shared immutable emulators.
 class EmulatorsServiceImpl final : public v1::Emulators::Service {
@@ -16,8 +24,11 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
   // `registry` is not owned. Query refuses more than `max_query_rows` rows
   // (InvalidArgument naming the limit).
   explicit EmulatorsServiceImpl(ModelRegistry* registry,
-                                int max_query_rows = kMaxQueryRows)
-      : registry_(registry), max_query_rows_(max_query_rows) {}
+                                int max_query_rows = kMaxQueryRows,
+                                QueryMetrics metrics = QueryMetrics())
+      : registry_(registry),
+        max_query_rows_(max_query_rows),
+        metrics_(metrics) {}
 
   grpc::Status ListModels(grpc::ServerContext* context,
                           const v1::ListModelsRequest* request,
@@ -41,6 +52,7 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
  private:
   ModelRegistry* const registry_;  // Not owned.
   const int max_query_rows_;
+  const QueryMetrics metrics_;
 };
 
 }  // namespace roboemu::server

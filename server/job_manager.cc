@@ -340,6 +340,9 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     absl::Status status = pending.empty()
                               ? absl::OkStatus()
                               : store_->AppendCurve(record.id, pending);
+    if (status.ok() && options_.curve_points_written != nullptr) {
+      options_.curve_points_written->Increment(pending.size());
+    }
     kept_points += static_cast<int64_t>(pending.size());
     record.cycles = last.cycle;
     record.train_rms_pct = last.train_rms_pct;
@@ -530,7 +533,9 @@ JobManager::Activity JobManager::CurrentActivity() {
     const double seconds = absl::ToDoubleSeconds(now - job->run_start);
     const int64_t cycles =
         job->progress_cycle.load(std::memory_order_relaxed) - job->resume_cycle;
-    if (seconds > 0 && cycles > 0) activity.cycles_per_second += cycles / seconds;
+    const double rate = seconds > 0 && cycles > 0 ? cycles / seconds : 0.0;
+    activity.cycles_per_second += rate;
+    activity.job_cycles_per_second.emplace_back(id, rate);
   }
   return activity;
 }

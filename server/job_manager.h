@@ -24,6 +24,7 @@
 #include "roboemu/v1/trainer.pb.h"
 #include "server/id_generator.h"
 #include "server/job_store.h"
+#include "server/metrics.h"
 #include "server/proto_conversions.h"
 
 namespace roboemu::server {
@@ -77,6 +78,8 @@ class JobManager {
     // report_every exceeds it (InvalidArgument naming options.report_every)
     // and the runner stops persisting points beyond it.
     int64_t max_curve_points_per_job = 100000;
+    // Counts the curve points stored; not owned, may be null.
+    Counter* curve_points_written = nullptr;
   };
 
   // What is running now, for ServerStatus.
@@ -86,6 +89,8 @@ class JobManager {
     // Summed over running jobs: cycles completed in this run divided by the
     // seconds since it started.
     double cycles_per_second = 0.0;
+    // Per running job: its id and its share of cycles_per_second.
+    std::vector<std::pair<std::string, double>> job_cycles_per_second;
   };
 
   // Marks the store's unfinished jobs INTERRUPTED and starts the runners.

@@ -32,6 +32,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
                    MakeServerCredentials(options.security));
   std::unique_ptr<Server> server(new Server());
+  server->metrics_ = std::make_unique<ServerMetrics>();
   SqliteJobStore::Options store_options;
   store_options.path = options.store_path;
   ASSIGN_OR_RETURN(server->store_, SqliteJobStore::Open(store_options));
@@ -43,6 +44,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   manager_options.max_patterns_per_set = options.max_patterns_per_set;
   manager_options.max_stored_jobs = options.max_stored_jobs;
   manager_options.max_curve_points_per_job = options.max_curve_points_per_job;
+  manager_options.curve_points_written =
+      server->metrics_->curve_points_written();
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(
@@ -57,9 +60,10 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
       server->store_.get());
   server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
       trainer_options, server->manager_.get(), server->status_.get());
-  server->emulators_service_ =
-      std::make_unique<EmulatorsServiceImpl>(server->registry_.get(),
-                                             options.max_query_rows);
+  server->emulators_service_ = std::make_unique<EmulatorsServiceImpl>(
+      server->registry_.get(), options.max_query_rows,
+      QueryMetrics{server->metrics_->query_duration(),
+                   server->metrics_->query_rows()});
   server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
 
   grpc::EnableDefaultHealthCheckService(true);
@@ -93,9 +97,15 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
     http_options.listen_address = options.http_listen_address;
     http_options.security = options.security;
     http_options.watch_poll = options.watch_poll;
-    absl::StatusOr<std::unique_ptr<HttpServer>> http =
-        HttpServer::Start(http_options, server->http_api_.get(),
-                          server->manager_.get());
+    server->metrics_status_ = std::make_unique<ServerStatusReporter>(
+        ROBOEMU_VERSION, server->pool_.get(), server->manager_.get(),
+        server->store_.get());
+    Server* self = server.get();
+    absl::StatusOr<std::unique_ptr<HttpServer>> http = HttpServer::Start(
+        http_options, server->http_api_.get(), server->manager_.get(), [self] {
+          return self->metrics_->Scrape(self->manager_.get(),
+                                        self->metrics_status_.get());
+        });
     if (!http.ok()) {
       server->Shutdown();
       return http.status();

@@ -22,6 +22,7 @@
 #include "server/job_manager.h"
 #include "server/job_store.h"
 #include "server/model_registry.h"
+#include "server/server_metrics.h"
 #include "server/server_status.h"
 #include "server/simulator_service.h"
 #include "server/trainer_service.h"
@@ -103,6 +104,7 @@ class Server {
   Server() = default;
 
   // Constant after Start; destroyed in reverse order of construction.
+  std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<JobManager> manager_;
@@ -111,6 +113,8 @@ class Server {
   std::unique_ptr<TrainerServiceImpl> trainer_service_;
   std::unique_ptr<EmulatorsServiceImpl> emulators_service_;
   std::unique_ptr<SimulatorServiceImpl> simulator_service_;
+  // The scrapes' own window of pool utilisation.
+  std::unique_ptr<ServerStatusReporter> metrics_status_;
   std::unique_ptr<HttpApi> http_api_;
   std::unique_ptr<HttpServer> http_server_;
   std::unique_ptr<grpc::Server> grpc_server_;

@@ -63,3 +63,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/roles_test.cc)
     SOURCES integration/roles_test.cc
     LIBS roboemu_testing)
 endif()
+
+# The HTTP port: /metrics after known activity, event streams, JSON API.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/http_api_test.cc)
+  roboemu_add_test(integration_http_api_test
+    SOURCES integration/http_api_test.cc
+    LIBS roboemu_testing)
+endif()

@@ -193,6 +193,16 @@ TEST_F(PortRolesTest, HttpPortChecksEachRole) {
     EXPECT_THAT(anonymous->body, HasSubstr("\"status\": \"UNAUTHENTICATED\""));
     EXPECT_THAT(anonymous->body, ::testing::Not(HasSubstr("\"jobs\"")));
   }
+  // /metrics: the same rules, role viewer.
+  httplib::Result metrics = Http("GET", "/metrics", kViewer);
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->status, 200);
+  EXPECT_THAT(metrics->body, HasSubstr("# TYPE roboemu_jobs gauge\n"));
+  httplib::Result anonymous_metrics = Http("GET", "/metrics", "");
+  ASSERT_TRUE(anonymous_metrics);
+  EXPECT_EQ(anonymous_metrics->status, 401);
+  EXPECT_THAT(anonymous_metrics->body, ::testing::Not(HasSubstr("roboemu_")));
+
   // The pages themselves hold no data and load without a token.
   httplib::Result page = Http("GET", "/", "");
   ASSERT_TRUE(page);
