@@ -20,8 +20,9 @@ test_packages=(
   clang libclang-rt-14-dev clang-format
   python3 python3-grpcio python3-numpy
   # tests/integration: security_test makes certificates, deploy_test reads
-  # the compose file and Kubernetes manifests.
-  openssl python3-yaml
+  # the compose file and Kubernetes manifests, dashboard_test drives the web
+  # pages in headless Chromium.
+  openssl python3-yaml chromium chromium-driver python3-selenium
 )
 peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
 runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 libcpp-httplib0.11

@@ -70,3 +70,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/http_api_test.cc)
     SOURCES integration/http_api_test.cc
     LIBS roboemu_testing)
 endif()
+
+# The dashboard in headless Chromium against the real server (fails, naming
+# scripts/setup.sh, when chromium, chromium-driver or python3-selenium are
+# missing).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dashboard_test.py)
+  add_test(NAME integration_dashboard_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/dashboard_test.py
+      --server $<TARGET_FILE:roboemu-server>)
+  set_tests_properties(integration_dashboard_test PROPERTIES TIMEOUT 300)
+endif()

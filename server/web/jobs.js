@@ -43,11 +43,25 @@ function modelRow(model) {
   return tableRow(cells, { "data-model": model.id });
 }
 
+// Empties the tables: what a rejected token may not see.
+function clearTables() {
+  window.dashboard.jobs = [];
+  document.querySelector("#jobs tbody").replaceChildren();
+  document.querySelector("#models tbody").replaceChildren();
+  document.getElementById("status").textContent = "";
+}
+
 async function refresh() {
-  const [jobs, models, status] = await Promise.all([
-    api("/api/jobs?page_size=200"), api("/api/models?page_size=200"),
-    api("/api/status"),
-  ]);
+  let jobs, models, status;
+  try {
+    [jobs, models, status] = await Promise.all([
+      api("/api/jobs?page_size=200"), api("/api/models?page_size=200"),
+      api("/api/status"),
+    ]);
+  } catch (e) {
+    if (e.status === 401 || e.status === 403) clearTables();
+    throw e;
+  }
   window.dashboard.jobs = jobs.jobs;
   document.querySelector("#jobs tbody").replaceChildren(
       ...jobs.jobs.map(jobRow));
@@ -60,5 +74,8 @@ async function refresh() {
       fixed(100 * status.pool_utilization, 0) + "% busy";
 }
 
-setupToken(refresh);
+setupToken(() => {
+  clearTables();
+  refresh().catch((e) => showError(e.message));
+});
 poll(refresh, 1000);
