@@ -121,7 +121,8 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
 
 TokenTable EffectiveTokens(const SecurityOptions& options) {
   TokenTable tokens = options.tokens;
-  if (!options.token.empty() && !tokens.Find(options.token).has_value()) {
+  // Refused when the file lists it too: it keeps the file's role.
+  if (!options.token.empty()) {
     tokens.Add(options.token, Role::kAdmin).IgnoreError();
   }
   return tokens;
@@ -134,10 +135,10 @@ TokenAuthProcessor::TokenAuthProcessor(std::string token)
         return tokens;
       }()) {}
 
-grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata,
-                                         grpc::AuthContext* context,
-                                         OutputMetadata* consumed_auth_metadata,
-                                         OutputMetadata* /*response_metadata*/) {
+grpc::Status TokenAuthProcessor::Process(
+    const InputMetadata& auth_metadata, grpc::AuthContext* context,
+    OutputMetadata* consumed_auth_metadata,
+    OutputMetadata* /*response_metadata*/) {
   // The server auth filter passes the request's pseudo-headers too.
   const auto path = auth_metadata.find(":path");
   const absl::string_view method =

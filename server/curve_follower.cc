@@ -7,8 +7,7 @@
 namespace roboemu::server {
 
 CurveFollower::CurveFollower(JobManager* manager, std::string job_id,
-                             int64_t from_cycle, int batch,
-                             absl::Duration poll)
+                             int64_t from_cycle, int batch, absl::Duration poll)
     : manager_(manager),
       job_id_(std::move(job_id)),
       batch_(batch),
@@ -18,8 +17,7 @@ CurveFollower::CurveFollower(JobManager* manager, std::string job_id,
 
 absl::StatusOr<CurveFollower::Batch> CurveFollower::Next() {
   Batch batch;
-  ASSIGN_OR_RETURN(batch.points,
-                   manager_->ReadCurve(job_id_, cursor_, batch_));
+  ASSIGN_OR_RETURN(batch.points, manager_->ReadCurve(job_id_, cursor_, batch_));
   if (!batch.points.empty()) {
     cursor_ = batch.points.back().cycle + 1;
     return batch;

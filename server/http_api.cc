@@ -27,11 +27,21 @@ std::string JsonQuote(absl::string_view text) {
   std::string out = "\"";
   for (const char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           absl::StrAppend(&out, "\\u00", absl::Hex(c, absl::kZeroPad2));
@@ -90,8 +100,8 @@ absl::StatusOr<double> DoubleParam(const HttpRequest& request,
   if (text == nullptr || text->empty()) return fallback;
   double value = 0;
   if (!absl::SimpleAtod(*text, &value) || !std::isfinite(value)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        name, ": must be a finite number, got \"", *text, "\""));
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": must be a finite number, got \"", *text, "\""));
   }
   return value;
 }
@@ -104,10 +114,10 @@ absl::StatusOr<std::vector<Pose>> ObstaclesParam(const HttpRequest& request,
                                                  const EmulatorSpec& spec) {
   const std::string* text = Find(request, "obstacles");
   if (text == nullptr || text->empty()) {
-    return std::vector<Pose>(spec.num_obstacles,
-                             Pose{Middle(spec.obstacle_x),
-                                  Middle(spec.obstacle_y),
-                                  Middle(spec.obstacle_theta)});
+    return std::vector<Pose>(
+        spec.num_obstacles,
+        Pose{Middle(spec.obstacle_x), Middle(spec.obstacle_y),
+             Middle(spec.obstacle_theta)});
   }
   std::vector<Pose> poses;
   for (absl::string_view item : absl::StrSplit(*text, ';')) {
@@ -145,7 +155,21 @@ absl::StatusOr<v1::JobState> StateParam(const HttpRequest& request) {
 
 absl::Status RequireArg(const HttpRequest& request, absl::string_view name) {
   if (request.args.empty() || request.args[0].empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(name, ": must not be empty"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": must not be empty"));
+  }
+  return absl::OkStatus();
+}
+
+// Sets page_size and page_token of a List request from the query; the
+// service checks their values.
+template <typename ListRequest>
+absl::Status SetPage(const HttpRequest& request, ListRequest* list) {
+  ASSIGN_OR_RETURN(const int64_t page_size, IntParam(request, "page_size", 0));
+  list->set_page_size(
+      static_cast<int32_t>(std::clamp<int64_t>(page_size, -1, 1 << 30)));
+  if (const std::string* token = Find(request, "page_token")) {
+    list->set_page_token(*token);
   }
   return absl::OkStatus();
 }
@@ -158,31 +182,43 @@ HttpReply ReplyOr(const absl::StatusOr<HttpReply>& reply) {
 
 int HttpStatusFor(absl::StatusCode code) {
   switch (code) {
-    case absl::StatusCode::kOk: return 200;
+    case absl::StatusCode::kOk:
+      return 200;
     case absl::StatusCode::kInvalidArgument:
     case absl::StatusCode::kFailedPrecondition:
-    case absl::StatusCode::kOutOfRange: return 400;
-    case absl::StatusCode::kUnauthenticated: return 401;
-    case absl::StatusCode::kPermissionDenied: return 403;
-    case absl::StatusCode::kNotFound: return 404;
+    case absl::StatusCode::kOutOfRange:
+      return 400;
+    case absl::StatusCode::kUnauthenticated:
+      return 401;
+    case absl::StatusCode::kPermissionDenied:
+      return 403;
+    case absl::StatusCode::kNotFound:
+      return 404;
     case absl::StatusCode::kAlreadyExists:
-    case absl::StatusCode::kAborted: return 409;
-    case absl::StatusCode::kResourceExhausted: return 429;
-    case absl::StatusCode::kCancelled: return 499;
-    case absl::StatusCode::kUnimplemented: return 501;
-    case absl::StatusCode::kUnavailable: return 503;
-    case absl::StatusCode::kDeadlineExceeded: return 504;
-    default: return 500;
+    case absl::StatusCode::kAborted:
+      return 409;
+    case absl::StatusCode::kResourceExhausted:
+      return 429;
+    case absl::StatusCode::kCancelled:
+      return 499;
+    case absl::StatusCode::kUnimplemented:
+      return 501;
+    case absl::StatusCode::kUnavailable:
+      return 503;
+    case absl::StatusCode::kDeadlineExceeded:
+      return 504;
+    default:
+      return 500;
   }
 }
 
 HttpReply ErrorReply(const absl::Status& status) {
   HttpReply reply;
   reply.status = HttpStatusFor(status.code());
-  reply.body = absl::StrCat(
-      "{\"error\": {\"code\": ", reply.status, ", \"status\": \"",
-      absl::StatusCodeToString(status.code()),
-      "\", \"message\": ", JsonQuote(status.message()), "}}");
+  reply.body =
+      absl::StrCat("{\"error\": {\"code\": ", reply.status, ", \"status\": \"",
+                   absl::StatusCodeToString(status.code()),
+                   "\", \"message\": ", JsonQuote(status.message()), "}}");
   return reply;
 }
 
@@ -194,9 +230,8 @@ absl::StatusOr<std::string> ToJson(const google::protobuf::Message& message) {
   const auto status =
       google::protobuf::util::MessageToJsonString(message, &json, options);
   if (!status.ok()) {
-    return absl::InternalError(
-        absl::StrCat("json: cannot print ", message.GetTypeName(), ": ",
-                     status.ToString()));
+    return absl::InternalError(absl::StrCat(
+        "json: cannot print ", message.GetTypeName(), ": ", status.ToString()));
   }
   return json;
 }
@@ -206,13 +241,7 @@ HttpReply HttpApi::ListJobs(const HttpRequest& request) {
     v1::ListJobsRequest list;
     ASSIGN_OR_RETURN(const v1::JobState state, StateParam(request));
     list.set_state(state);
-    ASSIGN_OR_RETURN(const int64_t page_size,
-                     IntParam(request, "page_size", 0));
-    list.set_page_size(static_cast<int32_t>(
-        std::clamp<int64_t>(page_size, -1, 1 << 30)));
-    if (const std::string* token = Find(request, "page_token")) {
-      list.set_page_token(*token);
-    }
+    RETURN_IF_ERROR(SetPage(request, &list));
     return Call(trainer_, &TrainerServiceImpl::ListJobs, list);
   }());
 }
@@ -220,9 +249,8 @@ HttpReply HttpApi::ListJobs(const HttpRequest& request) {
 HttpReply HttpApi::StartJob(const HttpRequest& request) {
   v1::StartJobRequest start;
   google::protobuf::util::JsonParseOptions options;
-  const auto status =
-      google::protobuf::util::JsonStringToMessage(request.body, &start,
-                                                  options);
+  const auto status = google::protobuf::util::JsonStringToMessage(
+      request.body, &start, options);
   if (!status.ok()) {
     return ErrorReply(absl::InvalidArgumentError(absl::StrCat(
         "body: not a StartJobRequest in JSON: ", status.ToString())));
@@ -278,13 +306,7 @@ HttpReply HttpApi::StopJob(const HttpRequest& request) {
 HttpReply HttpApi::ListModels(const HttpRequest& request) {
   return ReplyOr([&]() -> absl::StatusOr<HttpReply> {
     v1::ListModelsRequest list;
-    ASSIGN_OR_RETURN(const int64_t page_size,
-                     IntParam(request, "page_size", 0));
-    list.set_page_size(static_cast<int32_t>(
-        std::clamp<int64_t>(page_size, -1, 1 << 30)));
-    if (const std::string* token = Find(request, "page_token")) {
-      list.set_page_token(*token);
-    }
+    RETURN_IF_ERROR(SetPage(request, &list));
     return Call(emulators_, &EmulatorsServiceImpl::ListModels, list);
   }());
 }
@@ -326,8 +348,8 @@ HttpReply HttpApi::Render(const HttpRequest& request) {
     }
     grpc::ServerContext context;
     v1::QueryResponse answer;
-    RETURN_IF_ERROR(FromGrpcStatus(
-        emulators_->Query(&context, &query, &answer)));
+    RETURN_IF_ERROR(
+        FromGrpcStatus(emulators_->Query(&context, &query, &answer)));
     if (answer.outputs_size() != 1) {
       return absl::InternalError("query: expected one output row");
     }

@@ -39,8 +39,8 @@ absl::StatusOr<HostPort> ParseHostPort(absl::string_view address) {
     parsed.host = std::string(host);
   }
   if (parsed.host.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "http_listen: must be host:port, got \"", address, "\""));
+    return absl::InvalidArgumentError(
+        absl::StrCat("http_listen: must be host:port, got \"", address, "\""));
   }
   return parsed;
 }
@@ -101,8 +101,8 @@ absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Start(
   }
   if (!server->http_->is_valid()) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "http_listen: cannot load the TLS certificate ",
-        security.tls_cert_path, " and key ", security.tls_key_path));
+        "http_listen: cannot load the TLS certificate ", security.tls_cert_path,
+        " and key ", security.tls_key_path));
   }
   const int threads = options.threads;
   server->http_->new_task_queue = [threads] {
@@ -111,12 +111,11 @@ absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Start(
   // Short idle keep-alives: Stop() waits for idle connections to lapse.
   server->http_->set_keep_alive_timeout(2);
   server->AddRoutes();
-  server->port_ =
-      address.port == 0
-          ? server->http_->bind_to_any_port(address.host)
-          : (server->http_->bind_to_port(address.host, address.port)
-                 ? address.port
-                 : -1);
+  server->port_ = address.port == 0
+                      ? server->http_->bind_to_any_port(address.host)
+                      : (server->http_->bind_to_port(address.host, address.port)
+                             ? address.port
+                             : -1);
   if (server->port_ <= 0) {
     return absl::UnavailableError(
         absl::StrCat("http_listen: cannot bind ", options.listen_address));
@@ -203,11 +202,11 @@ void HttpServer::AddRoutes() {
       http_->Post(pattern, serve);
     }
   }
-  http_->Get(absl::StrCat("/api/jobs/", kId, "/events"),
-             [this](const httplib::Request& request,
-                    httplib::Response& response) {
-               StreamEvents(request, response);
-             });
+  http_->Get(
+      absl::StrCat("/api/jobs/", kId, "/events"),
+      [this](const httplib::Request& request, httplib::Response& response) {
+        StreamEvents(request, response);
+      });
   if (metrics_) {
     http_->Get("/metrics", [this](const httplib::Request& request,
                                   httplib::Response& response) {

@@ -86,8 +86,8 @@ class HttpServer {
 
   // Constant after construction.
   const Options options_;
-  HttpApi* const api_;          // Not owned.
-  JobManager* const manager_;   // Not owned.
+  HttpApi* const api_;         // Not owned.
+  JobManager* const manager_;  // Not owned.
   const MetricsFunction metrics_;
   const TokenTable tokens_;
   std::unique_ptr<httplib::Server> http_;

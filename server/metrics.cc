@@ -163,10 +163,9 @@ std::string MetricsRegistry::Render() const {
       const Histogram& histogram = *family->histogram;
       const Histogram::Snapshot snapshot = histogram.snapshot();
       for (size_t i = 0; i < snapshot.cumulative.size(); ++i) {
-        const std::string bound =
-            i < histogram.upper_bounds().size()
-                ? FormatValue(histogram.upper_bounds()[i])
-                : "+Inf";
+        const std::string bound = i < histogram.upper_bounds().size()
+                                      ? FormatValue(histogram.upper_bounds()[i])
+                                      : "+Inf";
         absl::StrAppend(&out, name, "_bucket{le=\"", bound, "\"} ",
                         snapshot.cumulative[i], "\n");
       }

@@ -19,8 +19,8 @@ TEST(MetricsRegistryTest, RendersEveryKindInOrder) {
   Gauge* depth = registry.AddGauge("demo_queue_depth", "Jobs waiting.");
   LabeledGauge* jobs =
       registry.AddLabeledGauge("demo_jobs", "Jobs by state.", "state");
-  Histogram* latency = registry.AddHistogram(
-      "demo_latency_seconds", "Call latency.", {0.01, 0.1, 1});
+  Histogram* latency = registry.AddHistogram("demo_latency_seconds",
+                                             "Call latency.", {0.01, 0.1, 1});
   rows->Increment(3);
   rows->Increment();
   depth->Set(2.5);
@@ -52,8 +52,8 @@ TEST(MetricsRegistryTest, RendersEveryKindInOrder) {
 
 TEST(MetricsRegistryTest, ReplacingLabeledSamplesDropsOldOnes) {
   MetricsRegistry registry;
-  LabeledGauge* rate = registry.AddLabeledGauge(
-      "demo_cycles_per_second", "Per job.", "job_id");
+  LabeledGauge* rate =
+      registry.AddLabeledGauge("demo_cycles_per_second", "Per job.", "job_id");
   rate->Set({{"job-a", 10}, {"job-b", 20}});
   rate->Set({{"job-b", 30}});
   EXPECT_EQ(registry.Render(),
@@ -95,8 +95,7 @@ TEST(MetricsRegistryTest, FormatsValues) {
 TEST(MetricsRegistryTest, ConcurrentUpdatesAreAllCounted) {
   MetricsRegistry registry;
   Counter* counter = registry.AddCounter("demo_events_total", "Events.");
-  Histogram* histogram =
-      registry.AddHistogram("demo_sizes", "Sizes.", {1, 10});
+  Histogram* histogram = registry.AddHistogram("demo_sizes", "Sizes.", {1, 10});
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([&] {

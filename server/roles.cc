@@ -38,9 +38,12 @@ constexpr Entry kTable[] = {
 
 absl::string_view RoleName(Role role) {
   switch (role) {
-    case Role::kViewer: return "viewer";
-    case Role::kTrainer: return "trainer";
-    case Role::kAdmin: return "admin";
+    case Role::kViewer:
+      return "viewer";
+    case Role::kTrainer:
+      return "trainer";
+    case Role::kAdmin:
+      return "admin";
   }
   return "?";
 }

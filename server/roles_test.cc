@@ -74,10 +74,9 @@ TEST(RolesTest, EveryMethodHasItsRole) {
   }
   EXPECT_EQ(methods, static_cast<int>(expected.size()));
   EXPECT_EQ(MinimumRole(kMetricsMethod), Role::kViewer);
-  EXPECT_EQ(
-      MinimumRole("grpc.reflection.v1alpha.ServerReflection/"
-                  "ServerReflectionInfo"),
-      Role::kViewer);
+  EXPECT_EQ(MinimumRole("grpc.reflection.v1alpha.ServerReflection/"
+                        "ServerReflectionInfo"),
+            Role::kViewer);
   // Unknown methods, and a service name that only starts like a known one.
   EXPECT_EQ(MinimumRole("roboemu.v1.Trainer/Unknown"), Role::kAdmin);
   EXPECT_EQ(MinimumRole("roboemu.v1.SimulatorX/Rollout"), Role::kAdmin);
@@ -136,15 +135,14 @@ TEST(TokenTableTest, AuthenticateBearerHeader) {
   ASSERT_THAT(table, IsOk());
   const std::string right = "Bearer v1ew", wrong = "Bearer v1eW",
                     no_scheme = "v1ew";
-  EXPECT_EQ(table->Authenticate(&right).value_or(Role::kAdmin),
-            Role::kViewer);
+  EXPECT_EQ(table->Authenticate(&right).value_or(Role::kAdmin), Role::kViewer);
   EXPECT_THAT(table->Authenticate(&wrong).status(),
               StatusIs(absl::StatusCode::kUnauthenticated));
   EXPECT_THAT(table->Authenticate(&no_scheme).status(),
               StatusIs(absl::StatusCode::kUnauthenticated));
-  EXPECT_THAT(table->Authenticate(nullptr).status(),
-              StatusIs(absl::StatusCode::kUnauthenticated,
-                       HasSubstr("missing")));
+  EXPECT_THAT(
+      table->Authenticate(nullptr).status(),
+      StatusIs(absl::StatusCode::kUnauthenticated, HasSubstr("missing")));
 }
 
 TEST(TokenTableTest, EffectiveTokensAddTheEnvironmentTokenAsAdmin) {
@@ -173,16 +171,15 @@ TEST(TokenAuthProcessorTest, EnforcesTheRoleTable) {
   const grpc::Status denied =
       process("/roboemu.v1.Trainer/StartJob", "Bearer v1ew");
   EXPECT_EQ(denied.error_code(), grpc::StatusCode::PERMISSION_DENIED);
-  EXPECT_THAT(denied.error_message(),
-              HasSubstr("role viewer may not call "
-                        "roboemu.v1.Trainer/StartJob"));
+  EXPECT_THAT(denied.error_message(), HasSubstr("role viewer may not call "
+                                                "roboemu.v1.Trainer/StartJob"));
   EXPECT_TRUE(process("/roboemu.v1.Trainer/StartJob", "Bearer t4rain").ok());
-  EXPECT_EQ(process("/roboemu.v1.Trainer/DeleteJob", "Bearer t4rain")
-                .error_code(),
-            grpc::StatusCode::PERMISSION_DENIED);
-  EXPECT_EQ(process("/roboemu.v1.Trainer/ListJobs", "Bearer nobody")
-                .error_code(),
-            grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(
+      process("/roboemu.v1.Trainer/DeleteJob", "Bearer t4rain").error_code(),
+      grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_EQ(
+      process("/roboemu.v1.Trainer/ListJobs", "Bearer nobody").error_code(),
+      grpc::StatusCode::UNAUTHENTICATED);
 }
 
 }  // namespace

@@ -34,8 +34,8 @@ std::string Point(Vec2 p) { return absl::StrFormat("%.4f,%.4f", p.x, -p.y); }
 
 // Returns `text` safe inside an XML element.
 std::string XmlEscape(absl::string_view text) {
-  return absl::StrReplaceAll(text, {{"&", "&amp;"}, {"<", "&lt;"},
-                                    {">", "&gt;"}});
+  return absl::StrReplaceAll(text,
+                             {{"&", "&amp;"}, {"<", "&lt;"}, {">", "&gt;"}});
 }
 
 std::string LineElement(Vec2 a, Vec2 b, absl::string_view attributes,
@@ -148,26 +148,26 @@ absl::StatusOr<std::string> RenderSceneSvg(const EmulatorSpec& spec,
     const double band = 0.4;
     const Vec2 inward = -0.5 * band * wall.normal;
     absl::StrAppend(
-        &svg, LineElement(a + inward, b + inward,
-                          absl::StrFormat("class=\"wall\" stroke=\"#9e9e9e\" "
-                                          "stroke-width=\"%.2f\"",
-                                          band),
-                          absl::StrFormat("wall %d: (%g, %g).q < %g", i,
-                                          wall.normal.x, wall.normal.y,
-                                          wall.offset)));
+        &svg, LineElement(
+                  a + inward, b + inward,
+                  absl::StrFormat("class=\"wall\" stroke=\"#9e9e9e\" "
+                                  "stroke-width=\"%.2f\"",
+                                  band),
+                  absl::StrFormat("wall %d: (%g, %g).q < %g", i, wall.normal.x,
+                                  wall.normal.y, wall.offset)));
   }
   absl::StrAppend(&svg, "</g>\n<g id=\"vehicles\">\n");
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const Pose& o = obstacles[i];
-    absl::StrAppend(&svg, VehicleElement(geometry, o, "#f2c26b",
-                                         absl::StrFormat(
-                                             "obstacle %d at (%g, %g, %g)",
+    absl::StrAppend(
+        &svg, VehicleElement(geometry, o, "#f2c26b",
+                             absl::StrFormat("obstacle %d at (%g, %g, %g)",
                                              i + 1, o.x, o.y, o.theta)));
   }
-  absl::StrAppend(&svg, VehicleElement(geometry, pose, "#7fb3e6",
-                                       absl::StrFormat(
-                                           "main vehicle at (%g, %g, %g)",
-                                           pose.x, pose.y, pose.theta)));
+  absl::StrAppend(&svg,
+                  VehicleElement(geometry, pose, "#7fb3e6",
+                                 absl::StrFormat("main vehicle at (%g, %g, %g)",
+                                                 pose.x, pose.y, pose.theta)));
   absl::StrAppend(&svg, "</g>\n<g id=\"beams\">\n");
   for (int i = 0; i < sensors.num_sensors(); ++i) {
     const Vec2 p = starts[i], u = directions[i];

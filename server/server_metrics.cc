@@ -9,8 +9,7 @@ namespace roboemu::server {
 namespace {
 
 // Counts the stored jobs by state, a page at a time.
-absl::StatusOr<std::map<v1::JobState, int64_t>> CountJobs(
-    JobManager* manager) {
+absl::StatusOr<std::map<v1::JobState, int64_t>> CountJobs(JobManager* manager) {
   constexpr int kPage = 1000;
   std::map<v1::JobState, int64_t> counts;
   ListCursor cursor;
@@ -36,15 +35,15 @@ ServerMetrics::ServerMetrics()
     : curve_points_written_(registry_.AddCounter(
           "roboemu_curve_points_written_total",
           "Curve points the job runners persisted to the store.")),
-      query_rows_(registry_.AddCounter(
-          "roboemu_query_rows_total",
-          "Input rows answered by Emulators.Query.")),
+      query_rows_(
+          registry_.AddCounter("roboemu_query_rows_total",
+                               "Input rows answered by Emulators.Query.")),
       query_duration_(registry_.AddHistogram(
           "roboemu_query_duration_seconds",
           "Wall time of the Emulators.Query calls answered.",
           QueryDurationBuckets())),
-      jobs_(registry_.AddLabeledGauge("roboemu_jobs",
-                                      "Stored jobs by state.", "state")),
+      jobs_(registry_.AddLabeledGauge("roboemu_jobs", "Stored jobs by state.",
+                                      "state")),
       job_cycles_per_second_(registry_.AddLabeledGauge(
           "roboemu_job_cycles_per_second",
           "Training cycles per second of each running job, over its run.",
@@ -76,9 +75,9 @@ std::string ServerMetrics::Scrape(JobManager* manager,
     jobs_->Set(std::move(samples));
   }
   const JobManager::Activity activity = manager->CurrentActivity();
-  job_cycles_per_second_->Set(LabeledGauge::Samples(
-      activity.job_cycles_per_second.begin(),
-      activity.job_cycles_per_second.end()));
+  job_cycles_per_second_->Set(
+      LabeledGauge::Samples(activity.job_cycles_per_second.begin(),
+                            activity.job_cycles_per_second.end()));
   queue_depth_->Set(activity.queued_jobs);
   v1::ServerStatusResponse response;
   if (status->Fill(&response).ok()) {

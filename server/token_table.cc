@@ -26,27 +26,26 @@ absl::StatusOr<TokenTable> TokenTable::Parse(absl::string_view text,
     if (line.empty() || absl::StartsWith(line, "#")) continue;
     std::vector<absl::string_view> fields =
         absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
-    const std::string where = absl::StrCat("token_file: ", path, " line ",
-                                           number, ": ");
+    const std::string where =
+        absl::StrCat("token_file: ", path, " line ", number, ": ");
     if (fields.size() > 2) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          where, "must be \"TOKEN\" or \"TOKEN ROLE\", got ", fields.size(),
-          " fields"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, "must be \"TOKEN\" or \"TOKEN ROLE\", got ",
+                       fields.size(), " fields"));
     }
     Role role = Role::kAdmin;
     if (fields.size() == 2) {
       const std::optional<Role> parsed = ParseRole(fields[1]);
       if (!parsed.has_value()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            where, "unknown role \"", fields[1],
-            "\" (viewer, trainer or admin)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, "unknown role \"", fields[1],
+                         "\" (viewer, trainer or admin)"));
       }
       role = *parsed;
     }
     if (absl::Status status = table.Add(std::string(fields[0]), role);
         !status.ok()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, status.message()));
+      return absl::InvalidArgumentError(absl::StrCat(where, status.message()));
     }
   }
   if (table.empty()) {
@@ -63,9 +62,9 @@ absl::StatusOr<TokenTable> TokenTable::ReadFile(const std::string& path) {
 }
 
 absl::Status TokenTable::Add(std::string token, Role role) {
-  if (token.empty() ||
-      std::any_of(token.begin(), token.end(),
-                  [](char c) { return absl::ascii_isspace(c); })) {
+  if (token.empty() || std::any_of(token.begin(), token.end(), [](char c) {
+        return absl::ascii_isspace(c);
+      })) {
     return absl::InvalidArgumentError(
         "token: must be non-empty without whitespace");
   }

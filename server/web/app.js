@@ -89,12 +89,16 @@ async function streamEvents(path, onEvent) {
   }
 }
 
-// Wires the token form at the top of the page; `onChange` runs after a new
+// Adds the token form to the page's header; `onChange` runs after a new
 // token is saved.
 function setupToken(onChange) {
-  const input = document.getElementById("token");
-  const form = document.getElementById("token-form");
-  if (!input || !form) return;
+  const form = el("form", null, { id: "token-form" });
+  const label = el("label", "Token ");
+  const input = el("input", null,
+                   { id: "token", type: "password", autocomplete: "off" });
+  label.append(input);
+  form.append(label, " ", el("button", "Use", { type: "submit" }));
+  document.querySelector("header").append(form);
   input.value = token();
   form.addEventListener("submit", (event) => {
     event.preventDefault();

@@ -102,7 +102,8 @@ async function showJob(id, job) {
       emulatorOf(job.request) + " · " + num(job.cycles) + " cycles · train " +
       fixed(job.train_rms_pct, 3) + " % · test " +
       fixed(job.test_rms_pct, 3) + " % · " +
-      fixed(job.elapsed_seconds, 1) + " s" + (job.error ? " · " + job.error : ""));
+      fixed(job.elapsed_seconds, 1) + " s" +
+      (job.error ? " · " + job.error : ""));
   if (job.model_id) {
     summary.append(" · ", link("/model.html?id=" +
                                encodeURIComponent(job.model_id), job.model_id));

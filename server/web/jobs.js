@@ -19,7 +19,8 @@ function jobRow(job) {
   const cells = [
     box, link("/job.html?jobs=" + encodeURIComponent(job.id), job.id),
     job.display_name,
-    el("span", stateName(job.state), { class: "state-" + stateName(job.state) }),
+    el("span", stateName(job.state),
+       { class: "state-" + stateName(job.state) }),
     job.request.preset,
     emulatorOf(job.request), num(job.cycles), fixed(job.train_rms_pct, 3),
     fixed(job.test_rms_pct, 3), fixed(job.elapsed_seconds, 1),

@@ -100,7 +100,8 @@ TEST(HttpMetricsTest, ScrapeAfterKnownActivity) {
     ASSERT_TRUE(emulators->Query(&context, query, &response).ok());
   }
 
-  const Scrape scrape = ParseScrape(Get(server.server().http_port(), "/metrics"));
+  const Scrape scrape =
+      ParseScrape(Get(server.server().http_port(), "/metrics"));
   const std::map<std::string, std::string> types = {
       {"roboemu_jobs", "gauge"},
       {"roboemu_job_cycles_per_second", "gauge"},
@@ -113,8 +114,7 @@ TEST(HttpMetricsTest, ScrapeAfterKnownActivity) {
   };
   EXPECT_EQ(scrape.types, types);
   for (const auto& [name, type] : types) {
-    EXPECT_EQ(scrape.help_lines.count(name) ? scrape.help_lines.at(name) : 0,
-              1)
+    EXPECT_EQ(scrape.help_lines.count(name) ? scrape.help_lines.at(name) : 0, 1)
         << name;
   }
   const std::map<std::string, double>& s = scrape.samples;
@@ -133,9 +133,9 @@ TEST(HttpMetricsTest, ScrapeAfterKnownActivity) {
   EXPECT_GT(s.at("roboemu_query_duration_seconds_sum"), 0);
   double previous = 0;
   for (double bound : server::ServerMetrics::QueryDurationBuckets()) {
-    const double count = s.at(absl::StrCat(
-        "roboemu_query_duration_seconds_bucket{le=\"",
-        server::MetricsRegistry::FormatValue(bound), "\"}"));
+    const double count =
+        s.at(absl::StrCat("roboemu_query_duration_seconds_bucket{le=\"",
+                          server::MetricsRegistry::FormatValue(bound), "\"}"));
     EXPECT_GE(count, previous) << bound;
     previous = count;
   }
@@ -164,7 +164,8 @@ TEST(HttpMetricsTest, RunningJobHasItsRate) {
   });
   const std::string sample =
       absl::StrCat("roboemu_job_cycles_per_second{job_id=\"", id, "\"}");
-  const Scrape scrape = ParseScrape(Get(server.server().http_port(), "/metrics"));
+  const Scrape scrape =
+      ParseScrape(Get(server.server().http_port(), "/metrics"));
   ASSERT_EQ(scrape.samples.count(sample), 1u);
   EXPECT_GT(scrape.samples.at(sample), 0);
   EXPECT_EQ(scrape.samples.at("roboemu_jobs{state=\"RUNNING\"}"), 1);
@@ -189,7 +190,8 @@ TEST(HttpApiTest, EventStreamSendsTheCurveThenTheFinalJob) {
   ASSERT_EQ(events.size(), kCycles + 1u) << stream;
   for (int i = 0; i < kCycles; ++i) {
     EXPECT_THAT(events[i], StartsWith("data: {\"cycle\":\""));
-    EXPECT_THAT(events[i], HasSubstr(absl::StrCat("\"cycle\":\"", i + 1, "\"")));
+    EXPECT_THAT(events[i],
+                HasSubstr(absl::StrCat("\"cycle\":\"", i + 1, "\"")));
   }
   EXPECT_THAT(events.back(), StartsWith("event: final\ndata: {"));
   EXPECT_THAT(events.back(), HasSubstr("\"state\":\"JOB_STATE_SUCCEEDED\""));
@@ -198,10 +200,10 @@ TEST(HttpApiTest, EventStreamSendsTheCurveThenTheFinalJob) {
   const std::string tail =
       Get(server.server().http_port(),
           absl::StrCat("/api/jobs/", id, "/events?from_cycle=4"));
-  EXPECT_EQ(std::vector<std::string>(
-                absl::StrSplit(tail, "\n\n", absl::SkipEmpty()))
-                .size(),
-            3u);
+  EXPECT_EQ(
+      std::vector<std::string>(absl::StrSplit(tail, "\n\n", absl::SkipEmpty()))
+          .size(),
+      3u);
 }
 
 TEST(HttpApiTest, CurveJobsModelsAndRender) {
@@ -222,9 +224,8 @@ TEST(HttpApiTest, CurveJobsModelsAndRender) {
               HasSubstr("\"network_outputs\":34"));
 
   // en1: 34 sensors, each drawn twice (exact and network).
-  const std::string svg = Get(
-      port, absl::StrCat("/api/models/", job.model_id(),
-                         "/render?x=3&y=2&theta=0.2"));
+  const std::string svg = Get(port, absl::StrCat("/api/models/", job.model_id(),
+                                                 "/render?x=3&y=2&theta=0.2"));
   EXPECT_THAT(svg, StartsWith("<svg xmlns=\"http://www.w3.org/2000/svg\""));
   size_t exact = 0, network = 0;
   for (size_t at = 0; (at = svg.find("class=\"beam ", at)) != std::string::npos;

@@ -94,8 +94,7 @@ class PortRolesTest : public ::testing::Test {
 
   // An HTTPS request to the HTTP port; `token` empty sends no header.
   httplib::Result Http(const std::string& method, const std::string& path,
-                       const std::string& token,
-                       const std::string& body = "") {
+                       const std::string& token, const std::string& body = "") {
     httplib::SSLClient client("127.0.0.1", server_->http_port());
     client.set_ca_cert_path(tls_.cert.c_str());
     client.enable_server_certificate_verification(true);
@@ -124,9 +123,8 @@ TEST_F(PortRolesTest, GrpcPortChecksEachRole) {
   const grpc::Status denied =
       Trainer(kViewer)->StartJob(Context().get(), TinyJob(), &started);
   EXPECT_EQ(denied.error_code(), grpc::StatusCode::PERMISSION_DENIED);
-  EXPECT_THAT(denied.error_message(),
-              HasSubstr("role viewer may not call "
-                        "roboemu.v1.Trainer/StartJob"));
+  EXPECT_THAT(denied.error_message(), HasSubstr("role viewer may not call "
+                                                "roboemu.v1.Trainer/StartJob"));
   ASSERT_TRUE(
       Trainer(kTrainer)->StartJob(Context().get(), TinyJob(), &started).ok());
 
@@ -174,12 +172,11 @@ TEST_F(PortRolesTest, HttpPortChecksEachRole) {
   httplib::Result viewer_start = Http("POST", "/api/jobs", kViewer, body);
   ASSERT_TRUE(viewer_start);
   EXPECT_EQ(viewer_start->status, 403);
-  EXPECT_EQ(viewer_start->get_header_value("Content-Type"),
-            "application/json");
-  EXPECT_THAT(viewer_start->body, HasSubstr("\"status\": \"PERMISSION_DENIED\""));
+  EXPECT_EQ(viewer_start->get_header_value("Content-Type"), "application/json");
   EXPECT_THAT(viewer_start->body,
-              HasSubstr("role viewer may not call "
-                        "roboemu.v1.Trainer/StartJob"));
+              HasSubstr("\"status\": \"PERMISSION_DENIED\""));
+  EXPECT_THAT(viewer_start->body, HasSubstr("role viewer may not call "
+                                            "roboemu.v1.Trainer/StartJob"));
 
   httplib::Result trainer_start = Http("POST", "/api/jobs", kTrainer, body);
   ASSERT_TRUE(trainer_start);
