@@ -12,7 +12,7 @@ set -euo pipefail
 build_packages=(
   build-essential cmake ninja-build pkg-config git
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev
+  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 test_packages=(
@@ -20,11 +20,13 @@ test_packages=(
   clang libclang-rt-14-dev clang-format
   python3 python3-grpcio python3-protobuf python3-numpy
   # tests/integration: security_test makes certificates, deploy_test reads
-  # the compose file and Kubernetes manifests.
-  openssl python3-yaml
+  # the compose file and Kubernetes manifests, dashboard_test drives the web
+  # pages in headless Chromium.
+  openssl python3-yaml chromium chromium-driver python3-selenium
 )
 peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
-runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 ca-certificates)
+runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 libcpp-httplib0.11
+  ca-certificates)
 
 case "${1:-}" in
   --runtime) packages=("${runtime_packages[@]}") ;;

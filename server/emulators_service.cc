@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "api/grpc_status.h"
 #include "api/query_conversions.h"
 #include "api/time_conversions.h"
@@ -58,6 +59,7 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
 grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          const v1::QueryRequest* request,
                                          v1::QueryResponse* response) {
+  const absl::Time start = absl::Now();
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
     if (request->inputs_size() > max_query_rows_) {
@@ -77,6 +79,11 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
     api::MatrixToRows(outputs, response->mutable_outputs());
     for (const MatrixXd& jacobian : jacobians) {
       api::MatrixToFlatRow(jacobian, response->mutable_jacobians());
+    }
+    if (metrics_.rows != nullptr) metrics_.rows->Increment(inputs.rows());
+    if (metrics_.duration_seconds != nullptr) {
+      metrics_.duration_seconds->Observe(
+          absl::ToDoubleSeconds(absl::Now() - start));
     }
     return absl::OkStatus();
   }();

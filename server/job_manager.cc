@@ -127,7 +127,8 @@ JobManager::JobManager(const Options& options, JobStore* store,
                        ThreadPool* pool, TrainFunction train)
     : options_(options),
       curve_options_{options.curve_flush_points, options.curve_flush_interval,
-                     options.max_curve_points_per_job},
+                     options.max_curve_points_per_job,
+                     options.curve_points_written},
       store_(store),
       pool_(pool),
       train_(std::move(train)) {}
@@ -478,8 +479,9 @@ JobManager::Activity JobManager::CurrentActivity() {
     const double seconds = absl::ToDoubleSeconds(now - job->run_start);
     const int64_t cycles =
         job->progress_cycle.load(std::memory_order_relaxed) - job->resume_cycle;
-    if (seconds > 0 && cycles > 0)
-      activity.cycles_per_second += cycles / seconds;
+    const double rate = seconds > 0 && cycles > 0 ? cycles / seconds : 0.0;
+    activity.cycles_per_second += rate;
+    activity.job_cycles_per_second.emplace_back(id, rate);
   }
   return activity;
 }

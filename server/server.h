@@ -17,9 +17,12 @@
 #include "core/base/thread_pool.h"
 #include "server/auth.h"
 #include "server/emulators_service.h"
+#include "server/http_api.h"
+#include "server/http_server.h"
 #include "server/job_manager.h"
 #include "server/job_store.h"
 #include "server/model_registry.h"
+#include "server/server_metrics.h"
 #include "server/server_status.h"
 #include "server/simulator_service.h"
 #include "server/trainer_service.h"
@@ -54,6 +57,9 @@ class Server {
     int max_receive_message_bytes = 4 << 20;
     // Rows per Emulators.Query call (InvalidArgument beyond).
     int max_query_rows = EmulatorsServiceImpl::kMaxQueryRows;
+    // host:port of the dashboard's HTTP port (server/http_server.h), under
+    // the same CheckSecurity() rules and TLS files; empty serves none.
+    std::string http_listen_address;
   };
 
   // Opens the store (recovering unfinished jobs; FailedPrecondition when it
@@ -69,9 +75,14 @@ class Server {
 
   // Returns the bound port (0 without a listen address).
   int port() const { return port_; }
+  // Returns the bound HTTP port (0 without an HTTP listen address).
+  int http_port() const {
+    return http_server_ == nullptr ? 0 : http_server_->port();
+  }
 
   // Refuses new jobs and stops running ones at their next cycle (they are
-  // persisted STOPPED with their models), then stops the gRPC server,
+  // persisted STOPPED with their models), stops the HTTP port, then the
+  // gRPC server,
   // cancelling calls still open at `deadline`, and joins every thread.
   void Shutdown(absl::Time deadline = absl::Now() + absl::Seconds(5))
       ABSL_LOCKS_EXCLUDED(mu_);
@@ -86,6 +97,7 @@ class Server {
   Server() = default;
 
   // Constant after Start; destroyed in reverse order of construction.
+  std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<JobManager> manager_;
@@ -94,6 +106,10 @@ class Server {
   std::unique_ptr<TrainerServiceImpl> trainer_service_;
   std::unique_ptr<EmulatorsServiceImpl> emulators_service_;
   std::unique_ptr<SimulatorServiceImpl> simulator_service_;
+  // The scrapes' own window of pool utilisation.
+  std::unique_ptr<ServerStatusReporter> metrics_status_;
+  std::unique_ptr<HttpApi> http_api_;
+  std::unique_ptr<HttpServer> http_server_;
   std::unique_ptr<grpc::Server> grpc_server_;
   int port_ = 0;
 

@@ -46,8 +46,9 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
   app->add_option("--tls-key", options.security.tls_key_path,
                   "PEM private key of --tls-cert");
   app->add_option("--token-file", flags->token_file,
-                  "file holding the bearer token every call must carry "
-                  "(default: env ROBOEMU_TOKEN); needs TLS");
+                  "file of the bearer tokens calls must carry: one token "
+                  "(admin) or \"TOKEN ROLE\" lines, ROLE viewer, trainer "
+                  "or admin (default: env ROBOEMU_TOKEN, admin); needs TLS");
   app->add_option("--max-receive-message-bytes",
                   options.max_receive_message_bytes,
                   "largest request accepted (RESOURCE_EXHAUSTED beyond)")
@@ -77,6 +78,9 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
                   "most input rows per Query call")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app->add_option("--http-listen", options.http_listen_address,
+                  "host:port of the web dashboard, its JSON API and /metrics "
+                  "(off by default; the TLS and token rules of --listen)");
   app->add_flag("--insecure", options.security.insecure,
                 "allow a non-loopback --listen without TLS and a token");
 }

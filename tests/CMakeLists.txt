@@ -5,6 +5,7 @@ add_library(roboemu_testing
   testing/server_process.cc
   testing/temp_dir.cc
   testing/test_server.cc
+  testing/tls_files.cc
   testing/trainer_calls.cc)
 target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib GTest::gmock)
 
@@ -63,4 +64,28 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/clients/python/CMakeLists.txt)
       --stubs $<TARGET_PROPERTY:roboemu_python_stubs,STUBS_DIR>)
   set_tests_properties(python_client_test PROPERTIES TIMEOUT 300
     ENVIRONMENT "TEST_TMPDIR=${ROBOEMU_TEST_TMPDIR}")
+endif()
+
+# Token roles on the gRPC and the HTTP port of one TLS server.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/roles_test.cc)
+  roboemu_add_test(integration_roles_test
+    SOURCES integration/roles_test.cc
+    LIBS roboemu_testing)
+endif()
+
+# The HTTP port: /metrics after known activity, event streams, JSON API.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/http_api_test.cc)
+  roboemu_add_test(integration_http_api_test
+    SOURCES integration/http_api_test.cc
+    LIBS roboemu_testing)
+endif()
+
+# The dashboard in headless Chromium against the real server (fails, naming
+# scripts/setup.sh, when chromium, chromium-driver or python3-selenium are
+# missing).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dashboard_test.py)
+  add_test(NAME integration_dashboard_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/dashboard_test.py
+      --server $<TARGET_FILE:roboemu-server>)
+  set_tests_properties(integration_dashboard_test PROPERTIES TIMEOUT 300)
 endif()
