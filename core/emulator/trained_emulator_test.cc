@@ -1,6 +1,7 @@
 #include "core/emulator/trained_emulator.h"
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -495,6 +496,69 @@ TEST(TrainedEmulatorTest, CreateRejectsNetworkThatDoesNotFitTheEncoding) {
   EXPECT_TRUE(
       TrainedEmulator::Create(spec, per_sensor, RandomNetwork(4, 7, 1, 1, 1))
           .ok());
+}
+
+// True if a and b have the same shape and the same bits.
+bool SameBits(const MatrixXd& a, const MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+// `rows` random physical query rows inside the emulator's ranges.
+MatrixXd RandomQueries(const TrainedEmulator& e, int rows, Rng& rng) {
+  const VectorXd per = e.input_scaling().PhysicalPerScaled();
+  const MatrixXd scaled = MatrixXd::NullaryExpr(
+      e.num_inputs(), rows, [&rng] { return Uniform(rng, -1, 1); });
+  return e.input_scaling().ToPhysical(scaled).transpose();
+}
+
+// A query row's outputs and Jacobian do not depend on the other rows of the
+// call: for every encoding and depth and batches of every size, each row
+// has the bits of the same row queried alone and queried behind two others.
+TEST(TrainedEmulatorTest, EachRowIsIndependentOfTheBatch) {
+  struct Case {
+    const char* spec;
+    EmulatorEncoding encoding;
+    int layers;
+  };
+  EmulatorEncoding flagged = MakeEncoding(EmulatorForm::kPerSensor, true, true);
+  flagged.wall_flags = true;
+  flagged.obstacle_flags = true;
+  const Case cases[] = {
+      {"en1", EmulatorEncoding{}, 1},
+      {"en3", EmulatorEncoding{}, 2},
+      {"dyn1", EmulatorEncoding{}, 1},
+      {"en3", MakeEncoding(EmulatorForm::kWholeVehicle, true, true), 3},
+      {"en1", MakeEncoding(EmulatorForm::kPerSensor, true, false), 1},
+      {"en4", flagged, 2},
+      {"dyn1", MakeEncoding(EmulatorForm::kWholeVehicle, false, false, true),
+       4},
+  };
+  for (const Case& c : cases) {
+    auto e = RandomEmulator(c.spec, c.encoding, c.layers);
+    ASSERT_NE(e, nullptr);
+    Rng rng(31);
+    for (int size : {1, 2, 3, 4, 7, 9, 17, 64, 1000}) {
+      SCOPED_TRACE(absl::StrCat(c.spec, ", ", DescribeEncoding(c.encoding),
+                                ", layers ", c.layers, ", batch ", size));
+      const MatrixXd in = RandomQueries(*e, size, rng);
+      MatrixXd shifted(size + 2, in.cols());
+      shifted << RandomQueries(*e, 2, rng), in;
+      MatrixXd out, out_shifted, out_alone;
+      std::vector<MatrixXd> jac, jac_shifted, jac_alone;
+      ASSERT_TRUE(e->Query(in, &out, &jac).ok());
+      ASSERT_TRUE(e->Query(shifted, &out_shifted, &jac_shifted).ok());
+      int mismatches = 0;
+      for (int r = 0; r < size; ++r) {
+        ASSERT_TRUE(e->Query(in.row(r), &out_alone, &jac_alone).ok());
+        mismatches += !SameBits(out.row(r), out_alone);
+        mismatches += !SameBits(out.row(r), out_shifted.row(r + 2));
+        mismatches += !SameBits(jac[r], jac_alone[0]);
+        mismatches += !SameBits(jac[r], jac_shifted[r + 2]);
+      }
+      EXPECT_EQ(mismatches, 0);
+    }
+  }
 }
 
 }  // namespace

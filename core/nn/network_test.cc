@@ -1,7 +1,9 @@
 #include "core/nn/network.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 #include "core/nn/deep_mlp.h"
 #include "core/nn/mlp.h"
@@ -160,6 +162,55 @@ TEST(DeepNetworkTest, JacobianMatchesFiniteDifferences) {
           << layers << " " << i;
     }
     EXPECT_GT(jacobian.norm(), 1e-3);
+  }
+}
+
+// True if a and b have the same shape and the same bits.
+bool SameBits(const MatrixXd& a, const MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+MatrixXd RandomInputs(int rows, int cols, Rng& rng) {
+  MatrixXd x(rows, cols);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = Uniform(rng, -1, 1);
+  return x;
+}
+
+// A column's outputs do not depend on its neighbours: in batches of every
+// size, each column has the bits of the same column evaluated alone and
+// evaluated at another position (behind three other columns), whatever the
+// depth and width.
+TEST(NetworkTest, EachColumnIsIndependentOfTheBatch) {
+  struct Shape {
+    int inputs, hidden, layers, outputs;
+  };
+  for (const Shape& s : {Shape{3, 40, 1, 34}, Shape{6, 7, 1, 34},
+                         Shape{4, 64, 2, 1}, Shape{8, 13, 3, 3},
+                         Shape{5, 9, 4, 6}, Shape{1, 1, 1, 1}}) {
+    const NetworkWeights n =
+        RandomDeepNetwork(s.inputs, s.hidden, s.layers, s.outputs, 7);
+    Rng rng(11);
+    for (int size : {1, 2, 3, 4, 7, 9, 17, 64, 1000}) {
+      SCOPED_TRACE(testing::Message() << s.inputs << "-" << s.hidden << "x"
+                                      << s.layers << "-" << s.outputs
+                                      << ", batch " << size);
+      const MatrixXd x = RandomInputs(s.inputs, size, rng);
+      MatrixXd shifted(s.inputs, size + 3);
+      shifted << RandomInputs(s.inputs, 3, rng), x;
+      MatrixXd y, y_shifted, y_alone;
+      EvaluateNetwork(n, x, &y);
+      EvaluateNetwork(n, shifted, &y_shifted);
+      ASSERT_EQ(y.rows(), s.outputs);
+      ASSERT_EQ(y.cols(), size);
+      int mismatches = 0;
+      for (int c = 0; c < size; ++c) {
+        EvaluateNetwork(n, x.col(c), &y_alone);
+        mismatches += !SameBits(y.col(c), y_alone);
+        mismatches += !SameBits(y.col(c), y_shifted.col(c + 3));
+      }
+      EXPECT_EQ(mismatches, 0);
+    }
   }
 }
 
