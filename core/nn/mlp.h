@@ -2,7 +2,7 @@
 // linear output layer, a bias on both, in float or double.
 //
 // All parameters live in ONE contiguous vector with the layout of
-// NetworkWeights (core/training/trainer.h): W1 (hidden x inputs, column-major), b1
+// NetworkWeights (core/nn/network.h): W1 (hidden x inputs, column-major), b1
 // (hidden), W2 (outputs x hidden, column-major), b2 (outputs). The layer
 // matrices are Eigen::Map views into it, so optimisers work on flat vectors.
 // Patterns are columns; forward and backward passes over a chunk of patterns
@@ -12,11 +12,13 @@
 //   dE/dW2 = Err H^T,  dE/db2 = sum_p Err,
 //   Delta = (W2^T Err) .* (1 - H.^2),  dE/dW1 = Delta X^T,  dE/db1 = sum_p Delta,
 // where E is the seed's eq. 3.1, 1/2 sum_k e_k^2, summed over the patterns
-// (the trainer scales it). Forward() and Error() (shared with
-// EvaluateNetwork and the Levenberg-Marquardt Jacobian) run these as Eigen
-// products; Gradient() runs them as the register-blocked kernels of
-// mlp_internal on padded scratch (about twice as fast at these thin
-// shapes), so its E agrees with Error()'s to rounding, not bit for bit.
+// (the trainer scales it). Forward() and Error() (shared with the
+// Levenberg-Marquardt Jacobian) run these as Eigen products; Gradient() runs
+// them as the register-blocked kernels of core/nn/panel_kernels.h on padded
+// scratch (about twice as fast at these thin shapes), so its E agrees with
+// Error()'s to rounding, not bit for bit. EvaluateNetwork (core/nn/network.h)
+// runs the forward half of Gradient(): its outputs are those of Gradient()
+// bit for bit, those of Forward() to rounding.
 //
 // Thread-safety: an Mlp is thread-compatible; its const methods may run
 // concurrently as long as each thread passes its own Workspace.
@@ -27,8 +29,9 @@
 #include <type_traits>
 
 #include "core/base/eigen.h"
-#include "core/nn/fast_tanh.h"
 #include "core/base/random.h"
+#include "core/nn/fast_tanh.h"
+#include "core/nn/panel_kernels.h"
 
 namespace roboemu {
 
@@ -62,8 +65,7 @@ void TanhInPlaceContiguous(Eigen::Ref<MatrixX<Scalar>> m) {
   }
 }
 
-// The forward kernel shared by Mlp<Scalar> and EvaluateNetwork
-// (core/nn/network.h), so both give identical outputs in double. `params` has
+// The forward kernel of Mlp<Scalar>::Forward (Eigen products). `params` has
 // the NetworkWeights layout, in which [W1 b1] and [W2 b2] are contiguous
 // column-major matrices, so the biases fold into the products:
 //   H = [W1 b1] [X; 1],  Y = [W2 b2] [H; 1].
@@ -99,191 +101,6 @@ void MlpForwardKernel(const Scalar* params, int num_inputs, int hidden_units,
 }
 
 
-namespace mlp_internal {
-
-// Register-blocked kernels for Mlp::Gradient over one chunk. Every buffer is
-// "pattern-major" (one pattern's units contiguous, as Eigen's column-major
-// unit x pattern matrices) with its unit dimension padded to a whole number
-// of SIMD packets, so each product vectorises over units with no remainder
-// and broadcasts the other operand; the padding rows hold zeros and add
-// nothing. This avoids Eigen's GEMM packing and zero-filling, which cost
-// more than the arithmetic at these thin shapes (K = I + 1 or n = a chunk).
-template <typename Scalar>
-using Packet = typename Eigen::internal::packet_traits<Scalar>::type;
-template <typename Scalar>
-constexpr int kPacketSize = Eigen::internal::unpacket_traits<Packet<Scalar>>::size;
-
-inline int RoundUp(int n, int multiple) {
-  return (n + multiple - 1) / multiple * multiple;
-}
-
-// For patterns p in [p0, p0 + PB) and packets v in [v0, v0 + NV) of rows:
-//   epi(v, p, sum_{k < kdim} A(packet v, k) * B(k, p)),
-// A column-major with leading dimension lda, B with column stride ldb.
-template <typename Scalar, int NV, int PB, typename Epilogue>
-inline void PanelBlock(const Scalar* a, int lda, int kdim, const Scalar* b,
-                       int ldb, int p0, int v0, Epilogue& epi) {
-  namespace ei = Eigen::internal;
-  using P = Packet<Scalar>;
-  constexpr int L = kPacketSize<Scalar>;
-  P acc[NV][PB];
-  for (int v = 0; v < NV; ++v) {
-    for (int q = 0; q < PB; ++q) acc[v][q] = ei::pset1<P>(Scalar(0));
-  }
-  const Scalar* bp = b + static_cast<Eigen::Index>(p0) * ldb;
-  for (int k = 0; k < kdim; ++k) {
-    P av[NV];
-    for (int v = 0; v < NV; ++v) {
-      av[v] = ei::ploadu<P>(a + static_cast<Eigen::Index>(k) * lda +
-                            (v0 + v) * L);
-    }
-    for (int q = 0; q < PB; ++q) {
-      const P bq = ei::pset1<P>(bp[static_cast<Eigen::Index>(q) * ldb + k]);
-      for (int v = 0; v < NV; ++v) acc[v][q] = ei::pmadd(av[v], bq, acc[v][q]);
-    }
-  }
-  for (int q = 0; q < PB; ++q) {
-    for (int v = 0; v < NV; ++v) epi(v0 + v, p0 + q, acc[v][q]);
-  }
-}
-
-template <typename Scalar, int PB, typename Epilogue>
-inline void PanelColumns(const Scalar* a, int lda, int kdim, const Scalar* b,
-                         int ldb, int p0, int packets, Epilogue& epi) {
-  int v = 0;
-  for (; v + 3 <= packets; v += 3) {
-    PanelBlock<Scalar, 3, PB>(a, lda, kdim, b, ldb, p0, v, epi);
-  }
-  if (packets - v == 2) {
-    PanelBlock<Scalar, 2, PB>(a, lda, kdim, b, ldb, p0, v, epi);
-  } else if (packets - v == 1) {
-    PanelBlock<Scalar, 1, PB>(a, lda, kdim, b, ldb, p0, v, epi);
-  }
-}
-
-// epi(v, p, (A B)(packet v, p)) for every packet v < packets of the rows and
-// every pattern p < n.
-template <typename Scalar, typename Epilogue>
-void Panel(const Scalar* a, int lda, int kdim, const Scalar* b, int ldb, int n,
-           int packets, Epilogue& epi) {
-  // 8 patterns x 3 packets = 24 accumulators: fits the 32 AVX-512 registers.
-  constexpr int kPb = 8;
-  int p = 0;
-  for (; p + kPb <= n; p += kPb) {
-    PanelColumns<Scalar, kPb>(a, lda, kdim, b, ldb, p, packets, epi);
-  }
-  for (; p < n; ++p) {
-    PanelColumns<Scalar, 1>(a, lda, kdim, b, ldb, p, packets, epi);
-  }
-}
-
-// out(packet v, c) = sum_{p < n} A(packet v, p) * B(c, p) for packets
-// [v0, v0 + NV) and columns [c0, c0 + CB); out has leading dimension ldo.
-template <typename Scalar, int NV, int CB>
-inline void ReduceBlock(const Scalar* a, int lda, const Scalar* b, int ldb,
-                        int n, int v0, int c0, Scalar* out, int ldo) {
-  namespace ei = Eigen::internal;
-  using P = Packet<Scalar>;
-  constexpr int L = kPacketSize<Scalar>;
-  P acc[NV][CB];
-  for (int v = 0; v < NV; ++v) {
-    for (int c = 0; c < CB; ++c) acc[v][c] = ei::pset1<P>(Scalar(0));
-  }
-  for (int p = 0; p < n; ++p) {
-    const Scalar* ap = a + static_cast<Eigen::Index>(p) * lda + v0 * L;
-    const Scalar* bp = b + static_cast<Eigen::Index>(p) * ldb + c0;
-    P av[NV];
-    for (int v = 0; v < NV; ++v) av[v] = ei::ploadu<P>(ap + v * L);
-    for (int c = 0; c < CB; ++c) {
-      const P bc = ei::pset1<P>(bp[c]);
-      for (int v = 0; v < NV; ++v) acc[v][c] = ei::pmadd(av[v], bc, acc[v][c]);
-    }
-  }
-  for (int c = 0; c < CB; ++c) {
-    for (int v = 0; v < NV; ++v) {
-      ei::pstoreu(out + static_cast<Eigen::Index>(c0 + c) * ldo + (v0 + v) * L,
-                  acc[v][c]);
-    }
-  }
-}
-
-template <typename Scalar, int NV>
-inline void ReduceRows(const Scalar* a, int lda, const Scalar* b, int ldb,
-                       int n, int v0, int cols, Scalar* out, int ldo) {
-  int c = 0;
-  for (; c + 8 <= cols; c += 8) {
-    ReduceBlock<Scalar, NV, 8>(a, lda, b, ldb, n, v0, c, out, ldo);
-  }
-  if (cols - c >= 4) {
-    ReduceBlock<Scalar, NV, 4>(a, lda, b, ldb, n, v0, c, out, ldo);
-    c += 4;
-  }
-  if (cols - c >= 2) {
-    ReduceBlock<Scalar, NV, 2>(a, lda, b, ldb, n, v0, c, out, ldo);
-    c += 2;
-  }
-  if (cols - c >= 1) {
-    ReduceBlock<Scalar, NV, 1>(a, lda, b, ldb, n, v0, c, out, ldo);
-  }
-}
-
-// out = A B^T: A is (packets * L) x n, B is cols x n (column strides lda,
-// ldb), out is (packets * L) x cols with leading dimension ldo.
-template <typename Scalar>
-void Reduce(const Scalar* a, int lda, const Scalar* b, int ldb, int n,
-            int packets, int cols, Scalar* out, int ldo) {
-  int v = 0;
-  for (; v + 3 <= packets; v += 3) {
-    ReduceRows<Scalar, 3>(a, lda, b, ldb, n, v, cols, out, ldo);
-  }
-  if (packets - v == 2) {
-    ReduceRows<Scalar, 2>(a, lda, b, ldb, n, v, cols, out, ldo);
-  } else if (packets - v == 1) {
-    ReduceRows<Scalar, 1>(a, lda, b, ldb, n, v, cols, out, ldo);
-  }
-}
-
-#if defined(__SANITIZE_ADDRESS__)
-#define ROBOEMU_MLP_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define ROBOEMU_MLP_ASAN 1
-#endif
-#endif
-
-// Returns a packet of from[0, count) and zeros, 0 < count < packet size,
-// reading nothing past from[count - 1]. AVX-512 masked loads where the
-// sanitizer cannot mistake them for an overrun; otherwise through a small
-// buffer (a store-forwarding stall, ~10 times slower).
-template <typename Scalar>
-inline Packet<Scalar> LoadPartial(const Scalar* from, int count) {
-#if defined(EIGEN_VECTORIZE_AVX512) && !defined(ROBOEMU_MLP_ASAN)
-  if constexpr (kPacketSize<Scalar> == 16 && std::is_same_v<Scalar, float>) {
-    return _mm512_maskz_loadu_ps(static_cast<__mmask16>((1u << count) - 1u),
-                                 from);
-  } else if constexpr (kPacketSize<Scalar> == 8 &&
-                       std::is_same_v<Scalar, double>) {
-    return _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << count) - 1u),
-                                 from);
-  }
-#endif
-  Scalar partial[kPacketSize<Scalar>] = {};
-  for (int i = 0; i < count; ++i) partial[i] = from[i];
-  return Eigen::internal::ploadu<Packet<Scalar>>(partial);
-}
-
-// tanh of one packet, as TanhInPlace<Scalar>.
-template <typename Scalar>
-inline Packet<Scalar> PacketTanh(const Packet<Scalar>& x) {
-  if constexpr (std::is_same_v<Scalar, double>) {
-    return FastTanhOp().packetOp(x);
-  } else {
-    return FastTanhFloatOp().packetOp(x);
-  }
-}
-
-}  // namespace mlp_internal
-
 template <typename Scalar>
 class Mlp {
  public:
@@ -295,10 +112,10 @@ class Mlp {
   using ConstVectorMap = Eigen::Map<const Vector>;
   using StridedMap = Eigen::Map<Matrix, 0, Eigen::OuterStride<>>;
   using ConstStridedMap = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
-  static constexpr int kPacket = mlp_internal::kPacketSize<Scalar>;
+  static constexpr int kPacket = panel_internal::kPacketSize<Scalar>;
 
   // Gradient()'s parameters copied into the padded panels its kernels read
-  // (see mlp_internal; padding zero). PackWeights() fills one; the kernels
+  // (see panel_internal; padding zero). PackWeights() fills one; the kernels
   // only read it, so one PackedWeights serves any number of concurrent
   // GradientPacked() passes: a batch packs once per cycle, not per chunk.
   struct PackedWeights {
@@ -337,7 +154,7 @@ class Mlp {
     Matrix output;    // outputs Y, then the errors Y - D after Error()
     Vector gradient;  // dE/dw summed over the pass, NetworkWeights layout
 
-    // Gradient()'s padded pattern-major scratch (see mlp_internal): unit
+    // Gradient()'s padded pattern-major scratch (see panel_internal): unit
     // dimensions rounded up to whole SIMD packets, padding rows zero.
     int hidden_rows = 0;  // hidden units, padded
     int hidden_ld = 0;    // hidden units + the ones row, padded
@@ -368,13 +185,13 @@ class Mlp {
   // Unit counts rounded up to whole SIMD packets, as Gradient()'s kernels
   // store them: hidden units, hidden units plus H's ones row, outputs.
   int padded_hidden() const {
-    return mlp_internal::RoundUp(hidden_units_, kPacket);
+    return panel_internal::RoundUp(hidden_units_, kPacket);
   }
   int padded_hidden_ld() const {
-    return mlp_internal::RoundUp(hidden_units_ + 1, kPacket);
+    return panel_internal::RoundUp(hidden_units_ + 1, kPacket);
   }
   int padded_outputs() const {
-    return mlp_internal::RoundUp(num_outputs_, kPacket);
+    return panel_internal::RoundUp(num_outputs_, kPacket);
   }
   // Length of a packed gradient (GradientPacked()): [dW1 db1] as
   // padded_hidden() x (inputs + 1), then [dW2 db2]^T as padded_hidden_ld() x
@@ -427,8 +244,8 @@ class Mlp {
 
   // Returns E (eq. 3.1) summed over the n patterns, forward only; leaves the
   // errors Y - D in ws->output's first n columns. Runs Forward(), so E
-  // agrees exactly with what Forward()-based code (EvaluateNetwork, the
-  // Levenberg-Marquardt Jacobian) computes, and with Gradient() to rounding.
+  // agrees exactly with what Forward()-based code (the Levenberg-Marquardt
+  // Jacobian) computes, and with Gradient() to rounding.
   double Error(const Eigen::Ref<const Matrix>& inputs,
                const Eigen::Ref<const Matrix>& targets, Workspace* ws) const {
     const int n = static_cast<int>(inputs.cols());
@@ -449,7 +266,7 @@ class Mlp {
   }
 
   // As above, but writes the gradient to `gradient` (num_parameters()
-  // values) instead of ws->gradient. Runs the mlp_internal kernels on the
+  // values) instead of ws->gradient. Runs the panel_internal kernels on the
   // padded scratch of `ws` (leaves ws->hidden and ws->output as they were).
   double Gradient(const Eigen::Ref<const Matrix>& inputs,
                   const Eigen::Ref<const Matrix>& targets, Workspace* ws,
@@ -485,7 +302,7 @@ class Mlp {
                         const PackedWeights& weights, Workspace* ws,
                         Scalar* packed_gradient) const {
     namespace ei = Eigen::internal;
-    namespace mi = mlp_internal;
+    namespace mi = panel_internal;
     using P = mi::Packet<Scalar>;
     constexpr int L = kPacket;
     const Scalar* x = nullptr;
@@ -552,7 +369,7 @@ class Mlp {
                        const PackedWeights& weights, Workspace* ws,
                        const Scalar** x_out, int* ldx_out) const {
     namespace ei = Eigen::internal;
-    namespace mi = mlp_internal;
+    namespace mi = panel_internal;
     using P = mi::Packet<Scalar>;
     constexpr int L = kPacket;
     const int n = static_cast<int>(inputs.cols());
@@ -580,15 +397,10 @@ class Mlp {
     const Scalar* t = targets.data();
     const int ldt = n == 1 ? o : static_cast<int>(targets.outerStride());
 
-    // H = tanh([W1 b1] [X; 1]), then its ones row.
+    // [H; 1] = [tanh([W1 b1] [X; 1]); 1].
     Scalar* hs = ws->h_pad.data();
-    auto hidden_epilogue = [hs, ldh](int v, int p, const P& acc) {
-      ei::pstoreu(hs + Eigen::Index{p} * ldh + v * L,
-                  mi::PacketTanh<Scalar>(acc));
-    };
-    mi::Panel<Scalar>(weights.w1_pad.data(), hp, ni + 1, x, ldx, n, hp / L,
-                      hidden_epilogue);
-    for (int p = 0; p < n; ++p) hs[Eigen::Index{p} * ldh + h] = Scalar(1);
+    mi::TanhLayer<Scalar>(weights.w1_pad.data(), hp, ni + 1, x, ldx, n, h, hs,
+                          ldh);
 
     // Err = [W2 b2] [H; 1] - D. The padding lanes of the last packet of
     // outputs are zero in `acc` (zero rows of w2_pad) and in `target`, so

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/nn/deep_mlp.h"
 #include "core/nn/mlp.h"
+#include "core/nn/panel_kernels.h"
 
 namespace roboemu {
 namespace {
@@ -36,6 +39,97 @@ void DeepJacobian(const NetworkWeights& network,
   const Eigen::Map<const MatrixXd> w_out(p, network.num_outputs, h);
   *jacobian = w_out * chain;
 }
+
+// EvaluateNetwork's kernel: every layer's [W b] copied into a panel whose
+// rows are padded to whole SIMD packets (zero padding), then each block of
+// columns runs through panel_internal's kernels layer by layer. Every
+// coefficient is one multiply-add chain in a lane fixed by its unit, and
+// tanh is the packet path on every unit, so a column's bits depend on that
+// column alone; for one hidden layer the chains are those of
+// Mlp<double>'s gradient pass (the same panels, the same kernels).
+class ColumnwiseNetwork {
+ public:
+  explicit ColumnwiseNetwork(const NetworkWeights& network)
+      : num_inputs_(network.num_inputs),
+        hidden_units_(network.hidden_units),
+        hidden_ld_(panel_internal::RoundUp(network.hidden_units + 1, kLanes)) {
+    const double* params = network.weights.data();
+    for (int l = 0; l <= network.hidden_layers; ++l) {
+      Layer layer;
+      layer.rows = l == network.hidden_layers ? network.num_outputs
+                                              : network.hidden_units;
+      layer.rows_pad = panel_internal::RoundUp(layer.rows, kLanes);
+      layer.depth = (l == 0 ? network.num_inputs : network.hidden_units) + 1;
+      layer.panel = VectorXd::Zero(int64_t{layer.rows_pad} * layer.depth);
+      Eigen::Map<MatrixXd, 0, Eigen::OuterStride<>>(
+          layer.panel.data(), layer.rows, layer.depth,
+          Eigen::OuterStride<>(layer.rows_pad)) =
+          Eigen::Map<const MatrixXd>(params, layer.rows, layer.depth);
+      params += int64_t{layer.rows} * layer.depth;
+      layers_.push_back(std::move(layer));
+    }
+  }
+
+  // Replaces *outputs with the outputs on every column of `inputs`.
+  void Evaluate(const Eigen::Ref<const MatrixXd>& inputs,
+                MatrixXd* outputs) const {
+    namespace ei = Eigen::internal;
+    using P = panel_internal::Packet<double>;
+    const Layer& top = layers_.back();
+    const int n = static_cast<int>(inputs.cols());
+    outputs->resize(top.rows, n);
+    // Columns per block: any count gives the same bits; this keeps the
+    // scratch near 512 KB.
+    const int block =
+        std::clamp(n, 1, std::clamp((1 << 16) / hidden_ld_, 8, 256));
+    MatrixXd x(num_inputs_ + 1, block);
+    x.row(num_inputs_).setOnes();
+    VectorXd hidden[2] = {VectorXd(int64_t{hidden_ld_} * block),
+                          VectorXd(int64_t{hidden_ld_} * block)};
+    MatrixXd out(top.rows_pad, block);
+    double* out_data = out.data();
+    const int ld_out = top.rows_pad;
+    auto store = [out_data, ld_out](int v, int p, const P& acc) {
+      ei::pstoreu(out_data + int64_t{p} * ld_out + v * kLanes, acc);
+    };
+    for (int first = 0; first < n; first += block) {
+      const int m = std::min(block, n - first);
+      x.topLeftCorner(num_inputs_, m) = inputs.middleCols(first, m);
+      const double* in = x.data();
+      int ld_in = num_inputs_ + 1;
+      for (size_t l = 0; l + 1 < layers_.size(); ++l) {
+        double* h = hidden[l % 2].data();
+        panel_internal::TanhLayer<double>(
+            layers_[l].panel.data(), layers_[l].rows_pad, layers_[l].depth,
+            in, ld_in, m, hidden_units_, h, hidden_ld_);
+        in = h;
+        ld_in = hidden_ld_;
+      }
+      panel_internal::Panel<double>(top.panel.data(), top.rows_pad, top.depth,
+                                    in, ld_in, m, top.rows_pad / kLanes,
+                                    store);
+      outputs->middleCols(first, m) = out.topLeftCorner(top.rows, m);
+    }
+  }
+
+ private:
+  static constexpr int kLanes = panel_internal::kPacketSize<double>;
+
+  // One layer's [W b]: rows x depth (= inputs + 1), stored with its rows
+  // padded to rows_pad.
+  struct Layer {
+    int rows = 0;
+    int rows_pad = 0;
+    int depth = 0;
+    VectorXd panel;
+  };
+
+  // Constant after construction.
+  int num_inputs_;
+  int hidden_units_;
+  int hidden_ld_;  // rows of a hidden activation block: units, ones, padding
+  std::vector<Layer> layers_;
+};
 
 }  // namespace
 
@@ -92,26 +186,8 @@ absl::Status ValidateNetworkWeights(const NetworkWeights& network) {
 void EvaluateNetwork(const NetworkWeights& network,
                      const Eigen::Ref<const MatrixXd>& scaled_inputs,
                      MatrixXd* scaled_outputs) {
-  if (network.hidden_layers > 1) {
-    DeepMlp<double> net(network.num_inputs, network.hidden_units,
-                        network.hidden_layers, network.num_outputs);
-    net.SetParameters(network.weights);
-    const Eigen::Index n = scaled_inputs.cols();
-    // The trainer's form: inputs with a last row of ones.
-    MatrixXd augmented(network.num_inputs + 1, n);
-    augmented.topRows(network.num_inputs) = scaled_inputs;
-    augmented.row(network.num_inputs).setOnes();
-    DeepMlp<double>::Workspace ws(net,
-                                  std::max<int>(1, static_cast<int>(n)));
-    net.Forward(augmented, &ws);
-    *scaled_outputs = ws.output.leftCols(scaled_inputs.cols());
-    return;
-  }
-  MatrixXd hidden(network.hidden_units + 1, scaled_inputs.cols());
-  scaled_outputs->resize(network.num_outputs, scaled_inputs.cols());
-  MlpForwardKernel<double>(network.weights.data(), network.num_inputs,
-                           network.hidden_units, network.num_outputs,
-                           scaled_inputs, hidden, *scaled_outputs);
+  const ColumnwiseNetwork columnwise(network);
+  columnwise.Evaluate(scaled_inputs, scaled_outputs);
 }
 
 void NetworkJacobian(const NetworkWeights& network,

@@ -40,9 +40,17 @@ absl::Status ValidateNetworkWeights(const NetworkWeights& network);
 
 // Evaluates the network on P scaled input columns (num_inputs x P) and
 // replaces *scaled_outputs with num_outputs x P scaled outputs. `network`
-// must be valid (ValidateNetworkWeights). Uses the same kernel as the
-// trainer's Mlp<double> (DeepMlp<double> for deeper networks), so outputs
-// are identical to its forward pass.
+// must be valid (ValidateNetworkWeights).
+//
+// A column's outputs depend on that column alone: they have the same bits
+// whatever the number of columns, their order and their values. Every
+// coefficient is one fixed chain of multiply-adds of the SIMD kernels of
+// core/nn/panel_kernels.h, and every tanh the packet path. With one hidden
+// layer those are exactly the chains of the forward half of the trainer's
+// gradient pass (Mlp<double>::Gradient). The trainer's forward-only passes
+// (Mlp::Forward, DeepMlp) use Eigen's products, whose summation order
+// depends on the batch: EvaluateNetwork equals them only up to rounding
+// (a few ulps).
 void EvaluateNetwork(const NetworkWeights& network,
                      const Eigen::Ref<const MatrixXd>& scaled_inputs,
                      MatrixXd* scaled_outputs);

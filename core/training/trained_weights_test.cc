@@ -1,4 +1,4 @@
-// The trainer's saved weights evaluate exactly as its own forward pass did.
+// The trainer's saved weights evaluate as its own forward pass did.
 #include <cmath>
 
 #include "core/base/random.h"
@@ -49,7 +49,16 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   mlp.Forward(queries.inputs, &ws);
   MatrixXd outputs;
   EvaluateNetwork(saved, queries.inputs, &outputs);
-  EXPECT_EQ(outputs, ws.output);
+  // The trainer's forward-only pass runs Eigen's products: equal to
+  // rounding (core/nn/network.h).
+  ASSERT_EQ(outputs.rows(), 2);
+  ASSERT_EQ(outputs.cols(), 300);
+  EXPECT_LE((outputs - ws.output).cwiseAbs().maxCoeff(),
+            1e-12 * ws.output.cwiseAbs().maxCoeff());
+  // Its gradient pass runs EvaluateNetwork's kernels: with those outputs as
+  // targets every error is exactly zero.
+  EXPECT_EQ(mlp.Gradient(queries.inputs, outputs, &ws), 0.0);
+  EXPECT_TRUE(ws.gradient.isZero(0.0));
 }
 
 
