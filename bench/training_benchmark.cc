@@ -100,8 +100,8 @@ void BM_TrainCycle(benchmark::State& state, Shape shape, int n, int threads) {
   // `threads`, the caller being one of them, as the trainer uses it.
   std::unique_ptr<ThreadPool> pool;
   if (threads > 1) pool = std::make_unique<ThreadPool>(threads);
-  BatchGradient<Scalar> batch(mlp, patterns, TrainingOptions().chunk_size,
-                              pool.get());
+  BatchGradient<Mlp<Scalar>> batch(mlp, patterns,
+                                   TrainingOptions().chunk_size, pool.get());
   VectorXd gradient(mlp.num_parameters());
   const Scalar step = static_cast<Scalar>(0.01 / n);  // rate on the mean
 

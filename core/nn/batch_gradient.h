@@ -1,5 +1,5 @@
-// The chunked batch gradient (docs/model.md §8): deterministic whatever
-// the thread count.
+// The chunked batch gradient (docs/model.md §8) of a one- or multi-layer
+// network: deterministic whatever the thread count.
 //
 // The P patterns are split into fixed-size chunks (chunk_size patterns,
 // never "one per thread"). Each chunk has its own gradient buffer,
@@ -17,6 +17,16 @@
 // construction: Compute(), Error() and Outputs() allocate nothing through
 // Eigen.
 //
+// Network is Mlp<Scalar> (core/nn/mlp.h) or DeepMlp<Scalar>
+// (core/nn/deep_mlp.h). Both provide, for patterns as columns with
+// augmented inputs ((num_inputs + 1) x n, last row ones):
+//   Scalar, num_parameters(), num_outputs();
+//   Workspace(const Network&, int max_patterns), ws.output;
+//   Forward(inputs, ws) and Error(inputs, targets, ws) -> E;
+//   PackedWeights(const Network&), PackWeights(PackedWeights*);
+//   packed_gradient_size(), GradientPacked(inputs, targets, packed weights,
+//   ws, Scalar* packed gradient) -> E, UnpackGradient(packed, gradient).
+//
 // Thread-safety: one BatchGradient serves one training job; its methods must
 // not run concurrently with each other (they use the chunk workspaces), but
 // they spread their chunks over the shared pool.
@@ -30,48 +40,48 @@
 #include <vector>
 
 #include "core/base/eigen.h"
-#include "core/nn/mlp.h"
 #include "core/base/parallel_for.h"
-#include "core/nn/pattern_source.h"
 #include "core/base/thread_pool.h"
+#include "core/nn/pattern_source.h"
 
 namespace roboemu {
 
-template <typename Scalar>
+template <typename Network>
 class BatchGradient {
  public:
+  using Scalar = typename Network::Scalar;
   using Matrix = MatrixX<Scalar>;
 
   // Chunks per group of the summation tree (see the file comment).
   static constexpr int kChunksPerGroup = 8;
 
   // Converts `patterns` to Scalar once, inputs augmented with a row of
-  // ones (the biases fold into the products, see MlpForwardKernel), and
-  // allocates, for networks shaped like `mlp`, one gradient buffer per chunk
+  // ones (the biases fold into the products), and allocates, for networks
+  // shaped like `net`, one gradient buffer per chunk
   // and one workspace per ParallelFor slot of `pool` (not owned, may be
   // null; every call must pass the same pool), of which at most
   // max_threads (> 0; 0 = all) work on it at once. chunk_size >= 1.
-  BatchGradient(const Mlp<Scalar>& mlp, const PatternSet& patterns,
+  BatchGradient(const Network& net, const PatternSet& patterns,
                 int chunk_size, ThreadPool* pool, int max_threads = 0)
       : chunk_size_(std::max(1, chunk_size)),
         pool_(pool),
         max_threads_(max_threads),
         inputs_(Augment(patterns.inputs)),
         targets_(patterns.targets.template cast<Scalar>()),
-        packed_weights_(mlp) {
+        packed_weights_(net) {
     const int p = size();
     const int chunks = NumChunks(0, p);
     const int groups = NumGroups(chunks);
     const int rows = std::min(chunk_size_, std::max(1, p));
     for (int s = 0; s < ParallelForSlots(pool, max_threads); ++s) {
-      workspaces_.emplace_back(mlp, rows);
+      workspaces_.emplace_back(net, rows);
     }
-    chunk_gradients_.resize(mlp.packed_gradient_size(), chunks);
+    chunk_gradients_.resize(net.packed_gradient_size(), chunks);
     chunk_errors_.assign(chunks, 0.0);
-    group_gradients_.resize(mlp.packed_gradient_size(), groups);
+    group_gradients_.resize(net.packed_gradient_size(), groups);
     group_errors_.assign(groups, 0.0);
     group_pending_ = std::make_unique<std::atomic<int>[]>(groups);
-    total_gradient_.resize(mlp.packed_gradient_size());
+    total_gradient_.resize(net.packed_gradient_size());
   }
 
   int size() const { return static_cast<int>(inputs_.cols()); }
@@ -88,22 +98,22 @@ class BatchGradient {
   // Returns E (eq. 3.1) summed over patterns [begin, end) and replaces
   // *gradient (already sized num_parameters) with dE/dw summed over them.
   // Chunks start at `begin`.
-  double Compute(const Mlp<Scalar>& mlp, int begin, int end,
+  double Compute(const Network& net, int begin, int end,
                  VectorXd* gradient) {
-    assert(gradient->size() == mlp.num_parameters());
+    assert(gradient->size() == net.num_parameters());
     const int chunks = NumChunks(begin, end);
     const int groups = NumGroups(chunks);
     for (int g = 0; g < groups; ++g) {
       group_pending_[g].store(ChunksInGroup(g, chunks),
                               std::memory_order_relaxed);
     }
-    mlp.PackWeights(&packed_weights_);
+    net.PackWeights(&packed_weights_);
     ParallelForWithSlots(
         pool_, chunks,
         [&](int c, int slot) {
           const int first = begin + c * chunk_size_;
           const int n = std::min(chunk_size_, end - first);
-          chunk_errors_[c] = mlp.GradientPacked(
+          chunk_errors_[c] = net.GradientPacked(
               inputs_.middleCols(first, n), targets_.middleCols(first, n),
               packed_weights_, &workspaces_[slot],
               chunk_gradients_.col(c).data());
@@ -121,12 +131,12 @@ class BatchGradient {
       e += group_errors_[g];
       total_gradient_ += group_gradients_.col(g);
     }
-    mlp.UnpackGradient(total_gradient_.data(), gradient->data());
+    net.UnpackGradient(total_gradient_.data(), gradient->data());
     return e;
   }
 
   // Returns E summed over all patterns, forward only.
-  double Error(const Mlp<Scalar>& mlp) {
+  double Error(const Network& net) {
     const int p = size();
     const int chunks = NumChunks(0, p);
     ParallelForWithSlots(
@@ -134,7 +144,7 @@ class BatchGradient {
         [&](int c, int slot) {
           const int first = c * chunk_size_;
           const int n = std::min(chunk_size_, p - first);
-          chunk_errors_[c] = mlp.Error(inputs_.middleCols(first, n),
+          chunk_errors_[c] = net.Error(inputs_.middleCols(first, n),
                                        targets_.middleCols(first, n),
                                        &workspaces_[slot]);
         },
@@ -146,15 +156,15 @@ class BatchGradient {
 
   // Replaces *outputs with the network's outputs on every pattern
   // (num_outputs x P, double).
-  void Outputs(const Mlp<Scalar>& mlp, MatrixXd* outputs) {
+  void Outputs(const Network& net, MatrixXd* outputs) {
     const int p = size();
-    outputs->resize(mlp.num_outputs(), p);
+    outputs->resize(net.num_outputs(), p);
     ParallelForWithSlots(
         pool_, NumChunks(0, p),
         [&](int c, int slot) {
           const int first = c * chunk_size_;
           const int n = std::min(chunk_size_, p - first);
-          mlp.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
+          net.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
           outputs->middleCols(first, n) =
               workspaces_[slot].output.leftCols(n).template cast<double>();
         },
@@ -198,9 +208,9 @@ class BatchGradient {
   const Matrix targets_;
 
   // Written by Compute() before its chunks start, then only read.
-  typename Mlp<Scalar>::PackedWeights packed_weights_;
-  std::vector<typename Mlp<Scalar>::Workspace> workspaces_;  // per slot
-  // Packed (Mlp::packed_gradient_size()) x chunks; each column written by
+  typename Network::PackedWeights packed_weights_;
+  std::vector<typename Network::Workspace> workspaces_;  // per slot
+  // Packed (packed_gradient_size()) x chunks; each column written by
   // the chunk's thread, read by the thread summing its group.
   Matrix chunk_gradients_;
   std::vector<double> chunk_errors_;

@@ -1,9 +1,8 @@
-// Networks with more than one tanh hidden layer, in float or double, and
-// their chunked deterministic batch gradient.
+// Networks with more than one tanh hidden layer, in float or double.
 //
 // Shape: num_inputs -> hidden_layers x hidden_units (tanh) -> num_outputs
 // (linear). All parameters live in one vector with the NetworkWeights layout
-// (core/training/trainer.h): layer by layer, [W_l b_l] as one column-major
+// (core/nn/network.h): layer by layer, [W_l b_l] as one column-major
 // rows x (cols + 1) matrix. Patterns are columns; every activation matrix
 // carries a last row of ones, so each layer is ONE matrix product:
 //   H_1 = tanh([W_1 b_1] [X; 1]),  H_l = tanh([W_l b_l] [H_{l-1}; 1]),
@@ -17,7 +16,8 @@
 // training; nothing loops over patterns. The one-hidden-
 // layer networks of the trainer use Mlp (core/nn/mlp.h) instead, whose kernels
 // are tuned for that shape; DeepMlp accepts hidden_layers = 1 too (tests
-// compare the two).
+// compare the two). Both serve BatchGradient (core/nn/batch_gradient.h)
+// through the same interface.
 //
 // Thread-safety: a DeepMlp is thread-compatible; its const methods may run
 // concurrently as long as each thread passes its own Workspace.
@@ -30,12 +30,9 @@
 #include <vector>
 
 #include "core/base/eigen.h"
+#include "core/base/random.h"
 #include "core/nn/fast_tanh.h"
 #include "core/nn/mlp.h"
-#include "core/base/parallel_for.h"
-#include "core/nn/pattern_source.h"
-#include "core/base/random.h"
-#include "core/base/thread_pool.h"
 
 namespace roboemu {
 
@@ -108,9 +105,10 @@ class Gemm {
 
 }  // namespace deep_mlp_internal
 
-template <typename Scalar>
+template <typename ScalarType>
 class DeepMlp {
  public:
+  using Scalar = ScalarType;
   using Matrix = MatrixX<Scalar>;
   using Vector = VectorX<Scalar>;
   using MatrixMap = Eigen::Map<Matrix>;
@@ -224,6 +222,26 @@ class DeepMlp {
     return 0.5 * static_cast<double>(err.squaredNorm());
   }
 
+  // BatchGradient's chunk interface (see Mlp): the kernels read the
+  // parameters in place, so there is nothing to pack and a packed gradient
+  // is the gradient itself.
+  struct PackedWeights {
+    PackedWeights() = default;
+    explicit PackedWeights(const DeepMlp&) {}
+  };
+  void PackWeights(PackedWeights*) const {}
+  int packed_gradient_size() const { return num_parameters(); }
+  double GradientPacked(const Eigen::Ref<const Matrix>& inputs,
+                        const Eigen::Ref<const Matrix>& targets,
+                        const PackedWeights&, Workspace* ws,
+                        Scalar* packed_gradient) const {
+    return Gradient(inputs, targets, ws, packed_gradient);
+  }
+  template <typename T>
+  void UnpackGradient(const T* packed, T* gradient) const {
+    std::copy_n(packed, num_parameters(), gradient);
+  }
+
   // Returns E summed over the n patterns and writes dE/dw summed over them
   // to `gradient` (num_parameters() values). `inputs` must be augmented
   // ((num_inputs + 1) x n, last row ones): the bias gradients then come out
@@ -278,122 +296,6 @@ class DeepMlp {
   std::vector<int> offsets_;  // of [W_l b_l], l in [0, hidden_layers]
 
   Vector params_;
-};
-
-// The chunked batch gradient of a DeepMlp, with the contract of
-// BatchGradient (core/nn/batch_gradient.h): fixed-size chunks, one gradient
-// buffer per chunk, chunk sums added in double in chunk order, so results
-// are bit-identical whatever the thread count; everything allocated at
-// construction. Methods must not run concurrently with each other.
-template <typename Scalar>
-class DeepBatchGradient {
- public:
-  using Matrix = MatrixX<Scalar>;
-
-  // See BatchGradient's constructor.
-  DeepBatchGradient(const DeepMlp<Scalar>& net, const PatternSet& patterns,
-                    int chunk_size, ThreadPool* pool, int max_threads = 0)
-      : chunk_size_(std::max(1, chunk_size)),
-        pool_(pool),
-        max_threads_(max_threads),
-        inputs_(Augment(patterns.inputs)),
-        targets_(patterns.targets.template cast<Scalar>()) {
-    const int p = size();
-    const int chunks = NumChunks(0, p);
-    const int rows = std::min(chunk_size_, std::max(1, p));
-    for (int s = 0; s < ParallelForSlots(pool, max_threads); ++s) {
-      workspaces_.emplace_back(net, rows);
-    }
-    chunk_gradients_.resize(net.num_parameters(), chunks);
-    chunk_errors_.assign(chunks, 0.0);
-  }
-
-  int size() const { return static_cast<int>(inputs_.cols()); }
-
-  int NumChunks(int begin, int end) const {
-    return (end - begin + chunk_size_ - 1) / chunk_size_;
-  }
-
-  // Returns E summed over patterns [begin, end) and replaces *gradient
-  // (already sized num_parameters) with dE/dw summed over them. Chunks
-  // start at `begin`.
-  double Compute(const DeepMlp<Scalar>& net, int begin, int end,
-                 VectorXd* gradient) {
-    assert(gradient->size() == net.num_parameters());
-    const int chunks = NumChunks(begin, end);
-    ParallelForWithSlots(
-        pool_, chunks,
-        [&](int c, int slot) {
-          const int first = begin + c * chunk_size_;
-          const int n = std::min(chunk_size_, end - first);
-          chunk_errors_[c] = net.Gradient(
-              inputs_.middleCols(first, n), targets_.middleCols(first, n),
-              &workspaces_[slot], chunk_gradients_.col(c).data());
-        },
-        max_threads_);
-    double e = 0.0;
-    gradient->setZero();
-    for (int c = 0; c < chunks; ++c) {
-      e += chunk_errors_[c];
-      *gradient += chunk_gradients_.col(c).template cast<double>();
-    }
-    return e;
-  }
-
-  // Returns E summed over all patterns, forward only.
-  double Error(const DeepMlp<Scalar>& net) {
-    const int p = size();
-    const int chunks = NumChunks(0, p);
-    ParallelForWithSlots(
-        pool_, chunks,
-        [&](int c, int slot) {
-          const int first = c * chunk_size_;
-          const int n = std::min(chunk_size_, p - first);
-          chunk_errors_[c] = net.Error(inputs_.middleCols(first, n),
-                                       targets_.middleCols(first, n),
-                                       &workspaces_[slot]);
-        },
-        max_threads_);
-    double e = 0.0;
-    for (int c = 0; c < chunks; ++c) e += chunk_errors_[c];
-    return e;
-  }
-
-  // Replaces *outputs with the network's outputs on every pattern
-  // (num_outputs x P, double).
-  void Outputs(const DeepMlp<Scalar>& net, MatrixXd* outputs) {
-    const int p = size();
-    outputs->resize(net.num_outputs(), p);
-    ParallelForWithSlots(
-        pool_, NumChunks(0, p),
-        [&](int c, int slot) {
-          const int first = c * chunk_size_;
-          const int n = std::min(chunk_size_, p - first);
-          net.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
-          outputs->middleCols(first, n) =
-              workspaces_[slot].output.leftCols(n).template cast<double>();
-        },
-        max_threads_);
-  }
-
- private:
-  static Matrix Augment(const MatrixXd& inputs) {
-    Matrix out(inputs.rows() + 1, inputs.cols());
-    out.topRows(inputs.rows()) = inputs.template cast<Scalar>();
-    out.row(inputs.rows()).setOnes();
-    return out;
-  }
-
-  // Constant after construction.
-  const int chunk_size_;
-  ThreadPool* const pool_;  // Not owned; may be null.
-  const int max_threads_;
-  const Matrix inputs_;
-  const Matrix targets_;
-
-  std::vector<typename DeepMlp<Scalar>::Workspace> workspaces_;  // per slot
-  Matrix chunk_gradients_;  // num_parameters x chunks
-  std::vector<double> chunk_errors_;
 };
 
 }  // namespace roboemu

@@ -4,8 +4,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "core/nn/mlp.h"
 #include "core/base/thread_pool.h"
+#include "core/nn/batch_gradient.h"
+#include "core/nn/mlp.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
@@ -207,7 +208,7 @@ void ExpectBitIdenticalAcrossThreads() {
   std::vector<double> errors, forward_errors;
   for (ThreadPool* pool : {static_cast<ThreadPool*>(nullptr), &one, &two,
                            &eight}) {
-    DeepBatchGradient<Scalar> batch(net, set, 64, pool);
+    BatchGradient<DeepMlp<Scalar>> batch(net, set, 64, pool);
     VectorXd g(net.num_parameters());
     errors.push_back(batch.Compute(net, 0, set.size(), &g));
     gradients.push_back(g);
@@ -250,7 +251,7 @@ TEST(DeepBatchGradientTest, OutputsMatchForward) {
   DeepMlp<double> net(s.inputs, s.hidden, s.layers, s.outputs);
   net.SetParameters(w);
   ThreadPool pool(3);
-  DeepBatchGradient<double> batch(net, set, 16, &pool);
+  BatchGradient<DeepMlp<double>> batch(net, set, 16, &pool);
   MatrixXd outputs;
   batch.Outputs(net, &outputs);
   ASSERT_EQ(outputs.rows(), 3);

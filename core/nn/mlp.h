@@ -101,9 +101,10 @@ void MlpForwardKernel(const Scalar* params, int num_inputs, int hidden_units,
 }
 
 
-template <typename Scalar>
+template <typename ScalarType>
 class Mlp {
  public:
+  using Scalar = ScalarType;
   using Matrix = MatrixX<Scalar>;
   using Vector = VectorX<Scalar>;
   using MatrixMap = Eigen::Map<Matrix>;

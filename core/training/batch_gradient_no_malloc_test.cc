@@ -45,7 +45,7 @@ void RunCyclesWithoutMalloc() {
   const int inputs = 3, hidden = 40, outputs = 34, patterns = 1000;
   const PatternSet set = MakePatterns(inputs, outputs, patterns, rng);
   Mlp<Scalar> mlp(inputs, hidden, outputs);
-  BatchGradient<Scalar> batch(mlp, set, 256, nullptr);  // last chunk partial
+  BatchGradient<Mlp<Scalar>> batch(mlp, set, 256, nullptr);  // last chunk partial
   VectorXd weights = InitialMlpWeights(inputs, hidden, outputs, 1.0, 0.1, rng);
   VectorXd gradient(mlp.num_parameters());
   VectorXd step(mlp.num_parameters());

@@ -18,6 +18,7 @@
 
 #include <cmath>
 
+#include "core/nn/batch_gradient.h"
 #include "core/nn/deep_mlp.h"
 #include "core/training/optimizer.h"
 #include "core/nn/pattern_source.h"
@@ -47,7 +48,7 @@ void RunCyclesWithoutMalloc(int inputs, int hidden, int layers, int outputs,
   const PatternSet set = MakePatterns(inputs, outputs, patterns, rng);
   DeepMlp<Scalar> net(inputs, hidden, layers, outputs);
   // Last chunk partial.
-  DeepBatchGradient<Scalar> batch(net, set, chunk_size, nullptr);
+  BatchGradient<DeepMlp<Scalar>> batch(net, set, chunk_size, nullptr);
   VectorXd weights =
       InitialNetworkWeights(inputs, hidden, layers, outputs, 1.0, 0.1, rng);
   const int n = net.num_parameters();

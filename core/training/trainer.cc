@@ -10,18 +10,16 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Cholesky>
-
 #include "absl/strings/str_format.h"
-#include "core/nn/batch_gradient.h"
-#include "core/training/checkpoint.h"
-#include "core/nn/deep_mlp.h"
-#include "core/training/metrics.h"
-#include "core/nn/mlp.h"
-#include "core/training/optimizer.h"
-#include "core/base/parallel_for.h"
 #include "core/base/status_macros.h"
 #include "core/base/thread_pool.h"
+#include "core/nn/batch_gradient.h"
+#include "core/nn/deep_mlp.h"
+#include "core/nn/mlp.h"
+#include "core/training/checkpoint.h"
+#include "core/training/levenberg_marquardt.h"
+#include "core/training/metrics.h"
+#include "core/training/optimizer.h"
 
 namespace roboemu {
 namespace {
@@ -69,145 +67,21 @@ double RmsPctFromError(double error_sum, int patterns, int outputs) {
                            (static_cast<double>(patterns) * outputs));
 }
 
-// Levenberg-Marquardt on Mlp<double>: J^T J and J^T e accumulated over
-// chunks of patterns in chunk order. Within a chunk, the Jacobian columns
-// (one per pattern and output, stored transposed) are filled in fixed
-// sub-blocks on the pool, then fixed column blocks of J^T J are updated on
-// the pool, so every sum has the same order whatever the thread count.
-class LevenbergMarquardt {
- public:
-  LevenbergMarquardt(const Mlp<double>& mlp, const PatternSet& patterns)
-      : n_params_(mlp.num_parameters()),
-        num_outputs_(mlp.num_outputs()),
-        inputs_(patterns.inputs),
-        targets_(patterns.targets),
-        ldlt_(mlp.num_parameters()) {
-    // Keep one chunk's transposed Jacobian near 16 MB.
-    const int64_t budget = int64_t{1} << 21;
-    chunk_patterns_ = static_cast<int>(std::clamp<int64_t>(
-        budget / (int64_t{n_params_} * num_outputs_), 1, 1024));
-    chunk_patterns_ = std::min(chunk_patterns_, std::max(1, patterns.size()));
-    jt_.resize(n_params_, int64_t{chunk_patterns_} * num_outputs_);
-    residuals_.resize(int64_t{chunk_patterns_} * num_outputs_);
-    const int sub_blocks = (chunk_patterns_ + kSubBlock - 1) / kSubBlock;
-    for (int s = 0; s < sub_blocks; ++s) {
-      workspaces_.emplace_back(mlp, kSubBlock);
-    }
-    jtj_.resize(n_params_, n_params_);
-    jte_.resize(n_params_);
-    system_.resize(n_params_, n_params_);
-  }
-
-  // Builds J^T J and J^T e at the network's weights; returns E there.
-  double Linearize(const Mlp<double>& mlp, ThreadPool* pool,
-                   int max_threads) {
-    jtj_.setZero();
-    jte_.setZero();
-    double error = 0.0;
-    const int p = static_cast<int>(inputs_.cols());
-    const int o = num_outputs_;
-    for (int first = 0; first < p; first += chunk_patterns_) {
-      const int n = std::min(chunk_patterns_, p - first);
-      const int sub_blocks = (n + kSubBlock - 1) / kSubBlock;
-      ParallelFor(
-          pool, sub_blocks,
-          [&](int s) {
-            FillJacobian(mlp, first, s * kSubBlock,
-                         std::min(kSubBlock, n - s * kSubBlock),
-                         &workspaces_[s]);
-          },
-          max_threads);
-      const auto jt = jt_.leftCols(int64_t{n} * o);
-      const auto r = residuals_.head(int64_t{n} * o);
-      error += 0.5 * r.squaredNorm();
-      const int col_blocks = (n_params_ + kColBlock - 1) / kColBlock;
-      ParallelFor(
-          pool, col_blocks + 1,
-          [&](int b) {
-            if (b == col_blocks) {
-              jte_.noalias() += jt * r;
-              return;
-            }
-            const int c0 = b * kColBlock;
-            const int w = std::min(kColBlock, n_params_ - c0);
-            jtj_.middleCols(c0, w).noalias() +=
-                jt * jt.middleRows(c0, w).transpose();
-          },
-          max_threads);
-    }
-    return error;
-  }
-
-  // Replaces *step with the solution of (J^T J + damping I) step = -J^T e.
-  // Returns false if the factorisation failed.
-  bool SolveStep(double damping, VectorXd* step) {
-    system_ = jtj_;
-    system_.diagonal().array() += damping;
-    ldlt_.compute(system_);
-    if (ldlt_.info() != Eigen::Success) return false;
-    *step = ldlt_.solve(-jte_);
-    return step->allFinite();
-  }
-
- private:
-  static constexpr int kSubBlock = 16;
-  static constexpr int kColBlock = 64;
-
-  // Fills the Jacobian columns and residuals of patterns
-  // [first + offset, first + offset + n) of the current chunk.
-  void FillJacobian(const Mlp<double>& mlp, int first, int offset, int n,
-                    Mlp<double>::Workspace* ws) {
-    const int h = mlp.hidden_units();
-    const int ni = mlp.num_inputs();
-    const int o = num_outputs_;
-    const auto x = inputs_.middleCols(first + offset, n);
-    mlp.Forward(x, ws);
-    const auto w2 = mlp.w2();
-    for (int q = 0; q < n; ++q) {
-      const auto hq = ws->hidden.col(q).head(h);
-      for (int k = 0; k < o; ++k) {
-        const int64_t col = int64_t{offset + q} * o + k;
-        residuals_(col) = ws->output(k, q) - targets_(k, first + offset + q);
-        auto jcol = jt_.col(col);
-        jcol.setZero();
-        // dy_k/db1_j = W2(k, j) (1 - h_j^2); dy_k/dW1(j, i) = that * x_i.
-        auto a = jcol.segment(mlp.b1_offset(), h);
-        a = w2.row(k).transpose().cwiseProduct(
-            (1.0 - hq.array().square()).matrix());
-        Eigen::Map<MatrixXd>(jcol.data(), h, ni).noalias() =
-            a * x.col(q).transpose();
-        // dy_k/dW2(k, j) = h_j, dy_k/db2_k = 1.
-        for (int j = 0; j < h; ++j) jcol(mlp.w2_offset() + j * o + k) = hq(j);
-        jcol(mlp.b2_offset() + k) = 1.0;
-      }
-    }
-  }
-
-  const int n_params_;
-  const int num_outputs_;
-  const MatrixXd& inputs_;   // Not owned.
-  const MatrixXd& targets_;  // Not owned.
-  int chunk_patterns_ = 1;
-  MatrixXd jt_;         // n_params x (chunk patterns * outputs)
-  VectorXd residuals_;  // y - d, same column order
-  std::vector<Mlp<double>::Workspace> workspaces_;
-  MatrixXd jtj_;
-  VectorXd jte_;
-  MatrixXd system_;
-  Eigen::LDLT<MatrixXd> ldlt_;
-};
-
-// One training run in precision Scalar (see Train()). One hidden layer runs
-// on Mlp and BatchGradient (their tuned kernels), more on DeepMlp and
-// DeepBatchGradient; everything else is shared.
-template <typename Scalar>
+// One training run (see Train()) of a Network: Mlp<Scalar> for one hidden
+// layer (its tuned kernels), DeepMlp<Scalar> for more. Both meet
+// BatchGradient's interface (core/nn/batch_gradient.h), so everything but
+// Levenberg-Marquardt (Mlp<double> only, see ValidateTrainingOptions) is
+// the same code.
+template <typename Network>
 class Run {
  public:
+  using Scalar = typename Network::Scalar;
+
   // `state` holds the initial weights, or, when `resumed`, a whole state
-  // from a checkpoint.
+  // from a checkpoint. `network` has the source's and the options' shape.
   Run(const PatternSource& source, const TrainingOptions& options,
       ThreadPool* pool, PatternSet train, PatternSet test, TrainerState state,
-      bool resumed)
+      bool resumed, Network network)
       : source_(source),
         options_(options),
         pool_(pool),
@@ -215,37 +89,26 @@ class Run {
         test_(std::move(test)),
         resumed_(resumed),
         state_(std::move(state)),
-        mlp_(source.num_inputs(), options.hidden_units, source.num_outputs()) {
-    if (options_.hidden_layers > 1) {
-      deep_ = std::make_unique<DeepMlp<Scalar>>(
-          source.num_inputs(), options.hidden_units, options.hidden_layers,
-          source.num_outputs());
-      deep_train_ = std::make_unique<DeepBatchGradient<Scalar>>(
-          *deep_, train_, options.chunk_size, pool, options.max_threads);
-      deep_test_ = std::make_unique<DeepBatchGradient<Scalar>>(
-          *deep_, test_, options.chunk_size, pool, options.max_threads);
-    } else {
-      train_gradient_ = std::make_unique<BatchGradient<Scalar>>(
-          mlp_, train_, options.chunk_size, pool, options.max_threads);
-      test_gradient_ = std::make_unique<BatchGradient<Scalar>>(
-          mlp_, test_, options.chunk_size, pool, options.max_threads);
-      online_workspace_ = typename Mlp<Scalar>::Workspace(mlp_, 1);
-    }
-    const int n = NumParameters();
+        net_(std::move(network)),
+        train_batch_(net_, train_, options.chunk_size, pool,
+                     options.max_threads),
+        test_batch_(net_, test_, options.chunk_size, pool,
+                    options.max_threads) {
+    const int n = net_.num_parameters();
     gradient_sum_.resize(n);
     backup_weights_.resize(n);
     backup_gradient_.resize(n);
     step_.resize(n);
-    if (options_.algorithm == Algorithm::kLevenbergMarquardt) {
-      if constexpr (std::is_same_v<Scalar, double>) {
-        lm_ = std::make_unique<LevenbergMarquardt>(mlp_, train_);
+    if (options_.algorithm == Algorithm::kOnlineFresh ||
+        options_.algorithm == Algorithm::kOnlineCycled) {
+      online_workspace_ = typename Network::Workspace(net_, 1);
+      online_gradient_.resize(n);
+    }
+    if constexpr (std::is_same_v<Network, Mlp<double>>) {
+      if (options_.algorithm == Algorithm::kLevenbergMarquardt) {
+        lm_ = std::make_unique<LevenbergMarquardt>(net_, train_);
       }
     }
-  }
-
-  // The number of parameters of the network.
-  int NumParameters() const {
-    return deep_ ? deep_->num_parameters() : mlp_.num_parameters();
   }
 
   TrainingResult Execute(const TrainingHooks& hooks) {
@@ -308,22 +171,22 @@ class Run {
 
     // The result describes the best weights seen.
     result.cycles = state_.cycle;
-    result.network.num_inputs = mlp_.num_inputs();
-    result.network.hidden_units = mlp_.hidden_units();
-    result.network.num_outputs = mlp_.num_outputs();
+    result.network.num_inputs = net_.num_inputs();
+    result.network.hidden_units = net_.hidden_units();
+    result.network.num_outputs = net_.num_outputs();
     result.network.hidden_layers = options_.hidden_layers;
     result.network.weights = state_.best_weights;
     result.train_rms_pct = TrainRms(state_.best_error);
-    SetParameters(state_.best_weights);
+    net_.SetParameters(state_.best_weights);
     if (test_.size() > 0) {
       MatrixXd outputs;
-      TestOutputs(&outputs);
+      test_batch_.Outputs(net_, &outputs);
       result.test_rms_pct = RmsPct(test_.targets, outputs);
       result.test_rms_pct_per_output = RmsPctPerOutput(test_.targets, outputs);
     } else {
       result.test_rms_pct = std::numeric_limits<double>::quiet_NaN();
       result.test_rms_pct_per_output =
-          VectorXd::Constant(mlp_.num_outputs(), result.test_rms_pct);
+          VectorXd::Constant(net_.num_outputs(), result.test_rms_pct);
     }
     result.elapsed_seconds = elapsed();
     return result;
@@ -331,53 +194,22 @@ class Run {
 
  private:
   double TrainRms(double error_sum) const {
-    return RmsPctFromError(error_sum, train_.size(), mlp_.num_outputs());
+    return RmsPctFromError(error_sum, train_.size(), net_.num_outputs());
   }
 
-  int NumHiddenParams() const {
-    return deep_ ? deep_->num_hidden_layer_parameters()
-                 : mlp_.num_hidden_layer_parameters();
-  }
-
-  // The network the batch methods below use: Mlp or DeepMlp.
-  void SetParameters(const VectorXd& weights) {
-    if (deep_) {
-      deep_->SetParameters(weights);
-    } else {
-      mlp_.SetParameters(weights);
-    }
-  }
-  // E summed over training patterns [begin, end) at the set parameters;
-  // *gradient gets dE/dw summed over them.
-  double TrainGradientSum(int begin, int end, VectorXd* gradient) {
-    return deep_ ? deep_train_->Compute(*deep_, begin, end, gradient)
-                 : train_gradient_->Compute(mlp_, begin, end, gradient);
-  }
-  double TrainError() {
-    return deep_ ? deep_train_->Error(*deep_) : train_gradient_->Error(mlp_);
-  }
-  double TestError() {
-    return deep_ ? deep_test_->Error(*deep_) : test_gradient_->Error(mlp_);
-  }
-  void TestOutputs(MatrixXd* outputs) {
-    if (deep_) {
-      deep_test_->Outputs(*deep_, outputs);
-    } else {
-      test_gradient_->Outputs(mlp_, outputs);
-    }
-  }
+  int NumHiddenParams() const { return net_.num_hidden_layer_parameters(); }
 
   // E and mean gradient at state_.weights.
   void EvaluateWithGradient() {
-    SetParameters(state_.weights);
-    state_.error = TrainGradientSum(0, train_.size(), &gradient_sum_);
+    net_.SetParameters(state_.weights);
+    state_.error = train_batch_.Compute(net_, 0, train_.size(), &gradient_sum_);
     state_.gradient = gradient_sum_ / static_cast<double>(train_.size());
   }
 
   // E at state_.weights, forward only.
   void EvaluateError() {
-    SetParameters(state_.weights);
-    state_.error = TrainError();
+    net_.SetParameters(state_.weights);
+    state_.error = train_batch_.Error(net_);
   }
 
   bool UsesBatchGradient() const {
@@ -388,7 +220,7 @@ class Run {
   }
 
   void InitializeState() {
-    const int n = NumParameters();
+    const int n = net_.num_parameters();
     state_.gd.rate_hidden = options_.learning_rate_hidden;
     state_.gd.rate_output = options_.learning_rate_output;
     state_.gd.velocity = VectorXd::Zero(n);
@@ -429,16 +261,18 @@ class Run {
     CheckStall();
   }
 
-  // One pass of online updates (one per pattern) over `inputs`/`targets`.
+  // One pass of online updates (one per pattern) over `inputs` (augmented
+  // with a row of ones) and `targets`.
   void OnlinePass(const MatrixX<Scalar>& inputs,
                   const MatrixX<Scalar>& targets) {
     const int nh = NumHiddenParams();
-    const int n = mlp_.num_parameters();
+    const int n = net_.num_parameters();
     auto& gd = state_.gd;
     for (int p = 0; p < inputs.cols(); ++p) {
-      mlp_.SetParameters(state_.weights);
-      mlp_.Gradient(inputs.col(p), targets.col(p), &online_workspace_);
-      gradient_sum_ = online_workspace_.gradient.template cast<double>();
+      net_.SetParameters(state_.weights);
+      net_.Gradient(inputs.col(p), targets.col(p), &online_workspace_,
+                    online_gradient_.data());
+      gradient_sum_ = online_gradient_.template cast<double>();
       step_.head(nh) = -gd.rate_hidden * gradient_sum_.head(nh);
       step_.tail(n - nh) = -gd.rate_output * gradient_sum_.tail(n - nh);
       if (options_.momentum != 0.0) step_ += options_.momentum * gd.velocity;
@@ -465,11 +299,14 @@ class Run {
         // As many patterns as the training set was asked for (a source may
         // return more columns than asked).
         source_.Draw(options_.training_patterns, state_.rng, &fresh_);
-        fresh_inputs_ = fresh_.inputs.template cast<Scalar>();
+        fresh_inputs_.resize(fresh_.inputs.rows() + 1, fresh_.inputs.cols());
+        fresh_inputs_.topRows(fresh_.inputs.rows()) =
+            fresh_.inputs.template cast<Scalar>();
+        fresh_inputs_.bottomRows(1).setOnes();
         fresh_targets_ = fresh_.targets.template cast<Scalar>();
         OnlinePass(fresh_inputs_, fresh_targets_);
       } else {
-        OnlinePass(train_gradient_->inputs(), train_gradient_->targets());
+        OnlinePass(train_batch_.inputs(), train_batch_.targets());
       }
       EvaluateError();
     }
@@ -509,8 +346,8 @@ class Run {
       const int begin = static_cast<int>(int64_t{p} * b / m);
       const int end = static_cast<int>(int64_t{p} * (b + 1) / m);
       if (end <= begin) continue;
-      SetParameters(state_.weights);
-      TrainGradientSum(begin, end, &gradient_sum_);
+      net_.SetParameters(state_.weights);
+      train_batch_.Compute(net_, begin, end, &gradient_sum_);
       gradient_sum_ /= static_cast<double>(end - begin);
       AdamUpdate(options_, rate, gradient_sum_, &state_.adam, state_.weights);
     }
@@ -520,15 +357,15 @@ class Run {
   // One accepted Levenberg-Marquardt step, or none if the damping reached
   // its maximum without lowering E. E never rises.
   void LevenbergMarquardtCycle() {
-    if constexpr (std::is_same_v<Scalar, double>) {
-      mlp_.SetParameters(state_.weights);
-      const double error = lm_->Linearize(mlp_, pool_, options_.max_threads);
+    if constexpr (std::is_same_v<Network, Mlp<double>>) {
+      net_.SetParameters(state_.weights);
+      const double error = lm_->Linearize(net_, pool_, options_.max_threads);
       double& damping = state_.lm.damping;
       while (true) {
         if (lm_->SolveStep(damping, &step_)) {
           backup_weights_ = state_.weights + step_;
-          mlp_.SetParameters(backup_weights_);
-          const double trial = train_gradient_->Error(mlp_);
+          net_.SetParameters(backup_weights_);
+          const double trial = train_batch_.Error(net_);
           if (trial < error) {  // false for NaN
             state_.weights = backup_weights_;
             state_.error = trial;
@@ -589,9 +426,9 @@ class Run {
     report->train_rms_pct = TrainRms(state_.error);
     report->test_rms_pct = std::numeric_limits<double>::quiet_NaN();
     if (options_.evaluate_test_at_reports && test_.size() > 0) {
-      SetParameters(state_.weights);
-      report->test_rms_pct = RmsPctFromError(TestError(), test_.size(),
-                                             mlp_.num_outputs());
+      net_.SetParameters(state_.weights);
+      report->test_rms_pct = RmsPctFromError(test_batch_.Error(net_),
+                                             test_.size(), net_.num_outputs());
     }
     switch (options_.algorithm) {
       case Algorithm::kAdam:
@@ -624,16 +461,15 @@ class Run {
   const bool resumed_;  // state_ came from a checkpoint
 
   TrainerState state_;
-  // hidden_layers == 1: mlp_ with the Mlp kernels. Otherwise deep_; mlp_
-  // then only gives the sizes.
-  Mlp<Scalar> mlp_;
-  std::unique_ptr<BatchGradient<Scalar>> train_gradient_;
-  std::unique_ptr<BatchGradient<Scalar>> test_gradient_;
-  typename Mlp<Scalar>::Workspace online_workspace_;
-  std::unique_ptr<DeepMlp<Scalar>> deep_;
-  std::unique_ptr<DeepBatchGradient<Scalar>> deep_train_;
-  std::unique_ptr<DeepBatchGradient<Scalar>> deep_test_;
-  std::unique_ptr<LevenbergMarquardt> lm_;
+  // The network the batch evaluators and updates run on; its parameters
+  // are set from state_ before each use.
+  Network net_;
+  BatchGradient<Network> train_batch_;
+  BatchGradient<Network> test_batch_;
+  // The online algorithms' one-pattern scratch.
+  typename Network::Workspace online_workspace_;
+  VectorX<Scalar> online_gradient_;
+  std::unique_ptr<LevenbergMarquardt> lm_;  // kLevenbergMarquardt only
   // Scratch, sized once.
   VectorXd gradient_sum_;
   VectorXd backup_weights_;
@@ -643,6 +479,29 @@ class Run {
   MatrixX<Scalar> fresh_inputs_;
   MatrixX<Scalar> fresh_targets_;
 };
+
+// Runs the options' network in precision Scalar.
+template <typename Scalar>
+TrainingResult RunTraining(const PatternSource& source,
+                           const TrainingOptions& options, ThreadPool* pool,
+                           PatternSet train, PatternSet test,
+                           TrainerState state, bool resumed,
+                           const TrainingHooks& hooks) {
+  const int inputs = source.num_inputs();
+  const int outputs = source.num_outputs();
+  if (options.hidden_layers == 1) {
+    Run<Mlp<Scalar>> run(source, options, pool, std::move(train),
+                         std::move(test), std::move(state), resumed,
+                         Mlp<Scalar>(inputs, options.hidden_units, outputs));
+    return run.Execute(hooks);
+  }
+  Run<DeepMlp<Scalar>> run(
+      source, options, pool, std::move(train), std::move(test),
+      std::move(state), resumed,
+      DeepMlp<Scalar>(inputs, options.hidden_units, options.hidden_layers,
+                      outputs));
+  return run.Execute(hooks);
+}
 
 }  // namespace
 
@@ -777,13 +636,12 @@ absl::StatusOr<TrainingResult> Train(const PatternSource& source,
   const bool use_double = options.precision == Precision::kDouble ||
                           options.algorithm == Algorithm::kLevenbergMarquardt;
   if (use_double) {
-    Run<double> run(source, options, pool, std::move(train), std::move(test),
-                    std::move(state), resumed);
-    return run.Execute(hooks);
+    return RunTraining<double>(source, options, pool, std::move(train),
+                               std::move(test), std::move(state), resumed,
+                               hooks);
   }
-  Run<float> run(source, options, pool, std::move(train), std::move(test),
-                 std::move(state), resumed);
-  return run.Execute(hooks);
+  return RunTraining<float>(source, options, pool, std::move(train),
+                            std::move(test), std::move(state), resumed, hooks);
 }
 
 absl::StatusOr<TrainingResult> Train(const PatternSource& source,
