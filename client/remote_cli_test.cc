@@ -283,7 +283,7 @@ TEST_F(RemoteCliTest, ExportImportRoundTripQueriesIdentically) {
   const std::string file = dir_.File("model.txt");
   CliResult ex = Run(absl::StrCat("export ", job.model_id(), " -o ", file));
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
-  EXPECT_THAT(Slurp(file), ::testing::StartsWith("roboemu-emulator 1"));
+  EXPECT_THAT(Slurp(file), ::testing::StartsWith("roboemu-emulator 4"));
   CliResult im = Run(absl::StrCat("import ", file));
   ASSERT_EQ(im.exit_code, 0) << im.err;
   const std::string imported(absl::StripAsciiWhitespace(im.out));

@@ -1,5 +1,8 @@
 #include "server/emulators_service.h"
 
+#include <google/protobuf/util/json_util.h>
+
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +18,73 @@ absl::Status RequireId(absl::string_view id) {
   if (id.empty())
     return absl::InvalidArgumentError("model_id: must not be empty");
   return absl::OkStatus();
+}
+
+// The metadata block of an exported text (TrainedEmulator::metadata()):
+// the stored v1.Model in protobuf's JSON mapping, without what only this
+// server knows (id, job id, time of publication).
+absl::StatusOr<std::string> MetadataToJson(v1::Model model) {
+  model.clear_id();
+  model.clear_job_id();
+  model.clear_create_time();
+  std::string json;
+  const auto status = google::protobuf::util::MessageToJsonString(
+      model, &json, google::protobuf::util::JsonPrintOptions());
+  if (!status.ok()) {
+    return absl::InternalError(
+        absl::StrCat("metadata: ", status.message().ToString()));
+  }
+  return json;
+}
+
+// Returns the v1.Model of an exported text's metadata block; unknown fields
+// (a newer server's) are ignored.
+absl::StatusOr<v1::Model> MetadataFromJson(absl::string_view json) {
+  v1::Model model;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  const auto status =
+      google::protobuf::util::JsonStringToMessage(
+          google::protobuf::StringPiece(json.data(), json.size()), &model,
+          options);
+  if (!status.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("serialized.metadata: not a roboemu.v1.Model in JSON: ",
+                     status.message().ToString()));
+  }
+  return model;
+}
+
+// Copies into *model what training alone knows of a model (the rest follows
+// from the emulator) from `exported`, the metadata it was exported with.
+void RestoreTrainingFields(const v1::Model& exported, v1::Model* model) {
+  if (model->display_name().empty()) {
+    model->set_display_name(exported.display_name());
+  }
+  model->set_algorithm(exported.algorithm());
+  model->set_preset(exported.preset());
+  model->set_train_rms_pct(exported.train_rms_pct());
+  model->set_test_rms_pct(exported.test_rms_pct());
+  *model->mutable_test_rms_pct_per_output() =
+      exported.test_rms_pct_per_output();
+  model->set_cycles(exported.cycles());
+  model->set_wall_seconds(exported.wall_seconds());
+}
+
+// Returns a model's metadata: the stored record's, with an imported
+// model's training figures (preset, algorithm, rms_pct, cycles, ...) from
+// the metadata block of its text.
+absl::StatusOr<v1::Model> ModelView(ModelRegistry* registry,
+                                    absl::string_view id) {
+  ASSIGN_OR_RETURN(v1::Model model, registry->GetMetadata(id));
+  if (!model.job_id().empty()) return model;
+  ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                   registry->Get(id));
+  if (emulator->metadata().empty()) return model;
+  ASSIGN_OR_RETURN(const v1::Model exported,
+                   MetadataFromJson(emulator->metadata()));
+  RestoreTrainingFields(exported, &model);
+  return model;
 }
 
 }  // namespace
@@ -47,7 +117,7 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
                                             v1::Model* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
-    ASSIGN_OR_RETURN(*response, registry_->GetMetadata(request->model_id()));
+    ASSIGN_OR_RETURN(*response, ModelView(registry_, request->model_id()));
     return absl::OkStatus();
   }();
   return FinishRpc("GetModel", status);
@@ -100,9 +170,13 @@ grpc::Status EmulatorsServiceImpl::ExportModel(
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
     ASSIGN_OR_RETURN(*response->mutable_model(),
-                     registry_->GetMetadata(request->model_id()));
-    ASSIGN_OR_RETURN(*response->mutable_serialized(),
-                     registry_->Export(request->model_id()));
+                     ModelView(registry_, request->model_id()));
+    ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                     registry_->Get(request->model_id()));
+    ASSIGN_OR_RETURN(const std::string metadata,
+                     MetadataToJson(response->model()));
+    ASSIGN_OR_RETURN(emulator, emulator->WithMetadata(metadata));
+    response->set_serialized(emulator->Serialize());
     return absl::OkStatus();
   }();
   return FinishRpc("ExportModel", status);
@@ -115,8 +189,15 @@ grpc::Status EmulatorsServiceImpl::ImportModel(
     if (request->serialized().empty()) {
       return absl::InvalidArgumentError("serialized: must not be empty");
     }
+    ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                     TrainedEmulator::Parse(request->serialized()));
+    v1::Model exported;
+    if (!emulator->metadata().empty()) {
+      ASSIGN_OR_RETURN(exported, MetadataFromJson(emulator->metadata()));
+    }
     ASSIGN_OR_RETURN(*response, registry_->Import(request->serialized(),
                                                   request->display_name()));
+    RestoreTrainingFields(exported, response);
     return absl::OkStatus();
   }();
   return FinishRpc("ImportModel", status);

@@ -214,7 +214,7 @@ TEST_F(JobManagerTest, QueuedRunningSucceededPublishesModelAndCurve) {
   auto model = store_.GetModel(job.model_id);
   ASSERT_THAT(model, IsOk());
   EXPECT_EQ(model->job_id, id);
-  EXPECT_THAT(model->emulator, HasSubstr("roboemu-emulator 1"));
+  EXPECT_THAT(model->emulator, HasSubstr("roboemu-emulator 4"));
   auto curve = store_.ReadCurve(id, 0, 100);
   ASSERT_THAT(curve, IsOk());
   std::vector<int64_t> cycles;

@@ -1,11 +1,14 @@
 #include "core/emulator/trained_emulator.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
@@ -21,32 +24,95 @@
 namespace roboemu {
 namespace {
 
-// Text format, versions 1 to 3 (see Serialize() in the header):
+// Text format (docs/model-format.md):
 //   roboemu-emulator <version>
 //   <key> <value>            one per line, in the fixed order written below
 //   weights <count>
 //   <hex float>              count lines
+//   metadata <bytes>         version 4, optional: then exactly that many
+//   <opaque UTF-8>           bytes and a newline
 //   checksum <16 hex digits> FNV-1a 64 of every byte before this line
 constexpr absl::string_view kMagic = "roboemu-emulator";
 // Version 1: the seed's encoding and one hidden layer. Version 2 adds the
-// encoding and hidden_layers, version 3 the wall and obstacle flags. Each model is
-// written in the lowest version that holds it, so older texts stay
-// byte-identical.
-constexpr int kSeedVersion = 1;
+// encoding and hidden_layers, version 3 the wall and obstacle flags;
+// versions 1 to 3 are only read. Version 4, written for every model, has
+// every line of version 3, the optional metadata block and the standard
+// FNV-1a offset basis.
 constexpr int kEncodingVersion = 2;
-constexpr int kVersion = 3;
+constexpr int kFlagsVersion = 3;
+constexpr int kVersion = 4;
+// Versions 1 to 3 start their checksum from this basis (the standard one
+// with its last digit dropped); every model stored before version 4
+// carries it.
+constexpr uint64_t kLegacyChecksumBasis = 1469598103934665603ULL;
 
-int TextVersion(const EmulatorEncoding& e, int hidden_layers) {
-  if (e.wall_flags || e.obstacle_flags) return kVersion;
-  if (!IsSeedEncoding(e) || hidden_layers != 1) return kEncodingVersion;
-  return kSeedVersion;
+uint64_t ModelChecksum(absl::string_view text, int version) {
+  return Fnv1a64(text,
+                 version < kVersion ? kLegacyChecksumBasis : kFnv1aOffsetBasis);
 }
-// The model text's checksum starts from this basis (the standard one with
-// its last digit dropped): every stored model carries it, so it stays.
-constexpr uint64_t kModelChecksumBasis = 1469598103934665603ULL;
 
-uint64_t ModelChecksum(absl::string_view text) {
-  return Fnv1a64(text, kModelChecksumBasis);
+// Returns the version on the first line of `text`.
+absl::StatusOr<int> HeaderVersion(absl::string_view text) {
+  absl::string_view line = text.substr(0, text.find('\n'));
+  int version = 0;
+  if (!absl::ConsumePrefix(&line, kMagic) || !absl::ConsumePrefix(&line, " ") ||
+      !absl::SimpleAtoi(line, &version)) {
+    return absl::DataLossError(absl::StrCat(
+        "emulator text line 1: expected \"", kMagic, " <version>\""));
+  }
+  if (version < 1 || version > kVersion) {
+    return absl::DataLossError(absl::StrFormat(
+        "emulator text: unsupported version %d (this build reads 1 to %d)",
+        version, kVersion));
+  }
+  return version;
+}
+
+// Returns OK if `metadata` is valid UTF-8 of at most kMaxMetadataBytes
+// bytes (RFC 3629: no overlong forms, surrogates or code points above
+// U+10FFFF).
+absl::Status ValidateMetadata(absl::string_view metadata) {
+  if (metadata.size() > TrainedEmulator::kMaxMetadataBytes) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "metadata: must be at most %d bytes, got %d",
+        TrainedEmulator::kMaxMetadataBytes, metadata.size()));
+  }
+  const auto* bytes = reinterpret_cast<const unsigned char*>(metadata.data());
+  const size_t n = metadata.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = bytes[i];
+    int extra = 0;
+    uint32_t lo = 0x80;  // the smallest code point of this length
+    uint32_t code = c;
+    if (c >= 0xf0 && c <= 0xf4) {
+      extra = 3;
+      lo = 0x10000;
+      code = c & 0x07;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      extra = 2;
+      lo = 0x800;
+      code = c & 0x0f;
+    } else if (c >= 0xc2 && c <= 0xdf) {
+      extra = 1;
+      code = c & 0x1f;
+    } else if (c >= 0x80) {
+      extra = -1;  // a continuation byte or one never used
+    }
+    bool ok = extra >= 0 && i + extra < n;
+    for (int k = 1; ok && k <= extra; ++k) {
+      ok = (bytes[i + k] & 0xc0) == 0x80;
+      code = (code << 6) | (bytes[i + k] & 0x3f);
+    }
+    if (ok && extra > 0) {
+      ok = code >= lo && code <= 0x10ffff && (code < 0xd800 || code > 0xdfff);
+    }
+    if (!ok) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "metadata: must be valid UTF-8, got byte 0x%02x at offset %d", c, i));
+    }
+    i += extra + 1;
+  }
+  return absl::OkStatus();
 }
 
 std::string Hex(double v) { return absl::StrFormat("%a", v); }
@@ -66,19 +132,20 @@ const char* SteeringName(SteeringModel m) {
 // Reads the lines of a serialized emulator in order.
 class Reader {
  public:
-  explicit Reader(absl::string_view text)
-      : lines_(absl::StrSplit(text, '\n')) {}
+  explicit Reader(absl::string_view text) : text_(text) {}
+
+  bool AtEnd() const { return pos_ >= text_.size(); }
 
   absl::StatusOr<absl::string_view> Value(absl::string_view key) {
-    if (next_ >= lines_.size()) {
+    if (AtEnd()) {
       return absl::DataLossError(
           absl::StrCat("emulator text: truncated, expected \"", key, "\""));
     }
-    absl::string_view line = lines_[next_++];
+    ASSIGN_OR_RETURN(absl::string_view line, Line());
     if (!absl::ConsumePrefix(&line, key) || !absl::ConsumePrefix(&line, " ")) {
       return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: expected \"%s <value>\", got \"%s\"", next_,
-          key, absl::CHexEscape(line.substr(0, 60))));
+          "emulator text line %d: expected \"%s <value>\", got \"%s\"",
+          line_number_, key, absl::CHexEscape(line.substr(0, 60))));
     }
     return line;
   }
@@ -96,7 +163,7 @@ class Reader {
     if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE ||
         !std::isfinite(d)) {
       return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: malformed number \"%s\"", next_,
+          "emulator text line %d: malformed number \"%s\"", line_number_,
           absl::CHexEscape(v.substr(0, 60))));
     }
     return d;
@@ -107,7 +174,7 @@ class Reader {
     int i = 0;
     if (!absl::SimpleAtoi(v, &i)) {
       return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: malformed integer \"%s\"", next_,
+          "emulator text line %d: malformed integer \"%s\"", line_number_,
           absl::CHexEscape(v.substr(0, 60))));
     }
     return i;
@@ -117,7 +184,7 @@ class Reader {
     ASSIGN_OR_RETURN(int v, Int(key));
     if (v != 0 && v != 1) {
       return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: %s must be 0 or 1", next_, key));
+          "emulator text line %d: %s must be 0 or 1", line_number_, key));
     }
     return v == 1;
   }
@@ -127,7 +194,7 @@ class Reader {
     std::vector<absl::string_view> parts = absl::StrSplit(v, ' ');
     if (parts.size() != 2) {
       return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: %s needs two numbers", next_, key));
+          "emulator text line %d: %s needs two numbers", line_number_, key));
     }
     Range r;
     ASSIGN_OR_RETURN(r.lo, ParseDouble(parts[0]));
@@ -135,18 +202,35 @@ class Reader {
     return r;
   }
 
+  // The next line, without its newline.
   absl::StatusOr<absl::string_view> Line() {
-    if (next_ >= lines_.size()) {
+    const size_t end = text_.find('\n', pos_);
+    if (AtEnd() || end == absl::string_view::npos) {
       return absl::DataLossError("emulator text: truncated");
     }
-    return lines_[next_++];
+    absl::string_view line = text_.substr(pos_, end - pos_);
+    pos_ = end + 1;
+    ++line_number_;
+    return line;
   }
 
-  size_t line_number() const { return next_; }
+  // The next `count` bytes, whatever they hold, then a newline.
+  absl::StatusOr<absl::string_view> Bytes(size_t count, absl::string_view key) {
+    if (text_.size() - pos_ <= count || text_[pos_ + count] != '\n') {
+      return absl::DataLossError(absl::StrFormat(
+          "emulator text line %d: %s: expected %d bytes and a newline",
+          line_number_, key, count));
+    }
+    absl::string_view bytes = text_.substr(pos_, count);
+    pos_ += count + 1;
+    line_number_ += std::count(bytes.begin(), bytes.end(), '\n') + 1;
+    return bytes;
+  }
 
  private:
-  std::vector<absl::string_view> lines_;
-  size_t next_ = 0;
+  absl::string_view text_;
+  size_t pos_ = 0;
+  size_t line_number_ = 0;  // of the last line read, from 1
 };
 
 }  // namespace
@@ -154,13 +238,15 @@ class Reader {
 TrainedEmulator::TrainedEmulator(EmulatorSpec spec, FeatureEncoder encoder,
                                  NetworkWeights network,
                                  LinearScaling input_scaling,
-                                 LinearScaling output_scaling)
+                                 LinearScaling output_scaling,
+                                 std::string metadata)
     : spec_(std::move(spec)),
       encoder_(std::move(encoder)),
       num_outputs_(NumOutputs(spec_)),
       network_(std::move(network)),
       input_scaling_(std::move(input_scaling)),
-      output_scaling_(std::move(output_scaling)) {}
+      output_scaling_(std::move(output_scaling)),
+      metadata_(std::move(metadata)) {}
 
 absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
     EmulatorSpec spec, NetworkWeights network) {
@@ -169,7 +255,7 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
 
 absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
     EmulatorSpec spec, const EmulatorEncoding& encoding,
-    NetworkWeights network) {
+    NetworkWeights network, std::string metadata) {
   ASSIGN_OR_RETURN(FeatureEncoder encoder,
                    FeatureEncoder::Create(spec, encoding));
   RETURN_IF_ERROR(ValidateNetworkWeights(network));
@@ -182,11 +268,20 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
         spec.name, DescribeEncoding(encoding), encoder.num_features(),
         encoder.num_network_outputs()));
   }
+  RETURN_IF_ERROR(ValidateMetadata(metadata));
   LinearScaling in = InputScaling(spec);
   LinearScaling out = OutputScaling(spec);
+  return std::shared_ptr<const TrainedEmulator>(new TrainedEmulator(
+      std::move(spec), std::move(encoder), std::move(network), std::move(in),
+      std::move(out), std::move(metadata)));
+}
+
+absl::StatusOr<std::shared_ptr<const TrainedEmulator>>
+TrainedEmulator::WithMetadata(std::string metadata) const {
+  RETURN_IF_ERROR(ValidateMetadata(metadata));
   return std::shared_ptr<const TrainedEmulator>(
-      new TrainedEmulator(std::move(spec), std::move(encoder),
-                          std::move(network), std::move(in), std::move(out)));
+      new TrainedEmulator(spec_, encoder_, network_, input_scaling_,
+                          output_scaling_, std::move(metadata)));
 }
 
 absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
@@ -277,9 +372,7 @@ void TrainedEmulator::QueryEncoded(const MatrixXd& physical_in,
 std::string TrainedEmulator::Serialize() const {
   const EmulatorSpec& s = spec_;
   const EmulatorEncoding& e = encoding();
-  const int version = TextVersion(e, network_.hidden_layers);
-  const bool v1 = version == kSeedVersion;
-  std::string t = absl::StrCat(kMagic, " ", version, "\n");
+  std::string t = absl::StrCat(kMagic, " ", kVersion, "\n");
   absl::StrAppend(&t, "name ", absl::CEscape(s.name), "\n");
   absl::StrAppend(&t, "kind ", KindName(s.kind), "\n");
   absl::StrAppend(&t, "vehicle.width ", Hex(s.vehicle.width), "\n");
@@ -323,32 +416,29 @@ std::string TrainedEmulator::Serialize() const {
                   "\n");
   absl::StrAppend(&t, "zero_angle_probability ", Hex(s.zero_angle_probability),
                   "\n");
-  if (!v1) {
-    absl::StrAppend(&t, "encoding.form ", EmulatorFormName(e.form), "\n");
-    absl::StrAppend(&t, "encoding.heading_cos_sin ", e.heading_cos_sin ? 1 : 0,
-                    "\n");
-    absl::StrAppend(&t, "encoding.relative_obstacles ",
-                    e.relative_obstacles ? 1 : 0, "\n");
-    absl::StrAppend(&t, "encoding.straight_flag ", e.straight_flag ? 1 : 0,
-                    "\n");
-  }
-  if (version >= kVersion) {
-    absl::StrAppend(&t, "encoding.wall_flags ", e.wall_flags ? 1 : 0, "\n");
-    absl::StrAppend(&t, "encoding.obstacle_flags ", e.obstacle_flags ? 1 : 0,
-                    "\n");
-  }
+  absl::StrAppend(&t, "encoding.form ", EmulatorFormName(e.form), "\n");
+  absl::StrAppend(&t, "encoding.heading_cos_sin ", e.heading_cos_sin ? 1 : 0,
+                  "\n");
+  absl::StrAppend(&t, "encoding.relative_obstacles ",
+                  e.relative_obstacles ? 1 : 0, "\n");
+  absl::StrAppend(&t, "encoding.straight_flag ", e.straight_flag ? 1 : 0,
+                  "\n");
+  absl::StrAppend(&t, "encoding.wall_flags ", e.wall_flags ? 1 : 0, "\n");
+  absl::StrAppend(&t, "encoding.obstacle_flags ", e.obstacle_flags ? 1 : 0,
+                  "\n");
   absl::StrAppend(&t, "network.num_inputs ", network_.num_inputs, "\n");
   absl::StrAppend(&t, "network.hidden_units ", network_.hidden_units, "\n");
-  if (!v1) {
-    absl::StrAppend(&t, "network.hidden_layers ", network_.hidden_layers,
-                    "\n");
-  }
+  absl::StrAppend(&t, "network.hidden_layers ", network_.hidden_layers, "\n");
   absl::StrAppend(&t, "network.num_outputs ", network_.num_outputs, "\n");
   absl::StrAppend(&t, "weights ", network_.weights.size(), "\n");
   for (Eigen::Index i = 0; i < network_.weights.size(); ++i) {
     absl::StrAppend(&t, Hex(network_.weights[i]), "\n");
   }
-  absl::StrAppend(&t, absl::StrFormat("checksum %016x\n", ModelChecksum(t)));
+  if (!metadata_.empty()) {
+    absl::StrAppend(&t, "metadata ", metadata_.size(), "\n", metadata_, "\n");
+  }
+  absl::StrAppend(&t, absl::StrFormat("checksum %016x\n",
+                                      ModelChecksum(t, kVersion)));
   return t;
 }
 
@@ -365,18 +455,15 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
   if (sum_text.size() != 16 || !absl::SimpleHexAtoi(sum_text, &sum)) {
     return absl::DataLossError("emulator text: malformed checksum line");
   }
-  if (sum != ModelChecksum(text.substr(0, pos))) {
+  // The version picks the checksum's basis.
+  ASSIGN_OR_RETURN(const int version, HeaderVersion(text.substr(0, pos)));
+  if (sum != ModelChecksum(text.substr(0, pos), version)) {
     return absl::DataLossError("emulator text: checksum mismatch");
   }
 
   Reader in(text.substr(0, pos));
   EmulatorSpec s;
-  ASSIGN_OR_RETURN(int version, in.Int(kMagic));
-  if (version < kSeedVersion || version > kVersion) {
-    return absl::DataLossError(absl::StrFormat(
-        "emulator text: unsupported version %d (this build reads %d to %d)",
-        version, kSeedVersion, kVersion));
-  }
+  RETURN_IF_ERROR(in.Int(kMagic).status());
   ASSIGN_OR_RETURN(absl::string_view name, in.Value("name"));
   std::string error;
   if (!absl::CUnescape(name, &s.name, &error)) {
@@ -447,7 +534,7 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
                    in.Double("zero_angle_probability"));
   EmulatorEncoding encoding;
   NetworkWeights net;
-  if (version >= 2) {
+  if (version >= kEncodingVersion) {
     ASSIGN_OR_RETURN(absl::string_view form, in.Value("encoding.form"));
     ASSIGN_OR_RETURN(encoding.form, ParseForm(form));
     ASSIGN_OR_RETURN(encoding.heading_cos_sin,
@@ -456,14 +543,14 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
                      in.Bool("encoding.relative_obstacles"));
     ASSIGN_OR_RETURN(encoding.straight_flag, in.Bool("encoding.straight_flag"));
   }
-  if (version >= 3) {
+  if (version >= kFlagsVersion) {
     ASSIGN_OR_RETURN(encoding.wall_flags, in.Bool("encoding.wall_flags"));
     ASSIGN_OR_RETURN(encoding.obstacle_flags,
                      in.Bool("encoding.obstacle_flags"));
   }
   ASSIGN_OR_RETURN(net.num_inputs, in.Int("network.num_inputs"));
   ASSIGN_OR_RETURN(net.hidden_units, in.Int("network.hidden_units"));
-  if (version >= 2) {
+  if (version >= kEncodingVersion) {
     ASSIGN_OR_RETURN(net.hidden_layers, in.Int("network.hidden_layers"));
   }
   ASSIGN_OR_RETURN(net.num_outputs, in.Int("network.num_outputs"));
@@ -476,11 +563,24 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
     ASSIGN_OR_RETURN(absl::string_view line, in.Line());
     ASSIGN_OR_RETURN(net.weights[i], in.ParseDouble(line));
   }
-  ASSIGN_OR_RETURN(absl::string_view rest, in.Line());
-  if (!rest.empty()) {
-    return absl::DataLossError("emulator text: unexpected text after weights");
+  std::string metadata;
+  const bool has_metadata = version >= kVersion && !in.AtEnd();
+  if (has_metadata) {
+    ASSIGN_OR_RETURN(const int length, in.Int("metadata"));
+    if (length < 0 || length > kMaxMetadataBytes) {
+      return absl::DataLossError(absl::StrFormat(
+          "emulator text: metadata: bad length %d (at most %d)", length,
+          kMaxMetadataBytes));
+    }
+    ASSIGN_OR_RETURN(absl::string_view bytes, in.Bytes(length, "metadata"));
+    metadata = std::string(bytes);
   }
-  return Create(std::move(s), encoding, std::move(net));
+  if (!in.AtEnd()) {
+    return absl::DataLossError(absl::StrCat(
+        "emulator text: unexpected text after ",
+        has_metadata ? "metadata" : "weights"));
+  }
+  return Create(std::move(s), encoding, std::move(net), std::move(metadata));
 }
 
 }  // namespace roboemu

@@ -9,38 +9,20 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
-#include "core/emulator/encoding.h"
-#include "core/nn/network.h"
 #include "core/base/random.h"
+#include "core/emulator/encoding.h"
+#include "core/emulator/test_emulators.h"
+#include "core/nn/network.h"
 
 namespace roboemu {
 namespace {
 
 using ::testing::HasSubstr;
-
-// A sensors emulator with a single right sensor: 3 inputs, 1 output.
-// x in [0, 6], y in [0, 4], theta in [-pi, pi]; the reading in [-3, 3].
-EmulatorSpec TinySpec() {
-  EmulatorSpec s = *StandardEmulatorSpec("en1");
-  s.name = "tiny \"one\"";
-  s.vehicle.left_sensors = s.vehicle.front_sensors = s.vehicle.rear_sensors = 0;
-  s.vehicle.right_sensors = 1;
-  s.y = {0, 4};
-  return s;
-}
-
-// 3-2-1: W1 = [[0.5, -0.25, 1.0], [0.1, 0.2, -0.3]], b1 = [0.05, -0.1],
-// W2 = [[0.7, -1.2]], b2 = [0.3], column-major blocks.
-NetworkWeights TinyNetwork() {
-  NetworkWeights n;
-  n.num_inputs = 3;
-  n.hidden_units = 2;
-  n.num_outputs = 1;
-  n.weights.resize(11);
-  n.weights << 0.5, 0.1, -0.25, 0.2, 1.0, -0.3, 0.05, -0.1, 0.7, -1.2, 0.3;
-  return n;
-}
+using test_emulators::MakeEncoding;
+using test_emulators::RandomEmulator;
+using test_emulators::RandomNetwork;
+using test_emulators::TinyNetwork;
+using test_emulators::TinySpec;
 
 TEST(TrainedEmulatorTest, QueryMatchesHandComputedNetwork) {
   auto e = TrainedEmulator::Create(TinySpec(), TinyNetwork());
@@ -139,166 +121,6 @@ TEST(TrainedEmulatorTest, CreateRejectsShapeMismatch) {
   EXPECT_FALSE(TrainedEmulator::Create(TinySpec(), n).ok());
 }
 
-TEST(TrainedEmulatorTest, SerializeParseRoundTripIsExact) {
-  // dyn1 with ackermann steering and awkward values.
-  EmulatorSpec spec = *StandardEmulatorSpec("dyn1");
-  spec.dynamics.steering = SteeringModel::kAckermann;
-  spec.dynamics.wheelbase = 1.0 / 3.0;
-  spec.dynamics.max_steer = 0.1;
-  NetworkWeights n;
-  n.num_inputs = 3;
-  n.hidden_units = 5;
-  n.num_outputs = 3;
-  n.weights.resize(5 * 3 + 5 + 3 * 5 + 3);
-  Rng rng(9);
-  for (Eigen::Index i = 0; i < n.weights.size(); ++i) {
-    n.weights[i] = StandardNormal(rng) * 1e-3 / 7.0;
-  }
-  auto e = *TrainedEmulator::Create(spec, n);
-  const std::string text = e->Serialize();
-  EXPECT_EQ(text.rfind("roboemu-emulator 1\n", 0), 0u);
-  auto back = TrainedEmulator::Parse(text);
-  ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ((*back)->Serialize(), text);
-  EXPECT_EQ((*back)->network().weights, n.weights);
-  EXPECT_EQ((*back)->spec().dynamics.wheelbase, 1.0 / 3.0);
-  EXPECT_EQ((*back)->spec().dynamics.steering, SteeringModel::kAckermann);
-  MatrixXd in(3, 3);
-  in << 1, -1, 0.05,  //
-      0, 1, 0.0,      //
-      1, 1, 0.1;
-  MatrixXd a, b;
-  ASSERT_TRUE(e->Query(in, &a, nullptr).ok());
-  ASSERT_TRUE((*back)->Query(in, &b, nullptr).ok());
-  EXPECT_EQ(a, b);
-
-  // A sensors emulator: walls, name with quotes.
-  auto t = *TrainedEmulator::Create(TinySpec(), TinyNetwork());
-  auto t2 = TrainedEmulator::Parse(t->Serialize());
-  ASSERT_TRUE(t2.ok()) << t2.status();
-  EXPECT_EQ((*t2)->spec().name, "tiny \"one\"");
-  EXPECT_EQ((*t2)->spec().environment.walls.size(), 1u);
-  EXPECT_EQ((*t2)->Serialize(), t->Serialize());
-}
-
-TEST(TrainedEmulatorTest, ParseRejectsCorruptText) {
-  auto e = *TrainedEmulator::Create(TinySpec(), TinyNetwork());
-  const std::string text = e->Serialize();
-  EXPECT_EQ(TrainedEmulator::Parse("").status().code(),
-            absl::StatusCode::kDataLoss);
-  EXPECT_EQ(TrainedEmulator::Parse(text.substr(0, text.size() / 2))
-                .status()
-                .code(),
-            absl::StatusCode::kDataLoss);
-  // One changed digit in a weight.
-  std::string flipped = text;
-  const size_t pos = flipped.find("weights ");
-  ASSERT_NE(pos, std::string::npos);
-  const size_t digit = flipped.find_first_of("123456789", pos + 12);
-  flipped[digit] = flipped[digit] == '1' ? '2' : '1';
-  EXPECT_EQ(TrainedEmulator::Parse(flipped).status().code(),
-            absl::StatusCode::kDataLoss);
-  // Garbage.
-  EXPECT_FALSE(TrainedEmulator::Parse("hello\nchecksum 0000000000000000\n").ok());
-}
-
-// TinySpec() and TinyNetwork() as written by the build before version 2
-// (git 359106b).
-constexpr char kStoredVersion1Text[] = R"(roboemu-emulator 1
-name tiny \"one\"
-kind sensors
-vehicle.width 0x1p+0
-vehicle.dist_axle_rear 0x1p+1
-vehicle.dist_axle_front 0x1p-1
-vehicle.sensor_range 0x1.8p+1
-vehicle.right_sensors 1
-vehicle.left_sensors 0
-vehicle.front_sensors 0
-vehicle.rear_sensors 0
-environment.name straight
-environment.walls 1
-wall 0x0p+0 0x1p+0 0x1p-1
-wall_thickness 0x1p-1
-num_obstacles 0
-x 0x0p+0 0x1.8p+2
-y 0x0p+0 0x1p+2
-theta -0x1.921fb54442d18p+1 0x1.921fb54442d18p+1
-obstacle_x 0x0p+0 0x0p+0
-obstacle_y 0x0p+0 0x0p+0
-obstacle_theta 0x0p+0 0x0p+0
-dynamics.dist_per_interval 0x1p-2
-dynamics.steering seed
-dynamics.steer_scale 0x1.3333333333333p+0
-dynamics.wheelbase 0x1.8p+0
-dynamics.max_steer 0x1.3333333333333p-1
-dynamics.vehicle_width 0x1p+0
-zero_angle_probability 0x1.999999999999ap-4
-network.num_inputs 3
-network.hidden_units 2
-network.num_outputs 1
-weights 11
-0x1p-1
-0x1.999999999999ap-4
--0x1p-2
-0x1.999999999999ap-3
-0x1p+0
--0x1.3333333333333p-2
-0x1.999999999999ap-5
--0x1.999999999999ap-4
-0x1.6666666666666p-1
--0x1.3333333333333p+0
-0x1.3333333333333p-2
-checksum 2f9a97974339c8b5
-)";
-
-TEST(TrainedEmulatorTest, ParsesStoredVersion1Text) {
-  auto e = TrainedEmulator::Parse(kStoredVersion1Text);
-  ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_TRUE(IsSeedEncoding((*e)->encoding()));
-  EXPECT_EQ((*e)->network().hidden_layers, 1);
-  EXPECT_EQ((*e)->network().weights, TinyNetwork().weights);
-  EXPECT_EQ((*e)->spec().name, "tiny \"one\"");
-  // The seed's encoding still writes version 1, byte for byte.
-  EXPECT_EQ((*e)->Serialize(), kStoredVersion1Text);
-}
-
-NetworkWeights RandomNetwork(int inputs, int hidden, int outputs, int layers,
-                             uint64_t seed) {
-  NetworkWeights n;
-  n.num_inputs = inputs;
-  n.hidden_units = hidden;
-  n.num_outputs = outputs;
-  n.hidden_layers = layers;
-  n.weights.resize(NumNetworkParameters(inputs, hidden, outputs, layers));
-  Rng rng(seed);
-  for (Eigen::Index i = 0; i < n.weights.size(); ++i) {
-    n.weights[i] = Uniform(rng, -1, 1);
-  }
-  return n;
-}
-
-// An emulator of `spec_name` with `encoding` and a random network that fits.
-std::shared_ptr<const TrainedEmulator> RandomEmulator(
-    const char* spec_name, const EmulatorEncoding& encoding, int layers = 1) {
-  const EmulatorSpec spec = *StandardEmulatorSpec(spec_name);
-  const FeatureEncoder encoder = *FeatureEncoder::Create(spec, encoding);
-  auto e = TrainedEmulator::Create(
-      spec, encoding,
-      RandomNetwork(encoder.num_features(), 7, encoder.num_network_outputs(),
-                    layers, 17));
-  EXPECT_TRUE(e.ok()) << e.status();
-  return *e;
-}
-
-EmulatorEncoding MakeEncoding(EmulatorForm form, bool cos_sin, bool relative,
-                              bool flag = false) {
-  EmulatorEncoding e;
-  e.form = form;
-  e.heading_cos_sin = cos_sin;
-  e.relative_obstacles = relative;
-  e.straight_flag = flag;
-  return e;
-}
 
 // d physical output / d physical input against central differences, for
 // every form and encoding. Headings stay clear of the wrap at +/-pi (for
@@ -415,72 +237,6 @@ TEST(TrainedEmulatorTest, PerSensorQueryMatchesNetworkOnHandFeatures) {
   const double f24[4] = {scaled(1.4, -reach, 6 + reach),
                          scaled(2.5, -reach, 4.5 + reach), 0.0, 1.0};
   EXPECT_NEAR(out(0, 24), network(f24), 1e-12);
-}
-
-TEST(TrainedEmulatorTest, Version2RoundTripKeepsEncodingAndDepth) {
-  auto e = RandomEmulator(
-      "en4", MakeEncoding(EmulatorForm::kPerSensor, true, true), 2);
-  ASSERT_NE(e, nullptr);
-  const std::string text = e->Serialize();
-  EXPECT_EQ(text.rfind("roboemu-emulator 2\n", 0), 0u);
-  EXPECT_THAT(text, HasSubstr("\nencoding.form per_sensor\n"));
-  EXPECT_THAT(text, HasSubstr("\nnetwork.hidden_layers 2\n"));
-  auto back = TrainedEmulator::Parse(text);
-  ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ((*back)->encoding(), e->encoding());
-  EXPECT_EQ((*back)->network().hidden_layers, 2);
-  EXPECT_EQ((*back)->network().weights, e->network().weights);
-  EXPECT_EQ((*back)->Serialize(), text);
-  MatrixXd in(1, 6);
-  in << 1.0, 2.0, 0.3, 3.0, 1.0, -1.0;
-  MatrixXd a, b;
-  ASSERT_TRUE(e->Query(in, &a, nullptr).ok());
-  ASSERT_TRUE((*back)->Query(in, &b, nullptr).ok());
-  EXPECT_EQ(a, b);
-  // A flag that does not fit the emulator is a well-formed but invalid text.
-  std::string body = text.substr(0, text.rfind("checksum "));
-  const std::string from = "encoding.straight_flag 0\n";
-  body.replace(body.find(from), from.size(), "encoding.straight_flag 1\n");
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char ch : body) {
-    h ^= ch;
-    h *= 1099511628211ULL;
-  }
-  const absl::Status s =
-      TrainedEmulator::Parse(absl::StrFormat("%schecksum %016x\n", body, h))
-          .status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
-  EXPECT_THAT(std::string(s.message()), HasSubstr("encoding.straight_flag"));
-}
-
-// Flags need version 3; the text keeps them and gives back the same bits.
-TEST(TrainedEmulatorTest, Version3RoundTripKeepsFlags) {
-  EmulatorEncoding flagged = MakeEncoding(EmulatorForm::kPerSensor, true, true);
-  flagged.wall_flags = true;
-  flagged.obstacle_flags = true;
-  auto e = RandomEmulator("en4", flagged, 2);
-  ASSERT_NE(e, nullptr);
-  const std::string text = e->Serialize();
-  EXPECT_EQ(text.rfind("roboemu-emulator 3\n", 0), 0u);
-  EXPECT_THAT(text, HasSubstr("\nencoding.straight_flag 0\n"
-                              "encoding.wall_flags 1\n"
-                              "encoding.obstacle_flags 1\n"));
-  auto back = TrainedEmulator::Parse(text);
-  ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ((*back)->encoding(), flagged);
-  EXPECT_EQ((*back)->Serialize(), text);
-  MatrixXd in(2, 6);
-  in << 1.0, 2.0, 0.3, 3.0, 1.0, -1.0,  //
-      0.4, 0.2, -2.9, 1.0, 0.1, 2.0;
-  MatrixXd a, b;
-  ASSERT_TRUE(e->Query(in, &a, nullptr).ok());
-  ASSERT_TRUE((*back)->Query(in, &b, nullptr).ok());
-  EXPECT_EQ(a, b);
-  // Without flags the text stays version 2.
-  flagged.wall_flags = flagged.obstacle_flags = false;
-  EXPECT_EQ(RandomEmulator("en4", flagged, 2)->Serialize().rfind(
-                "roboemu-emulator 2\n", 0),
-            0u);
 }
 
 TEST(TrainedEmulatorTest, CreateRejectsNetworkThatDoesNotFitTheEncoding) {

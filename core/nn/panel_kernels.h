@@ -29,7 +29,8 @@ namespace panel_internal {
 template <typename Scalar>
 using Packet = typename Eigen::internal::packet_traits<Scalar>::type;
 template <typename Scalar>
-constexpr int kPacketSize = Eigen::internal::unpacket_traits<Packet<Scalar>>::size;
+constexpr int kPacketSize =
+    Eigen::internal::unpacket_traits<Packet<Scalar>>::size;
 
 inline int RoundUp(int n, int multiple) {
   return (n + multiple - 1) / multiple * multiple;
@@ -52,8 +53,8 @@ inline void PanelBlock(const Scalar* a, int lda, int kdim, const Scalar* b,
   for (int k = 0; k < kdim; ++k) {
     P av[NV];
     for (int v = 0; v < NV; ++v) {
-      av[v] = ei::ploadu<P>(a + static_cast<Eigen::Index>(k) * lda +
-                            (v0 + v) * L);
+      av[v] =
+          ei::ploadu<P>(a + static_cast<Eigen::Index>(k) * lda + (v0 + v) * L);
     }
     for (int q = 0; q < PB; ++q) {
       const P bq = ei::pset1<P>(bp[static_cast<Eigen::Index>(q) * ldb + k]);
@@ -199,7 +200,6 @@ inline Packet<Scalar> PacketTanh(const Packet<Scalar>& x) {
     return FastTanhFloatOp().packetOp(x);
   }
 }
-
 
 // One tanh layer over n patterns: for each pattern p, the rows_pad units of
 // out(., p) = tanh(W in(., p)), then out(units, p) = 1 (the ones row the next

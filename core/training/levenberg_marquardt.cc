@@ -8,7 +8,7 @@
 namespace roboemu {
 
 LevenbergMarquardt::LevenbergMarquardt(const Mlp<double>& mlp,
-                                        const PatternSet& patterns)
+                                       const PatternSet& patterns)
     : n_params_(mlp.num_parameters()),
       num_outputs_(mlp.num_outputs()),
       inputs_(patterns.inputs),
@@ -30,8 +30,8 @@ LevenbergMarquardt::LevenbergMarquardt(const Mlp<double>& mlp,
   system_.resize(n_params_, n_params_);
 }
 
-double LevenbergMarquardt::Linearize(const Mlp<double>& mlp,
-                                     ThreadPool* pool, int max_threads) {
+double LevenbergMarquardt::Linearize(const Mlp<double>& mlp, ThreadPool* pool,
+                                     int max_threads) {
   jtj_.setZero();
   jte_.setZero();
   double error = 0.0;
@@ -44,8 +44,7 @@ double LevenbergMarquardt::Linearize(const Mlp<double>& mlp,
         pool, sub_blocks,
         [&](int s) {
           FillJacobian(mlp, first, s * kSubBlock,
-                       std::min(kSubBlock, n - s * kSubBlock),
-                       &workspaces_[s]);
+                       std::min(kSubBlock, n - s * kSubBlock), &workspaces_[s]);
         },
         max_threads);
     const auto jt = jt_.leftCols(int64_t{n} * o);

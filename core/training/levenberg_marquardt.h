@@ -12,9 +12,8 @@
 #ifndef ROBOEMU_CORE_TRAINING_LEVENBERG_MARQUARDT_H_
 #define ROBOEMU_CORE_TRAINING_LEVENBERG_MARQUARDT_H_
 
-#include <vector>
-
 #include <Eigen/Cholesky>
+#include <vector>
 
 #include "core/base/eigen.h"
 #include "core/base/thread_pool.h"

@@ -26,6 +26,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "core/base/random.h"
+#include "core/emulator/trained_emulator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
@@ -248,6 +249,14 @@ class OperationsTest : public ::testing::Test {
     return {response.models().begin(), response.models().end()};
   }
 
+  // `text` (an exported model) written again without its metadata block;
+  // empty if it does not parse.
+  static std::string WithoutMetadata(const std::string& text) {
+    auto emulator = TrainedEmulator::Parse(text);
+    if (!emulator.ok()) return "";
+    return (*emulator)->WithMetadata("").value()->Serialize();
+  }
+
   std::string Export(const std::string& model_id) {
     grpc::ClientContext context;
     v1::ExportModelRequest request;
@@ -367,10 +376,11 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   ASSERT_NE(resumed.model_id(), reference.model_id());
 
   // The exported text has every weight as a hex float: equal text, equal
-  // bits.
+  // bits (but for the metadata block: the wall times differ).
   const std::string resumed_text = Export(resumed.model_id());
   EXPECT_FALSE(resumed_text.empty());
-  EXPECT_EQ(resumed_text, Export(reference.model_id()));
+  EXPECT_EQ(WithoutMetadata(resumed_text),
+            WithoutMetadata(Export(reference.model_id())));
   absl::StatusOr<v1::QueryResponse> a = Query(resumed.model_id(), 500);
   absl::StatusOr<v1::QueryResponse> b = Query(reference.model_id(), 500);
   ASSERT_THAT(a, IsOk());
@@ -466,7 +476,7 @@ TEST_F(OperationsTest, KillNineWhileJobsFinishLosesNothingCommitted) {
             ASSERT_THAT(row.values(), SizeIs(34));
             for (double v : row.values()) EXPECT_TRUE(std::isfinite(v));
           }
-          EXPECT_THAT(Export(job.model_id()), HasSubstr("roboemu-emulator 1"));
+          EXPECT_THAT(Export(job.model_id()), HasSubstr("roboemu-emulator 4"));
           break;
         }
         case v1::JOB_STATE_INTERRUPTED:

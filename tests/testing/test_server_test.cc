@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "absl/synchronization/notification.h"
+#include "core/emulator/trained_emulator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/grpc_matchers.h"
@@ -23,6 +24,7 @@ namespace roboemu::testing {
 namespace {
 
 using ::testing::ElementsAre;
+using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
 using ::testing::SizeIs;
 using ::testing::StartsWith;
@@ -433,7 +435,7 @@ TEST_F(EmulatorsTest, ExportImportRoundTripsBitExactlyThenDelete) {
     ASSERT_THAT(Rpc(emulators->ExportModel(&context, request, &exported)),
                 IsOk());
   }
-  EXPECT_THAT(exported.serialized(), StartsWith("roboemu-emulator 1"));
+  EXPECT_THAT(exported.serialized(), StartsWith("roboemu-emulator 4"));
   EXPECT_EQ(exported.model().id(), model_id_);
   v1::Model imported;
   {
@@ -511,6 +513,84 @@ TEST_F(EmulatorsTest, ExportImportRoundTripsBitExactlyThenDelete) {
     v1::ExportModelResponse response;
     EXPECT_THAT(Rpc(emulators->ExportModel(&context, request, &response)),
                 StatusIs(absl::StatusCode::kNotFound));
+  }
+}
+
+// The exported text carries the model's metadata: importing it restores
+// what training alone knows (preset, algorithm, rms_pct figures, cycles,
+// wall time, display name), and the copy exports the same text.
+TEST_F(EmulatorsTest, ImportRestoresTheExportedMetadata) {
+  auto emulators = server_.emulators();
+  auto export_model = [&](const std::string& id) {
+    grpc::ClientContext context;
+    v1::ExportModelRequest request;
+    request.set_model_id(id);
+    v1::ExportModelResponse response;
+    EXPECT_THAT(Rpc(emulators->ExportModel(&context, request, &response)),
+                IsOk());
+    return response;
+  };
+  const v1::ExportModelResponse exported = export_model(model_id_);
+  const v1::Model& original = exported.model();
+  ASSERT_EQ(original.preset(), "en1v4");
+  ASSERT_GT(original.train_rms_pct(), 0.0);
+  ASSERT_EQ(original.cycles(), 10);
+  v1::Model imported;
+  {
+    grpc::ClientContext context;
+    v1::ImportModelRequest request;
+    request.set_serialized(exported.serialized());
+    ASSERT_THAT(Rpc(emulators->ImportModel(&context, request, &imported)),
+                IsOk());
+  }
+  v1::Model got;
+  {
+    grpc::ClientContext context;
+    v1::GetModelRequest request;
+    request.set_model_id(imported.id());
+    ASSERT_THAT(Rpc(emulators->GetModel(&context, request, &got)), IsOk());
+  }
+  for (const v1::Model& m : {imported, got}) {
+    EXPECT_NE(m.id(), original.id());
+    EXPECT_EQ(m.job_id(), "");
+    EXPECT_EQ(m.display_name(), "small");
+    EXPECT_EQ(m.preset(), "en1v4");
+    EXPECT_EQ(m.algorithm(), original.algorithm());
+    EXPECT_EQ(m.train_rms_pct(), original.train_rms_pct());
+    EXPECT_EQ(m.test_rms_pct(), original.test_rms_pct());
+    EXPECT_THAT(m.test_rms_pct_per_output(),
+                ElementsAreArray(original.test_rms_pct_per_output()));
+    EXPECT_EQ(m.cycles(), 10);
+    EXPECT_EQ(m.wall_seconds(), original.wall_seconds());
+    EXPECT_EQ(m.spec().SerializeAsString(), original.spec().SerializeAsString());
+    EXPECT_EQ(m.hidden_units(), original.hidden_units());
+  }
+  EXPECT_EQ(export_model(imported.id()).serialized(), exported.serialized());
+}
+
+// A text whose metadata is not a Model in JSON is refused, naming the block.
+TEST_F(EmulatorsTest, ImportRejectsCorruptMetadataJson) {
+  auto emulators = server_.emulators();
+  v1::ExportModelResponse exported;
+  {
+    grpc::ClientContext context;
+    v1::ExportModelRequest request;
+    request.set_model_id(model_id_);
+    ASSERT_THAT(Rpc(emulators->ExportModel(&context, request, &exported)),
+                IsOk());
+  }
+  auto emulator = TrainedEmulator::Parse(exported.serialized());
+  ASSERT_THAT(emulator, IsOk());
+  for (const char* bad : {"{\"preset\": \"en1v4\"", "[1, 2]",
+                          "{\"trainRmsPct\": \"high\"}"}) {
+    grpc::ClientContext context;
+    v1::ImportModelRequest request;
+    request.set_serialized((*emulator)->WithMetadata(bad).value()->Serialize());
+    v1::Model model;
+    EXPECT_THAT(Rpc(emulators->ImportModel(&context, request, &model)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("serialized.metadata: ")))
+        << bad;
   }
 }
 
