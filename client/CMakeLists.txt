@@ -1,20 +1,39 @@
-# roboemu_client_lib: the CLI's commands; roboemu: the binary (main.cc only
-# parses flags and dispatches).
+# roboemu_client_lib: the CLI's commands, one file pair each; roboemu: the
+# binary (main.cc only builds the app and dispatches).
 add_library(roboemu_client_lib
   algorithm_names.cc
+  api_compat.cc
+  command_error.cc
   csv.cc
+  file_io.cc
   model_flags.cc
   render_command.cc
   simulate_command.cc
   svg.cc
-  # The server-backed subcommands.
+  # The server-backed subcommands and what they share.
   connection.cc
-  health_command.cc
+  curve_chart.cc
   encoding_names.cc
+  export_command.cc
+  health_command.cc
+  import_command.cc
+  job_command.cc
+  job_follower.cc
+  jobs_command.cc
+  json_output.cc
   log_chart.cc
+  model_command.cc
+  models_command.cc
   plot_command.cc
-  remote_commands.cc
+  progress_lines.cc
+  query_command.cc
+  resume_command.cc
+  status_command.cc
+  stop_command.cc
+  stubs.cc
   terminal_chart.cc
+  train_command.cc
+  watch_command.cc
   # reproduce and sweep: batches of jobs and their reports.
   job_runner.cc
   local_evaluation.cc
@@ -29,6 +48,8 @@ add_executable(roboemu main.cc)
 target_link_libraries(roboemu PRIVATE roboemu_client_lib)
 
 roboemu_add_test(client_csv_test SOURCES csv_test.cc LIBS roboemu_client_lib)
+roboemu_add_test(client_api_compat_test SOURCES api_compat_test.cc
+  LIBS roboemu_client_lib)
 roboemu_add_test(client_commands_test SOURCES commands_test.cc
   LIBS roboemu_client_lib)
 roboemu_add_test(client_cli_test SOURCES cli_test.cc LIBS roboemu_client_lib)

@@ -7,10 +7,10 @@
 #include <iterator>
 #include <string>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 #include "absl/strings/str_cat.h"
 #include "client/simulate_command.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
 
 namespace roboemu::client {
 namespace {
@@ -49,7 +49,8 @@ CliResult RunCli(const std::string& args, const std::string& input) {
 TEST(CliTest, SimulateSensorsMatchesLibrary) {
   const std::string input =
       "x,y,theta,ox1,oy1,otheta1\n1,2,0.3,4,2,1\n0.25,0.1,3,2,2,-1\n";
-  const CliResult run = RunCli("simulate sensors --env l_shape --obstacles 1", input);
+  const CliResult run =
+      RunCli("simulate sensors --env l_shape --obstacles 1", input);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   SimulateOptions o;
   o.env = "l_shape";
@@ -60,16 +61,16 @@ TEST(CliTest, SimulateSensorsMatchesLibrary) {
 }
 
 TEST(CliTest, SimulateDynamicsWithFlagsAndFiles) {
-  const std::string dir =
-      absl::StrCat(::testing::TempDir(), "/dyn_", getpid());
+  const std::string dir = absl::StrCat(::testing::TempDir(), "/dyn_", getpid());
   const std::string input = "go,turn,angle\n1,1,0.2\n1,-1,0\n0,1,0.5\n";
   Write(dir + "_in.csv", input);
   const std::string out = dir + "_out.csv";
-  const CliResult run = RunCli(absl::StrCat("simulate dynamics --steering ackermann "
-                                      "--wheelbase 2 --dist-per-interval 0.5 "
-                                      "--input ", dir, "_in.csv --output ",
-                                      out),
-                         "");
+  const CliResult run =
+      RunCli(absl::StrCat("simulate dynamics --steering ackermann "
+                          "--wheelbase 2 --dist-per-interval 0.5 "
+                          "--input ",
+                          dir, "_in.csv --output ", out),
+             "");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.out, "");
   SimulateOptions o;
@@ -82,8 +83,8 @@ TEST(CliTest, SimulateDynamicsWithFlagsAndFiles) {
 }
 
 TEST(CliTest, MalformedInputFailsWithLineAndColumn) {
-  CliResult run = RunCli("simulate sensors --env straight",
-                   "x,y,theta\n1,2,3\n1,abc,3\n");
+  CliResult run =
+      RunCli("simulate sensors --env straight", "x,y,theta\n1,2,3\n1,abc,3\n");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.out, "");
   EXPECT_THAT(run.err, HasSubstr("line 3, column 2"));
@@ -113,8 +114,9 @@ TEST(CliTest, OutputFileNotWrittenOnBadInput) {
   const std::string out =
       absl::StrCat(::testing::TempDir(), "/never_written_", getpid(), ".csv");
   std::remove(out.c_str());
-  const CliResult run = RunCli("simulate sensors --env straight --output " + out,
-                         "x,y,theta\n1,2,3\n1,2,x\n");
+  const CliResult run =
+      RunCli("simulate sensors --env straight --output " + out,
+             "x,y,theta\n1,2,3\n1,2,x\n");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_FALSE(std::ifstream(out).good());
 }
@@ -138,13 +140,15 @@ TEST(CliTest, RenderWritesSvg) {
       absl::StrCat(::testing::TempDir(), "/scene_", getpid(), ".svg");
   const CliResult run = RunCli(
       "render --env straight --pose 2,1.5,0.4 --obstacle 4,3,2 "
-      "--obstacle 0,3,0 -o " + out,
+      "--obstacle 0,3,0 -o " +
+          out,
       "");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string svg = Slurp(out);
   EXPECT_THAT(svg, HasSubstr("<svg "));
   EXPECT_THAT(svg, HasSubstr("obstacle 2 at"));
-  const CliResult bad = RunCli("render --env straight --pose 2,1.5 -o " + out, "");
+  const CliResult bad =
+      RunCli("render --env straight --pose 2,1.5 -o " + out, "");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--pose"));
 }

@@ -1,13 +1,13 @@
 #include <string>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 #include "client/csv.h"
 #include "client/render_command.h"
 #include "client/simulate_command.h"
 #include "client/svg.h"
 #include "core/world/dynamics.h"
 #include "core/world/sensors.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
 
 namespace roboemu::client {
 namespace {
@@ -27,7 +27,8 @@ TEST(SimulateSensorsTest, MatchesSensorModel) {
   auto table = ParseNumericCsv(*out, header);
   ASSERT_TRUE(table.ok()) << table.status();
   ASSERT_EQ(table->rows.rows(), 2);
-  const SensorModel m = *SensorModel::Create(VehicleGeometry(), LShapedWall(0.5));
+  const SensorModel m =
+      *SensorModel::Create(VehicleGeometry(), LShapedWall(0.5));
   std::vector<double> r(34);
   m.ComputeReadings({1, 2, 0.3}, {{4, 2, 1}}, absl::MakeSpan(r));
   for (int i = 0; i < 34; ++i) EXPECT_EQ(table->rows(0, i), r[i]);
@@ -92,8 +93,8 @@ TEST(RenderTest, SceneHasTitledBeamsAndLegend) {
   auto svg = RenderScene(o);
   ASSERT_TRUE(svg.ok()) << svg.status();
   int beams = 0;
-  for (size_t pos = 0; (pos = svg->find("class=\"beam\"", pos)) != std::string::npos;
-       ++pos) {
+  for (size_t pos = 0;
+       (pos = svg->find("class=\"beam\"", pos)) != std::string::npos; ++pos) {
     ++beams;
   }
   EXPECT_EQ(beams, 34);

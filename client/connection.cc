@@ -3,14 +3,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "google/protobuf/util/json_util.h"
 
 namespace roboemu::client {
 
@@ -28,6 +26,20 @@ void AddRemoteFlags(CLI::App* app, RemoteFlags* flags) {
                   "name to expect in the server's certificate");
   app->add_option("--token-file", flags->token_file,
                   "bearer token file (default: env ROBOEMU_TOKEN)");
+}
+
+CLI::App* AddRemoteCommand(CLI::App* parent, const std::string& name,
+                           const std::string& help, RemoteFlags* flags) {
+  CLI::App* command = parent->add_subcommand(name, help);
+  AddRemoteFlags(command, flags);
+  return command;
+}
+
+void AddIdCommand(CLI::App* parent, const std::string& name,
+                  const std::string& help, const std::string& id_help,
+                  IdCommandOptions* options) {
+  options->command = AddRemoteCommand(parent, name, help, &options->flags);
+  options->command->add_option("id", options->id, id_help)->required();
 }
 
 namespace {
@@ -54,7 +66,8 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
   args.SetMaxSendMessageSize(256 << 20);
   std::string token;
   if (!flags.token_file.empty()) {
-    absl::StatusOr<std::string> text = ReadFile("--token-file", flags.token_file);
+    absl::StatusOr<std::string> text =
+        ReadFile("--token-file", flags.token_file);
     if (!text.ok()) return text.status();
     token = std::string(absl::StripAsciiWhitespace(*text));
     if (token.empty()) {
@@ -101,32 +114,6 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
 void SetDeadline(const RemoteFlags& flags, grpc::ClientContext* context) {
   context->set_deadline(
       absl::ToChronoTime(absl::Now() + absl::Seconds(flags.timeout_seconds)));
-}
-
-absl::Status FromGrpc(const grpc::Status& status) {
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
-                      status.error_message());
-}
-
-std::string StatusCodeName(absl::StatusCode code) {
-  // absl's names are "NOT_FOUND" etc., as gRPC's.
-  return absl::StatusCodeToString(code);
-}
-
-std::string ToJson(const google::protobuf::Message& message) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  const auto status =
-      google::protobuf::util::MessageToJsonString(message, &out, options);
-  if (!status.ok()) return "{}";
-  return out;
-}
-
-int ReportError(const CommandError& error) {
-  std::cerr << "roboemu: " << StatusCodeName(error.status.code()) << ": "
-            << error.status.message() << "\n";
-  return error.usage ? 2 : 1;
 }
 
 }  // namespace roboemu::client

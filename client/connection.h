@@ -1,6 +1,6 @@
 // The server-backed subcommands' connection: flags shared by all of them, a
-// channel that fails clearly when the server is unreachable, deadlines on
-// unary calls, and the mapping of gRPC errors to exit codes and messages.
+// channel that fails clearly when the server is unreachable, and deadlines
+// on unary calls.
 #ifndef ROBOEMU_CLIENT_CONNECTION_H_
 #define ROBOEMU_CLIENT_CONNECTION_H_
 
@@ -12,8 +12,6 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "absl/strings/string_view.h"
-#include "google/protobuf/message.h"
 
 namespace roboemu::client {
 
@@ -37,6 +35,25 @@ struct RemoteFlags {
 // --token-file on `app`, bound to `flags`.
 void AddRemoteFlags(CLI::App* app, RemoteFlags* flags);
 
+// Adds the subcommand `name` to `parent` with the remote flags bound to
+// `flags`; returns it (owned by `parent`).
+CLI::App* AddRemoteCommand(CLI::App* parent, const std::string& name,
+                           const std::string& help, RemoteFlags* flags);
+
+// Flag storage of the subcommands that take one job or model id; must
+// outlive parsing and running.
+struct IdCommandOptions {
+  RemoteFlags flags;
+  std::string id;               // the positional argument
+  CLI::App* command = nullptr;  // set by AddIdCommand
+};
+
+// Adds the subcommand `name ID` (`id_help` describes ID) with the remote
+// flags to `parent`, bound to `options`.
+void AddIdCommand(CLI::App* parent, const std::string& name,
+                  const std::string& help, const std::string& id_help,
+                  IdCommandOptions* options);
+
 // Returns a connected channel to flags.server (TLS with flags.tls_ca, the
 // bearer token as call credentials), or Unavailable "cannot reach server at
 // ADDR" after flags.connect_seconds; InvalidArgument for an unreadable
@@ -46,34 +63,6 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
 
 // Sets the unary deadline of `context` from flags.timeout_seconds.
 void SetDeadline(const RemoteFlags& flags, grpc::ClientContext* context);
-
-// Converts a gRPC status (code and message kept).
-absl::Status FromGrpc(const grpc::Status& status);
-
-// "NOT_FOUND", "UNAVAILABLE", ...
-std::string StatusCodeName(absl::StatusCode code);
-
-// Returns `message` as JSON (proto3 JSON mapping, field names as in the
-// proto, one line, enums by name).
-std::string ToJson(const google::protobuf::Message& message);
-
-// A failed command's exit status: 2 for a usage error (the client's own
-// argument checks), 1 for an error of the server or the connection.
-struct CommandError {
-  absl::Status status;
-  bool usage = false;
-};
-
-// Usage errors: bad flag values found by the client before any RPC.
-inline CommandError UsageError(absl::Status status) {
-  return {std::move(status), true};
-}
-inline CommandError ServerError(absl::Status status) {
-  return {std::move(status), false};
-}
-
-// Prints "roboemu: CODE: message" to stderr and returns 2 or 1.
-int ReportError(const CommandError& error);
 
 }  // namespace roboemu::client
 

@@ -40,8 +40,7 @@ absl::StatusOr<CsvTable> ParseNumericCsv(
     if (IsBlank(line)) continue;
     const std::vector<absl::string_view> fields = SplitFields(line);
     if (!have_header) {
-      for (size_t c = 0; c < fields.size() || c < expected_header.size();
-           ++c) {
+      for (size_t c = 0; c < fields.size() || c < expected_header.size(); ++c) {
         if (c >= fields.size() || c >= expected_header.size() ||
             fields[c] != expected_header[c]) {
           return absl::InvalidArgumentError(absl::StrFormat(
@@ -61,14 +60,14 @@ absl::StatusOr<CsvTable> ParseNumericCsv(
     for (int c = 0; c < cols; ++c) {
       double v = 0.0;
       if (fields[c].empty() || !absl::SimpleAtod(fields[c], &v)) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "line %d, column %d (%s): malformed number \"%s\"", line_number,
-            c + 1, expected_header[c], fields[c]));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("line %d, column %d (%s): malformed number \"%s\"",
+                            line_number, c + 1, expected_header[c], fields[c]));
       }
       if (!std::isfinite(v)) {
         return absl::InvalidArgumentError(absl::StrFormat(
-            "line %d, column %d (%s): must be finite, got \"%s\"",
-            line_number, c + 1, expected_header[c], fields[c]));
+            "line %d, column %d (%s): must be finite, got \"%s\"", line_number,
+            c + 1, expected_header[c], fields[c]));
       }
       values.push_back(v);
     }

@@ -15,7 +15,7 @@ namespace roboemu::client {
 // A parsed numeric table: one row per data line.
 struct CsvTable {
   std::vector<std::string> header;
-  MatrixXd rows;                 // rows x header.size()
+  MatrixXd rows;                  // rows x header.size()
   std::vector<int> line_numbers;  // 1-based source line of each row
 };
 

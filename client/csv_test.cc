@@ -20,8 +20,7 @@ std::string Error(absl::string_view text) {
 }
 
 TEST(CsvTest, ParsesRows) {
-  auto t = ParseNumericCsv("x, y ,theta\r\n1,2,3\r\n\n-0.5,1e-3, 7\n",
-                           kHeader);
+  auto t = ParseNumericCsv("x, y ,theta\r\n1,2,3\r\n\n-0.5,1e-3, 7\n", kHeader);
   ASSERT_TRUE(t.ok()) << t.status();
   ASSERT_EQ(t->rows.rows(), 2);
   EXPECT_EQ(t->rows(0, 2), 3.0);

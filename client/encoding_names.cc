@@ -10,9 +10,9 @@ namespace roboemu::client {
 namespace {
 
 // The tokens of an encoding name, in canonical order.
-constexpr const char* kEncodingTokens[] = {"per_sensor", "cos_sin", "relative",
-                                           "straight_flag", "wall_flags",
-                                           "obstacle_flags"};
+constexpr const char* kEncodingTokens[] = {"per_sensor", "cos_sin",
+                                           "relative",   "straight_flag",
+                                           "wall_flags", "obstacle_flags"};
 constexpr int kNumEncodingTokens = 6;
 
 }  // namespace
@@ -23,29 +23,29 @@ std::vector<std::string> EncodingTokens() {
 }
 
 absl::StatusOr<v1::EmulatorEncoding> ParseEncodingName(absl::string_view item,
-                                                      absl::string_view flag) {
-  const std::string allowed = absl::StrCat(
-      "\"seed\" or a '+'-joined set of ",
-      absl::StrJoin(EncodingTokens(), ", "));
+                                                       absl::string_view flag) {
+  const std::string allowed =
+      absl::StrCat("\"seed\" or a '+'-joined set of ",
+                   absl::StrJoin(EncodingTokens(), ", "));
   bool set[kNumEncodingTokens] = {};
   if (item != "seed") {
     for (absl::string_view token : absl::StrSplit(item, '+')) {
       if (token.empty()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            flag, ": empty token in \"", item, "\" (an encoding is ",
-            allowed, ")"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(flag, ": empty token in \"", item,
+                         "\" (an encoding is ", allowed, ")"));
       }
       int k = 0;
       while (k < kNumEncodingTokens && token != kEncodingTokens[k]) ++k;
       if (k == kNumEncodingTokens) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            flag, ": unknown token \"", token, "\" in \"", item,
-            "\" (an encoding is ", allowed, ")"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(flag, ": unknown token \"", token, "\" in \"", item,
+                         "\" (an encoding is ", allowed, ")"));
       }
       if (set[k]) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            flag, ": repeated token \"", token, "\" in \"", item,
-            "\" (an encoding is ", allowed, ")"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(flag, ": repeated token \"", token, "\" in \"", item,
+                         "\" (an encoding is ", allowed, ")"));
       }
       set[k] = true;
     }

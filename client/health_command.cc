@@ -4,6 +4,9 @@
 
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/api_compat.h"
+#include "client/command_error.h"
+#include "client/json_output.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace roboemu::client {
@@ -14,13 +17,14 @@ using ::grpc::health::v1::HealthCheckResponse;
 
 void AddHealthCommand(CLI::App* app, HealthOptions* options) {
   options->command = app->add_subcommand(
-      "health", "check that a server is SERVING (grpc.health.v1); exit 0 if so");
+      "health",
+      "check that a server is SERVING (grpc.health.v1); exit 0 if so");
   AddRemoteFlags(options->command, &options->flags);
   options->command->add_option("--service", options->service,
                                "service name to check (default: the server)");
 }
 
-int RunHealth(const HealthOptions& options) {
+int RunHealthCommand(const HealthOptions& options) {
   // A probe must answer within its own timeout: --timeout bounds the
   // connection and the call together.
   const absl::Time deadline =
@@ -28,7 +32,7 @@ int RunHealth(const HealthOptions& options) {
   RemoteFlags flags = options.flags;
   flags.connect_seconds = flags.timeout_seconds;
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = Connect(flags);
-  if (!channel.ok()) return ReportError(ServerError(channel.status()));
+  if (!channel.ok()) return FailServer(channel.status());
   std::unique_ptr<Health::Stub> stub = Health::NewStub(*channel);
   HealthCheckRequest request;
   request.set_service(options.service);
@@ -36,7 +40,7 @@ int RunHealth(const HealthOptions& options) {
   grpc::ClientContext context;
   context.set_deadline(absl::ToChronoTime(deadline));
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) return ReportError(ServerError(FromGrpc(status)));
+  if (!status.ok()) return FailServer(api::FromGrpcStatus(status));
   if (flags.json) {
     std::cout << ToJson(response) << "\n";
   } else {

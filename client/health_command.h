@@ -22,10 +22,11 @@ struct HealthOptions {
 // --tls-server-name, --token-file, --json, --service) on `app`.
 void AddHealthCommand(CLI::App* app, HealthOptions* options);
 
-// Runs the check within --timeout (connection and call together): prints the serving status ("SERVING", or JSON with
-// --json) and returns 0 when it is SERVING, 1 otherwise (NOT_SERVING,
-// unreachable, or an error, printed as "roboemu: CODE: message").
-int RunHealth(const HealthOptions& options);
+// Runs the check within --timeout (connection and call together): prints
+// the serving status ("SERVING", or JSON with --json) and returns 0 when it
+// is SERVING, 1 otherwise (NOT_SERVING, unreachable, or an error, printed
+// as "roboemu: CODE: message").
+int RunHealthCommand(const HealthOptions& options);
 
 }  // namespace roboemu::client
 

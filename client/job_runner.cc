@@ -18,29 +18,17 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/api_compat.h"
+#include "client/progress_lines.h"
 
 namespace roboemu::client {
-namespace {
-
-std::string Pct(double v) {
-  return std::isfinite(v) ? absl::StrFormat("%.4g%%", v) : "-";
-}
-
-bool Finished(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED ||
-         state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_INTERRUPTED;
-}
-
-}  // namespace
 
 absl::StatusOr<JobRunner> JobRunner::Open(const RemoteFlags& flags) {
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = Connect(flags);
-  if (!channel.ok()) return channel.status();
+  absl::StatusOr<Stubs> stubs = OpenStubs(flags);
+  if (!stubs.ok()) return stubs.status();
   JobRunner runner;
   runner.flags_ = flags;
-  runner.channel_ = *channel;
-  runner.trainer_ = v1::Trainer::NewStub(runner.channel_);
-  runner.emulators_ = v1::Emulators::NewStub(runner.channel_);
+  runner.stubs_ = *std::move(stubs);
   return runner;
 }
 
@@ -63,15 +51,14 @@ absl::StatusOr<std::vector<JobOutcome>> JobRunner::Run(
     std::ostream& progress) {
   std::vector<std::string> ids;
   for (const JobSpec& spec : jobs) {
-    grpc::ClientContext context;
-    SetDeadline(flags_, &context);
     v1::StartJobResponse started;
     absl::Status status =
-        FromGrpc(trainer_->StartJob(&context, spec.request, &started));
+        Call(flags_, stubs_.trainer.get(), &v1::Trainer::Stub::StartJob,
+             spec.request, &started);
     if (!status.ok()) {
-      return absl::Status(status.code(), absl::StrCat("starting job ",
-                                                      spec.label, ": ",
-                                                      status.message()));
+      return absl::Status(
+          status.code(),
+          absl::StrCat("starting job ", spec.label, ": ", status.message()));
     }
     ids.push_back(started.job_id());
   }
@@ -98,7 +85,7 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
     grpc::ClientContext context;
     v1::WatchJobRequest request;
     request.set_job_id(job_id);
-    auto reader = trainer_->WatchJob(&context, request);
+    auto reader = stubs_.trainer->WatchJob(&context, request);
     v1::WatchJobResponse event;
     while (reader->Read(&event)) {
       if (!event.has_point()) continue;
@@ -106,23 +93,22 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
       outcome.curve.cycle.push_back(static_cast<double>(p.cycle()));
       outcome.curve.train_rms_pct.push_back(p.train_rms_pct());
       outcome.curve.test_rms_pct.push_back(p.test_rms_pct());
-      progress << absl::StrFormat("[%s] cycle %d  train %s  test %s  %.1fs\n",
-                                  spec.label, p.cycle(),
-                                  Pct(p.train_rms_pct()),
-                                  Pct(p.test_rms_pct()), p.elapsed_seconds())
+      progress << absl::StrFormat(
+                      "[%s] cycle %d  train %s  test %s  %.1fs\n", spec.label,
+                      p.cycle(), Pct(p.train_rms_pct(), "%"),
+                      Pct(p.test_rms_pct(), "%"), p.elapsed_seconds())
                << std::flush;
     }
-    absl::Status status = FromGrpc(reader->Finish());
+    absl::Status status = api::FromGrpcStatus(reader->Finish());
     if (!status.ok()) return status;
   }
   // The final state as GetJob reports it (what the report must agree with).
-  grpc::ClientContext context;
-  SetDeadline(flags_, &context);
   v1::GetJobRequest get;
   get.set_job_id(job_id);
-  absl::Status status = FromGrpc(trainer_->GetJob(&context, get, &outcome.job));
+  absl::Status status = Call(flags_, stubs_.trainer.get(),
+                             &v1::Trainer::Stub::GetJob, get, &outcome.job);
   if (!status.ok()) return status;
-  if (!Finished(outcome.job.state())) {
+  if (!api::IsTerminal(outcome.job.state())) {
     return absl::InternalError(
         absl::StrCat("job ", job_id, " (", spec.label, ") still unfinished"));
   }
@@ -134,26 +120,21 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
   progress << absl::StrFormat(
                   "[%s] done: job %s, %d cycles, train %s, test %s, %.1fs\n",
                   spec.label, job_id, outcome.job.cycles(),
-                  Pct(outcome.job.train_rms_pct()),
-                  Pct(outcome.job.test_rms_pct()),
+                  Pct(outcome.job.train_rms_pct(), "%"),
+                  Pct(outcome.job.test_rms_pct(), "%"),
                   outcome.job.elapsed_seconds())
            << std::flush;
   if (outcome.job.model_id().empty()) return outcome;
-  grpc::ClientContext model_context;
-  SetDeadline(flags_, &model_context);
-  v1::GetModelRequest model_request;
-  model_request.set_model_id(outcome.job.model_id());
-  status = FromGrpc(
-      emulators_->GetModel(&model_context, model_request, &outcome.model));
-  if (!status.ok()) return status;
+  absl::StatusOr<v1::Model> model =
+      GetModel(flags_, stubs_, outcome.job.model_id());
+  if (!model.ok()) return model.status();
+  outcome.model = *std::move(model);
   if (export_models) {
-    grpc::ClientContext export_context;
-    SetDeadline(flags_, &export_context);
     v1::ExportModelRequest export_request;
     export_request.set_model_id(outcome.job.model_id());
     v1::ExportModelResponse exported;
-    status = FromGrpc(emulators_->ExportModel(&export_context, export_request,
-                                              &exported));
+    status = Call(flags_, stubs_.emulators.get(),
+                  &v1::Emulators::Stub::ExportModel, export_request, &exported);
     if (!status.ok()) return status;
     outcome.serialized = exported.serialized();
   }
@@ -181,14 +162,15 @@ absl::StatusOr<std::unique_ptr<EmbeddedServer>> EmbeddedServer::Start(
       }
     }
     if (path.empty()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "--server-binary: no roboemu-server beside ", self.string(),
-          "; pass its path or --server ADDR"));
+      return absl::FailedPreconditionError(
+          absl::StrCat("--server-binary: no roboemu-server beside ",
+                       self.string(), "; pass its path or --server ADDR"));
     }
   }
   const char* tmp = std::getenv("TMPDIR");
-  std::string dir_pattern = absl::StrCat(
-      tmp != nullptr && *tmp != '\0' ? tmp : "/tmp", "/roboemu-embedded.XXXXXX");
+  std::string dir_pattern =
+      absl::StrCat(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp",
+                   "/roboemu-embedded.XXXXXX");
   if (mkdtemp(dir_pattern.data()) == nullptr) {
     return absl::InternalError(absl::StrCat("mkdtemp: ", std::strerror(errno)));
   }

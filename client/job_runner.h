@@ -15,6 +15,7 @@
 
 #include "absl/status/statusor.h"
 #include "client/connection.h"
+#include "client/stubs.h"
 #include "client/terminal_chart.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
@@ -30,9 +31,9 @@ struct JobSpec {
 // A finished job as the server reports it.
 struct JobOutcome {
   std::string label;
-  v1::Job job;       // GetJob after the end
-  Curve curve;       // every recorded point
-  v1::Model model;   // empty when no model was published
+  v1::Job job;             // GetJob after the end
+  Curve curve;             // every recorded point
+  v1::Model model;         // empty when no model was published
   std::string serialized;  // ExportModel text; empty without a model
 };
 
@@ -63,15 +64,12 @@ class JobRunner {
   JobRunner() = default;
   absl::StatusOr<JobOutcome> Follow(const JobSpec& spec,
                                     const std::string& job_id,
-                                    bool export_models,
-                                    std::ostream& progress);
+                                    bool export_models, std::ostream& progress);
 
   // Declared first so it outlives the channel; null with --server.
   std::shared_ptr<EmbeddedServer> embedded_;
   RemoteFlags flags_;
-  std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Trainer::Stub> trainer_;
-  std::unique_ptr<v1::Emulators::Stub> emulators_;
+  Stubs stubs_;
 };
 
 // A roboemu-server child process on a free loopback port with its SQLite

@@ -6,9 +6,9 @@
 
 #include "absl/strings/str_format.h"
 #include "client/job_runner.h"
-#include "core/emulator/patterns.h"
 #include "core/base/random.h"
 #include "core/base/status_macros.h"
+#include "core/emulator/patterns.h"
 #include "core/emulator/trained_emulator.h"
 
 namespace roboemu::client {
@@ -33,8 +33,7 @@ double RmsPct(const MatrixXd& scaled_error) {
 
 absl::StatusOr<LocalEvaluation> EvaluateLocally(
     absl::string_view serialized, const LocalEvaluationOptions& options) {
-  if (options.test_patterns < 1 || options.draws < 1 ||
-      options.draw_size < 1) {
+  if (options.test_patterns < 1 || options.draws < 1 || options.draw_size < 1) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "local evaluation: test_patterns, draws and draw_size must be >= 1, "
         "got %d, %d, %d",
@@ -53,22 +52,20 @@ absl::StatusOr<LocalEvaluation> EvaluateLocally(
   ASSIGN_OR_RETURN(MatrixXd outputs, Predict(*emulator, inputs));
   result.test_rms_pct =
       RmsPct(scaling.ToScaled(targets) - scaling.ToScaled(outputs));
-  ASSIGN_OR_RETURN(result.breakdown,
-                   ComputeErrorBreakdown(emulator->spec(), inputs, targets,
-                                         outputs));
+  ASSIGN_OR_RETURN(
+      result.breakdown,
+      ComputeErrorBreakdown(emulator->spec(), inputs, targets, outputs));
 
   // The seed's protocol, repeated: independent small draws from the same
   // stream (which has moved past the large set).
   source->DrawPhysical(options.draws * options.draw_size, rng, &inputs,
                        &targets);
   ASSIGN_OR_RETURN(outputs, Predict(*emulator, inputs));
-  const MatrixXd error =
-      scaling.ToScaled(targets) - scaling.ToScaled(outputs);
+  const MatrixXd error = scaling.ToScaled(targets) - scaling.ToScaled(outputs);
   std::vector<double> draws;
   for (int d = 0; d < options.draws; ++d) {
-    draws.push_back(RmsPct(error.middleCols(static_cast<Eigen::Index>(d) *
-                                                options.draw_size,
-                                            options.draw_size)));
+    draws.push_back(RmsPct(error.middleCols(
+        static_cast<Eigen::Index>(d) * options.draw_size, options.draw_size)));
   }
   result.draw_median = Quantile(draws, 0.5);
   result.draw_p10 = Quantile(draws, 0.1);

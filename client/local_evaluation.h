@@ -1,7 +1,7 @@
 // Evaluates an exported emulator on the client, away from the server's own
-// test set: rms_pct (docs/model.md §7) on fresh patterns drawn with another seed, the
-// seed's 10-pattern protocol as a distribution over many draws, and where
-// the error sits (core/emulator/error_breakdown.h).
+// test set: rms_pct (docs/model.md §7) on fresh patterns drawn with another
+// seed, the seed's 10-pattern protocol as a distribution over many draws, and
+// where the error sits (core/emulator/error_breakdown.h).
 #ifndef ROBOEMU_CLIENT_LOCAL_EVALUATION_H_
 #define ROBOEMU_CLIENT_LOCAL_EVALUATION_H_
 

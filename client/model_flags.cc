@@ -65,9 +65,9 @@ absl::Status ResolveModelFlags(ModelFlags* f) {
   f->dynamics.vehicle_width = f->vehicle.width;
   RETURN_IF_ERROR(ValidateVehicleGeometry(f->vehicle));
   if (!std::isfinite(f->wall_thickness)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "environment.wall_thickness: must be finite, got %g",
-        f->wall_thickness));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("environment.wall_thickness: must be finite, got %g",
+                        f->wall_thickness));
   }
   return ValidateDynamicsOptions(f->dynamics);
 }

@@ -1,15 +1,14 @@
-// Command-line flags for the model parameters (docs/model.md §2, §5), shared by the
-// offline subcommands and the server-backed ones.
+// Command-line flags for the model parameters (docs/model.md §2, §5),
+// shared by the offline subcommands and the server-backed ones.
 #ifndef ROBOEMU_CLIENT_MODEL_FLAGS_H_
 #define ROBOEMU_CLIENT_MODEL_FLAGS_H_
 
+#include <CLI/CLI.hpp>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "absl/status/status.h"
-#include "core/world/dynamics.h"
 #include "core/emulator/emulator_spec.h"
+#include "core/world/dynamics.h"
 #include "core/world/vehicle.h"
 
 namespace roboemu::client {

@@ -1,35 +1,33 @@
-// `roboemu plot`: several jobs' error curves on one log-scale SVG chart, in
-// the manner of the seed's Figure 4.1 (rms_pct vs cycle).
+// `roboemu plot ID...`: several jobs' error curves as one SVG chart (see
+// RenderCurvesSvg).
 #ifndef ROBOEMU_CLIENT_PLOT_COMMAND_H_
 #define ROBOEMU_CLIENT_PLOT_COMMAND_H_
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
-#include "client/terminal_chart.h"
-#include "core/base/geometry.h"
+#include "client/connection.h"
 
 namespace roboemu::client {
 
-struct PlotOptions {
-  std::string title = "rms_pct vs cycle";
-  double width_px = 900;
-  // Also draw the test curves (dashed).
-  bool test_curves = true;
+// Flag storage of `roboemu plot`; must outlive parsing and running.
+struct PlotCommandOptions {
+  RemoteFlags flags;
+  std::vector<std::string> ids;  // the job ids
+  std::string output;            // --output: SVG file, - for stdout
+  bool no_test = false;          // --no-test: train curves only
+  CLI::App* command = nullptr;   // set by AddPlotCommand
 };
 
-// Returns the SVG document: axes with tick labels (x linear, y log10 with
-// a tick per power of ten), one <polyline class="curve"> per curve and
-// series (titled "LABEL train" / "LABEL test"), one colour per curve, and a
-// legend. Works with empty curves (axes only).
-std::string RenderCurvesSvg(const std::vector<Curve>& curves,
-                            const PlotOptions& options = {});
+// Registers `plot ID...` and its flags on `app`, bound to `options`.
+void AddPlotCommand(CLI::App* app, PlotCommandOptions* options);
 
-// Thins a polyline (x in pixels, increasing) for drawing: within each half
-// pixel of x keeps the first, lowest, highest and last points, so a curve of
-// 100,000 cycles draws as it would in full with a few thousand points.
-std::vector<Vec2> DecimateForDrawing(const std::vector<Vec2>& points);
-
+// Fetches each job's curve (waiting for a running job to end) and writes
+// the chart, each curve labelled "ID (preset or name)". Returns 0; 2 if
+// the output cannot be written; 1 for an error of the server or the
+// connection.
+int RunPlotCommand(const PlotCommandOptions& options);
 
 }  // namespace roboemu::client
 

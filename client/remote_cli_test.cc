@@ -141,10 +141,10 @@ TEST_F(RemoteCliTest, TrainWithoutWaitPrintsTheJobId) {
 // relative to the beam, one wall flag and 8 obstacle flags has
 // 2 + 2 + 4 + 1 + 8 = 17 network inputs and one output per beam.
 TEST_F(RemoteCliTest, TrainWithEncodingBuildsThatNetwork) {
-  CliResult r = Run(
-      "train --preset en3v1 --algorithm adam --encoding "
-      "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
-      "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json");
+  CliResult r =
+      Run("train --preset en3v1 --algorithm adam --encoding "
+          "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
+          "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   v1::Job job;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())

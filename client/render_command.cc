@@ -2,17 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "client/simulate_command.h"
+#include "client/api_compat.h"
+#include "client/command_error.h"
+#include "client/file_io.h"
+#include "client/query_command.h"
+#include "client/stubs.h"
 #include "client/svg.h"
+#include "core/base/status_macros.h"
 #include "core/world/environment.h"
 #include "core/world/sensors.h"
-#include "core/base/status_macros.h"
 #include "core/world/vehicle.h"
 
 namespace roboemu::client {
@@ -20,10 +25,14 @@ namespace {
 
 const char* FaceName(Face face) {
   switch (face) {
-    case Face::kRight: return "right";
-    case Face::kLeft: return "left";
-    case Face::kFront: return "front";
-    case Face::kRear: return "rear";
+    case Face::kRight:
+      return "right";
+    case Face::kLeft:
+      return "left";
+    case Face::kFront:
+      return "front";
+    case Face::kRear:
+      return "rear";
   }
   return "?";
 }
@@ -59,6 +68,55 @@ std::string BeamColour(double reading, double range) {
   return Rgb(0.85 - 0.35 * t, 0.1, 0.1 + 0.6 * t);
 }
 
+// The world rectangle of a scene.
+struct SceneBox {
+  double lo_x, lo_y, hi_x, hi_y;
+};
+
+// Every vehicle and every beam at full range, plus a margin, plus
+// `legend_room` above for the legend.
+SceneBox SceneBounds(const VehicleGeometry& g, const SensorModel& sensors,
+                     const Pose& pose, const std::vector<Pose>& obstacles,
+                     double legend_room) {
+  SceneBox b{pose.x, pose.y, pose.x, pose.y};
+  auto include = [&b](Vec2 p) {
+    b.lo_x = std::min(b.lo_x, p.x);
+    b.hi_x = std::max(b.hi_x, p.x);
+    b.lo_y = std::min(b.lo_y, p.y);
+    b.hi_y = std::max(b.hi_y, p.y);
+  };
+  std::vector<Pose> all = obstacles;
+  all.push_back(pose);
+  for (const Pose& p : all) {
+    Vec2 c[4];
+    VehicleCorners(g, p, c);
+    for (const Vec2& q : c) include(q);
+  }
+  for (const Sensor& s : sensors.sensors()) {
+    include(BodyToWorld(pose, s.position) +
+            g.sensor_range * BodyDirectionToWorld(pose, s.direction));
+  }
+  const double margin = 0.5 + 0.05 * std::max(b.hi_x - b.lo_x, b.hi_y - b.lo_y);
+  return {b.lo_x - margin, b.lo_y - margin, b.hi_x + margin,
+          b.hi_y + margin + legend_room};
+}
+
+// The obstacles, then the main vehicle, as one "vehicles" group.
+void DrawVehicles(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
+                  const std::vector<Pose>& obstacles) {
+  svg->BeginGroup("vehicles");
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const Pose& p = obstacles[i];
+    DrawVehicle(svg, g, p, "#f2c26b",
+                absl::StrFormat("obstacle %d at (%g, %g, %g)", i + 1, p.x, p.y,
+                                p.theta));
+  }
+  DrawVehicle(svg, g, pose, "#7fb3e6",
+              absl::StrFormat("main vehicle at (%g, %g, %g)", pose.x, pose.y,
+                              pose.theta));
+  svg->EndGroup();
+}
+
 }  // namespace
 
 void DrawVehicle(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
@@ -83,8 +141,8 @@ void DrawVehicle(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
   svg->Circle({pose.x, pose.y}, 0.05, dot);
 }
 
-void DrawWalls(SvgWriter* svg, const Environment& env, double lo_x,
-               double lo_y, double hi_x, double hi_y) {
+void DrawWalls(SvgWriter* svg, const Environment& env, double lo_x, double lo_y,
+               double hi_x, double hi_y) {
   svg->BeginGroup("walls");
   SvgStyle wall_style;
   wall_style.fill = "#9e9e9e";
@@ -92,21 +150,18 @@ void DrawWalls(SvgWriter* svg, const Environment& env, double lo_x,
   wall_style.css_class = "wall";
   for (size_t i = 0; i < env.walls.size(); ++i) {
     const std::vector<Vec2> poly = ClipToHalfPlane(
-        {{lo_x, lo_y}, {hi_x, lo_y}, {hi_x, hi_y}, {lo_x, hi_y}},
-        env.walls[i]);
+        {{lo_x, lo_y}, {hi_x, lo_y}, {hi_x, hi_y}, {lo_x, hi_y}}, env.walls[i]);
     if (poly.size() >= 3) {
-      svg->Polygon(poly, wall_style,
-                   absl::StrFormat("wall %d: (%g, %g).q < %g", i,
-                                   env.walls[i].normal.x,
-                                   env.walls[i].normal.y, env.walls[i].offset));
+      svg->Polygon(
+          poly, wall_style,
+          absl::StrFormat("wall %d: (%g, %g).q < %g", i, env.walls[i].normal.x,
+                          env.walls[i].normal.y, env.walls[i].offset));
     }
   }
   svg->EndGroup();
 }
 
-
-absl::StatusOr<Pose> ParsePose(absl::string_view text,
-                               absl::string_view flag) {
+absl::StatusOr<Pose> ParsePose(absl::string_view text, absl::string_view flag) {
   std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
   double v[3];
   if (parts.size() != 3) {
@@ -133,47 +188,15 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   model.ComputeReadings(options.pose, options.obstacles,
                         absl::MakeSpan(readings));
 
-  // The view: every vehicle and every beam at full range, plus a margin.
-  double lo_x = options.pose.x, hi_x = lo_x, lo_y = options.pose.y,
-         hi_y = lo_y;
-  auto include = [&](Vec2 p) {
-    lo_x = std::min(lo_x, p.x);
-    hi_x = std::max(hi_x, p.x);
-    lo_y = std::min(lo_y, p.y);
-    hi_y = std::max(hi_y, p.y);
-  };
-  std::vector<Pose> all = options.obstacles;
-  all.push_back(options.pose);
-  for (const Pose& p : all) {
-    Vec2 c[4];
-    VehicleCorners(g, p, c);
-    for (const Vec2& q : c) include(q);
-  }
-  for (const Sensor& s : model.sensors()) {
-    const Vec2 p = BodyToWorld(options.pose, s.position);
-    const Vec2 u = BodyDirectionToWorld(options.pose, s.direction);
-    include(p + g.sensor_range * u);
-  }
-  const double margin = 0.5 + 0.05 * std::max(hi_x - lo_x, hi_y - lo_y);
-  lo_x -= margin;
-  hi_x += margin;
-  lo_y -= margin;
-  hi_y += margin + 1.2;  // room for the legend
+  const SceneBox box =
+      SceneBounds(g, model, options.pose, options.obstacles, 1.2);
+  const double lo_x = box.lo_x, lo_y = box.lo_y, hi_x = box.hi_x,
+               hi_y = box.hi_y;
   SvgWriter svg(lo_x, lo_y, hi_x, hi_y, options.width_px);
 
   DrawWalls(&svg, env, lo_x, lo_y, hi_x, hi_y);
 
-  svg.BeginGroup("vehicles");
-  for (size_t i = 0; i < options.obstacles.size(); ++i) {
-    const Pose& p = options.obstacles[i];
-    DrawVehicle(&svg, g, p, "#f2c26b",
-                absl::StrFormat("obstacle %d at (%g, %g, %g)", i + 1, p.x, p.y,
-                                p.theta));
-  }
-  DrawVehicle(&svg, g, options.pose, "#7fb3e6",
-              absl::StrFormat("main vehicle at (%g, %g, %g)", options.pose.x,
-                              options.pose.y, options.pose.theta));
-  svg.EndGroup();
+  DrawVehicles(&svg, g, options.pose, options.obstacles);
 
   svg.BeginGroup("beams");
   const double range = g.sensor_range;
@@ -201,9 +224,10 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   const struct {
     double reading;
     const char* text;
-  } rows[] = {{range, "reading = R: nothing within range"},
-              {0.3 * range, "0 <= reading < R: distance, orange near, green far"},
-              {-0.5 * range, "reading < 0: inside a wall/vehicle, drawn backwards"}};
+  } rows[] = {
+      {range, "reading = R: nothing within range"},
+      {0.3 * range, "0 <= reading < R: distance, orange near, green far"},
+      {-0.5 * range, "reading < 0: inside a wall/vehicle, drawn backwards"}};
   for (int k = 0; k < 3; ++k) {
     const Vec2 a{top.x, top.y - 0.35 * k};
     SvgStyle st;
@@ -217,9 +241,189 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   return svg.ToString();
 }
 
-absl::Status RunRender(const RenderOptions& options) {
-  ASSIGN_OR_RETURN(std::string svg, RenderScene(options));
-  return WriteOutput(options.output, svg);
+absl::StatusOr<std::string> RenderModelComparison(
+    const ModelComparison& comparison) {
+  const VehicleGeometry& g = comparison.vehicle;
+  const Pose& pose = comparison.pose;
+  ASSIGN_OR_RETURN(SensorModel sensors,
+                   SensorModel::Create(g, comparison.environment));
+  if (static_cast<int>(comparison.model_readings.size()) !=
+      sensors.num_sensors()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "model readings: must be one per sensor (%d), got %d",
+        sensors.num_sensors(), comparison.model_readings.size()));
+  }
+  std::vector<double> truth(sensors.num_sensors());
+  sensors.ComputeReadings(pose, comparison.obstacles, absl::MakeSpan(truth));
+  const SceneBox box = SceneBounds(g, sensors, pose, comparison.obstacles, 0.9);
+  SvgWriter svg(box.lo_x, box.lo_y, box.hi_x, box.hi_y, comparison.width_px);
+  DrawWalls(&svg, comparison.environment, box.lo_x, box.lo_y, box.hi_x,
+            box.hi_y);
+  DrawVehicles(&svg, g, pose, comparison.obstacles);
+  svg.BeginGroup("beams");
+  for (int i = 0; i < sensors.num_sensors(); ++i) {
+    const Sensor& s = sensors.sensors()[i];
+    const Vec2 p = BodyToWorld(pose, s.position);
+    const Vec2 u = BodyDirectionToWorld(pose, s.direction);
+    const double m = comparison.model_readings[i], e = truth[i];
+    const std::string title = absl::StrFormat(
+        "sensor %d: model %.6g, emulator %.6g, error %.3g", i, m, e, m - e);
+    SvgStyle beam;
+    beam.stroke = "#1f77b4";
+    beam.stroke_width = 0.03;
+    beam.css_class = "model-beam";
+    svg.Line(p, p + m * u, beam, title);
+    SvgStyle truth_line;
+    truth_line.stroke = "#d62728";
+    truth_line.stroke_width = 0.015;
+    truth_line.dash = "0.06 0.05";
+    truth_line.css_class = "emulator-beam";
+    svg.Line(p, p + e * u, truth_line, title);
+    SvgStyle marker;
+    marker.stroke = "#d62728";
+    marker.fill = "#d62728";
+    marker.stroke_width = 0.01;
+    marker.css_class = "emulator-reading";
+    svg.Circle(p + e * u, 0.06, marker, title);
+  }
+  svg.EndGroup();
+  svg.BeginGroup("legend");
+  const Vec2 top{box.lo_x + 0.3, box.hi_y - 0.35};
+  SvgStyle a;
+  a.stroke = "#1f77b4";
+  a.stroke_width = 0.05;
+  svg.Line(top, top + Vec2{0.6, 0}, a);
+  svg.Text(top + Vec2{0.8, -0.08},
+           absl::StrCat("model ", comparison.model_id, " (solid)"), 0.25);
+  SvgStyle b;
+  b.stroke = "#d62728";
+  b.stroke_width = 0.02;
+  b.dash = "0.06 0.05";
+  const Vec2 second = top - Vec2{0, 0.35};
+  svg.Line(second, second + Vec2{0.6, 0}, b);
+  svg.Text(second + Vec2{0.8, -0.08},
+           "analytical emulator (dashed, dot at the reading)", 0.25);
+  svg.EndGroup();
+  return svg.ToString();
+}
+
+void AddRenderCommand(CLI::App* app, RenderCommandOptions* options) {
+  RenderOptions* render = &options->render;
+  options->command =
+      app->add_subcommand("render", "draw a scene and its beams as SVG");
+  CLI::App* cmd = options->command;
+  // --env is required unless --model (a remote render) is given.
+  options->env_option = cmd->add_option("--env", render->env, "environment")
+                            ->check(CLI::IsMember({"straight", "l_shape"}));
+  cmd->add_option("--pose", options->pose_text, "main vehicle x,y,theta")
+      ->required();
+  cmd->add_option("--obstacle", options->obstacle_texts,
+                  "obstructing vehicle x,y,theta (repeatable)");
+  cmd->add_option("--output,-o", render->output, "SVG file, - for stdout")
+      ->required();
+  AddGeometryFlags(cmd, &render->model);
+  cmd->add_option("--model", options->model_id,
+                  "draw this model's readings beside the emulator's "
+                  "(server; the environment is the model's)");
+  AddRemoteFlags(cmd, &options->flags);
+}
+
+namespace {
+
+using RowMatrixXd =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// `render --model`: the scene in the model's environment with the model's
+// readings (queried from the server) beside the analytical emulator's.
+int RunModelRender(const RenderCommandOptions& options, const Pose& pose,
+                   const std::vector<Pose>& obstacles) {
+  std::vector<double> row = {pose.x, pose.y, pose.theta};
+  for (const Pose& o : obstacles) row.insert(row.end(), {o.x, o.y, o.theta});
+  absl::StatusOr<Stubs> stubs = OpenStubs(options.flags);
+  if (!stubs.ok()) return FailServer(stubs.status());
+  absl::StatusOr<v1::Model> model =
+      GetModel(options.flags, *stubs, options.model_id);
+  if (!model.ok()) return FailServer(model.status());
+  if (model->kind() != v1::EMULATOR_KIND_SENSORS) {
+    return FailUsage(absl::InvalidArgumentError(absl::StrFormat(
+        "render --model: model %s is not a sensors emulator", model->id())));
+  }
+  if (static_cast<int>(row.size()) != model->num_inputs()) {
+    return FailUsage(absl::InvalidArgumentError(absl::StrFormat(
+        "render --model: model %s takes %d obstructing vehicles, got %d",
+        model->id(), (model->num_inputs() - 3) / 3, obstacles.size())));
+  }
+  ModelComparison comparison;
+  comparison.model_id = model->id();
+  comparison.pose = pose;
+  comparison.obstacles = obstacles;
+  comparison.width_px = options.render.width_px;
+  absl::StatusOr<VehicleGeometry> vehicle = api::VehicleFromProto(
+      model->spec().vehicle(), VehicleGeometry(), "spec.vehicle");
+  if (!vehicle.ok()) return FailServer(vehicle.status());
+  comparison.vehicle = *vehicle;
+  // An older model names its environment only beside its spec.
+  v1::Environment env_proto = model->spec().environment();
+  if (env_proto.name().empty() && env_proto.walls_size() == 0) {
+    env_proto.set_name(model->environment());
+  }
+  absl::StatusOr<Environment> env =
+      api::EnvironmentFromProto(env_proto, "spec.environment");
+  if (!env.ok()) return FailServer(env.status());
+  comparison.environment = *std::move(env);
+  MatrixXd outputs, jac;
+  absl::Status status =
+      QueryRows(options.flags, *stubs, *model,
+                Eigen::Map<const RowMatrixXd>(row.data(), 1, row.size()), false,
+                &outputs, &jac);
+  if (!status.ok()) return FailServer(status);
+  comparison.model_readings.assign(outputs.data(),
+                                   outputs.data() + outputs.size());
+  absl::StatusOr<std::string> svg = RenderModelComparison(comparison);
+  if (!svg.ok()) {
+    return FailServer(absl::InternalError(
+        absl::StrCat("model ", model->id(),
+                     " does not fit its vehicle: ", svg.status().message())));
+  }
+  status = WriteOutput(options.render.output, *svg);
+  return status.ok() ? 0 : FailUsage(status);
+}
+
+}  // namespace
+
+int RunRenderCommand(const RenderCommandOptions& options) {
+  const bool remote = !options.model_id.empty();
+  // Errors before any server work are printed as the offline ones are.
+  auto fail = [remote](absl::Status status) {
+    return remote ? FailUsage(std::move(status)) : FailOffline(status);
+  };
+  if (remote && options.env_option->count() > 0) {
+    return fail(absl::InvalidArgumentError(
+        "render: --env and --model exclude each other (the model's "
+        "environment is drawn)"));
+  }
+  if (!remote && options.env_option->count() == 0) {
+    return fail(
+        absl::InvalidArgumentError("render: --env is required (or --model)"));
+  }
+  RenderOptions render = options.render;
+  if (!remote) {
+    const absl::Status status = ResolveModelFlags(&render.model);
+    if (!status.ok()) return fail(status);
+  }
+  absl::StatusOr<Pose> pose = ParsePose(options.pose_text, "--pose");
+  if (!pose.ok()) return fail(pose.status());
+  render.pose = *pose;
+  for (const std::string& text : options.obstacle_texts) {
+    absl::StatusOr<Pose> obstacle = ParsePose(text, "--obstacle");
+    if (!obstacle.ok()) return fail(obstacle.status());
+    render.obstacles.push_back(*obstacle);
+  }
+  if (remote) return RunModelRender(options, render.pose, render.obstacles);
+  absl::StatusOr<std::string> svg = RenderScene(render);
+  if (!svg.ok()) return fail(svg.status());
+  const absl::Status status = WriteOutput(render.output, *svg);
+  return status.ok() ? 0 : fail(status);
 }
 
 }  // namespace roboemu::client

@@ -56,7 +56,8 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 
 double Number(const std::string& field) {
   double v = NAN;
-  EXPECT_TRUE(absl::SimpleAtod(field, &v)) << "not a number: \"" << field << "\"";
+  EXPECT_TRUE(absl::SimpleAtod(field, &v))
+      << "not a number: \"" << field << "\"";
   return v;
 }
 
@@ -66,20 +67,21 @@ std::vector<std::string> SvgElements(const roboemu::testing::TempDir& dir,
                                      const std::string& svg_path) {
   const std::string script = dir.File("check_svg.py");
   const std::string out = dir.File("check_svg.out");
-  Write(script,
-        "import sys, xml.etree.ElementTree as E\n"
-        "ns = '{http://www.w3.org/2000/svg}'\n"
-        "try:\n"
-        "    root = E.parse(sys.argv[1]).getroot()\n"
-        "except Exception as e:\n"
-        "    print('ERROR', e); sys.exit(0)\n"
-        "if root.tag != ns + 'svg':\n"
-        "    print('ERROR root', root.tag); sys.exit(0)\n"
-        "for e in root.iter():\n"
-        "    c = e.get('class')\n"
-        "    if c in ('median', 'band', 'point'):\n"
-        "        t = e.find(ns + 'title')\n"
-        "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
+  Write(
+      script,
+      "import sys, xml.etree.ElementTree as E\n"
+      "ns = '{http://www.w3.org/2000/svg}'\n"
+      "try:\n"
+      "    root = E.parse(sys.argv[1]).getroot()\n"
+      "except Exception as e:\n"
+      "    print('ERROR', e); sys.exit(0)\n"
+      "if root.tag != ns + 'svg':\n"
+      "    print('ERROR root', root.tag); sys.exit(0)\n"
+      "for e in root.iter():\n"
+      "    c = e.get('class')\n"
+      "    if c in ('median', 'band', 'point'):\n"
+      "        t = e.find(ns + 'title')\n"
+      "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
   const std::string command =
       absl::StrCat("/usr/bin/python3 ", script, " ", svg_path, " > ", out);
   const int status = std::system(command.c_str());
@@ -129,15 +131,16 @@ const char* const kFigurePresets[] = {"en1v4", "en1v5", "en1v6",
 
 TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
   const std::string out = dir_.File("report");
-  const CliResult run = Run(absl::StrCat(
-      "reproduce --seeds 2 --figure-cycles 20 --table-cycles 50 "
-      "--table-seconds 1 --test-patterns 100 --draws 20 --out ",
-      out));
+  const CliResult run = Run(
+      absl::StrCat("reproduce --seeds 2 --figure-cycles 20 --table-cycles 50 "
+                   "--table-seconds 1 --test-patterns 100 --draws 20 --out ",
+                   out));
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
-  EXPECT_THAT(run.out, HasSubstr(absl::StrCat("report: ", out, "/report.md\n")));
-  for (const char* name : {"report.md", "figure_4_1.svg", "figure_4_1.csv",
-                           "table_4_1.md", "table_4_1.csv",
-                           "error_breakdown.csv"}) {
+  EXPECT_THAT(run.out,
+              HasSubstr(absl::StrCat("report: ", out, "/report.md\n")));
+  for (const char* name :
+       {"report.md", "figure_4_1.svg", "figure_4_1.csv", "table_4_1.md",
+        "table_4_1.csv", "error_breakdown.csv"}) {
     EXPECT_TRUE(Exists(absl::StrCat(out, "/", name))) << name;
   }
   // No --best: none of its files.
@@ -205,7 +208,8 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
     const double cycles = Number(row[5]);
     EXPECT_GE(cycles, 1);
     EXPECT_LE(cycles, 50);  // --table-cycles
-    EXPECT_THAT(row[6], ::testing::AnyOf("max_cycles", "time_limit", "target"));
+    EXPECT_THAT(row[6],
+                ::testing::AnyOf("max_cycles", "time_limit", "target_reached"));
     for (int c : {7, 8, 9, 11, 12, 13, 14, 15}) {
       const double v = Number(row[c]);
       EXPECT_TRUE(std::isfinite(v)) << table[0][c];
@@ -266,8 +270,8 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
 }
 
 const std::vector<std::string> kSweepHeader = {
-    "label",   "job_id",   "emulator",   "encoding", "layers",
-    "hidden",  "patterns", "algorithm",  "parameters", "cycles",
+    "label",   "job_id",        "emulator",    "encoding",   "layers",
+    "hidden",  "patterns",      "algorithm",   "parameters", "cycles",
     "seconds", "train_rms_pct", "test_rms_pct"};
 
 // A 2 x 1 grid: two hidden sizes, one composed encoding. Per-sensor with
@@ -309,10 +313,10 @@ void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
   const std::vector<std::string> points =
       SvgElements(dir, absl::StrCat(out, "/sweep.svg"));
   ASSERT_EQ(points.size(), 2u) << ::testing::PrintToString(points);
-  EXPECT_THAT(points[0],
-              ::testing::StartsWith("circle point en1 h4 per_sensor+cos_sin: "));
-  EXPECT_THAT(points[1],
-              ::testing::StartsWith("circle point en1 h8 per_sensor+cos_sin: "));
+  EXPECT_THAT(points[0], ::testing::StartsWith(
+                             "circle point en1 h4 per_sensor+cos_sin: "));
+  EXPECT_THAT(points[1], ::testing::StartsWith(
+                             "circle point en1 h8 per_sensor+cos_sin: "));
 }
 
 TEST_F(ReproduceCliTest, TinySweepAgainstARunningServer) {
@@ -335,13 +339,12 @@ TEST_F(ReproduceCliTest, TinySweepOnAnEmbeddedServer) {
 }
 
 TEST_F(ReproduceCliTest, BadEncodingIsAUsageError) {
-  const CliResult run = Run(
-      absl::StrCat("sweep --emulator en1 --encodings seed,per_sensor+per_sensor "
-                   "--out ",
-                   dir_.File("never")));
+  const CliResult run = Run(absl::StrCat(
+      "sweep --emulator en1 --encodings seed,per_sensor+per_sensor "
+      "--out ",
+      dir_.File("never")));
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_THAT(run.err,
-              HasSubstr("--encodings: repeated token \"per_sensor\""));
+  EXPECT_THAT(run.err, HasSubstr("--encodings: repeated token \"per_sensor\""));
   EXPECT_FALSE(Exists(dir_.File("never/sweep.csv")));
 }
 

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/command_error.h"
 #include "client/job_runner.h"
 #include "client/local_evaluation.h"
 #include "client/reproduce_report.h"
@@ -16,7 +17,8 @@
 namespace roboemu::client {
 namespace {
 
-// Figure 4.1's series (docs/model.md §9; en1v9 is not a preset: docs/model.md §8).
+// Figure 4.1's series (docs/model.md §9; en1v9 is not a preset: docs/model.md
+// §8).
 const std::vector<std::string>& FigurePresets() {
   static const auto* presets = new std::vector<std::string>{
       "en1v4", "en1v5", "en1v6", "en1v7", "en1v8", "en1v10"};
@@ -70,8 +72,8 @@ std::vector<JobSpec> ModelJobs(const ReproduceOptions& o,
                                bool test_curve) {
   std::vector<JobSpec> jobs;
   for (const SeedResult& row : presets) {
-    v1::StartJobRequest request =
-        PresetRequest(row.preset, o.seed, absl::StrCat("reproduce ", row.preset));
+    v1::StartJobRequest request = PresetRequest(
+        row.preset, o.seed, absl::StrCat("reproduce ", row.preset));
     v1::TrainingOptions* options = request.mutable_options();
     const int64_t cycles =
         max_cycles > 0 ? max_cycles : PresetMaxCycles(row.preset);
@@ -83,8 +85,8 @@ std::vector<JobSpec> ModelJobs(const ReproduceOptions& o,
       // knows beforehand: their presets' report_every gives the curve.
       options->set_evaluate_test_at_reports(true);
     } else {
-      options->set_report_every(static_cast<int32_t>(
-          std::max<int64_t>(1, cycles / kPointsPerCurve)));
+      options->set_report_every(
+          static_cast<int32_t>(std::max<int64_t>(1, cycles / kPointsPerCurve)));
     }
     jobs.push_back({row.preset, request});
   }
@@ -103,9 +105,8 @@ absl::StatusOr<std::vector<EvaluatedModel>> Evaluate(
     m.seed_cycles = presets[i].cycles;
     m.outcome = std::move(outcomes[i]);
     if (m.outcome.serialized.empty()) {
-      return absl::InternalError(
-          absl::StrCat("job ", m.outcome.job.id(), " (", m.preset,
-                       ") published no model"));
+      return absl::InternalError(absl::StrCat(
+          "job ", m.outcome.job.id(), " (", m.preset, ") published no model"));
     }
     LocalEvaluationOptions local;
     local.test_patterns = o.test_patterns;
@@ -181,7 +182,7 @@ void ResolveReproduceDefaults(ReproduceOptions* o) {
   set(&o->draws, 1000, 200, o->quick);
 }
 
-int RunReproduce(ReproduceOptions o) {
+int RunReproduceCommand(ReproduceOptions o) {
   ResolveReproduceDefaults(&o);
   // With --json the progress goes to stderr and stdout gets one JSON line.
   std::ostream& progress = o.flags.json ? std::cerr : std::cout;
@@ -189,7 +190,7 @@ int RunReproduce(ReproduceOptions o) {
   absl::StatusOr<JobRunner> runner = JobRunner::OpenOrStartEmbedded(
       o.flags, o.server_option != nullptr && o.server_option->count() > 0,
       o.server_binary, o.server_threads, progress);
-  if (!runner.ok()) return ReportError(ServerError(runner.status()));
+  if (!runner.ok()) return FailServer(runner.status());
 
   ReproduceReport report;
   report.quick = o.quick;
@@ -203,7 +204,7 @@ int RunReproduce(ReproduceOptions o) {
   progress << "== Figure 4.1\n";
   absl::StatusOr<std::vector<JobOutcome>> figure =
       runner->Run(FigureJobs(o), /*export_models=*/false, progress);
-  if (!figure.ok()) return ReportError(ServerError(figure.status()));
+  if (!figure.ok()) return FailServer(figure.status());
   for (size_t p = 0; p < FigurePresets().size(); ++p) {
     FigureSeries series;
     series.preset = FigurePresets()[p];
@@ -217,27 +218,27 @@ int RunReproduce(ReproduceOptions o) {
   absl::StatusOr<std::vector<JobOutcome>> table = runner->Run(
       ModelJobs(o, SeedTable41(), o.table_cycles, o.table_seconds, false),
       /*export_models=*/true, progress);
-  if (!table.ok()) return ReportError(ServerError(table.status()));
+  if (!table.ok()) return FailServer(table.status());
   absl::StatusOr<std::vector<EvaluatedModel>> table_models =
       Evaluate(o, SeedTable41(), *std::move(table), progress);
-  if (!table_models.ok()) return ReportError(ServerError(table_models.status()));
+  if (!table_models.ok()) return FailServer(table_models.status());
   report.table = *std::move(table_models);
 
   if (o.best) {
     progress << "== Best recipes\n";
-    absl::StatusOr<std::vector<JobOutcome>> best = runner->Run(
-        ModelJobs(o, BestBars(), 0, o.best_seconds, true),
-        /*export_models=*/true, progress);
-    if (!best.ok()) return ReportError(ServerError(best.status()));
+    absl::StatusOr<std::vector<JobOutcome>> best =
+        runner->Run(ModelJobs(o, BestBars(), 0, o.best_seconds, true),
+                    /*export_models=*/true, progress);
+    if (!best.ok()) return FailServer(best.status());
     absl::StatusOr<std::vector<EvaluatedModel>> best_models =
         Evaluate(o, BestBars(), *std::move(best), progress);
-    if (!best_models.ok()) return ReportError(ServerError(best_models.status()));
+    if (!best_models.ok()) return FailServer(best_models.status());
     report.best = *std::move(best_models);
   }
 
   report.total_seconds = absl::ToDoubleSeconds(absl::Now() - start);
   absl::Status status = WriteReproduceReport(report, o.out);
-  if (!status.ok()) return ReportError(ServerError(status));
+  if (!status.ok()) return FailServer(status);
   if (o.flags.json) {
     std::cout << "{\"report\": \"" << o.out << "/report.md\"}\n";
   } else {

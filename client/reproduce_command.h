@@ -23,14 +23,14 @@ struct ReproduceOptions {
   std::string out = "roboemu-results";
   bool quick = false;
   bool best = false;
-  int seeds = 0;               // Figure 4.1 seeds (default 5, quick 2)
-  int64_t figure_cycles = 0;   // default 10,000, quick 2,000
-  int64_t table_cycles = 0;    // Table 4.1 max_cycles; 0: the presets'
-  double table_seconds = 0;    // per Table 4.1 job: 180, quick 6
-  double best_seconds = 0;     // per --best job: 540, quick 8
-  int test_patterns = 0;       // 5,000, quick 1,000
-  int draws = 0;               // 10-pattern draws: 1,000, quick 200
-  uint64_t seed = 1;           // first job seed
+  int seeds = 0;              // Figure 4.1 seeds (default 5, quick 2)
+  int64_t figure_cycles = 0;  // default 10,000, quick 2,000
+  int64_t table_cycles = 0;   // Table 4.1 max_cycles; 0: the presets'
+  double table_seconds = 0;   // per Table 4.1 job: 180, quick 6
+  double best_seconds = 0;    // per --best job: 540, quick 8
+  int test_patterns = 0;      // 5,000, quick 1,000
+  int draws = 0;              // 10-pattern draws: 1,000, quick 200
+  uint64_t seed = 1;          // first job seed
 
   CLI::App* command = nullptr;
   CLI::Option* server_option = nullptr;
@@ -42,7 +42,7 @@ void AddReproduceCommand(CLI::App* app, ReproduceOptions* options);
 void ResolveReproduceDefaults(ReproduceOptions* options);
 
 // Runs the command; returns the exit status (0, 1 server or I/O error).
-int RunReproduce(ReproduceOptions options);
+int RunReproduceCommand(ReproduceOptions options);
 
 }  // namespace roboemu::client
 

@@ -11,8 +11,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/api_compat.h"
 #include "client/csv.h"
-#include "client/plot_command.h"
+#include "client/curve_chart.h"
 #include "client/report_charts.h"
 #include "core/emulator/error_breakdown.h"
 #include "core/emulator/trained_emulator.h"
@@ -25,21 +26,6 @@ std::string Num(double v) {
 }
 std::string Share(double v) {
   return std::isfinite(v) ? absl::StrFormat("%.1f", 100 * v) : "-";
-}
-
-std::string StopName(v1::StopReason reason) {
-  switch (reason) {
-    case v1::STOP_REASON_MAX_CYCLES:
-      return "max_cycles";
-    case v1::STOP_REASON_TARGET_REACHED:
-      return "target";
-    case v1::STOP_REASON_TIME_LIMIT:
-      return "time_limit";
-    case v1::STOP_REASON_STOP_REQUESTED:
-      return "stopped";
-    default:
-      return "-";
-  }
 }
 
 // The network's shape, inputs-hidden[-hidden...]-outputs. From the exported
@@ -141,9 +127,10 @@ std::string HeadlineTable(const ReproduceReport& r) {
     if (!r.best.empty()) {
       const EvaluatedModel* best = FindByEmulator(r.best, seed.emulator);
       absl::StrAppend(
-          &md, " ", best != nullptr ? Num(best->outcome.job.test_rms_pct()) : "-",
-          " | ", best != nullptr ? absl::StrCat("<= ", Num(best->reference_rms_pct))
-                                 : "-",
+          &md, " ",
+          best != nullptr ? Num(best->outcome.job.test_rms_pct()) : "-", " | ",
+          best != nullptr ? absl::StrCat("<= ", Num(best->reference_rms_pct))
+                          : "-",
           " |");
     }
     absl::StrAppend(&md, "\n");
@@ -164,11 +151,11 @@ std::string Table41Markdown(const ReproduceReport& r) {
         &md,
         absl::StrFormat("| %s | %s | %s | %d | %d | %s | %.1f | %s | %s | %s "
                         "(%s) |\n",
-                        m.preset, Shape(m.outcome),
-                        Num(m.reference_rms_pct), m.seed_cycles, job.cycles(),
-                        StopName(job.stop_reason()), job.elapsed_seconds(),
-                        Num(job.train_rms_pct()), Num(job.test_rms_pct()),
-                        Num(worst), worst_name));
+                        m.preset, Shape(m.outcome), Num(m.reference_rms_pct),
+                        m.seed_cycles, job.cycles(),
+                        api::StopReasonName(job.stop_reason()),
+                        job.elapsed_seconds(), Num(job.train_rms_pct()),
+                        Num(job.test_rms_pct()), Num(worst), worst_name));
   }
   return md;
 }
@@ -187,15 +174,14 @@ std::string ModelsCsv(const std::vector<EvaluatedModel>& models,
         &csv,
         absl::StrJoin(
             {Field(m.preset), Field(job.id()), Field(job.model_id()),
-             Field(m.emulator), Shape(m.outcome),
-             absl::StrCat(job.cycles()), StopName(job.stop_reason()),
+             Field(m.emulator), Shape(m.outcome), absl::StrCat(job.cycles()),
+             api::StopReasonName(job.stop_reason()),
              FormatNumber(job.elapsed_seconds()),
              FormatNumber(job.train_rms_pct()),
              FormatNumber(job.test_rms_pct()), Field(worst_name),
              FormatNumber(worst), FormatNumber(m.local.test_rms_pct),
              FormatNumber(m.local.draw_median), FormatNumber(m.local.draw_p10),
-             FormatNumber(m.local.draw_p90),
-             FormatNumber(m.reference_rms_pct)},
+             FormatNumber(m.local.draw_p90), FormatNumber(m.reference_rms_pct)},
             ","),
         "\n");
   }
@@ -211,10 +197,11 @@ std::string ProtocolMarkdown(const ReproduceReport& r,
       r.test_patterns, r.test_patterns);
   for (const EvaluatedModel& m : models) {
     absl::StrAppend(
-        &md, absl::StrFormat("| %s | %s | %s | %s | %s | %s |\n", m.preset,
-                             Num(m.local.test_rms_pct), Num(m.local.draw_median),
-                             Num(m.local.draw_p10), Num(m.local.draw_p90),
-                             Num(m.local.draw_median / m.local.test_rms_pct)));
+        &md,
+        absl::StrFormat("| %s | %s | %s | %s | %s | %s |\n", m.preset,
+                        Num(m.local.test_rms_pct), Num(m.local.draw_median),
+                        Num(m.local.draw_p10), Num(m.local.draw_p90),
+                        Num(m.local.draw_median / m.local.test_rms_pct)));
   }
   return md;
 }
@@ -275,7 +262,8 @@ std::string PlainWords(const ReproduceReport& r, const FigureTable& figure) {
   absl::StrAppend(
       &md,
       absl::StrFormat(
-          "- **How we measure.** rms_pct as docs/model.md §7 reads it strictly: the "
+          "- **How we measure.** rms_pct as docs/model.md §7 reads it "
+          "strictly: the "
           "scaled error as a percentage of a modulus range of width 1 (the "
           "lenient reading, the full [-1, 1] range, would halve every "
           "figure), on %d fresh patterns drawn uniformly over the model's "
@@ -304,15 +292,13 @@ std::string PlainWords(const ReproduceReport& r, const FigureTable& figure) {
     const int jump = static_cast<int>(ReadingClass::kNearJump);
     const int obstructed = static_cast<int>(ReadingClass::kObstructed);
     absl::StrAppend(
-        &md,
-        absl::StrFormat("- **Where %s's error sits**: %s are %s %% of its "
-                        "readings and carry %s %% of the squared error",
-                        m.preset,
-                        m.emulator == "dyn1"
-                            ? "patterns with an angle in (0, 0.01)"
-                            : "readings near a jump",
-                        Share(b.reading_share[jump]),
-                        Share(b.error_share[jump])));
+        &md, absl::StrFormat(
+                 "- **Where %s's error sits**: %s are %s %% of its "
+                 "readings and carry %s %% of the squared error",
+                 m.preset,
+                 m.emulator == "dyn1" ? "patterns with an angle in (0, 0.01)"
+                                      : "readings near a jump",
+                 Share(b.reading_share[jump]), Share(b.error_share[jump])));
     if (b.reading_share[obstructed] > 0) {
       absl::StrAppend(
           &md, absl::StrFormat("; readings the other vehicle occludes or "
@@ -331,7 +317,8 @@ std::string PlainWords(const ReproduceReport& r, const FigureTable& figure) {
       if (i > 0 && !(finals[i].second < finals[i - 1].second)) {
         inversions.push_back(absl::StrCat(
             finals[i].first,
-            finals[i].second == finals[i - 1].second ? " ties " : " ends above ",
+            finals[i].second == finals[i - 1].second ? " ties "
+                                                     : " ends above ",
             finals[i - 1].first));
       }
     }
@@ -354,8 +341,8 @@ std::string PlainWords(const ReproduceReport& r, const FigureTable& figure) {
         &md,
         absl::StrFormat(
             "- **%s**: %s %% (bar %s %%) after %d cycles in %.0f s: %s.\n",
-            m.preset, Num(got), Num(m.reference_rms_pct), m.outcome.job.cycles(),
-            m.outcome.job.elapsed_seconds(),
+            m.preset, Num(got), Num(m.reference_rms_pct),
+            m.outcome.job.cycles(), m.outcome.job.elapsed_seconds(),
             met ? "bar met"
                 : absl::StrFormat(
                       "bar not met; %s %% of its squared error sits %s, where "
@@ -378,15 +365,15 @@ std::string BestMarkdown(const ReproduceReport& r) {
   for (const EvaluatedModel& m : r.best) {
     const v1::Job& job = m.outcome.job;
     absl::StrAppend(
-        &md, absl::StrFormat("| %s | %s | %s | <= %s | %s | %s | %d | %s | "
-                             "%.1f | %s |\n",
-                             m.preset, Shape(m.outcome),
-                             Num(job.test_rms_pct()), Num(m.reference_rms_pct),
-                             job.test_rms_pct() <= m.reference_rms_pct ? "yes"
-                                                                       : "no",
-                             Num(job.train_rms_pct()), job.cycles(),
-                             StopName(job.stop_reason()), job.elapsed_seconds(),
-                             Num(m.local.draw_median)));
+        &md, absl::StrFormat(
+                 "| %s | %s | %s | <= %s | %s | %s | %d | %s | "
+                 "%.1f | %s |\n",
+                 m.preset, Shape(m.outcome), Num(job.test_rms_pct()),
+                 Num(m.reference_rms_pct),
+                 job.test_rms_pct() <= m.reference_rms_pct ? "yes" : "no",
+                 Num(job.train_rms_pct()), job.cycles(),
+                 api::StopReasonName(job.stop_reason()), job.elapsed_seconds(),
+                 Num(m.local.draw_median)));
   }
   return md;
 }
@@ -407,18 +394,22 @@ std::string CurvesCsv(const std::vector<EvaluatedModel>& models) {
 }  // namespace
 
 const std::vector<SeedResult>& SeedTable41() {
-  static const auto* table = new std::vector<SeedResult>{
-      {"en1v10", "en1", 0.94, 22661},  {"en2v1", "en2", 9.68, 65366},
-      {"en3v1", "en3", 14.17, 63242},  {"en4v1", "en4", 12.23, 54801},
-      {"dyn1v1", "dyn1", 0.18, 118088}};
+  static const auto* table =
+      new std::vector<SeedResult>{{"en1v10", "en1", 0.94, 22661},
+                                  {"en2v1", "en2", 9.68, 65366},
+                                  {"en3v1", "en3", 14.17, 63242},
+                                  {"en4v1", "en4", 12.23, 54801},
+                                  {"dyn1v1", "dyn1", 0.18, 118088}};
   return *table;
 }
 
 const std::vector<SeedResult>& BestBars() {
-  static const auto* bars = new std::vector<SeedResult>{
-      {"best_en1", "en1", 1, 0},  {"best_en2", "en2", 3, 0},
-      {"best_en3", "en3", 6, 0},  {"best_en4", "en4", 6, 0},
-      {"best_dyn1", "dyn1", 0.2, 0}};
+  static const auto* bars =
+      new std::vector<SeedResult>{{"best_en1", "en1", 1, 0},
+                                  {"best_en2", "en2", 3, 0},
+                                  {"best_en3", "en3", 6, 0},
+                                  {"best_en4", "en4", 6, 0},
+                                  {"best_dyn1", "dyn1", 0.2, 0}};
   return *bars;
 }
 
@@ -452,10 +443,9 @@ FigureTable BuildFigureTable(const std::vector<FigureSeries>& figure) {
     for (const FigureSeries& series : figure) {
       std::vector<double> values;
       for (const JobOutcome& run : series.runs) {
-        const auto it = std::find(run.curve.cycle.begin(),
-                                  run.curve.cycle.end(), cycle);
-        values.push_back(
-            run.curve.train_rms_pct[it - run.curve.cycle.begin()]);
+        const auto it =
+            std::find(run.curve.cycle.begin(), run.curve.cycle.end(), cycle);
+        values.push_back(run.curve.train_rms_pct[it - run.curve.cycle.begin()]);
       }
       row.push_back(Quantile(values, 0.5));
       row.push_back(*std::min_element(values.begin(), values.end()));
@@ -508,8 +498,8 @@ absl::Status WriteReproduceReport(const ReproduceReport& r,
   const std::string table41 = Table41Markdown(r);
   status = WriteFile(dir, "table_4_1.md", table41);
   if (!status.ok()) return status;
-  status = WriteFile(dir, "table_4_1.csv",
-                     ModelsCsv(r.table, "seed_test_rms_pct"));
+  status =
+      WriteFile(dir, "table_4_1.csv", ModelsCsv(r.table, "seed_test_rms_pct"));
   if (!status.ok()) return status;
   std::vector<EvaluatedModel> all = r.table;
   all.insert(all.end(), r.best.begin(), r.best.end());
@@ -529,7 +519,8 @@ absl::Status WriteReproduceReport(const ReproduceReport& r,
                   "(figure_4_1.csv).\n\n");
   const auto finals = FinalMedians(figure);
   if (!finals.empty()) {
-    absl::StrAppend(&md, "| preset | final median | min | max |\n|---|---|---|---|\n");
+    absl::StrAppend(
+        &md, "| preset | final median | min | max |\n|---|---|---|---|\n");
     for (size_t s = 0; s < finals.size(); ++s) {
       absl::StrAppend(&md, "| ", finals[s].first, " | ",
                       Num(figure.rows.back()[1 + 3 * s]), " | ",
@@ -547,9 +538,9 @@ absl::Status WriteReproduceReport(const ReproduceReport& r,
                   ProtocolMarkdown(r, all),
                   "\nEvaluated on the client: the exported model, fresh "
                   "patterns from a seed the training never used.\n\n");
-  absl::StrAppend(&md, "## Where the error sits\n\n", BreakdownMarkdown(all),
-                  absl::StrFormat(
-                      "\nNear a jump: the scaled reading changes by more than "
+  absl::StrAppend(
+      &md, "## Where the error sits\n\n", BreakdownMarkdown(all),
+      absl::StrFormat("\nNear a jump: the scaled reading changes by more than "
                       "%g when one input moves by %g %% of its range (dyn1: "
                       "angle in (0, %g)). Obstructed: the reading differs from "
                       "the same scene without the other vehicle. Each reading "
@@ -557,7 +548,8 @@ absl::Status WriteReproduceReport(const ReproduceReport& r,
                       "[error_breakdown.csv](error_breakdown.csv).\n\n",
                       kJumpThreshold, 100 * kJumpStep, kSmallAngle));
   if (!r.best.empty()) {
-    absl::StrAppend(&md, "## Best recipes against the bars\n\n", BestMarkdown(r),
+    absl::StrAppend(&md, "## Best recipes against the bars\n\n",
+                    BestMarkdown(r),
                     "\n![best curves](best_curves.svg)\n\nCurves: "
                     "[best_curves.csv](best_curves.csv); table: "
                     "[best.csv](best.csv).\n\n");

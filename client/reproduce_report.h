@@ -57,8 +57,8 @@ struct FigureTable {
 };
 FigureTable BuildFigureTable(const std::vector<FigureSeries>& figure);
 
-// Writes every file into `dir` (created if missing). Internal / PermissionDenied
-// style errors name the file.
+// Writes every file into `dir` (created if missing). Internal /
+// PermissionDenied style errors name the file.
 absl::Status WriteReproduceReport(const ReproduceReport& report,
                                   const std::string& dir);
 

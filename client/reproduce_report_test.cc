@@ -20,10 +20,10 @@
 #include "client/job_runner.h"
 #include "client/local_evaluation.h"
 #include "client/report_charts.h"
+#include "core/base/random.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/error_breakdown.h"
 #include "core/emulator/patterns.h"
-#include "core/base/random.h"
 #include "core/emulator/scaling.h"
 #include "core/emulator/trained_emulator.h"
 #include "gmock/gmock.h"
@@ -61,20 +61,21 @@ std::vector<std::string> SvgElements(const roboemu::testing::TempDir& dir,
   const std::string script_path = dir.File("check_svg.py");
   const std::string out_path = dir.File("check_svg.out");
   Write(svg_path, svg);
-  Write(script_path,
-        "import sys, xml.etree.ElementTree as E\n"
-        "ns = '{http://www.w3.org/2000/svg}'\n"
-        "try:\n"
-        "    root = E.parse(sys.argv[1]).getroot()\n"
-        "except Exception as e:\n"
-        "    print('ERROR', e); sys.exit(0)\n"
-        "if root.tag != ns + 'svg':\n"
-        "    print('ERROR root', root.tag); sys.exit(0)\n"
-        "for e in root.iter():\n"
-        "    c = e.get('class')\n"
-        "    if c in ('median', 'band', 'point'):\n"
-        "        t = e.find(ns + 'title')\n"
-        "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
+  Write(
+      script_path,
+      "import sys, xml.etree.ElementTree as E\n"
+      "ns = '{http://www.w3.org/2000/svg}'\n"
+      "try:\n"
+      "    root = E.parse(sys.argv[1]).getroot()\n"
+      "except Exception as e:\n"
+      "    print('ERROR', e); sys.exit(0)\n"
+      "if root.tag != ns + 'svg':\n"
+      "    print('ERROR root', root.tag); sys.exit(0)\n"
+      "for e in root.iter():\n"
+      "    c = e.get('class')\n"
+      "    if c in ('median', 'band', 'point'):\n"
+      "        t = e.find(ns + 'title')\n"
+      "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
   const std::string command = absl::StrCat("/usr/bin/python3 ", script_path,
                                            " ", svg_path, " > ", out_path);
   const int status = std::system(command.c_str());
@@ -89,12 +90,12 @@ std::vector<std::string> SvgElements(const roboemu::testing::TempDir& dir,
 TEST(QuantileTest, LinearInterpolationBetweenOrderStatistics) {
   // Sorted: 1 2 3 10. q * (n - 1): 0.5 -> 1.5, 0.1 -> 0.3, 0.9 -> 2.7.
   const std::vector<double> v = {3, 1, 10, 2};
-  EXPECT_DOUBLE_EQ(Quantile(v, 0.5), 2.5);           // 2 + 0.5 * (3 - 2)
-  EXPECT_DOUBLE_EQ(Quantile(v, 0.1), 1.3);           // 1 + 0.3 * (2 - 1)
-  EXPECT_DOUBLE_EQ(Quantile(v, 0.9), 7.9);           // 3 + 0.7 * (10 - 3)
+  EXPECT_DOUBLE_EQ(Quantile(v, 0.5), 2.5);  // 2 + 0.5 * (3 - 2)
+  EXPECT_DOUBLE_EQ(Quantile(v, 0.1), 1.3);  // 1 + 0.3 * (2 - 1)
+  EXPECT_DOUBLE_EQ(Quantile(v, 0.9), 7.9);  // 3 + 0.7 * (10 - 3)
   EXPECT_DOUBLE_EQ(Quantile(v, 0), 1);
   EXPECT_DOUBLE_EQ(Quantile(v, 1), 10);
-  EXPECT_DOUBLE_EQ(Quantile({4, 8, 6}, 0.5), 6);     // odd count: the middle
+  EXPECT_DOUBLE_EQ(Quantile({4, 8, 6}, 0.5), 6);  // odd count: the middle
   EXPECT_DOUBLE_EQ(Quantile({7}, 0.9), 7);
   EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
 }
@@ -199,8 +200,8 @@ TEST(ErrorBreakdownTest, SharesOfAHandMadeCaseNearAJump) {
   EXPECT_NEAR(b->error_share[kNearJump], 4.0 / 6, 1e-12);
   EXPECT_DOUBLE_EQ(b->error_share[kObstructed], 0);
   EXPECT_NEAR(b->error_share[kRest], 2.0 / 6, 1e-12);
-  EXPECT_NEAR(b->sum_squared_error,
-              (0.01 + 0.01 + 0.04) / (half * half), 1e-12);
+  EXPECT_NEAR(b->sum_squared_error, (0.01 + 0.01 + 0.04) / (half * half),
+              1e-12);
 }
 
 // en3: the other vehicle at (3.5, 3.5, 0) blocks the left beams r17 ...
@@ -279,8 +280,8 @@ TEST(EvaluateLocallyTest, MatchesAnIndependentComputation) {
   MatrixXd inputs, targets;
   source->DrawPhysical(300, rng, &inputs, &targets);
   const MatrixXd large = OutputScaling(spec).ToScaled(targets);
-  EXPECT_NEAR(local->test_rms_pct, RmsPctAgainstConstant(large, kScaled, 0, 300),
-              1e-9);
+  EXPECT_NEAR(local->test_rms_pct,
+              RmsPctAgainstConstant(large, kScaled, 0, 300), 1e-9);
 
   source->DrawPhysical(110, rng, &inputs, &targets);
   const MatrixXd small = OutputScaling(spec).ToScaled(targets);
@@ -396,13 +397,14 @@ TEST_F(WriteReproduceReportTest, TableCsvAndMarkdown) {
             "draw10_p90,seed_test_rms_pct\n"
             "en1v10,job-1,model-1,en1,3-40-3,1234,max_cycles,2.5,8.5,12.5,r1,"
             "20.5,12,6,3,24,0.5\n");
-  EXPECT_EQ(Read("table_4_1.md"),
-            "| model | shape | seed test % (10 patterns) | seed cycles | cycles "
-            "| stop | wall s | train % | test % (1000 patterns) | worst output "
-            "% |\n"
-            "|---|---|---|---|---|---|---|---|---|---|\n"
-            "| en1v10 | 3-40-3 | 0.5 | 22661 | 1234 | max_cycles | 2.5 | 8.5 | "
-            "12.5 | 20.5 (r1) |\n");
+  EXPECT_EQ(
+      Read("table_4_1.md"),
+      "| model | shape | seed test % (10 patterns) | seed cycles | cycles "
+      "| stop | wall s | train % | test % (1000 patterns) | worst output "
+      "% |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n"
+      "| en1v10 | 3-40-3 | 0.5 | 22661 | 1234 | max_cycles | 2.5 | 8.5 | "
+      "12.5 | 20.5 (r1) |\n");
 }
 
 TEST_F(WriteReproduceReportTest, ErrorBreakdownCsv) {
@@ -429,7 +431,8 @@ TEST_F(WriteReproduceReportTest, ReportMarkdownSections) {
   // 12 % on the large set; draws 6 (median), 3, 24; 6 / 12 = 0.5.
   EXPECT_THAT(md, HasSubstr("| en1v10 | 12 | 6 | 3 | 24 | 0.5 |\n"));
   EXPECT_THAT(md, HasSubstr("## Where the error sits\n"));
-  EXPECT_THAT(md, HasSubstr("| en1v10 | 25.0 | 75.0 | 0.0 | 0.0 | 75.0 | 25.0 |\n"));
+  EXPECT_THAT(
+      md, HasSubstr("| en1v10 | 25.0 | 75.0 | 0.0 | 0.0 | 75.0 | 25.0 |\n"));
   // Plain words: 12.5 / 0.5 = 25x the seed; 6 / 12 and 3 / 12 of the large
   // set; en1v5 ends above en1v4 (3 > 2.5), so the ordering does not hold.
   EXPECT_THAT(md, HasSubstr("- **en1v10**: 12.5 % on 1000 patterns against the "
@@ -446,11 +449,11 @@ TEST_F(WriteReproduceReportTest, ReportMarkdownSections) {
 }
 
 TEST_F(WriteReproduceReportTest, FigureSvgHasOneBandAndOneMedianPerSeries) {
-  EXPECT_THAT(SvgElements(dir_, Read("figure_4_1.svg")),
-              ElementsAre("polygon band en1v4 min-max",
-                          "polyline median en1v4 median",
-                          "polygon band en1v5 min-max",
-                          "polyline median en1v5 median"));
+  EXPECT_THAT(
+      SvgElements(dir_, Read("figure_4_1.svg")),
+      ElementsAre("polygon band en1v4 min-max", "polyline median en1v4 median",
+                  "polygon band en1v5 min-max",
+                  "polyline median en1v5 median"));
 }
 
 TEST(WriteReproduceReportErrorTest, UnwritableFolderIsAnError) {
@@ -499,8 +502,8 @@ TEST(WriteReproduceReportShapeTest, ShapeIsTheExportedNetworks) {
       Slurp(dir.File("out/table_4_1.csv")), '\n', absl::SkipEmpty());
   ASSERT_EQ(table.size(), 2u);
   EXPECT_THAT(table[1], HasSubstr(",en1,3-2-34,"));
-  const std::vector<std::string> best_csv = absl::StrSplit(
-      Slurp(dir.File("out/best.csv")), '\n', absl::SkipEmpty());
+  const std::vector<std::string> best_csv =
+      absl::StrSplit(Slurp(dir.File("out/best.csv")), '\n', absl::SkipEmpty());
   ASSERT_EQ(best_csv.size(), 2u);
   EXPECT_THAT(best_csv[0], ::testing::EndsWith(",bar_rms_pct"));
   EXPECT_THAT(best_csv[1], ::testing::StartsWith("best_en1,job-1,model-1,en1,"
@@ -525,8 +528,8 @@ TEST(ReportChartsTest, BandChartSkipsNonPositiveValuesAndEmptySeries) {
   BandSeries good{"good", {1, 2, 3}, {2, 1, 0.5}, {1, 0.5, 0.25}, {4, 2, 1}};
   // Nothing drawable: neither a band nor a line.
   BandSeries empty{"empty", {1, 2}, {0, -1}, {0, NAN}, {-1, 0}};
-  const std::vector<std::string> elements = SvgElements(
-      dir, RenderBandChart({good, empty}, {"t <&>", "x", "y"}));
+  const std::vector<std::string> elements =
+      SvgElements(dir, RenderBandChart({good, empty}, {"t <&>", "x", "y"}));
   EXPECT_THAT(elements, ElementsAre("polygon band good min-max",
                                     "polyline median good median"));
 }
@@ -536,12 +539,11 @@ TEST(ReportChartsTest, ScatterChartHasOneTitledPointPerDrawablePoint) {
   const std::vector<ScatterPoint> points = {
       {1, 10, 0, "a: 10 % in 1 s"},
       {2, 5, 1, "b & c"},
-      {3, 0, 1, "zero"},     // not drawable on a log scale
+      {3, 0, 1, "zero"},  // not drawable on a log scale
       {-1, 4, 0, "negative"}};
   EXPECT_THAT(SvgElements(dir, RenderScatterChart(points, {"adam seed", "lm"},
                                                   {"title", "x", "y"})),
-              ElementsAre("circle point a: 10 % in 1 s",
-                          "circle point b & c"));
+              ElementsAre("circle point a: 10 % in 1 s", "circle point b & c"));
 }
 
 }  // namespace

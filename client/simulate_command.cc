@@ -1,19 +1,16 @@
 #include "client/simulate_command.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <iostream>
-#include <iterator>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/command_error.h"
 #include "client/csv.h"
+#include "client/file_io.h"
+#include "core/base/status_macros.h"
 #include "core/world/dynamics.h"
 #include "core/world/environment.h"
 #include "core/world/sensors.h"
-#include "core/base/status_macros.h"
 
 namespace roboemu::client {
 
@@ -37,9 +34,9 @@ absl::StatusOr<std::string> SimulateSensors(const SimulateOptions& options,
                    NamedEnvironment(options.env, options.model.wall_thickness));
   ASSIGN_OR_RETURN(SensorModel model,
                    SensorModel::Create(options.model.vehicle, env));
-  ASSIGN_OR_RETURN(CsvTable table,
-                   ParseNumericCsv(input_csv,
-                                   SensorsInputHeader(options.obstacles)));
+  ASSIGN_OR_RETURN(
+      CsvTable table,
+      ParseNumericCsv(input_csv, SensorsInputHeader(options.obstacles)));
   MatrixXd readings(model.num_sensors(), table.rows.rows());
   model.ComputeReadingsBatch(table.rows.transpose(), readings);
   std::vector<std::string> header;
@@ -75,7 +72,7 @@ absl::StatusOr<std::string> SimulateDynamics(const SimulateOptions& options,
                  : 10;
     const absl::Status valid = ValidateControl(options.model.dynamics, c);
     if (!valid.ok()) {
-      const int col = (c.go != 0 && c.go != 1)       ? 1
+      const int col = (c.go != 0 && c.go != 1)        ? 1
                       : (c.turn != -1 && c.turn != 1) ? 2
                                                       : 3;
       return absl::InvalidArgumentError(absl::StrFormat(
@@ -85,50 +82,6 @@ absl::StatusOr<std::string> SimulateDynamics(const SimulateOptions& options,
     out.row(r) << m.forward, m.left, m.dtheta;
   }
   return FormatNumericCsv({"forward", "left", "dtheta"}, out);
-}
-
-absl::StatusOr<std::string> ReadInput(const std::string& path) {
-  if (path == "-") {
-    std::ostringstream s;
-    s << std::cin.rdbuf();
-    return s.str();
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::NotFoundError(
-        absl::StrCat("--input: cannot open \"", path, "\""));
-  }
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
-
-absl::Status WriteOutput(const std::string& path, absl::string_view contents) {
-  if (path == "-") {
-    std::cout.write(contents.data(), contents.size());
-    std::cout.flush();
-    if (!std::cout) return absl::UnavailableError("cannot write to stdout");
-    return absl::OkStatus();
-  }
-  const std::string tmp = absl::StrCat(path, ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return absl::NotFoundError(
-          absl::StrCat("--output: cannot create \"", tmp, "\""));
-    }
-    out.write(contents.data(), contents.size());
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return absl::DataLossError(absl::StrCat("cannot write \"", tmp, "\""));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return absl::NotFoundError(
-        absl::StrCat("--output: cannot rename to \"", path, "\""));
-  }
-  return absl::OkStatus();
 }
 
 absl::Status RunSimulateSensors(const SimulateOptions& options) {
@@ -143,17 +96,40 @@ absl::Status RunSimulateDynamics(const SimulateOptions& options) {
   return WriteOutput(options.output, output);
 }
 
-int ExitCode(const absl::Status& status) {
-  switch (status.code()) {
-    case absl::StatusCode::kOk:
-      return 0;
-    case absl::StatusCode::kInvalidArgument:
-    case absl::StatusCode::kNotFound:
-    case absl::StatusCode::kOutOfRange:
-      return 2;
-    default:
-      return 1;
+void AddSimulateCommand(CLI::App* app, SimulateCommandOptions* options) {
+  SimulateOptions* sim = &options->simulate;
+  options->command =
+      app->add_subcommand("simulate", "run the analytical models over a CSV");
+  options->command->require_subcommand(1);
+  options->sensors = options->command->add_subcommand(
+      "sensors", "sensor readings (docs/model.md §4)");
+  options->sensors->add_option("--env", sim->env, "environment")
+      ->required()
+      ->check(CLI::IsMember({"straight", "l_shape"}));
+  options->sensors
+      ->add_option("--obstacles", sim->obstacles,
+                   "obstructing vehicles per row")
+      ->capture_default_str();
+  AddGeometryFlags(options->sensors, &sim->model);
+  options->dynamics = options->command->add_subcommand(
+      "dynamics", "movement vectors (docs/model.md §5)");
+  AddDynamicsFlags(options->dynamics, &sim->model);
+  for (CLI::App* sub : {options->sensors, options->dynamics}) {
+    sub->add_option("--input,-i", sim->input, "input CSV, - for stdin")
+        ->capture_default_str();
+    sub->add_option("--output,-o", sim->output, "output CSV, - for stdout")
+        ->capture_default_str();
   }
+}
+
+int RunSimulateCommand(const SimulateCommandOptions& options) {
+  SimulateOptions sim = options.simulate;
+  absl::Status status = ResolveModelFlags(&sim.model);
+  if (status.ok()) {
+    status = options.sensors->parsed() ? RunSimulateSensors(sim)
+                                       : RunSimulateDynamics(sim);
+  }
+  return status.ok() ? 0 : FailOffline(status);
 }
 
 }  // namespace roboemu::client

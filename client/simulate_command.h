@@ -3,6 +3,7 @@
 #ifndef ROBOEMU_CLIENT_SIMULATE_COMMAND_H_
 #define ROBOEMU_CLIENT_SIMULATE_COMMAND_H_
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -38,19 +39,26 @@ absl::StatusOr<std::string> SimulateSensors(const SimulateOptions& options,
 absl::StatusOr<std::string> SimulateDynamics(const SimulateOptions& options,
                                              absl::string_view input_csv);
 
-// Reads the whole of `path` ("-" = stdin). NotFound if it cannot be opened.
-absl::StatusOr<std::string> ReadInput(const std::string& path);
-// Writes `contents` to `path` ("-" = stdout) at once: a file is written to
-// a temporary beside it and renamed, so it is never half-written.
-absl::Status WriteOutput(const std::string& path, absl::string_view contents);
-
 // Reads options.input, simulates, writes options.output only on success.
 absl::Status RunSimulateSensors(const SimulateOptions& options);
 absl::Status RunSimulateDynamics(const SimulateOptions& options);
 
-// Maps a status to the process exit code: 0 OK, 2 bad input or usage
-// (InvalidArgument, NotFound, OutOfRange), 1 otherwise.
-int ExitCode(const absl::Status& status);
+// Flag storage of `roboemu simulate sensors|dynamics`; must outlive parsing
+// and running.
+struct SimulateCommandOptions {
+  SimulateOptions simulate;
+  CLI::App* command = nullptr;  // set by AddSimulateCommand
+  CLI::App* sensors = nullptr;  // its two subcommands
+  CLI::App* dynamics = nullptr;
+};
+
+// Registers `simulate sensors` and `simulate dynamics` and their flags on
+// `app`, bound to `options`.
+void AddSimulateCommand(CLI::App* app, SimulateCommandOptions* options);
+
+// Resolves the model flags and runs the parsed subcommand. Returns
+// ExitCode of the outcome (the error printed as "roboemu: message").
+int RunSimulateCommand(const SimulateCommandOptions& options);
 
 }  // namespace roboemu::client
 

@@ -31,23 +31,35 @@ std::string SvgWriter::Escape(absl::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
 std::string SvgWriter::Attributes(const SvgStyle& s) const {
-  std::string a = absl::StrFormat(" stroke=\"%s\" stroke-width=\"%s\" fill=\"%s\"",
-                                  Escape(s.stroke.empty() ? "none" : s.stroke),
-                                  Num(s.stroke_width),
-                                  Escape(s.fill.empty() ? "none" : s.fill));
-  if (s.opacity != 1.0) absl::StrAppend(&a, " opacity=\"", Num(s.opacity), "\"");
+  std::string a = absl::StrFormat(
+      " stroke=\"%s\" stroke-width=\"%s\" fill=\"%s\"",
+      Escape(s.stroke.empty() ? "none" : s.stroke), Num(s.stroke_width),
+      Escape(s.fill.empty() ? "none" : s.fill));
+  if (s.opacity != 1.0)
+    absl::StrAppend(&a, " opacity=\"", Num(s.opacity), "\"");
   if (!s.dash.empty()) {
     absl::StrAppend(&a, " stroke-dasharray=\"", Escape(s.dash), "\"");
   }
@@ -81,8 +93,8 @@ void SvgWriter::Polygon(const std::vector<Vec2>& points, const SvgStyle& style,
   Close("polygon", title);
 }
 
-void SvgWriter::Polyline(const std::vector<Vec2>& points,
-                         const SvgStyle& style, absl::string_view title) {
+void SvgWriter::Polyline(const std::vector<Vec2>& points, const SvgStyle& style,
+                         absl::string_view title) {
   absl::StrAppend(&body_, "<polyline points=\"", Points(points), "\"",
                   Attributes(style));
   Close("polyline", title);
@@ -99,8 +111,9 @@ void SvgWriter::Circle(Vec2 centre, double radius, const SvgStyle& style,
 void SvgWriter::Text(Vec2 at, absl::string_view text, double size,
                      const std::string& fill) {
   absl::StrAppend(&body_, "<text x=\"", Num(at.x), "\" y=\"", Num(-at.y),
-                  "\" font-size=\"", Num(size), "\" font-family=\"sans-serif\" fill=\"",
-                  Escape(fill), "\">", Escape(text), "</text>\n");
+                  "\" font-size=\"", Num(size),
+                  "\" font-family=\"sans-serif\" fill=\"", Escape(fill), "\">",
+                  Escape(text), "</text>\n");
 }
 
 void SvgWriter::BeginGroup(absl::string_view id, absl::string_view css_class) {
@@ -124,8 +137,8 @@ std::string SvgWriter::ToString() const {
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%s\" height=\"%s\" "
       "viewBox=\"%s %s %s %s\">\n",
-      Num(width_px_), Num(width_px_ * h / w), Num(min_x_), Num(-max_y_),
-      Num(w), Num(h));
+      Num(width_px_), Num(width_px_ * h / w), Num(min_x_), Num(-max_y_), Num(w),
+      Num(h));
   out += body_;
   for (int i = 0; i < open_groups_; ++i) out += "</g>\n";
   out += "</svg>\n";

@@ -17,7 +17,7 @@ struct SvgStyle {
   double stroke_width = 0.02;  // world units
   std::string fill = "none";
   double opacity = 1.0;
-  std::string dash;   // stroke-dasharray, world units
+  std::string dash;  // stroke-dasharray, world units
   std::string css_class;
 };
 

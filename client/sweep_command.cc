@@ -15,6 +15,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "client/algorithm_names.h"
+#include "client/command_error.h"
 #include "client/csv.h"
 #include "client/encoding_names.h"
 #include "client/report_charts.h"
@@ -24,7 +25,6 @@
 
 namespace roboemu::client {
 namespace {
-
 
 // One grid point's coordinates; -1 / "" = the base's value.
 struct GridPoint {
@@ -63,10 +63,10 @@ NetworkSize SizeOf(const JobOutcome& r) {
     }
   }
   const v1::Model& m = r.model;
-  const int64_t in = m.network_inputs() > 0 ? m.network_inputs()
-                                            : m.num_inputs();
-  const int64_t out = m.network_outputs() > 0 ? m.network_outputs()
-                                              : m.num_outputs();
+  const int64_t in =
+      m.network_inputs() > 0 ? m.network_inputs() : m.num_inputs();
+  const int64_t out =
+      m.network_outputs() > 0 ? m.network_outputs() : m.num_outputs();
   const int64_t h = m.hidden_units();
   size.layers = std::max(1, m.hidden_layers());
   size.parameters =
@@ -132,12 +132,14 @@ void AddSweepCommand(CLI::App* app, SweepOptions* o) {
   cmd->add_option("--test-patterns", o->test_patterns, "fresh test patterns")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", o->seed, "seed of every job")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of every job")
+      ->capture_default_str();
 }
 
 absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
   if (o.emulator.empty() && o.preset.empty()) {
-    return absl::InvalidArgumentError("sweep: --emulator or --preset is required");
+    return absl::InvalidArgumentError(
+        "sweep: --emulator or --preset is required");
   }
   std::string emulator = o.emulator;
   if (!o.preset.empty()) {
@@ -150,15 +152,16 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
   }
   for (const std::string& a : o.algorithms) {
     if (AlgorithmNames().count(a) == 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "--algorithms: unknown algorithm \"", a, "\" (one of ",
-          "online_fresh, online_cycled, batch, rprop, adam, lm)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--algorithms: unknown algorithm \"", a, "\" (one of ",
+                       "online_fresh, online_cycled, batch, rprop, adam, lm)"));
     }
   }
   // Each item parsed once, with its canonical name.
   std::vector<std::pair<std::string, v1::EmulatorEncoding>> encodings;
   for (const std::string& item : o.encodings) {
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(item, "--encodings");
+    absl::StatusOr<v1::EmulatorEncoding> e =
+        ParseEncodingName(item, "--encodings");
     if (!e.ok()) return e.status();
     encodings.push_back({EncodingName(*e), *e});
   }
@@ -166,7 +169,8 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
   std::vector<JobSpec> jobs;
   for (int hidden : OrUnset(o.hidden, -1)) {
     for (int patterns : OrUnset(o.patterns, -1)) {
-      for (const std::string& algorithm : OrUnset(o.algorithms, std::string())) {
+      for (const std::string& algorithm :
+           OrUnset(o.algorithms, std::string())) {
         for (int layers : OrUnset(o.layers, -1)) {
           for (const auto& [encoding_name, encoding] : encodings) {
             const GridPoint g{hidden, patterns, layers, algorithm,
@@ -180,7 +184,8 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
             v1::TrainingOptions* t = r.mutable_options();
             if (hidden > 0) t->set_hidden_units(hidden);
             if (patterns > 0) t->set_training_patterns(patterns);
-            if (!algorithm.empty()) t->set_algorithm(AlgorithmNames().at(algorithm));
+            if (!algorithm.empty())
+              t->set_algorithm(AlgorithmNames().at(algorithm));
             if (layers > 0) t->set_hidden_layers(layers);
             if (!encoding_name.empty()) *t->mutable_encoding() = encoding;
             t->set_max_seconds(o.max_seconds);
@@ -211,17 +216,17 @@ int TrainingPatterns(const v1::StartJobRequest& request) {
 
 }  // namespace
 
-int RunSweep(const SweepOptions& o) {
+int RunSweepCommand(const SweepOptions& o) {
   absl::StatusOr<std::vector<JobSpec>> jobs = BuildSweepJobs(o);
-  if (!jobs.ok()) return ReportError(UsageError(jobs.status()));
+  if (!jobs.ok()) return FailUsage(jobs.status());
   std::ostream& progress = o.flags.json ? std::cerr : std::cout;
   absl::StatusOr<JobRunner> runner = JobRunner::OpenOrStartEmbedded(
       o.flags, o.server_option != nullptr && o.server_option->count() > 0,
       o.server_binary, o.server_threads, progress);
-  if (!runner.ok()) return ReportError(ServerError(runner.status()));
+  if (!runner.ok()) return FailServer(runner.status());
   absl::StatusOr<std::vector<JobOutcome>> outcomes =
       runner->Run(*jobs, /*export_models=*/true, progress);
-  if (!outcomes.ok()) return ReportError(ServerError(outcomes.status()));
+  if (!outcomes.ok()) return FailServer(outcomes.status());
 
   std::string csv =
       "label,job_id,emulator,encoding,layers,hidden,patterns,algorithm,"
@@ -240,8 +245,8 @@ int RunSweep(const SweepOptions& o) {
     const std::string encoding =
         t.has_encoding() ? EncodingName(t.encoding()) : "preset";
     const NetworkSize size = SizeOf(r);
-    const std::string algorithm =
-        v1::Algorithm_Name(m.algorithm()).substr(std::string("ALGORITHM_").size());
+    const std::string algorithm = v1::Algorithm_Name(m.algorithm())
+                                      .substr(std::string("ALGORITHM_").size());
     const std::vector<std::string> fields = {
         r.label,
         job.id(),
@@ -261,17 +266,17 @@ int RunSweep(const SweepOptions& o) {
         &md, absl::StrFormat("| %s | %s | %s | %s | %s | %s | %s | %d | %.1f | "
                              "%s | %s |\n",
                              fields[2], fields[3], fields[4], fields[5],
-                             fields[6],
-                             fields[7], fields[8], job.cycles(),
+                             fields[6], fields[7], fields[8], job.cycles(),
                              job.elapsed_seconds(), Num(job.train_rms_pct()),
                              Num(job.test_rms_pct())));
     const std::string group = absl::StrCat(fields[7], " ", fields[3]);
     auto it = std::find(groups.begin(), groups.end(), group);
     if (it == groups.end()) it = groups.insert(groups.end(), group);
-    points.push_back({job.elapsed_seconds(), job.test_rms_pct(),
-                      static_cast<int>(it - groups.begin()),
-                      absl::StrCat(r.label, ": ", Num(job.test_rms_pct()),
-                                   " % in ", Num(job.elapsed_seconds()), " s")});
+    points.push_back(
+        {job.elapsed_seconds(), job.test_rms_pct(),
+         static_cast<int>(it - groups.begin()),
+         absl::StrCat(r.label, ": ", Num(job.test_rms_pct()), " % in ",
+                      Num(job.elapsed_seconds()), " s")});
   }
   std::error_code error;
   std::filesystem::create_directories(o.out, error);
@@ -288,8 +293,8 @@ int RunSweep(const SweepOptions& o) {
     out << text;
     out.close();
     if (!out) {
-      return ReportError(ServerError(
-          absl::PermissionDeniedError(absl::StrCat("cannot write ", path))));
+      return FailServer(
+          absl::PermissionDeniedError(absl::StrCat("cannot write ", path)));
     }
   }
   std::cout << md << "sweep: " << o.out << "/sweep.md\n";

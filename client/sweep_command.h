@@ -46,10 +46,11 @@ void AddSweepCommand(CLI::App* app, SweepOptions* options);
 // patterns, algorithms, layers, encodings). Labels and the report's
 // encoding column use the canonical encoding names. InvalidArgument naming
 // the flag for an unknown algorithm or encoding, or no --emulator / --preset.
-absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& options);
+absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(
+    const SweepOptions& options);
 
 // Returns the exit status: 0, 2 usage error, 1 server or I/O error.
-int RunSweep(const SweepOptions& options);
+int RunSweepCommand(const SweepOptions& options);
 
 }  // namespace roboemu::client
 

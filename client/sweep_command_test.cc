@@ -1,10 +1,10 @@
 // BuildSweepJobs (the grid) and the --encodings grammar of `roboemu sweep`.
-#include "client/encoding_names.h"
 #include "client/sweep_command.h"
 
 #include <string>
 #include <vector>
 
+#include "client/encoding_names.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -31,7 +31,8 @@ TEST(SweepEncodingTest, TokensInCanonicalOrder) {
 }
 
 TEST(SweepEncodingTest, SeedIsTheWholeVehicleFormWithEveryFlagFalse) {
-  absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName("seed", "--encodings");
+  absl::StatusOr<v1::EmulatorEncoding> e =
+      ParseEncodingName("seed", "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(e->form(), v1::EMULATOR_FORM_WHOLE_VEHICLE);
   // Set explicitly to false, so a preset's own encoding is overridden.
@@ -65,7 +66,8 @@ TEST(SweepEncodingTest, EachTokenSetsItsOwnFieldOnly) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.item);
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(c.item, "--encodings");
+    absl::StatusOr<v1::EmulatorEncoding> e =
+        ParseEncodingName(c.item, "--encodings");
     ASSERT_TRUE(e.ok()) << e.status();
     EXPECT_EQ(e->form(), c.form);
     EXPECT_EQ(e->heading_cos_sin(), c.fields[0]);
@@ -91,11 +93,13 @@ TEST(SweepEncodingTest, CombinationsInAnyOrderHaveTheCanonicalName) {
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin");
 
-  e = ParseEncodingName("straight_flag+relative+cos_sin+per_sensor", "--encodings");
+  e = ParseEncodingName("straight_flag+relative+cos_sin+per_sensor",
+                        "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin+relative+straight_flag");
 
-  e = ParseEncodingName("obstacle_flags+relative+wall_flags+cos_sin+per_sensor", "--encodings");
+  e = ParseEncodingName("obstacle_flags+relative+wall_flags+cos_sin+per_sensor",
+                        "--encodings");
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ(EncodingName(*e),
             "per_sensor+cos_sin+relative+wall_flags+obstacle_flags");
@@ -109,10 +113,12 @@ TEST(SweepEncodingTest, UnknownTokenIsInvalidArgumentNamingIt) {
   for (const char* item : {"per_sensor_relative", "per_sensor+cossin", "Seed",
                            "seed+cos_sin", "preset"}) {
     SCOPED_TRACE(item);
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(item, "--encodings");
+    absl::StatusOr<v1::EmulatorEncoding> e =
+        ParseEncodingName(item, "--encodings");
     ASSERT_FALSE(e.ok());
     EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(std::string(e.status().message()), StartsWith("--encodings: unknown token"));
+    EXPECT_THAT(std::string(e.status().message()),
+                StartsWith("--encodings: unknown token"));
     EXPECT_THAT(std::string(e.status().message()), NamesAllowedTokens());
   }
   absl::StatusOr<v1::EmulatorEncoding> e =
@@ -121,7 +127,8 @@ TEST(SweepEncodingTest, UnknownTokenIsInvalidArgumentNamingIt) {
               HasSubstr("unknown token \"cossin\" in \"per_sensor+cossin\""));
   // "seed" stands alone: inside a combination it is an unknown token.
   e = ParseEncodingName("seed+cos_sin", "--encodings");
-  EXPECT_THAT(std::string(e.status().message()), HasSubstr("unknown token \"seed\""));
+  EXPECT_THAT(std::string(e.status().message()),
+              HasSubstr("unknown token \"seed\""));
 }
 
 TEST(SweepEncodingTest, RepeatedTokenIsInvalidArgumentNamingIt) {
@@ -136,12 +143,15 @@ TEST(SweepEncodingTest, RepeatedTokenIsInvalidArgumentNamingIt) {
 }
 
 TEST(SweepEncodingTest, EmptyTokenIsInvalidArgument) {
-  for (const char* item : {"", "+", "per_sensor+", "+cos_sin", "cos_sin++relative"}) {
+  for (const char* item :
+       {"", "+", "per_sensor+", "+cos_sin", "cos_sin++relative"}) {
     SCOPED_TRACE(item);
-    absl::StatusOr<v1::EmulatorEncoding> e = ParseEncodingName(item, "--encodings");
+    absl::StatusOr<v1::EmulatorEncoding> e =
+        ParseEncodingName(item, "--encodings");
     ASSERT_FALSE(e.ok());
     EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(std::string(e.status().message()), StartsWith("--encodings: empty token"));
+    EXPECT_THAT(std::string(e.status().message()),
+                StartsWith("--encodings: empty token"));
     EXPECT_THAT(std::string(e.status().message()), NamesAllowedTokens());
   }
 }
@@ -172,10 +182,9 @@ TEST(BuildSweepJobsTest, CartesianProductInRowMajorOrder) {
         for (const char* encoding : {"seed", "per_sensor+cos_sin"}) {
           SCOPED_TRACE(i);
           const JobSpec& job = (*jobs)[i++];
-          const std::string label = std::string("en1 h") +
-                                    std::to_string(hidden) + " p" +
-                                    std::to_string(patterns) + " " +
-                                    algorithm + " " + encoding;
+          const std::string label =
+              std::string("en1 h") + std::to_string(hidden) + " p" +
+              std::to_string(patterns) + " " + algorithm + " " + encoding;
           EXPECT_EQ(job.label, label);
           const v1::StartJobRequest& r = job.request;
           EXPECT_EQ(r.display_name(), "sweep " + label);
@@ -225,7 +234,7 @@ TEST(BuildSweepJobsTest, EmptyAxesKeepThePresetsValues) {
     EXPECT_FALSE(t.has_hidden_units());
     EXPECT_FALSE(t.has_training_patterns());
     EXPECT_EQ(t.algorithm(), v1::ALGORITHM_UNSPECIFIED);
-    EXPECT_FALSE(t.has_encoding());  // the report's "preset"
+    EXPECT_FALSE(t.has_encoding());    // the report's "preset"
     EXPECT_FALSE(t.has_max_cycles());  // --max-cycles 0: the preset's
     EXPECT_DOUBLE_EQ(t.max_seconds(), 60);
     EXPECT_EQ(t.test_patterns(), 1000);
@@ -248,7 +257,8 @@ TEST(BuildSweepJobsTest, ErrorsNameTheFlag) {
   absl::StatusOr<std::vector<JobSpec>> jobs = BuildSweepJobs(none);
   ASSERT_FALSE(jobs.ok());
   EXPECT_EQ(jobs.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(jobs.status().message()), HasSubstr("--emulator or --preset"));
+  EXPECT_THAT(std::string(jobs.status().message()),
+              HasSubstr("--emulator or --preset"));
 
   SweepOptions preset;
   preset.preset = "en1v99";

@@ -1,5 +1,5 @@
-// Error curves (rms_pct vs cycle, docs/model.md §7) drawn as text for `roboemu watch`:
-// a log-scale y axis, train as '*', test as 'o'.
+// Error curves (rms_pct vs cycle, docs/model.md §7) drawn as text for `roboemu
+// watch`: a log-scale y axis, train as '*', test as 'o'.
 #ifndef ROBOEMU_CLIENT_TERMINAL_CHART_H_
 #define ROBOEMU_CLIENT_TERMINAL_CHART_H_
 

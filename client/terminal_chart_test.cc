@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "absl/strings/str_split.h"
+#include "client/curve_chart.h"
 #include "client/log_chart.h"
-#include "client/plot_command.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -107,8 +107,8 @@ TEST(CurvesSvgTest, OnePolylinePerSeriesWithTitles) {
 
 TEST(DecimateTest, KeepsExtremesPerHalfPixel) {
   // Five points within x in [10, 10.5): first, min, max and last survive.
-  const std::vector<Vec2> in = {
-      {10.0, 5}, {10.1, 9}, {10.2, 1}, {10.3, 4}, {10.4, 6}, {11.0, 3}};
+  const std::vector<Vec2> in = {{10.0, 5}, {10.1, 9}, {10.2, 1},
+                                {10.3, 4}, {10.4, 6}, {11.0, 3}};
   const std::vector<Vec2> out = DecimateForDrawing(in);
   ASSERT_EQ(out.size(), 5u);
   EXPECT_EQ(out[0].y, 5);

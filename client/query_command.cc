@@ -1,0 +1,217 @@
+#include "client/query_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "client/api_compat.h"
+#include "client/command_error.h"
+#include "client/csv.h"
+#include "client/file_io.h"
+#include "client/json_output.h"
+
+namespace roboemu::client {
+namespace {
+
+using RowMatrixXd =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Rows per Query request: keeps each message well under the size limits.
+constexpr int kQueryBatchRows = 4096;
+
+absl::StatusOr<std::vector<double>> ParseNumbers(absl::string_view text,
+                                                 absl::string_view flag,
+                                                 int count) {
+  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
+  if (static_cast<int>(parts.size()) != count) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s: must be %d comma-separated numbers, got \"%s\"",
+                        flag, count, text));
+  }
+  std::vector<double> v(count);
+  for (int i = 0; i < count; ++i) {
+    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(parts[i]), &v[i]) ||
+        !std::isfinite(v[i])) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "%s: component %d must be a finite number, got \"%s\"", flag, i + 1,
+          parts[i]));
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+void AddQueryCommand(CLI::App* app, QueryOptions* options) {
+  AddIdCommand(app, "query", "evaluate a model (server)", "model id", options);
+  CLI::App* q = options->command;
+  q->add_option("--pose", options->pose_text, "main vehicle x,y,theta");
+  q->add_option("--obstacle", options->obstacle_texts,
+                "obstructing vehicle x,y,theta (repeatable)");
+  q->add_option("--control", options->control_text,
+                "dynamics control go,turn,angle");
+  q->add_option("--input,-i", options->input,
+                "CSV of inputs (header as `roboemu simulate`), - "
+                "for stdin");
+  q->add_option("--output,-o", options->output, "output, - for stdout")
+      ->capture_default_str();
+  q->add_flag("--jacobian", options->jacobian,
+              "add d output / d input columns");
+}
+
+absl::Status QueryRows(const RemoteFlags& flags, const Stubs& stubs,
+                       const v1::Model& model, const MatrixXd& inputs,
+                       bool jacobian, MatrixXd* outputs, MatrixXd* jac) {
+  const int n_in = model.num_inputs(), n_out = model.num_outputs();
+  outputs->resize(inputs.rows(), n_out);
+  if (jacobian) jac->resize(inputs.rows(), n_out * n_in);
+  for (Eigen::Index start = 0; start < inputs.rows();
+       start += kQueryBatchRows) {
+    const Eigen::Index end =
+        std::min<Eigen::Index>(inputs.rows(), start + kQueryBatchRows);
+    v1::QueryRequest request;
+    request.set_model_id(model.id());
+    request.set_want_jacobian(jacobian);
+    for (Eigen::Index r = start; r < end; ++r) {
+      v1::Row* row = request.add_inputs();
+      for (int c = 0; c < n_in; ++c) row->add_values(inputs(r, c));
+    }
+    v1::QueryResponse response;
+    const absl::Status status =
+        Call(flags, stubs.emulators.get(), &v1::Emulators::Stub::Query, request,
+             &response);
+    if (!status.ok()) return status;
+    if (response.outputs_size() != end - start ||
+        (jacobian && response.jacobians_size() != end - start)) {
+      return absl::InternalError(
+          absl::StrFormat("server returned %d rows for %d inputs",
+                          response.outputs_size(), end - start));
+    }
+    for (Eigen::Index r = start; r < end; ++r) {
+      const v1::Row& row = response.outputs(r - start);
+      if (row.values_size() != n_out) {
+        return absl::InternalError("server returned a row of the wrong width");
+      }
+      for (int c = 0; c < n_out; ++c) (*outputs)(r, c) = row.values(c);
+      if (jacobian) {
+        const v1::Row& j = response.jacobians(r - start);
+        if (j.values_size() != n_out * n_in) {
+          return absl::InternalError("server returned a bad Jacobian");
+        }
+        for (int c = 0; c < n_out * n_in; ++c) (*jac)(r, c) = j.values(c);
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+int RunQueryCommand(const QueryOptions& options) {
+  const int modes = (!options.pose_text.empty() ? 1 : 0) +
+                    (!options.control_text.empty() ? 1 : 0) +
+                    (!options.input.empty() ? 1 : 0);
+  if (modes != 1) {
+    return FailUsage(absl::InvalidArgumentError(
+        "query: give exactly one of --pose, --control or --input"));
+  }
+  if (!options.obstacle_texts.empty() && options.pose_text.empty()) {
+    return FailUsage(
+        absl::InvalidArgumentError("query: --obstacle needs --pose"));
+  }
+  // Parse what needs no server first, so usage errors don't wait on it.
+  std::vector<double> one_row;
+  if (!options.pose_text.empty()) {
+    auto pose = ParseNumbers(options.pose_text, "--pose", 3);
+    if (!pose.ok()) return FailUsage(pose.status());
+    one_row = *pose;
+    for (const std::string& text : options.obstacle_texts) {
+      auto o = ParseNumbers(text, "--obstacle", 3);
+      if (!o.ok()) return FailUsage(o.status());
+      one_row.insert(one_row.end(), o->begin(), o->end());
+    }
+  } else if (!options.control_text.empty()) {
+    auto c = ParseNumbers(options.control_text, "--control", 3);
+    if (!c.ok()) return FailUsage(c.status());
+    one_row = *c;
+  }
+  std::string csv_text;
+  if (!options.input.empty()) {
+    auto text = ReadInput(options.input);
+    if (!text.ok()) return FailUsage(text.status());
+    csv_text = std::move(*text);
+  }
+  auto stubs = OpenStubs(options.flags);
+  if (!stubs.ok()) return FailServer(stubs.status());
+  auto model = GetModel(options.flags, *stubs, options.id);
+  if (!model.ok()) return FailServer(model.status());
+  const std::vector<std::string> in_header(model->input_names().begin(),
+                                           model->input_names().end());
+  MatrixXd inputs;
+  if (options.input.empty()) {
+    const bool sensors = model->kind() == v1::EMULATOR_KIND_SENSORS;
+    if (sensors == options.pose_text.empty()) {
+      return FailUsage(absl::InvalidArgumentError(
+          absl::StrFormat("query: model %s is a %s emulator: use %s",
+                          model->id(), api::EmulatorKindName(model->kind()),
+                          sensors ? "--pose" : "--control")));
+    }
+    if (static_cast<int>(one_row.size()) != model->num_inputs()) {
+      return FailUsage(absl::InvalidArgumentError(absl::StrFormat(
+          "query: model %s takes %d obstructing vehicles (--obstacle), got %d",
+          model->id(), (model->num_inputs() - 3) / 3,
+          options.obstacle_texts.size())));
+    }
+    inputs = Eigen::Map<const RowMatrixXd>(one_row.data(), 1, one_row.size());
+  } else {
+    auto table = ParseNumericCsv(csv_text, in_header);
+    if (!table.ok()) return FailUsage(table.status());
+    inputs = std::move(table->rows);
+  }
+  MatrixXd outputs, jac;
+  absl::Status status = QueryRows(options.flags, *stubs, *model, inputs,
+                                  options.jacobian, &outputs, &jac);
+  if (!status.ok()) return FailServer(status);
+  std::string text;
+  if (options.flags.json) {
+    v1::QueryResponse response;
+    for (Eigen::Index r = 0; r < outputs.rows(); ++r) {
+      v1::Row* row = response.add_outputs();
+      for (Eigen::Index c = 0; c < outputs.cols(); ++c) {
+        row->add_values(outputs(r, c));
+      }
+      if (options.jacobian) {
+        v1::Row* j = response.add_jacobians();
+        for (Eigen::Index c = 0; c < jac.cols(); ++c) j->add_values(jac(r, c));
+      }
+    }
+    text = absl::StrCat(ToJson(response), "\n");
+  } else {
+    MatrixXd all(outputs.rows(),
+                 outputs.cols() + (options.jacobian ? jac.cols() : 0));
+    all.leftCols(outputs.cols()) = outputs;
+    if (options.jacobian) all.rightCols(jac.cols()) = jac;
+    text = FormatNumericCsv(QueryOutputHeader(*model, options.jacobian), all);
+  }
+  status = WriteOutput(options.output, text);
+  return status.ok() ? 0 : FailUsage(status);
+}
+
+std::vector<std::string> QueryOutputHeader(const v1::Model& model,
+                                           bool jacobian) {
+  std::vector<std::string> header(model.output_names().begin(),
+                                  model.output_names().end());
+  if (jacobian) {
+    for (const std::string& out : model.output_names()) {
+      for (const std::string& in : model.input_names()) {
+        header.push_back(absl::StrCat("d", out, "/d", in));
+      }
+    }
+  }
+  return header;
+}
+
+}  // namespace roboemu::client
