@@ -35,11 +35,13 @@ add_library(roboemu_client_lib
   train_command.cc
   watch_command.cc
   # reproduce and sweep: batches of jobs and their reports.
+  embedded_server.cc
   job_runner.cc
   local_evaluation.cc
   report_charts.cc
   reproduce_command.cc
   reproduce_report.cc
+  server_process.cc
   sweep_command.cc)
 target_link_libraries(roboemu_client_lib PUBLIC roboemu_core roboemu_proto
   gRPC::grpc++)
@@ -66,6 +68,11 @@ add_test(NAME client_render_svg_test
 roboemu_add_test(client_terminal_chart_test SOURCES terminal_chart_test.cc
   LIBS roboemu_client_lib)
 if(TARGET roboemu-server)
+  roboemu_add_test(client_server_process_test SOURCES server_process_test.cc
+    LIBS roboemu_client_lib roboemu_testing)
+  target_compile_definitions(client_server_process_test PRIVATE
+    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
+  add_dependencies(client_server_process_test roboemu-server)
   roboemu_add_test(client_remote_cli_test SOURCES remote_cli_test.cc
     LIBS roboemu_client_lib roboemu_testing)
   target_compile_definitions(client_remote_cli_test PRIVATE

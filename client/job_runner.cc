@@ -1,23 +1,12 @@
 #include "client/job_runner.h"
 
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/time/clock.h"
-#include "absl/time/time.h"
 #include "client/api_compat.h"
 #include "client/progress_lines.h"
 
@@ -139,102 +128,6 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
     outcome.serialized = exported.serialized();
   }
   return outcome;
-}
-
-absl::StatusOr<std::unique_ptr<EmbeddedServer>> EmbeddedServer::Start(
-    const std::string& binary, int threads) {
-  std::string path = binary;
-  if (path.empty()) {
-    std::error_code error;
-    const std::filesystem::path self =
-        std::filesystem::read_symlink("/proc/self/exe", error);
-    if (error) {
-      return absl::FailedPreconditionError(
-          "--server-binary: cannot locate this executable; pass the path of "
-          "roboemu-server");
-    }
-    for (const std::filesystem::path& candidate :
-         {self.parent_path() / "roboemu-server",
-          self.parent_path().parent_path() / "server" / "roboemu-server"}) {
-      if (std::filesystem::exists(candidate)) {
-        path = candidate.string();
-        break;
-      }
-    }
-    if (path.empty()) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("--server-binary: no roboemu-server beside ",
-                       self.string(), "; pass its path or --server ADDR"));
-    }
-  }
-  const char* tmp = std::getenv("TMPDIR");
-  std::string dir_pattern =
-      absl::StrCat(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp",
-                   "/roboemu-embedded.XXXXXX");
-  if (mkdtemp(dir_pattern.data()) == nullptr) {
-    return absl::InternalError(absl::StrCat("mkdtemp: ", std::strerror(errno)));
-  }
-  std::unique_ptr<EmbeddedServer> server(new EmbeddedServer());
-  server->dir_ = dir_pattern;
-  const std::string port_file = server->dir_ + "/port";
-  std::vector<std::string> args = {
-      path, "--listen=127.0.0.1:0", absl::StrCat("--port_file=", port_file),
-      absl::StrCat("--db=", server->dir_, "/store.db"),
-      absl::StrCat("--threads=", threads)};
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  server->pid_ = fork();
-  if (server->pid_ < 0) {
-    return absl::InternalError(absl::StrCat("fork: ", std::strerror(errno)));
-  }
-  if (server->pid_ == 0) {
-    // If this process dies without running the destructor (Ctrl-C, kill),
-    // the server goes with it instead of training on alone.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    // The server's log would interleave with the progress lines.
-    std::freopen((server->dir_ + "/server.log").c_str(), "w", stderr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  const absl::Time deadline = absl::Now() + absl::Seconds(30);
-  int port = 0;
-  while (true) {
-    std::ifstream in(port_file);
-    if (in >> port && port > 0) break;
-    int status = 0;
-    if (waitpid(server->pid_, &status, WNOHANG) == server->pid_) {
-      server->pid_ = -1;
-      return absl::UnavailableError(
-          absl::StrCat(path, " exited before serving, status ", status));
-    }
-    if (absl::Now() > deadline) {
-      return absl::UnavailableError(absl::StrCat(path, " did not start"));
-    }
-    absl::SleepFor(absl::Milliseconds(20));
-  }
-  server->address_ = absl::StrCat("127.0.0.1:", port);
-  return server;
-}
-
-EmbeddedServer::~EmbeddedServer() {
-  if (pid_ > 0) {
-    kill(pid_, SIGTERM);
-    const absl::Time deadline = absl::Now() + absl::Seconds(30);
-    int status = 0;
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (absl::Now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      absl::SleepFor(absl::Milliseconds(20));
-    }
-  }
-  if (!dir_.empty()) {
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
 }
 
 double Quantile(std::vector<double> values, double q) {

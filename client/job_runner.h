@@ -6,8 +6,6 @@
 #ifndef ROBOEMU_CLIENT_JOB_RUNNER_H_
 #define ROBOEMU_CLIENT_JOB_RUNNER_H_
 
-#include <sys/types.h>
-
 #include <memory>
 #include <ostream>
 #include <string>
@@ -15,6 +13,7 @@
 
 #include "absl/status/statusor.h"
 #include "client/connection.h"
+#include "client/embedded_server.h"
 #include "client/stubs.h"
 #include "client/terminal_chart.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
@@ -36,8 +35,6 @@ struct JobOutcome {
   v1::Model model;         // empty when no model was published
   std::string serialized;  // ExportModel text; empty without a model
 };
-
-class EmbeddedServer;
 
 // The stubs of one connection. Not thread-safe.
 class JobRunner {
@@ -70,30 +67,6 @@ class JobRunner {
   std::shared_ptr<EmbeddedServer> embedded_;
   RemoteFlags flags_;
   Stubs stubs_;
-};
-
-// A roboemu-server child process on a free loopback port with its SQLite
-// store in a fresh temporary directory; the destructor stops it (SIGTERM,
-// then SIGKILL after 30 s) and removes the directory. Not thread-safe.
-class EmbeddedServer {
- public:
-  // `binary` empty: roboemu-server beside this executable, or in
-  // ../server/ (the build tree's layout).
-  static absl::StatusOr<std::unique_ptr<EmbeddedServer>> Start(
-      const std::string& binary, int threads);
-  ~EmbeddedServer();
-  EmbeddedServer(const EmbeddedServer&) = delete;
-  EmbeddedServer& operator=(const EmbeddedServer&) = delete;
-
-  // "127.0.0.1:PORT".
-  const std::string& address() const { return address_; }
-
- private:
-  EmbeddedServer() = default;
-
-  pid_t pid_ = -1;
-  std::string dir_;
-  std::string address_;
 };
 
 // Statistics used by the reports. Quantile: linear interpolation between

@@ -5,7 +5,8 @@ add_library(roboemu_testing
   testing/temp_dir.cc
   testing/test_server.cc
   testing/trainer_calls.cc)
-target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib GTest::gmock)
+target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib
+  roboemu_client_lib GTest::gmock)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/testing/test_server_test.cc)
   roboemu_add_test(testing_test_server_test
