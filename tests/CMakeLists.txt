@@ -7,7 +7,8 @@ add_library(roboemu_testing
   testing/test_server.cc
   testing/tls_files.cc
   testing/trainer_calls.cc)
-target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib GTest::gmock)
+target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib
+  roboemu_client_lib GTest::gmock)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
   roboemu_add_test(integration_server_test
