@@ -2,7 +2,6 @@
 # binary (main.cc only builds the app and dispatches).
 add_library(roboemu_client_lib
   algorithm_names.cc
-  api_compat.cc
   command_error.cc
   csv.cc
   file_io.cc
@@ -43,15 +42,13 @@ add_library(roboemu_client_lib
   reproduce_report.cc
   server_process.cc
   sweep_command.cc)
-target_link_libraries(roboemu_client_lib PUBLIC roboemu_core roboemu_proto
+target_link_libraries(roboemu_client_lib PUBLIC roboemu_api roboemu_core roboemu_proto
   gRPC::grpc++)
 
 add_executable(roboemu main.cc)
 target_link_libraries(roboemu PRIVATE roboemu_client_lib)
 
 roboemu_add_test(client_csv_test SOURCES csv_test.cc LIBS roboemu_client_lib)
-roboemu_add_test(client_api_compat_test SOURCES api_compat_test.cc
-  LIBS roboemu_client_lib)
 roboemu_add_test(client_commands_test SOURCES commands_test.cc
   LIBS roboemu_client_lib)
 roboemu_add_test(client_cli_test SOURCES cli_test.cc LIBS roboemu_client_lib)

@@ -4,7 +4,7 @@
 
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "client/api_compat.h"
+#include "api/grpc_status.h"
 #include "client/command_error.h"
 #include "client/json_output.h"
 #include "grpc/health/v1/health.grpc.pb.h"

@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/api_compat.h"
+#include "api/names.h"
 #include "client/command_error.h"
 #include "client/json_output.h"
 #include "client/progress_lines.h"

@@ -9,7 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "client/api_compat.h"
+#include "api/grpc_status.h"
 #include "client/progress_lines.h"
 
 namespace roboemu::client {

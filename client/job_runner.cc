@@ -7,7 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/api_compat.h"
+#include "api/grpc_status.h"
+#include "api/job_states.h"
 #include "client/progress_lines.h"
 
 namespace roboemu::client {

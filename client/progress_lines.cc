@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/api_compat.h"
+#include "api/names.h"
 
 namespace roboemu::client {
 

@@ -9,7 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "client/api_compat.h"
+#include "api/names.h"
 #include "client/command_error.h"
 #include "client/csv.h"
 #include "client/file_io.h"

@@ -9,7 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "client/api_compat.h"
+#include "api/world_conversions.h"
 #include "client/command_error.h"
 #include "client/file_io.h"
 #include "client/query_command.h"

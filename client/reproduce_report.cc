@@ -11,7 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "client/api_compat.h"
+#include "api/names.h"
 #include "client/csv.h"
 #include "client/curve_chart.h"
 #include "client/report_charts.h"

@@ -10,7 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "client/api_compat.h"
+#include "api/grpc_status.h"
 #include "client/connection.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"

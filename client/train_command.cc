@@ -6,7 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/algorithm_names.h"
-#include "client/api_compat.h"
+#include "api/names.h"
 #include "client/command_error.h"
 #include "client/encoding_names.h"
 #include "client/job_follower.h"
