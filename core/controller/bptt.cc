@@ -22,6 +22,7 @@ struct StepRecord {
   VectorXd steer;
   MatrixXd movement;    // 3 x n, relaxed
   MatrixXd d_movement;  // 3 x n, d movement / d steer
+  VectorXd d_commit;    // d commitment cost / d steer
 };
 
 // Per-vehicle constants of the cost and the controller's inputs.
@@ -79,6 +80,8 @@ absl::Status ForwardStep(const Problem& p, const std::vector<Pose>& poses,
   RETURN_IF_ERROR(p.world->Movements(turns, &turn_movement, &turn_slope));
   rec->movement.resize(3, n);
   rec->d_movement.resize(3, n);
+  rec->d_commit.resize(n);
+  double commit = 0.0;
   const double below = p.controller->options().straight_below;
   for (int col = 0; col < n; ++col) {
     const double s = rec->steer(col);
@@ -90,8 +93,12 @@ absl::Status ForwardStep(const Problem& p, const std::vector<Pose>& poses,
         (1.0 - sigma) * p.straight + sigma * turn_movement.col(col);
     rec->d_movement.col(col) = d_sigma * (turn_movement.col(col) - p.straight);
     if (inside) rec->d_movement.col(col) += sigma * sign * turn_slope.col(col);
+    // 4 sigma (1 - sigma): 1 halfway between straight and turn, 0 at either.
+    commit += 4.0 * sigma * (1.0 - sigma);
+    rec->d_commit(col) =
+        p.scale * c.commitment_weight * 4.0 * (1.0 - 2.0 * sigma) * d_sigma;
   }
-  double sum = 0.0;
+  double sum = c.commitment_weight * commit;
   for (int col = 0; col < n; ++col) {
     for (int j = 0; j < sensors; ++j) {
       const double gap =
@@ -171,7 +178,8 @@ void Backward(const Problem& p, const std::vector<StepRecord>& records,
       // d cost / d (forward, left, dtheta).
       d_steer(col) = (ax * ct + ay * st) * rec.d_movement(0, col) +
                      (-ax * st + ay * ct) * rec.d_movement(1, col) +
-                     adjoint(2, col) * rec.d_movement(2, col);
+                     adjoint(2, col) * rec.d_movement(2, col) +
+                     rec.d_commit(col);
       const double smooth = p.scale * c.smoothness_weight * 2.0;
       if (k >= 1) {
         d_steer(col) += smooth * (rec.steer(col) - records[k - 1].steer(col));
@@ -246,7 +254,8 @@ absl::Status ValidateBpttOptions(const BpttOptions& o) {
       {"cost.heading_weight", c.heading_weight},
       {"cost.smoothness_weight", c.smoothness_weight},
       {"cost.proximity_weight", c.proximity_weight},
-      {"cost.proximity_margin", c.proximity_margin}};
+      {"cost.proximity_margin", c.proximity_margin},
+      {"cost.commitment_weight", c.commitment_weight}};
   for (const auto& [field, value] : fields) {
     if (!(std::isfinite(value) && value >= 0.0)) {
       return bad(field, "must be >= 0", value);

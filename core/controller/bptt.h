@@ -15,13 +15,18 @@
 //   lateral_weight   * (a . p_{k+1} - b - lane_offset)^2
 // + heading_weight   * 2 (1 - cos(theta_{k+1} - lane_heading))
 // + smoothness_weight * (s_k - s_{k-1})^2          (k >= 1)
-// + proximity_weight * sum_j max(0, proximity_margin - r_kj)^2,
+// + proximity_weight * sum_j max(0, proximity_margin - r_kj)^2
+// + commitment_weight * 4 sigma_k (1 - sigma_k),
 // where (a, b) is the task's first wall and lane_offset = W/2 +
 // right_wall_distance when the wall is on the right of the vehicle's lane,
 // W/2 + left_wall_distance when on its left: each vehicle keeps the wall at
 // its own distance, which settles the side two vehicles pass on. The
 // readings r_kj go below zero inside an obstacle (docs/model.md §4), so a
-// collision has a gradient.
+// collision has a gradient. The commitment term keeps the steering out of
+// the relaxation's middle: with the seed model every turn changes the
+// heading by 0.045-0.049 (docs/model.md §5), so a fractional turn, which
+// only the relaxation knows, would steer finely in training and not at all
+// under the exact mapping.
 #ifndef ROBOEMU_CORE_CONTROLLER_BPTT_H_
 #define ROBOEMU_CORE_CONTROLLER_BPTT_H_
 
@@ -49,6 +54,7 @@ struct RolloutCostOptions {
   double smoothness_weight = 0.1;
   double proximity_weight = 10.0;
   double proximity_margin = 0.2;
+  double commitment_weight = 0.05;
   // Width of the sigmoid relaxing the straight/turn choice (radians).
   double temperature = 0.005;
 };
