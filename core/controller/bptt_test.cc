@@ -170,7 +170,8 @@ TEST(BpttTest, TruncationCutsTheGradientThroughThePoses) {
 TEST(BpttTest, OneStepOnTheLaneCostsOnlyTheRelaxationsDrift) {
   // A controller whose steer is 0: every weight 0. On the lane (y = WT +
   // 1.5, heading 0) the readings (1.0 on the right) are above the margin,
-  // but the relaxed movement blends in sigma(-0.02 / 0.005) of a left turn.
+  // but the relaxed movement blends in s = sigma(-0.02 / 0.005) of a left
+  // turn.
   const Task task = *NamedTask("follow_wall");
   const AnalyticalWorld world = *AnalyticalWorld::Create(task, {});
   NetworkWeights zero = RandomController(task, 1).network();
@@ -187,7 +188,10 @@ TEST(BpttTest, OneStepOnTheLaneCostsOnlyTheRelaxationsDrift) {
   const double s = 1.0 / (1.0 + std::exp(4.0));
   const Movement turn = ComputeMovement(task.dynamics, {1, 1, kMinTurnAngle});
   const double dy = s * turn.left, dtheta = s * turn.dtheta;
-  EXPECT_NEAR(r.cost, dy * dy + 2.0 * (1.0 - std::cos(dtheta)), 1e-12);
+  // Plus the commitment term, 0.05 * 4 s (1 - s).
+  EXPECT_NEAR(r.cost,
+              dy * dy + 2.0 * (1.0 - std::cos(dtheta)) + 0.2 * s * (1.0 - s),
+              1e-12);
 }
 
 TEST(BpttTest, RejectsBadOptionsAndScenes) {
