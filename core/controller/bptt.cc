@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "core/base/parallel_for.h"
 #include "core/base/status_macros.h"
+#include "core/controller/option_checks.h"
 #include "core/controller/steering_policy.h"
 
 namespace roboemu {
@@ -247,23 +248,18 @@ absl::Status ValidateBpttOptions(const BpttOptions& o) {
     return bad("chunk_scenes", "must be >= 1", o.chunk_scenes);
   }
   const RolloutCostOptions& c = o.cost;
-  const std::pair<const char*, double> fields[] = {
-      {"cost.right_wall_distance", c.right_wall_distance},
-      {"cost.left_wall_distance", c.left_wall_distance},
-      {"cost.lateral_weight", c.lateral_weight},
-      {"cost.heading_weight", c.heading_weight},
-      {"cost.smoothness_weight", c.smoothness_weight},
-      {"cost.proximity_weight", c.proximity_weight},
-      {"cost.proximity_margin", c.proximity_margin},
-      {"cost.commitment_weight", c.commitment_weight}};
-  for (const auto& [field, value] : fields) {
-    if (!(std::isfinite(value) && value >= 0.0)) {
-      return bad(field, "must be >= 0", value);
-    }
-  }
-  if (!(std::isfinite(c.temperature) && c.temperature > 0.0)) {
-    return bad("cost.temperature", "must be > 0", c.temperature);
-  }
+  RETURN_IF_ERROR(CheckFields("bptt.cost",
+                              {{"right_wall_distance", c.right_wall_distance},
+                               {"left_wall_distance", c.left_wall_distance},
+                               {"lateral_weight", c.lateral_weight},
+                               {"heading_weight", c.heading_weight},
+                               {"smoothness_weight", c.smoothness_weight},
+                               {"proximity_weight", c.proximity_weight},
+                               {"proximity_margin", c.proximity_margin},
+                               {"commitment_weight", c.commitment_weight}},
+                              /*positive=*/false));
+  RETURN_IF_ERROR(CheckFields("bptt.cost", {{"temperature", c.temperature}},
+                              /*positive=*/true));
   return absl::OkStatus();
 }
 

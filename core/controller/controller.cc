@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_format.h"
 #include "core/base/status_macros.h"
+#include "core/controller/option_checks.h"
 #include "core/nn/deep_mlp.h"
 
 namespace roboemu {
@@ -36,16 +37,12 @@ absl::Status ValidateControllerOptions(const ControllerOptions& o) {
   if (o.num_sensors < 1) {
     return OutOfRange("num_sensors", "must be >= 1", o.num_sensors);
   }
-  if (!(std::isfinite(o.sensor_range) && o.sensor_range > 0.0)) {
-    return OutOfRange("sensor_range", "must be > 0", o.sensor_range);
-  }
-  if (!(std::isfinite(o.max_steer) && o.max_steer > 0.0)) {
-    return OutOfRange("max_steer", "must be > 0", o.max_steer);
-  }
-  if (!(std::isfinite(o.straight_below) && o.straight_below >= 0.0)) {
-    return OutOfRange("straight_below", "must be >= 0", o.straight_below);
-  }
-  return absl::OkStatus();
+  RETURN_IF_ERROR(CheckFields(
+      "controller",
+      {{"sensor_range", o.sensor_range}, {"max_steer", o.max_steer}},
+      /*positive=*/true));
+  return CheckFields("controller", {{"straight_below", o.straight_below}},
+                     /*positive=*/false);
 }
 
 Controller::Controller(const ControllerOptions& options, NetworkWeights network)

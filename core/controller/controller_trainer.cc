@@ -11,6 +11,7 @@
 #include "core/base/random.h"
 #include "core/base/status_macros.h"
 #include "core/controller/evaluation.h"
+#include "core/controller/option_checks.h"
 #include "core/training/checkpoint.h"
 #include "core/training/optimizer.h"
 
@@ -132,38 +133,30 @@ absl::Status ValidateControllerTrainingOptions(
     if (s.rollout_steps < 1) {
       return Invalid("stages.rollout_steps", "must be >= 1", s.rollout_steps);
     }
-    if (!(std::isfinite(s.temperature) && s.temperature >= 0.0)) {
-      return Invalid("stages.temperature", "must be >= 0", s.temperature);
-    }
+    RETURN_IF_ERROR(CheckFields("controller_training.stages",
+                                {{"temperature", s.temperature}},
+                                /*positive=*/false));
   }
   if (TotalSteps(o) < 1 || TotalSteps(o) > 1000000000) {
     return Invalid("stages", "must hold 1 to 1e9 Adam steps in all",
                    static_cast<double>(TotalSteps(o)));
   }
-  const std::pair<const char*, double> positive[] = {
-      {"learning_rate", o.learning_rate},
-      {"final_rate_fraction", o.final_rate_fraction},
-      {"adam_epsilon", o.adam_epsilon}};
-  for (const auto& [field, value] : positive) {
-    if (!(std::isfinite(value) && value > 0.0)) {
-      return Invalid(field, "must be > 0", value);
-    }
-  }
+  RETURN_IF_ERROR(CheckFields("controller_training",
+                              {{"learning_rate", o.learning_rate},
+                               {"final_rate_fraction", o.final_rate_fraction},
+                               {"adam_epsilon", o.adam_epsilon}},
+                              /*positive=*/true));
   if (!(o.adam_beta1 >= 0.0 && o.adam_beta1 < 1.0)) {
     return Invalid("adam_beta1", "must be in [0, 1)", o.adam_beta1);
   }
   if (!(o.adam_beta2 >= 0.0 && o.adam_beta2 < 1.0)) {
     return Invalid("adam_beta2", "must be in [0, 1)", o.adam_beta2);
   }
-  const std::pair<const char*, double> non_negative[] = {
-      {"output_init_range", o.output_init_range},
-      {"max_gradient_norm", o.max_gradient_norm},
-      {"max_seconds", o.max_seconds}};
-  for (const auto& [field, value] : non_negative) {
-    if (!(std::isfinite(value) && value >= 0.0)) {
-      return Invalid(field, "must be >= 0", value);
-    }
-  }
+  RETURN_IF_ERROR(CheckFields("controller_training",
+                              {{"output_init_range", o.output_init_range},
+                               {"max_gradient_norm", o.max_gradient_norm},
+                               {"max_seconds", o.max_seconds}},
+                              /*positive=*/false));
   if (o.validation_scenes < 1 || o.validation_scenes > 100000) {
     return Invalid("validation_scenes", "must be in [1, 100000]",
                    o.validation_scenes);

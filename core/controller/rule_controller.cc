@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "absl/strings/str_format.h"
 #include "core/base/status_macros.h"
+#include "core/controller/option_checks.h"
 
 namespace roboemu {
 namespace {
@@ -26,22 +26,16 @@ absl::StatusOr<RuleController> RuleController::Create(
     const VehicleGeometry& geometry, double max_steer,
     const RuleControllerOptions& options) {
   RETURN_IF_ERROR(ValidateVehicleGeometry(geometry));
-  if (!(std::isfinite(max_steer) && max_steer > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("rule.max_steer: must be > 0, got %g", max_steer));
-  }
-  const std::pair<const char*, double> fields[] = {
-      {"right_wall_distance", options.right_wall_distance},
-      {"left_wall_distance", options.left_wall_distance},
-      {"distance_gain", options.distance_gain},
-      {"max_approach_heading", options.max_approach_heading},
-      {"heading_deadband", options.heading_deadband}};
-  for (const auto& [name, value] : fields) {
-    if (!(std::isfinite(value) && value >= 0.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("rule.%s: must be >= 0, got %g", name, value));
-    }
-  }
+  RETURN_IF_ERROR(
+      CheckFields("rule", {{"max_steer", max_steer}}, /*positive=*/true));
+  RETURN_IF_ERROR(
+      CheckFields("rule",
+                  {{"right_wall_distance", options.right_wall_distance},
+                   {"left_wall_distance", options.left_wall_distance},
+                   {"distance_gain", options.distance_gain},
+                   {"max_approach_heading", options.max_approach_heading},
+                   {"heading_deadband", options.heading_deadband}},
+                  /*positive=*/false));
   return RuleController(geometry, max_steer, options);
 }
 

@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/base/status_macros.h"
+#include "core/controller/option_checks.h"
 
 namespace roboemu {
 namespace {
@@ -14,14 +15,6 @@ absl::Status CheckRange(const std::string& field, const Range& r) {
   if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi)) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "%s: lo must be <= hi (both finite), got [%g, %g]", field, r.lo, r.hi));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status CheckNonNegative(const char* field, double value) {
-  if (!(std::isfinite(value) && value >= 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("task.%s: must be >= 0, got %g", field, value));
   }
   return absl::OkStatus();
 }
@@ -115,11 +108,13 @@ absl::Status ValidateTask(const Task& task) {
     if (!std::isfinite(task.target_y)) {
       return absl::InvalidArgumentError("task.target_y: must be finite");
     }
-    RETURN_IF_ERROR(CheckNonNegative("y_tolerance", task.y_tolerance));
-    RETURN_IF_ERROR(
-        CheckNonNegative("heading_tolerance", task.heading_tolerance));
+    RETURN_IF_ERROR(CheckFields("task",
+                                {{"y_tolerance", task.y_tolerance},
+                                 {"heading_tolerance", task.heading_tolerance}},
+                                /*positive=*/false));
   } else {
-    RETURN_IF_ERROR(CheckNonNegative("min_progress", task.min_progress));
+    RETURN_IF_ERROR(CheckFields("task", {{"min_progress", task.min_progress}},
+                                /*positive=*/false));
   }
   return absl::OkStatus();
 }
