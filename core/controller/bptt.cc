@@ -49,6 +49,18 @@ struct Problem {
 
 double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 
+// Huber's function of `e` with knee `knee`: e^2 within it, 2 knee |e| -
+// knee^2 beyond (knee <= 0: e^2 everywhere), and its derivative.
+struct Huber {
+  double value;
+  double slope;
+};
+Huber HuberOf(double e, double knee) {
+  if (knee <= 0.0 || std::abs(e) <= knee) return {e * e, 2.0 * e};
+  return {knee * (2.0 * std::abs(e) - knee),
+          e > 0.0 ? 2.0 * knee : -2.0 * knee};
+}
+
 // The forward pass of one step: readings, steering, relaxed movement, and
 // the step's reading and smoothness costs (pose costs are added by the
 // caller after the update).
@@ -104,7 +116,7 @@ absl::Status ForwardStep(const Problem& p, const std::vector<Pose>& poses,
     for (int j = 0; j < sensors; ++j) {
       const double gap =
           std::max(0.0, c.proximity_margin - rec->readings(j, col));
-      sum += c.proximity_weight * gap * gap;
+      sum += c.proximity_weight * HuberOf(gap, c.proximity_knee).value;
     }
     if (previous_steer != nullptr) {
       const double ds = rec->steer(col) - (*previous_steer)(col);
@@ -129,10 +141,11 @@ void PoseCost(const Problem& p, const std::vector<Pose>& poses, double* cost,
     double d = 0.0;
     if (p.has_wall) {
       d = Dot(p.wall.normal, {q.x, q.y}) - p.wall.offset - lane.offset;
-      sum += c.lateral_weight * d * d;
+      sum += c.lateral_weight * HuberOf(d, c.lateral_knee).value;
     }
     if (adjoint != nullptr) {
-      const double g = p.scale * c.lateral_weight * 2.0 * d;
+      const double g =
+          p.scale * c.lateral_weight * HuberOf(d, c.lateral_knee).slope;
       (*adjoint)(0, col) += g * p.wall.normal.x;
       (*adjoint)(1, col) += g * p.wall.normal.y;
       (*adjoint)(2, col) += p.scale * c.heading_weight * 2.0 * std::sin(turn);
@@ -201,7 +214,8 @@ void Backward(const Problem& p, const std::vector<StepRecord>& records,
       for (int j = 0; j < sensors; ++j) {
         const double gap =
             std::max(0.0, c.proximity_margin - rec.readings(j, col));
-        d_readings(j) -= p.scale * c.proximity_weight * 2.0 * gap;
+        d_readings(j) -=
+            p.scale * c.proximity_weight * HuberOf(gap, c.proximity_knee).slope;
       }
       const VectorXd d_scene = rec.jacobians[col].transpose() * d_readings;
       for (int v = 0; v < p.vehicles; ++v) {
@@ -256,7 +270,9 @@ absl::Status ValidateBpttOptions(const BpttOptions& o) {
                                {"smoothness_weight", c.smoothness_weight},
                                {"proximity_weight", c.proximity_weight},
                                {"proximity_margin", c.proximity_margin},
-                               {"commitment_weight", c.commitment_weight}},
+                               {"commitment_weight", c.commitment_weight},
+                               {"lateral_knee", c.lateral_knee},
+                               {"proximity_knee", c.proximity_knee}},
                               /*positive=*/false));
   RETURN_IF_ERROR(CheckFields("bptt.cost", {{"temperature", c.temperature}},
                               /*positive=*/true));

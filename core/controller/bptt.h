@@ -12,15 +12,19 @@
 // docs/model.md §5.
 //
 // Cost, the mean over scenes, vehicles and steps k = 0 ... K-1 of
-//   lateral_weight   * (a . p_{k+1} - b - lane_offset)^2
+//   lateral_weight   * H(a . p_{k+1} - b - lane_offset, lateral_knee)
 // + heading_weight   * 2 (1 - cos(theta_{k+1} - lane_heading))
 // + smoothness_weight * (s_k - s_{k-1})^2          (k >= 1)
-// + proximity_weight * sum_j max(0, proximity_margin - r_kj)^2
+// + proximity_weight * sum_j H(max(0, proximity_margin - r_kj),
+//                              proximity_knee)
 // + commitment_weight * 4 sigma_k (1 - sigma_k),
 // where (a, b) is the task's first wall and lane_offset = W/2 +
 // right_wall_distance when the wall is on the right of the vehicle's lane,
 // W/2 + left_wall_distance when on its left: each vehicle keeps the wall at
-// its own distance, which settles the side two vehicles pass on. The
+// its own distance, which settles the side two vehicles pass on. H is
+// Huber's function, e^2 up to the knee and linear beyond it, so that a
+// vehicle far off its lane or deep in a wall does not drown the gradient
+// of the others. The
 // readings r_kj go below zero inside an obstacle (docs/model.md §4), so a
 // collision has a gradient. The commitment term keeps the steering out of
 // the relaxation's middle: with the seed model every turn changes the
@@ -55,6 +59,9 @@ struct RolloutCostOptions {
   double proximity_weight = 10.0;
   double proximity_margin = 0.2;
   double commitment_weight = 0.05;
+  // Knees of the Huber terms (metres; 0 = quadratic throughout).
+  double lateral_knee = 0.5;
+  double proximity_knee = 0.2;
   // Width of the sigmoid relaxing the straight/turn choice (radians).
   double temperature = 0.005;
 };

@@ -78,13 +78,15 @@ double Fingerprint(const Task& task, const ControllerTrainingOptions& o) {
                           st.temperature);
   }
   const RolloutCostOptions& c = o.bptt.cost;
-  absl::StrAppendFormat(&s, " %a %a %a %a %a %a %a %a %a %d %a %a %a %d",
-                        c.right_wall_distance, c.left_wall_distance,
-                        c.lateral_weight, c.heading_weight, c.smoothness_weight,
-                        c.proximity_weight, c.proximity_margin, c.temperature,
-                        o.max_gradient_norm, o.bptt.window,
-                        o.controller.straight_below, o.controller.max_steer,
-                        o.controller.sensor_range, o.controller.num_sensors);
+  absl::StrAppendFormat(
+      &s, " %a %a %a %a %a %a %a %a %a %a %a", c.right_wall_distance,
+      c.left_wall_distance, c.lateral_weight, c.heading_weight,
+      c.smoothness_weight, c.proximity_weight, c.proximity_margin,
+      c.commitment_weight, c.lateral_knee, c.proximity_knee, c.temperature);
+  absl::StrAppendFormat(&s, " %a %d %a %a %a %d", o.max_gradient_norm,
+                        o.bptt.window, o.controller.straight_below,
+                        o.controller.max_steer, o.controller.sensor_range,
+                        o.controller.num_sensors);
   absl::StrAppendFormat(&s, " %d", o.validation_seed);
   return static_cast<double>(Fnv1a64(s) >> 12);
 }
@@ -229,7 +231,7 @@ absl::StatusOr<ControllerTrainingResult> TrainController(
         Controller::Create(o.controller, WithWeights(shape, state.weights)));
     ASSIGN_OR_RETURN(EvaluationResult v,
                      EvaluatePolicy(task, now, validation, eval, pool));
-    if (-Score(v) < state.best_error) {
+    if (-Score(v) <= state.best_error) {
       state.best_error = -Score(v);
       state.best_weights = state.weights;
     }

@@ -48,9 +48,12 @@ struct ControllerTrainingOptions {
   double output_init_range = 0.01;
   uint64_t seed = 1;
   // Fresh start scenes per Adam step.
-  int batch_scenes = 32;
-  // The K schedule: stages in order.
-  std::vector<ControllerStage> stages = {{300, 60}, {100, 100}};
+  int batch_scenes = 16;
+  // The K schedule: stages in order. Short rollouts first: a vehicle
+  // cannot stray far in 20 steps, so the first stage learns to hold the
+  // lane before long rollouts can drive it off into the open, where its
+  // readings no longer tell it anything.
+  std::vector<ControllerStage> stages = {{100, 20}, {150, 60}, {50, 100}};
   // Adam; the rate decays geometrically from learning_rate to
   // learning_rate * final_rate_fraction over all the steps. On follow_wall
   // a constant 6e-3 learned in 300 steps what 3e-3, or a decay to a third,
@@ -97,7 +100,7 @@ struct ControllerTrainingResult {
   NetworkWeights network;       // the weights after the last step
   NetworkWeights best_network;  // the best validated weights
   // The best's validation score: success rate, then fewer collisions, then
-  // the earlier report.
+  // the later report (more trained).
   double best_success_rate = 0.0;
   double best_collision_rate = 0.0;
   int64_t steps = 0;
