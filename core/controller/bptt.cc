@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "core/base/parallel_for.h"
 #include "core/base/status_macros.h"
+#include "core/controller/option_checks.h"
 #include "core/controller/steering_policy.h"
 
 namespace roboemu {
@@ -22,6 +23,7 @@ struct StepRecord {
   VectorXd steer;
   MatrixXd movement;    // 3 x n, relaxed
   MatrixXd d_movement;  // 3 x n, d movement / d steer
+  VectorXd d_commit;    // d commitment cost / d steer
 };
 
 // Per-vehicle constants of the cost and the controller's inputs.
@@ -46,6 +48,18 @@ struct Problem {
 };
 
 double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
+// Huber's function of `e` with knee `knee`: e^2 within it, 2 knee |e| -
+// knee^2 beyond (knee <= 0: e^2 everywhere), and its derivative.
+struct Huber {
+  double value;
+  double slope;
+};
+Huber HuberOf(double e, double knee) {
+  if (knee <= 0.0 || std::abs(e) <= knee) return {e * e, 2.0 * e};
+  return {knee * (2.0 * std::abs(e) - knee),
+          e > 0.0 ? 2.0 * knee : -2.0 * knee};
+}
 
 // The forward pass of one step: readings, steering, relaxed movement, and
 // the step's reading and smoothness costs (pose costs are added by the
@@ -79,6 +93,8 @@ absl::Status ForwardStep(const Problem& p, const std::vector<Pose>& poses,
   RETURN_IF_ERROR(p.world->Movements(turns, &turn_movement, &turn_slope));
   rec->movement.resize(3, n);
   rec->d_movement.resize(3, n);
+  rec->d_commit.resize(n);
+  double commit = 0.0;
   const double below = p.controller->options().straight_below;
   for (int col = 0; col < n; ++col) {
     const double s = rec->steer(col);
@@ -90,13 +106,17 @@ absl::Status ForwardStep(const Problem& p, const std::vector<Pose>& poses,
         (1.0 - sigma) * p.straight + sigma * turn_movement.col(col);
     rec->d_movement.col(col) = d_sigma * (turn_movement.col(col) - p.straight);
     if (inside) rec->d_movement.col(col) += sigma * sign * turn_slope.col(col);
+    // 4 sigma (1 - sigma): 1 halfway between straight and turn, 0 at either.
+    commit += 4.0 * sigma * (1.0 - sigma);
+    rec->d_commit(col) =
+        p.scale * c.commitment_weight * 4.0 * (1.0 - 2.0 * sigma) * d_sigma;
   }
-  double sum = 0.0;
+  double sum = c.commitment_weight * commit;
   for (int col = 0; col < n; ++col) {
     for (int j = 0; j < sensors; ++j) {
       const double gap =
           std::max(0.0, c.proximity_margin - rec->readings(j, col));
-      sum += c.proximity_weight * gap * gap;
+      sum += c.proximity_weight * HuberOf(gap, c.proximity_knee).value;
     }
     if (previous_steer != nullptr) {
       const double ds = rec->steer(col) - (*previous_steer)(col);
@@ -121,10 +141,11 @@ void PoseCost(const Problem& p, const std::vector<Pose>& poses, double* cost,
     double d = 0.0;
     if (p.has_wall) {
       d = Dot(p.wall.normal, {q.x, q.y}) - p.wall.offset - lane.offset;
-      sum += c.lateral_weight * d * d;
+      sum += c.lateral_weight * HuberOf(d, c.lateral_knee).value;
     }
     if (adjoint != nullptr) {
-      const double g = p.scale * c.lateral_weight * 2.0 * d;
+      const double g =
+          p.scale * c.lateral_weight * HuberOf(d, c.lateral_knee).slope;
       (*adjoint)(0, col) += g * p.wall.normal.x;
       (*adjoint)(1, col) += g * p.wall.normal.y;
       (*adjoint)(2, col) += p.scale * c.heading_weight * 2.0 * std::sin(turn);
@@ -171,7 +192,8 @@ void Backward(const Problem& p, const std::vector<StepRecord>& records,
       // d cost / d (forward, left, dtheta).
       d_steer(col) = (ax * ct + ay * st) * rec.d_movement(0, col) +
                      (-ax * st + ay * ct) * rec.d_movement(1, col) +
-                     adjoint(2, col) * rec.d_movement(2, col);
+                     adjoint(2, col) * rec.d_movement(2, col) +
+                     rec.d_commit(col);
       const double smooth = p.scale * c.smoothness_weight * 2.0;
       if (k >= 1) {
         d_steer(col) += smooth * (rec.steer(col) - records[k - 1].steer(col));
@@ -192,7 +214,8 @@ void Backward(const Problem& p, const std::vector<StepRecord>& records,
       for (int j = 0; j < sensors; ++j) {
         const double gap =
             std::max(0.0, c.proximity_margin - rec.readings(j, col));
-        d_readings(j) -= p.scale * c.proximity_weight * 2.0 * gap;
+        d_readings(j) -=
+            p.scale * c.proximity_weight * HuberOf(gap, c.proximity_knee).slope;
       }
       const VectorXd d_scene = rec.jacobians[col].transpose() * d_readings;
       for (int v = 0; v < p.vehicles; ++v) {
@@ -239,22 +262,20 @@ absl::Status ValidateBpttOptions(const BpttOptions& o) {
     return bad("chunk_scenes", "must be >= 1", o.chunk_scenes);
   }
   const RolloutCostOptions& c = o.cost;
-  const std::pair<const char*, double> fields[] = {
-      {"cost.right_wall_distance", c.right_wall_distance},
-      {"cost.left_wall_distance", c.left_wall_distance},
-      {"cost.lateral_weight", c.lateral_weight},
-      {"cost.heading_weight", c.heading_weight},
-      {"cost.smoothness_weight", c.smoothness_weight},
-      {"cost.proximity_weight", c.proximity_weight},
-      {"cost.proximity_margin", c.proximity_margin}};
-  for (const auto& [field, value] : fields) {
-    if (!(std::isfinite(value) && value >= 0.0)) {
-      return bad(field, "must be >= 0", value);
-    }
-  }
-  if (!(std::isfinite(c.temperature) && c.temperature > 0.0)) {
-    return bad("cost.temperature", "must be > 0", c.temperature);
-  }
+  RETURN_IF_ERROR(CheckFields("bptt.cost",
+                              {{"right_wall_distance", c.right_wall_distance},
+                               {"left_wall_distance", c.left_wall_distance},
+                               {"lateral_weight", c.lateral_weight},
+                               {"heading_weight", c.heading_weight},
+                               {"smoothness_weight", c.smoothness_weight},
+                               {"proximity_weight", c.proximity_weight},
+                               {"proximity_margin", c.proximity_margin},
+                               {"commitment_weight", c.commitment_weight},
+                               {"lateral_knee", c.lateral_knee},
+                               {"proximity_knee", c.proximity_knee}},
+                              /*positive=*/false));
+  RETURN_IF_ERROR(CheckFields("bptt.cost", {{"temperature", c.temperature}},
+                              /*positive=*/true));
   return absl::OkStatus();
 }
 
