@@ -12,7 +12,7 @@ set -euo pipefail
 build_packages=(
   build-essential cmake ninja-build pkg-config git
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev
+  libeigen3-dev libabsl-dev libsqlite3-dev libpq-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 test_packages=(
@@ -22,9 +22,11 @@ test_packages=(
   # tests/integration: security_test makes certificates, deploy_test reads
   # the compose file and Kubernetes manifests.
   openssl python3-yaml
+  # The PostgreSQL store tests start a throwaway cluster (initdb, pg_ctl).
+  postgresql
 )
 peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
-runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 ca-certificates)
+runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 libpq5 ca-certificates)
 
 case "${1:-}" in
   --runtime) packages=("${runtime_packages[@]}") ;;

@@ -51,8 +51,8 @@ struct ModelRecord {
   std::string emulator;
 };
 
-// A job's latest training checkpoint (core/training/trainer.h: an opaque, versioned
-// byte string from which training resumes at cycle + 1).
+// A job's latest training checkpoint (core/training/trainer.h: an opaque,
+// versioned byte string from which training resumes at cycle + 1).
 struct CheckpointRecord {
   std::string job_id;
   int64_t cycle = 0;
@@ -81,6 +81,11 @@ inline bool AfterCursor(absl::Time time, absl::string_view id,
   return time < cursor.create_time ||
          (time == cursor.create_time && id < cursor.id);
 }
+
+// The message of a store whose schema version is newer than the one this
+// binary supports: "store schema version 3 is newer than this server's 2:
+// upgrade roboemu-server".
+std::string NewerSchemaMessage(int stored_version, int supported_version);
 
 // Storage of jobs, curves and models. Implementations are safe for
 // concurrent use from any number of threads. Errors: NotFound for an
