@@ -1,6 +1,8 @@
-# roboemu_testing: matchers, the in-process TestServer, temp dirs and the
-# helper that runs the real roboemu-server binary.
+# roboemu_testing: matchers, the in-process TestServer, temp dirs, a
+# throwaway PostgreSQL cluster and the helper that runs the real
+# roboemu-server binary.
 add_library(roboemu_testing
+  testing/postgres_cluster.cc
   testing/server_process.cc
   testing/temp_dir.cc
   testing/test_server.cc

@@ -1,0 +1,44 @@
+// Job and curve records with known contents, for the JobStore tests.
+#ifndef ROBOEMU_TESTS_TESTING_JOB_RECORDS_H_
+#define ROBOEMU_TESTS_TESTING_JOB_RECORDS_H_
+
+#include <cstdint>
+#include <string>
+
+#include "absl/time/time.h"
+#include "server/job_store.h"
+
+namespace roboemu::testing {
+
+// A job created at `create_us` whose request is a few non-text bytes.
+inline server::JobRecord MakeJob(const std::string& id, int64_t create_us,
+                                 v1::JobState state = v1::JOB_STATE_QUEUED) {
+  server::JobRecord job;
+  job.id = id;
+  job.display_name = "name of " + id;
+  job.request = std::string(
+      "\x0a\x03"
+      "en1",
+      5);
+  job.state = state;
+  job.create_time = absl::FromUnixMicros(create_us);
+  return job;
+}
+
+// A curve point whose every field is a simple function of `cycle`.
+inline CycleReport Point(int64_t cycle) {
+  CycleReport p;
+  p.cycle = cycle;
+  p.train_rms_pct = 10.0 / (cycle + 1);
+  p.test_rms_pct = 11.0 / (cycle + 1);
+  p.learning_rate_hidden = 0.5;
+  p.learning_rate_output = 0.25;
+  p.elapsed_seconds = 0.125 * cycle;
+  p.noise_applied = cycle % 2 == 0;
+  p.step_reversed = cycle % 3 == 0;
+  return p;
+}
+
+}  // namespace roboemu::testing
+
+#endif  // ROBOEMU_TESTS_TESTING_JOB_RECORDS_H_
