@@ -13,12 +13,15 @@ add_library(roboemu_server_lib
   model_registry.cc
   postgres_connection.cc
   postgres_job_store.cc
+  postgres_job_store_sql.cc
   proto_conversions.cc
   rpc_log_interceptor.cc
   server.cc
   server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
+  sqlite_job_store_sql.cc
+  sqlite_values.cc
   trainer_service.cc)
 target_link_libraries(roboemu_server_lib PUBLIC
   roboemu_core roboemu_proto

@@ -1,10 +1,45 @@
 #include "server/in_memory_job_store.h"
 
 #include <algorithm>
+#include <limits>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::server {
+namespace {
+
+// Replaces `stored` by `job` but keeps the queue state.
+void ReplaceKeepingQueueState(const JobRecord& job, JobRecord* stored) {
+  JobRecord updated = job;
+  updated.attempt = stored->attempt;
+  updated.replica_id = std::move(stored->replica_id);
+  updated.lease_deadline = stored->lease_deadline;
+  updated.stop_requested = stored->stop_requested;
+  *stored = std::move(updated);
+}
+
+}  // namespace
+
+absl::StatusOr<JobRecord*> InMemoryJobStore::FencedJob(absl::string_view id,
+                                                       int64_t attempt) {
+  auto it = jobs_.find(id);
+  JobRecord* job = it == jobs_.end() ? nullptr : &it->second;
+  RETURN_IF_ERROR(CheckAttempt(id, attempt, job));
+  return job;
+}
+
+void InMemoryJobStore::TrimCurve(absl::string_view id, int64_t after_cycle) {
+  auto curve = curves_.find(id);
+  if (curve == curves_.end()) return;
+  std::vector<CycleReport>& points = curve->second;
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [after_cycle](const CycleReport& p) {
+                                return p.cycle > after_cycle;
+                              }),
+               points.end());
+}
 
 absl::Status InMemoryJobStore::CreateJob(const JobRecord& job) {
   absl::MutexLock lock(&mu_);
@@ -14,26 +49,24 @@ absl::Status InMemoryJobStore::CreateJob(const JobRecord& job) {
   return absl::OkStatus();
 }
 
-absl::Status InMemoryJobStore::UpdateJob(const JobRecord& job) {
+absl::Status InMemoryJobStore::UpdateJob(const JobRecord& job,
+                                         int64_t attempt) {
   absl::MutexLock lock(&mu_);
-  auto it = jobs_.find(job.id);
-  if (it == jobs_.end())
-    return absl::NotFoundError(absl::StrCat("job ", job.id));
-  it->second = job;
+  ASSIGN_OR_RETURN(JobRecord * stored, FencedJob(job.id, attempt));
+  ReplaceKeepingQueueState(job, stored);
   return absl::OkStatus();
 }
 
 absl::Status InMemoryJobStore::FinishJob(const JobRecord& job,
-                                         const ModelRecord* model) {
+                                         const ModelRecord* model,
+                                         int64_t attempt) {
   absl::MutexLock lock(&mu_);
-  auto it = jobs_.find(job.id);
-  if (it == jobs_.end())
-    return absl::NotFoundError(absl::StrCat("job ", job.id));
+  ASSIGN_OR_RETURN(JobRecord * stored, FencedJob(job.id, attempt));
   if (model != nullptr && models_.count(model->id) > 0) {
     return absl::AlreadyExistsError(
         absl::StrCat("model ", model->id, " exists"));
   }
-  it->second = job;
+  ReplaceKeepingQueueState(job, stored);
   if (auto checkpoint = checkpoints_.find(job.id);
       checkpoint != checkpoints_.end()) {
     checkpoints_.erase(checkpoint);
@@ -94,12 +127,11 @@ absl::StatusOr<int> InMemoryJobStore::InterruptUnfinishedJobs(
   return count;
 }
 
-absl::Status InMemoryJobStore::AppendCurve(
-    absl::string_view job_id, absl::Span<const CycleReport> points) {
+absl::Status InMemoryJobStore::AppendCurve(absl::string_view job_id,
+                                           absl::Span<const CycleReport> points,
+                                           int64_t attempt) {
   absl::MutexLock lock(&mu_);
-  if (jobs_.find(job_id) == jobs_.end()) {
-    return absl::NotFoundError(absl::StrCat("job ", job_id));
-  }
+  RETURN_IF_ERROR(FencedJob(job_id, attempt).status());
   auto& curve = curves_[std::string(job_id)];
   curve.insert(curve.end(), points.begin(), points.end());
   return absl::OkStatus();
@@ -122,12 +154,10 @@ absl::StatusOr<std::vector<CycleReport>> InMemoryJobStore::ReadCurve(
   return out;
 }
 
-absl::Status InMemoryJobStore::PutCheckpoint(
-    const CheckpointRecord& checkpoint) {
+absl::Status InMemoryJobStore::PutCheckpoint(const CheckpointRecord& checkpoint,
+                                             int64_t attempt) {
   absl::MutexLock lock(&mu_);
-  if (jobs_.find(checkpoint.job_id) == jobs_.end()) {
-    return absl::NotFoundError(absl::StrCat("job ", checkpoint.job_id));
-  }
+  RETURN_IF_ERROR(FencedJob(checkpoint.job_id, attempt).status());
   checkpoints_[checkpoint.job_id] = checkpoint;
   return absl::OkStatus();
 }
@@ -145,19 +175,77 @@ absl::StatusOr<CheckpointRecord> InMemoryJobStore::GetCheckpoint(
 absl::Status InMemoryJobStore::ResumeJob(const JobRecord& job,
                                          int64_t after_cycle) {
   absl::MutexLock lock(&mu_);
-  auto it = jobs_.find(job.id);
-  if (it == jobs_.end())
-    return absl::NotFoundError(absl::StrCat("job ", job.id));
-  it->second = job;
-  auto curve = curves_.find(job.id);
-  if (curve != curves_.end()) {
-    std::vector<CycleReport>& points = curve->second;
-    points.erase(std::remove_if(points.begin(), points.end(),
-                                [after_cycle](const CycleReport& p) {
-                                  return p.cycle > after_cycle;
-                                }),
-                 points.end());
+  ASSIGN_OR_RETURN(JobRecord * stored, FencedJob(job.id, kNoAttempt));
+  const int64_t attempt = stored->attempt;
+  *stored = job;
+  stored->attempt = attempt;
+  stored->replica_id.clear();
+  stored->lease_deadline = absl::InfinitePast();
+  stored->stop_requested = false;
+  TrimCurve(job.id, after_cycle);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<JobRecord>> InMemoryJobStore::ClaimNextQueuedJob(
+    absl::string_view replica_id, absl::Time lease_deadline, absl::Time now) {
+  RETURN_IF_ERROR(CheckReplicaId(replica_id));
+  absl::MutexLock lock(&mu_);
+  JobRecord* oldest = nullptr;
+  for (auto& [id, job] : jobs_) {
+    if (job.state != v1::JOB_STATE_QUEUED) continue;
+    if (oldest == nullptr || std::tie(job.create_time, job.id) <
+                                 std::tie(oldest->create_time, oldest->id)) {
+      oldest = &job;
+    }
   }
+  if (oldest == nullptr) return std::nullopt;
+  oldest->state = v1::JOB_STATE_RUNNING;
+  ++oldest->attempt;
+  oldest->replica_id = std::string(replica_id);
+  oldest->lease_deadline = lease_deadline;
+  oldest->start_time = now;
+  return *oldest;
+}
+
+absl::StatusOr<bool> InMemoryJobStore::RenewLease(absl::string_view job_id,
+                                                  int64_t attempt,
+                                                  absl::Time lease_deadline) {
+  RETURN_IF_ERROR(CheckClaimedAttempt(attempt));
+  absl::MutexLock lock(&mu_);
+  ASSIGN_OR_RETURN(JobRecord * job, FencedJob(job_id, attempt));
+  job->lease_deadline = lease_deadline;
+  return job->stop_requested;
+}
+
+absl::StatusOr<int> InMemoryJobStore::RequeueExpiredLeases(absl::Time now) {
+  absl::MutexLock lock(&mu_);
+  int count = 0;
+  for (auto& [id, job] : jobs_) {
+    if (job.state != v1::JOB_STATE_RUNNING || job.replica_id.empty() ||
+        job.lease_deadline >= now) {
+      continue;
+    }
+    auto checkpoint = checkpoints_.find(id);
+    const bool resumable = checkpoint != checkpoints_.end();
+    job.state = v1::JOB_STATE_QUEUED;
+    job.replica_id.clear();
+    job.lease_deadline = absl::InfinitePast();
+    job.cycles = resumable ? checkpoint->second.cycle : 0;
+    TrimCurve(id, resumable ? checkpoint->second.cycle
+                            : std::numeric_limits<int64_t>::min());
+    ++count;
+  }
+  return count;
+}
+
+absl::Status InMemoryJobStore::RequestStop(absl::string_view job_id) {
+  absl::MutexLock lock(&mu_);
+  ASSIGN_OR_RETURN(JobRecord * job, FencedJob(job_id, kNoAttempt));
+  if (job->state != v1::JOB_STATE_QUEUED &&
+      job->state != v1::JOB_STATE_RUNNING) {
+    return NotStoppableError(job_id, job->state);
+  }
+  job->stop_requested = true;
   return absl::OkStatus();
 }
 

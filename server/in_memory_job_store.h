@@ -15,13 +15,17 @@ namespace roboemu::server {
 // Thread-safe; nothing persists past its destruction.
 class InMemoryJobStore : public JobStore {
  public:
+  using JobStore::AppendCurve;
+  using JobStore::FinishJob;
+  using JobStore::PutCheckpoint;
+  using JobStore::UpdateJob;
+
   absl::Status CreateJob(const JobRecord& job) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status UpdateJob(const JobRecord& job) override
+  absl::Status UpdateJob(const JobRecord& job, int64_t attempt) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status FinishJob(const JobRecord& job,
-                         const ModelRecord* model) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status FinishJob(const JobRecord& job, const ModelRecord* model,
+                         int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<JobRecord> GetJob(absl::string_view id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<JobRecord>> ListJobs(
@@ -33,17 +37,27 @@ class InMemoryJobStore : public JobStore {
                                               absl::string_view error) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status AppendCurve(absl::string_view job_id,
-                           absl::Span<const CycleReport> points) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+                           absl::Span<const CycleReport> points,
+                           int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view job_id,
                                                      int64_t from_cycle,
                                                      int limit) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint,
+                             int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<CheckpointRecord> GetCheckpoint(
       absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::optional<JobRecord>> ClaimNextQueuedJob(
+      absl::string_view replica_id, absl::Time lease_deadline,
+      absl::Time now) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<bool> RenewLease(absl::string_view job_id, int64_t attempt,
+                                  absl::Time lease_deadline) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<int> RequeueExpiredLeases(absl::Time now) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status RequestStop(absl::string_view job_id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<StoreStats> Stats() override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status PutModel(const ModelRecord& model) override
@@ -57,6 +71,13 @@ class InMemoryJobStore : public JobStore {
       ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
+  // The stored job `id` if its `attempt` may write (CheckAttempt).
+  absl::StatusOr<JobRecord*> FencedJob(absl::string_view id, int64_t attempt)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Drops the points of job `id` with cycle > after_cycle.
+  void TrimCurve(absl::string_view id, int64_t after_cycle)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
   absl::Mutex mu_;
   std::map<std::string, JobRecord, std::less<>> jobs_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, std::vector<CycleReport>, std::less<>> curves_

@@ -38,7 +38,23 @@ struct JobRecord {
   double elapsed_seconds = 0.0;
   v1::StopReason stop_reason = v1::STOP_REASON_UNSPECIFIED;
   std::string model_id;
+  // Queue state, for replicas sharing the store. CreateJob stores it; the
+  // queue calls (ClaimNextQueuedJob ... RequestStop) change it; UpdateJob
+  // and FinishJob leave it as stored.
+  // Times the job was claimed; 0 = never.
+  int64_t attempt = 0;
+  // The claimer of the current attempt and its lease, while RUNNING under a
+  // claim; empty and InfinitePast once requeued or resumed.
+  std::string replica_id;
+  absl::Time lease_deadline = absl::InfinitePast();
+  // RequestStop was called; RenewLease reports it.
+  bool stop_requested = false;
 };
+
+// The `attempt` of a write that comes from no running attempt (a
+// submission, an operator's change, a single-process server): it is not
+// fenced.
+inline constexpr int64_t kNoAttempt = 0;
 
 // One model row.
 struct ModelRecord {
@@ -87,22 +103,55 @@ inline bool AfterCursor(absl::Time time, absl::string_view id,
 // upgrade roboemu-server".
 std::string NewerSchemaMessage(int stored_version, int supported_version);
 
+// Returns the status of a write from `attempt` to job `job_id` whose stored
+// state is `current` (null if the job does not exist), by the fence below:
+// OK for kNoAttempt or while the job is RUNNING under that attempt,
+// FailedPrecondition for a stale attempt, NotFound, InvalidArgument for a
+// negative attempt.
+absl::Status CheckAttempt(absl::string_view job_id, int64_t attempt,
+                          const JobRecord* current);
+// The status of a fenced write that changed nothing, given the job as read
+// just after it (null if gone): as CheckAttempt, but Aborted (retry) when
+// the fence would now let it through, since the job changed in between.
+absl::Status RejectedWriteError(absl::string_view job_id, int64_t attempt,
+                                const JobRecord* current);
+// InvalidArgument for the empty replica id a claim cannot have.
+absl::Status CheckReplicaId(absl::string_view replica_id);
+// InvalidArgument unless `attempt` is a claimed one (>= 1), as RenewLease
+// needs.
+absl::Status CheckClaimedAttempt(int64_t attempt);
+// The FailedPrecondition of RequestStop for a job in `state`.
+absl::Status NotStoppableError(absl::string_view job_id, v1::JobState state);
+
 // Storage of jobs, curves and models. Implementations are safe for
 // concurrent use from any number of threads. Errors: NotFound for an
 // unknown id, AlreadyExists for a duplicate one, DataLoss/Internal when the
 // storage is corrupt or fails.
+//
+// Fencing: the writes a running attempt makes (UpdateJob, FinishJob,
+// AppendCurve, PutCheckpoint with `attempt` >= 1) apply only while the job
+// is RUNNING under that attempt, checked in the same statement as the
+// write. Once its lease has been requeued or another replica has claimed
+// the job, such a write changes nothing and returns FailedPrecondition.
+// The overloads without `attempt` write as kNoAttempt.
 class JobStore {
  public:
   virtual ~JobStore() = default;
 
-  // Inserts a new job.
+  // Inserts a new job, queue state included.
   virtual absl::Status CreateJob(const JobRecord& job) = 0;
-  // Replaces every field of an existing job.
-  virtual absl::Status UpdateJob(const JobRecord& job) = 0;
+  // Replaces every field of an existing job but its queue state.
+  absl::Status UpdateJob(const JobRecord& job) {
+    return UpdateJob(job, kNoAttempt);
+  }
+  virtual absl::Status UpdateJob(const JobRecord& job, int64_t attempt) = 0;
   // In one transaction: updates `job`, deletes its checkpoint and, if
   // `model` is not null, inserts it.
-  virtual absl::Status FinishJob(const JobRecord& job,
-                                 const ModelRecord* model) = 0;
+  absl::Status FinishJob(const JobRecord& job, const ModelRecord* model) {
+    return FinishJob(job, model, kNoAttempt);
+  }
+  virtual absl::Status FinishJob(const JobRecord& job, const ModelRecord* model,
+                                 int64_t attempt) = 0;
   virtual absl::StatusOr<JobRecord> GetJob(absl::string_view id) = 0;
   // Returns at most `limit` jobs older than `after`, newest first
   // (create_time, then id, descending), only those in `state` if set.
@@ -117,22 +166,64 @@ class JobStore {
       absl::Time now, absl::string_view error) = 0;
 
   // Appends points (cycles increasing) to a job's curve in one transaction.
+  absl::Status AppendCurve(absl::string_view job_id,
+                           absl::Span<const CycleReport> points) {
+    return AppendCurve(job_id, points, kNoAttempt);
+  }
   virtual absl::Status AppendCurve(absl::string_view job_id,
-                                   absl::Span<const CycleReport> points) = 0;
+                                   absl::Span<const CycleReport> points,
+                                   int64_t attempt) = 0;
   // Returns at most `limit` points with cycle >= from_cycle, in order.
   virtual absl::StatusOr<std::vector<CycleReport>> ReadCurve(
       absl::string_view job_id, int64_t from_cycle, int limit) = 0;
 
   // Stores `checkpoint` as its job's latest, replacing any previous one.
   // NotFound if the job is unknown.
-  virtual absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) = 0;
+  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) {
+    return PutCheckpoint(checkpoint, kNoAttempt);
+  }
+  virtual absl::Status PutCheckpoint(const CheckpointRecord& checkpoint,
+                                     int64_t attempt) = 0;
   // Returns the job's latest checkpoint; NotFound if it has none.
   virtual absl::StatusOr<CheckpointRecord> GetCheckpoint(
       absl::string_view job_id) = 0;
   // In one transaction: updates `job` (requeued for a resume) and deletes
   // its curve points with cycle > after_cycle, so that the resumed run's
-  // points continue the curve.
+  // points continue the curve. Clears the replica, lease and stop request
+  // (the attempt count stays).
   virtual absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) = 0;
+
+  // The queue, for replicas sharing the store: each claims jobs, holds a
+  // lease on each while it runs it and renews it; a job whose lease runs
+  // out goes back to the queue for another replica.
+  //
+  // Claims the oldest QUEUED job (create_time, then id): sets it RUNNING at
+  // attempt + 1 with `replica_id`, `lease_deadline` and start time `now`,
+  // and returns it; nullopt if none is queued. Concurrent claimers, in this
+  // process or any other sharing the store, never get the same job.
+  // InvalidArgument if `replica_id` is empty.
+  virtual absl::StatusOr<std::optional<JobRecord>> ClaimNextQueuedJob(
+      absl::string_view replica_id, absl::Time lease_deadline,
+      absl::Time now) = 0;
+  // Extends the lease of running attempt `attempt` to `lease_deadline`;
+  // returns whether a stop was requested. FailedPrecondition if the job is
+  // no longer RUNNING under that attempt (it must stop writing), NotFound
+  // for an unknown job.
+  virtual absl::StatusOr<bool> RenewLease(absl::string_view job_id,
+                                          int64_t attempt,
+                                          absl::Time lease_deadline) = 0;
+  // In one transaction: every claimed RUNNING job whose lease_deadline is
+  // before `now` goes back to QUEUED (replica and lease cleared; attempt,
+  // stop request and checkpoint kept; cycles set to the checkpoint's cycle,
+  // 0 without one) and its curve loses the points after the checkpoint's
+  // cycle (all of them without one), so the next claimer resumes where the
+  // checkpoint left off. Returns how many. A job RUNNING without a claim
+  // (replica_id empty) has no lease and stays.
+  virtual absl::StatusOr<int> RequeueExpiredLeases(absl::Time now) = 0;
+  // Asks the job's running (or next) attempt to stop: its RenewLease
+  // returns true from now on. NotFound for an unknown job,
+  // FailedPrecondition if it is neither QUEUED nor RUNNING.
+  virtual absl::Status RequestStop(absl::string_view job_id) = 0;
 
   // Counts jobs and models and measures the storage.
   virtual absl::StatusOr<StoreStats> Stats() = 0;

@@ -27,6 +27,7 @@ constexpr unsigned kTextOid = 25;
 constexpr unsigned kFloat8Oid = 701;
 constexpr unsigned kTimestampTzOid = 1184;
 constexpr unsigned kBoolArrayOid = 1000;
+constexpr unsigned kTextArrayOid = 1009;
 constexpr unsigned kInt8ArrayOid = 1016;
 constexpr unsigned kFloat8ArrayOid = 1022;
 
@@ -198,6 +199,16 @@ PgParams& PgParams::BoolArray(const std::vector<bool>& values) {
     elements.push_back(value ? '\1' : '\0');
   }
   return Array(kBoolArrayOid, kBoolOid, static_cast<int>(values.size()),
+               elements);
+}
+
+PgParams& PgParams::TextArray(absl::Span<const std::string> values) {
+  std::string elements;
+  for (const std::string& value : values) {
+    PutBigEndian(value.size(), 4, &elements);
+    elements += value;
+  }
+  return Array(kTextArrayOid, kTextOid, static_cast<int>(values.size()),
                elements);
 }
 

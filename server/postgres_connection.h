@@ -48,6 +48,7 @@ class PgParams {
   PgParams& Int64Array(absl::Span<const int64_t> values);
   PgParams& DoubleArray(absl::Span<const double> values);
   PgParams& BoolArray(const std::vector<bool>& values);
+  PgParams& TextArray(absl::Span<const std::string> values);
 
   int size() const { return static_cast<int>(data_.size()); }
   const std::vector<unsigned>& types() const { return types_; }

@@ -1,7 +1,6 @@
 #include "server/postgres_job_store.h"
 
 #include <cstdint>
-#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,159 +8,19 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "server/postgres_job_store_sql.h"
 
 namespace roboemu::server {
 namespace {
 
-// pg_advisory_xact_lock key serialising schema migrations ("roboemu").
-constexpr int64_t kMigrationLock = 0x726f626f656d75;
+namespace sql = postgres_sql;
 
-// Migration i takes the schema from version i to i + 1. Ids sort as bytes
-// (COLLATE "C"), as in the other stores. The curve and checkpoint of a job
-// go with it (ON DELETE CASCADE).
-constexpr const char* kMigrations[] = {
-    R"sql(
-CREATE TABLE jobs (
-  id text COLLATE "C" PRIMARY KEY,
-  display_name text NOT NULL,
-  request bytea NOT NULL,
-  state integer NOT NULL,
-  create_time timestamptz NOT NULL,
-  start_time timestamptz NOT NULL,
-  end_time timestamptz NOT NULL,
-  error text NOT NULL,
-  cycles bigint NOT NULL,
-  train_rms_pct double precision NOT NULL,
-  test_rms_pct double precision NOT NULL,
-  elapsed_seconds double precision NOT NULL,
-  stop_reason integer NOT NULL,
-  model_id text NOT NULL);
-CREATE INDEX jobs_by_time ON jobs (create_time DESC, id DESC);
-CREATE INDEX jobs_by_state ON jobs (state, create_time, id);
-CREATE TABLE curves (
-  job_id text COLLATE "C" NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
-  cycle bigint NOT NULL,
-  train_rms_pct double precision NOT NULL,
-  test_rms_pct double precision NOT NULL,
-  learning_rate_hidden double precision NOT NULL,
-  learning_rate_output double precision NOT NULL,
-  elapsed_seconds double precision NOT NULL,
-  noise_applied boolean NOT NULL,
-  step_reversed boolean NOT NULL,
-  PRIMARY KEY (job_id, cycle));
-CREATE TABLE models (
-  id text COLLATE "C" PRIMARY KEY,
-  job_id text COLLATE "C" NOT NULL,
-  create_time timestamptz NOT NULL,
-  metadata bytea NOT NULL,
-  emulator text NOT NULL);
-CREATE INDEX models_by_time ON models (create_time DESC, id DESC);
-CREATE TABLE checkpoints (
-  job_id text COLLATE "C" PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
-  cycle bigint NOT NULL,
-  data bytea NOT NULL);
-)sql",
-};
-static_assert(std::size(kMigrations) == PostgresJobStore::kSchemaVersion);
-
-constexpr char kMetaTable[] =
-    "CREATE TABLE IF NOT EXISTS meta (key text PRIMARY KEY, value text NOT "
-    "NULL)";
-
-#define ROBOEMU_JOB_COLUMNS                                              \
-  "id, display_name, request, state, create_time, start_time, end_time," \
-  " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"        \
-  " stop_reason, model_id"
-
-// Statements, prepared on each connection on first use.
-enum Stmt {
-  kLock,
-  kReadVersion,
-  kWriteVersion,
-  kInsertJob,
-  kUpdateJob,
-  kGetJob,
-  kListJobs,
-  kDeleteJob,
-  kInterrupt,
-  kJobExists,
-  kAppendCurve,
-  kReadCurve,
-  kTruncateCurve,
-  kInsertModel,
-  kGetModel,
-  kListModels,
-  kDeleteModel,
-  kPutCheckpoint,
-  kGetCheckpoint,
-  kDeleteCheckpoint,
-  kStats,
-  kNumStmts
-};
-
-constexpr const char* kStatements[] = {
-    "SELECT pg_advisory_xact_lock($1)",
-    "SELECT value FROM meta WHERE key = 'schema_version'",
-    "INSERT INTO meta (key, value) VALUES ('schema_version', $1)"
-    " ON CONFLICT (key) DO UPDATE SET value = EXCLUDED.value",
-    "INSERT INTO jobs (" ROBOEMU_JOB_COLUMNS
-    ") VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14)",
-    "UPDATE jobs SET display_name = $2, request = $3, state = $4,"
-    " create_time = $5, start_time = $6, end_time = $7, error = $8,"
-    " cycles = $9, train_rms_pct = $10, test_rms_pct = $11,"
-    " elapsed_seconds = $12, stop_reason = $13, model_id = $14"
-    " WHERE id = $1",
-    "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs WHERE id = $1",
-    // $4 = 0 lists every state.
-    "SELECT " ROBOEMU_JOB_COLUMNS
-    " FROM jobs"
-    " WHERE ($4 = 0 OR state = $4) AND (create_time, id) < ($1, $2)"
-    " ORDER BY create_time DESC, id DESC LIMIT $3",
-    "DELETE FROM jobs WHERE id = $1",
-    "UPDATE jobs SET state = $1, end_time = $2, error = $3"
-    " WHERE state IN ($4, $5)",
-    "SELECT 1 FROM jobs WHERE id = $1",
-    // The job row is share-locked so that no concurrent change of the job
-    // slips between the check and the insert.
-    "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
-    " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
-    " noise_applied, step_reversed)"
-    " SELECT $1, p.* FROM unnest($2, $3, $4, $5, $6, $7, $8, $9) AS p"
-    " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 FOR SHARE)",
-    "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
-    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
-    " FROM curves WHERE job_id = $1 AND cycle >= $2 ORDER BY cycle LIMIT $3",
-    "DELETE FROM curves WHERE job_id = $1 AND cycle > $2",
-    "INSERT INTO models (id, job_id, create_time, metadata, emulator)"
-    " VALUES ($1, $2, $3, $4, $5)",
-    "SELECT id, job_id, create_time, metadata, emulator FROM models"
-    " WHERE id = $1",
-    "SELECT id, job_id, create_time, metadata, '' FROM models"
-    " WHERE (create_time, id) < ($1, $2)"
-    " ORDER BY create_time DESC, id DESC LIMIT $3",
-    "DELETE FROM models WHERE id = $1",
-    // One statement: the previous checkpoint is replaced atomically.
-    "INSERT INTO checkpoints (job_id, cycle, data) SELECT $1, $2, $3"
-    " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 FOR SHARE)"
-    " ON CONFLICT (job_id) DO UPDATE"
-    " SET cycle = EXCLUDED.cycle, data = EXCLUDED.data",
-    "SELECT cycle, data FROM checkpoints WHERE job_id = $1",
-    "DELETE FROM checkpoints WHERE job_id = $1",
-    "SELECT (SELECT count(*) FROM jobs), (SELECT count(*) FROM models),"
-    " pg_total_relation_size('jobs') + pg_total_relation_size('curves') +"
-    " pg_total_relation_size('models') +"
-    " pg_total_relation_size('checkpoints') + pg_total_relation_size('meta')",
-};
-static_assert(std::size(kStatements) == kNumStmts);
-
-#undef ROBOEMU_JOB_COLUMNS
-
-absl::StatusOr<PgResult> Run(PgConnection& connection, Stmt which,
+absl::StatusOr<PgResult> Run(PgConnection& connection, sql::Stmt which,
                              const PgParams& params, absl::string_view what) {
-  return connection.Execute(which, kStatements[which], params, what);
+  return connection.Execute(which, sql::kStatements[which], params, what);
 }
 
-// Binds the job columns in ROBOEMU_JOB_COLUMNS order.
+// Binds the job columns but the queue state, in table order.
 PgParams JobParams(const JobRecord& job) {
   PgParams params;
   params.Text(job.id)
@@ -212,6 +71,10 @@ absl::StatusOr<std::vector<JobRecord>> ReadJobs(const PgConnection& connection,
     }
     job.stop_reason = static_cast<v1::StopReason>(reason);
     job.model_id = result.Bytes(row, 13);
+    job.attempt = result.Int64(row, 14);
+    job.replica_id = result.Bytes(row, 15);
+    job.lease_deadline = result.Time(row, 16);
+    job.stop_requested = result.Bool(row, 17);
     jobs.push_back(std::move(job));
   }
   return jobs;
@@ -227,12 +90,35 @@ ModelRecord ReadModel(const PgResult& result, int row) {
   return model;
 }
 
-absl::Status UpdateJobRow(PgConnection& connection, const JobRecord& job) {
-  ASSIGN_OR_RETURN(PgResult result, Run(connection, kUpdateJob, JobParams(job),
+// The job's attempt and state; nullopt if it does not exist.
+absl::StatusOr<std::optional<JobRecord>> ReadAttempt(PgConnection& connection,
+                                                     absl::string_view id) {
+  ASSIGN_OR_RETURN(PgResult result,
+                   Run(connection, sql::kJobAttempt, PgParams().Text(id),
+                       "reading a job's attempt"));
+  if (result.rows() == 0) return std::nullopt;
+  JobRecord job;
+  job.attempt = result.Int64(0, 0);
+  job.state = static_cast<v1::JobState>(result.Int32(0, 1));
+  return job;
+}
+
+// The status of a fenced write from `attempt` to job `id` that changed
+// nothing (RejectedWriteError).
+absl::Status RejectedWrite(PgConnection& connection, absl::string_view id,
+                           int64_t attempt) {
+  ASSIGN_OR_RETURN(std::optional<JobRecord> current,
+                   ReadAttempt(connection, id));
+  return RejectedWriteError(id, attempt, current ? &*current : nullptr);
+}
+
+absl::Status UpdateJobRow(PgConnection& connection, const JobRecord& job,
+                          int64_t attempt) {
+  PgParams params = JobParams(job);
+  params.Int64(attempt).Int32(v1::JOB_STATE_RUNNING);
+  ASSIGN_OR_RETURN(PgResult result, Run(connection, sql::kUpdateJob, params,
                                         absl::StrCat("writing job ", job.id)));
-  if (result.affected() == 0) {
-    return absl::NotFoundError(absl::StrCat("job ", job.id));
-  }
+  if (result.affected() == 0) return RejectedWrite(connection, job.id, attempt);
   return absl::OkStatus();
 }
 
@@ -243,16 +129,21 @@ absl::Status InsertModel(PgConnection& connection, const ModelRecord& model) {
       .Time(model.create_time)
       .Bytes(model.metadata)
       .Text(model.emulator);
-  return Run(connection, kInsertModel, params,
+  return Run(connection, sql::kInsertModel, params,
              absl::StrCat("writing model ", model.id))
       .status();
 }
 
-// NotFound unless the job exists.
-absl::Status CheckJobExists(PgConnection& connection, absl::string_view id) {
-  ASSIGN_OR_RETURN(PgResult result, Run(connection, kJobExists,
-                                        PgParams().Text(id), "reading job"));
-  if (result.rows() == 0) return absl::NotFoundError(absl::StrCat("job ", id));
+// Runs a statement that deletes the row of `id`; NotFound (naming `what`
+// and `id`) if there was none.
+absl::Status DeleteRow(PgConnection& connection, sql::Stmt which,
+                       absl::string_view what, absl::string_view id) {
+  ASSIGN_OR_RETURN(PgResult result,
+                   Run(connection, which, PgParams().Text(id),
+                       absl::StrCat("deleting ", what, " ", id)));
+  if (result.affected() == 0) {
+    return absl::NotFoundError(absl::StrCat(what, " ", id));
+  }
   return absl::OkStatus();
 }
 
@@ -309,12 +200,14 @@ absl::Status PostgresJobStore::Migrate(PgConnection& connection) {
   return connection.Transaction([&]() -> absl::Status {
     // Released at COMMIT or ROLLBACK; a second process blocks here until
     // the first has finished migrating.
-    RETURN_IF_ERROR(Run(connection, kLock, PgParams().Int64(kMigrationLock),
+    RETURN_IF_ERROR(Run(connection, sql::kLock,
+                        PgParams().Int64(sql::kMigrationLock),
                         "locking the schema")
                         .status());
-    RETURN_IF_ERROR(connection.Exec(kMetaTable, "creating table meta"));
-    ASSIGN_OR_RETURN(PgResult result, Run(connection, kReadVersion, PgParams(),
-                                          "reading the schema version"));
+    RETURN_IF_ERROR(connection.Exec(sql::kMetaTable, "creating table meta"));
+    ASSIGN_OR_RETURN(PgResult result,
+                     Run(connection, sql::kReadVersion, PgParams(),
+                         "reading the schema version"));
     int version = 0;
     if (result.rows() > 0) {
       const std::string text = result.Bytes(0, 0);
@@ -332,11 +225,11 @@ absl::Status PostgresJobStore::Migrate(PgConnection& connection) {
     }
     for (int from = version; from < kSchemaVersion; ++from) {
       RETURN_IF_ERROR(connection.Exec(
-          kMigrations[from],
+          sql::kMigrations[from],
           absl::StrCat("migrating the schema to version ", from + 1)));
     }
     if (version == kSchemaVersion) return absl::OkStatus();
-    return Run(connection, kWriteVersion,
+    return Run(connection, sql::kWriteVersion,
                PgParams().Text(absl::StrCat(kSchemaVersion)),
                "writing the schema version")
         .status();
@@ -359,24 +252,31 @@ void PostgresJobStore::GiveBack(PgConnection* connection) {
 }
 
 absl::Status PostgresJobStore::CreateJob(const JobRecord& job) {
+  PgParams params = JobParams(job);
+  params.Int64(job.attempt)
+      .Text(job.replica_id)
+      .Time(job.lease_deadline)
+      .Bool(job.stop_requested);
   Borrowed connection(this);
-  return Run(*connection, kInsertJob, JobParams(job),
+  return Run(*connection, sql::kInsertJob, params,
              absl::StrCat("writing job ", job.id))
       .status();
 }
 
-absl::Status PostgresJobStore::UpdateJob(const JobRecord& job) {
+absl::Status PostgresJobStore::UpdateJob(const JobRecord& job,
+                                         int64_t attempt) {
   Borrowed connection(this);
-  return UpdateJobRow(*connection, job);
+  return UpdateJobRow(*connection, job, attempt);
 }
 
 absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
-                                         const ModelRecord* model) {
+                                         const ModelRecord* model,
+                                         int64_t attempt) {
   Borrowed connection(this);
   PgConnection& c = *connection;
   return c.Transaction([&]() -> absl::Status {
-    RETURN_IF_ERROR(UpdateJobRow(c, job));
-    RETURN_IF_ERROR(Run(c, kDeleteCheckpoint, PgParams().Text(job.id),
+    RETURN_IF_ERROR(UpdateJobRow(c, job, attempt));
+    RETURN_IF_ERROR(Run(c, sql::kDeleteCheckpoint, PgParams().Text(job.id),
                         "deleting a checkpoint")
                         .status());
     if (model != nullptr) RETURN_IF_ERROR(InsertModel(c, *model));
@@ -386,7 +286,7 @@ absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
 
 absl::StatusOr<JobRecord> PostgresJobStore::GetJob(absl::string_view id) {
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(PgResult result, Run(*connection, kGetJob,
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kGetJob,
                                         PgParams().Text(id), "reading job"));
   ASSIGN_OR_RETURN(std::vector<JobRecord> jobs, ReadJobs(*connection, result));
   if (jobs.empty()) return absl::NotFoundError(absl::StrCat("job ", id));
@@ -395,43 +295,40 @@ absl::StatusOr<JobRecord> PostgresJobStore::GetJob(absl::string_view id) {
 
 absl::StatusOr<std::vector<JobRecord>> PostgresJobStore::ListJobs(
     std::optional<v1::JobState> state, const ListCursor& after, int limit) {
-  Borrowed connection(this);
   PgParams params;
   params.Time(after.create_time)
       .Text(after.id)
       .Int64(limit)
       .Int32(state.value_or(v1::JOB_STATE_UNSPECIFIED));
+  Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kListJobs, params, "listing jobs"));
+                   Run(*connection, sql::kListJobs, params, "listing jobs"));
   return ReadJobs(*connection, result);
 }
 
 absl::Status PostgresJobStore::DeleteJob(absl::string_view id) {
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(PgResult result, Run(*connection, kDeleteJob,
-                                        PgParams().Text(id), "deleting a job"));
-  if (result.affected() == 0) {
-    return absl::NotFoundError(absl::StrCat("job ", id));
-  }
-  return absl::OkStatus();
+  return DeleteRow(*connection, sql::kDeleteJob, "job", id);
 }
 
 absl::StatusOr<int> PostgresJobStore::InterruptUnfinishedJobs(
     absl::Time now, absl::string_view error) {
-  Borrowed connection(this);
   PgParams params;
   params.Int32(v1::JOB_STATE_INTERRUPTED)
       .Time(now)
       .Text(error)
       .Int32(v1::JOB_STATE_QUEUED)
       .Int32(v1::JOB_STATE_RUNNING);
-  ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kInterrupt, params, "interrupting jobs"));
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kInterrupt, params,
+                                        "interrupting jobs"));
   return static_cast<int>(result.affected());
 }
 
-absl::Status PostgresJobStore::AppendCurve(
-    absl::string_view job_id, absl::Span<const CycleReport> points) {
+absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
+                                           absl::Span<const CycleReport> points,
+                                           int64_t attempt) {
+  // One statement for all the points: one round trip, one transaction.
   std::vector<int64_t> cycles;
   std::vector<double> train, test, rate_hidden, rate_output, elapsed;
   std::vector<bool> noise, reversed;
@@ -454,23 +351,32 @@ absl::Status PostgresJobStore::AppendCurve(
       .DoubleArray(rate_output)
       .DoubleArray(elapsed)
       .BoolArray(noise)
-      .BoolArray(reversed);
+      .BoolArray(reversed)
+      .Int64(attempt)
+      .Int32(v1::JOB_STATE_RUNNING);
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kAppendCurve, params,
+                   Run(*connection, sql::kAppendCurve, params,
                        absl::StrCat("appending to the curve of ", job_id)));
-  if (result.affected() == 0) return CheckJobExists(*connection, job_id);
-  return absl::OkStatus();
+  if (result.affected() > 0) return absl::OkStatus();
+  absl::Status rejected = RejectedWrite(*connection, job_id, attempt);
+  // No points inserts nothing, and is no rejection.
+  if (points.empty() && absl::IsAborted(rejected)) return absl::OkStatus();
+  return rejected;
 }
 
 absl::StatusOr<std::vector<CycleReport>> PostgresJobStore::ReadCurve(
     absl::string_view job_id, int64_t from_cycle, int limit) {
-  Borrowed connection(this);
   PgParams params;
   params.Text(job_id).Int64(from_cycle).Int64(limit);
-  ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kReadCurve, params, "reading a curve"));
-  if (result.rows() == 0) RETURN_IF_ERROR(CheckJobExists(*connection, job_id));
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kReadCurve, params,
+                                        "reading a curve"));
+  if (result.rows() == 0) {
+    ASSIGN_OR_RETURN(std::optional<JobRecord> job,
+                     ReadAttempt(*connection, job_id));
+    if (!job) return absl::NotFoundError(absl::StrCat("job ", job_id));
+  }
   std::vector<CycleReport> points;
   for (int row = 0; row < result.rows(); ++row) {
     CycleReport point;
@@ -487,27 +393,29 @@ absl::StatusOr<std::vector<CycleReport>> PostgresJobStore::ReadCurve(
   return points;
 }
 
-absl::Status PostgresJobStore::PutCheckpoint(
-    const CheckpointRecord& checkpoint) {
-  Borrowed connection(this);
+absl::Status PostgresJobStore::PutCheckpoint(const CheckpointRecord& checkpoint,
+                                             int64_t attempt) {
   PgParams params;
-  params.Text(checkpoint.job_id).Int64(checkpoint.cycle).Bytes(checkpoint.data);
+  params.Text(checkpoint.job_id)
+      .Int64(checkpoint.cycle)
+      .Bytes(checkpoint.data)
+      .Int64(attempt)
+      .Int32(v1::JOB_STATE_RUNNING);
+  Borrowed connection(this);
   ASSIGN_OR_RETURN(
       PgResult result,
-      Run(*connection, kPutCheckpoint, params,
+      Run(*connection, sql::kPutCheckpoint, params,
           absl::StrCat("writing the checkpoint of ", checkpoint.job_id)));
-  if (result.affected() == 0) {
-    return CheckJobExists(*connection, checkpoint.job_id);
-  }
-  return absl::OkStatus();
+  if (result.affected() > 0) return absl::OkStatus();
+  return RejectedWrite(*connection, checkpoint.job_id, attempt);
 }
 
 absl::StatusOr<CheckpointRecord> PostgresJobStore::GetCheckpoint(
     absl::string_view job_id) {
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kGetCheckpoint, PgParams().Text(job_id),
-                       "reading a checkpoint"));
+                   Run(*connection, sql::kGetCheckpoint,
+                       PgParams().Text(job_id), "reading a checkpoint"));
   if (result.rows() == 0) {
     return absl::NotFoundError(absl::StrCat("checkpoint of job ", job_id));
   }
@@ -523,17 +431,94 @@ absl::Status PostgresJobStore::ResumeJob(const JobRecord& job,
   Borrowed connection(this);
   PgConnection& c = *connection;
   return c.Transaction([&]() -> absl::Status {
-    RETURN_IF_ERROR(UpdateJobRow(c, job));
-    return Run(c, kTruncateCurve, PgParams().Text(job.id).Int64(after_cycle),
-               "trimming a curve")
+    RETURN_IF_ERROR(UpdateJobRow(c, job, kNoAttempt));
+    RETURN_IF_ERROR(
+        Run(c, sql::kClearLease, PgParams().Text(job.id), "clearing a lease")
+            .status());
+    return Run(c, sql::kTruncateCurve,
+               PgParams().Text(job.id).Int64(after_cycle), "trimming a curve")
         .status();
   });
 }
 
-absl::StatusOr<StoreStats> PostgresJobStore::Stats() {
+absl::StatusOr<std::optional<JobRecord>> PostgresJobStore::ClaimNextQueuedJob(
+    absl::string_view replica_id, absl::Time lease_deadline, absl::Time now) {
+  RETURN_IF_ERROR(CheckReplicaId(replica_id));
+  PgParams params;
+  params.Int32(v1::JOB_STATE_RUNNING)
+      .Text(replica_id)
+      .Time(lease_deadline)
+      .Time(now)
+      .Int32(v1::JOB_STATE_QUEUED);
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kStats, PgParams(), "measuring the store"));
+                   Run(*connection, sql::kClaim, params, "claiming a job"));
+  ASSIGN_OR_RETURN(std::vector<JobRecord> claimed,
+                   ReadJobs(*connection, result));
+  if (claimed.empty()) return std::nullopt;
+  return std::move(claimed.front());
+}
+
+absl::StatusOr<bool> PostgresJobStore::RenewLease(absl::string_view job_id,
+                                                  int64_t attempt,
+                                                  absl::Time lease_deadline) {
+  RETURN_IF_ERROR(CheckClaimedAttempt(attempt));
+  PgParams params;
+  params.Text(job_id)
+      .Int64(attempt)
+      .Time(lease_deadline)
+      .Int32(v1::JOB_STATE_RUNNING);
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kRenewLease, params,
+                                        "renewing a lease"));
+  if (result.rows() > 0) return result.Bool(0, 0);
+  return RejectedWrite(*connection, job_id, attempt);
+}
+
+absl::StatusOr<int> PostgresJobStore::RequeueExpiredLeases(absl::Time now) {
+  Borrowed connection(this);
+  PgConnection& c = *connection;
+  int count = 0;
+  RETURN_IF_ERROR(c.Transaction([&]() -> absl::Status {
+    // Locked until COMMIT, so the trim and the requeue see the same jobs.
+    ASSIGN_OR_RETURN(PgResult expired,
+                     Run(c, sql::kLockExpired,
+                         PgParams().Int32(v1::JOB_STATE_RUNNING).Time(now),
+                         "finding expired leases"));
+    std::vector<std::string> ids;
+    for (int row = 0; row < expired.rows(); ++row) {
+      ids.push_back(expired.Bytes(row, 0));
+    }
+    count = static_cast<int>(ids.size());
+    if (ids.empty()) return absl::OkStatus();
+    RETURN_IF_ERROR(Run(c, sql::kTrimExpiredCurves, PgParams().TextArray(ids),
+                        "trimming curves")
+                        .status());
+    return Run(c, sql::kRequeueExpired,
+               PgParams().TextArray(ids).Int32(v1::JOB_STATE_QUEUED),
+               "requeueing jobs")
+        .status();
+  }));
+  return count;
+}
+
+absl::Status PostgresJobStore::RequestStop(absl::string_view job_id) {
+  PgParams params;
+  params.Text(job_id).Int32(v1::JOB_STATE_QUEUED).Int32(v1::JOB_STATE_RUNNING);
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kRequestStop, params,
+                                        "requesting a stop"));
+  if (result.affected() > 0) return absl::OkStatus();
+  ASSIGN_OR_RETURN(std::optional<JobRecord> job,
+                   ReadAttempt(*connection, job_id));
+  if (!job) return absl::NotFoundError(absl::StrCat("job ", job_id));
+  return NotStoppableError(job_id, job->state);
+}
+
+absl::StatusOr<StoreStats> PostgresJobStore::Stats() {
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kStats, PgParams(),
+                                        "measuring the store"));
   StoreStats stats;
   stats.jobs = result.Int64(0, 0);
   stats.models = result.Int64(0, 1);
@@ -550,7 +535,7 @@ absl::StatusOr<ModelRecord> PostgresJobStore::GetModel(absl::string_view id) {
   Borrowed connection(this);
   ASSIGN_OR_RETURN(
       PgResult result,
-      Run(*connection, kGetModel, PgParams().Text(id), "reading a model"));
+      Run(*connection, sql::kGetModel, PgParams().Text(id), "reading a model"));
   if (result.rows() == 0) {
     return absl::NotFoundError(absl::StrCat("model ", id));
   }
@@ -559,11 +544,11 @@ absl::StatusOr<ModelRecord> PostgresJobStore::GetModel(absl::string_view id) {
 
 absl::StatusOr<std::vector<ModelRecord>> PostgresJobStore::ListModels(
     const ListCursor& after, int limit) {
-  Borrowed connection(this);
   PgParams params;
   params.Time(after.create_time).Text(after.id).Int64(limit);
-  ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, kListModels, params, "listing models"));
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kListModels, params,
+                                        "listing models"));
   std::vector<ModelRecord> models;
   for (int row = 0; row < result.rows(); ++row) {
     models.push_back(ReadModel(result, row));
@@ -573,13 +558,7 @@ absl::StatusOr<std::vector<ModelRecord>> PostgresJobStore::ListModels(
 
 absl::Status PostgresJobStore::DeleteModel(absl::string_view id) {
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(
-      PgResult result,
-      Run(*connection, kDeleteModel, PgParams().Text(id), "deleting a model"));
-  if (result.affected() == 0) {
-    return absl::NotFoundError(absl::StrCat("model ", id));
-  }
-  return absl::OkStatus();
+  return DeleteRow(*connection, sql::kDeleteModel, "model", id);
 }
 
 }  // namespace roboemu::server

@@ -45,13 +45,17 @@ class PostgresJobStore : public JobStore {
   PostgresJobStore(const PostgresJobStore&) = delete;
   PostgresJobStore& operator=(const PostgresJobStore&) = delete;
 
+  using JobStore::AppendCurve;
+  using JobStore::FinishJob;
+  using JobStore::PutCheckpoint;
+  using JobStore::UpdateJob;
+
   absl::Status CreateJob(const JobRecord& job) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status UpdateJob(const JobRecord& job) override
+  absl::Status UpdateJob(const JobRecord& job, int64_t attempt) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status FinishJob(const JobRecord& job,
-                         const ModelRecord* model) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status FinishJob(const JobRecord& job, const ModelRecord* model,
+                         int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<JobRecord> GetJob(absl::string_view id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<JobRecord>> ListJobs(
@@ -63,17 +67,30 @@ class PostgresJobStore : public JobStore {
                                               absl::string_view error) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status AppendCurve(absl::string_view job_id,
-                           absl::Span<const CycleReport> points) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+                           absl::Span<const CycleReport> points,
+                           int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view job_id,
                                                      int64_t from_cycle,
                                                      int limit) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint,
+                             int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<CheckpointRecord> GetCheckpoint(
       absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // SELECT ... FOR UPDATE SKIP LOCKED: replicas never wait for each other.
+  absl::StatusOr<std::optional<JobRecord>> ClaimNextQueuedJob(
+      absl::string_view replica_id, absl::Time lease_deadline,
+      absl::Time now) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<bool> RenewLease(absl::string_view job_id, int64_t attempt,
+                                  absl::Time lease_deadline) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // Skips the jobs another transaction is writing (the next call takes
+  // them).
+  absl::StatusOr<int> RequeueExpiredLeases(absl::Time now) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status RequestStop(absl::string_view job_id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   // Bytes: pg_total_relation_size (heap, indexes, TOAST) of its tables.
   absl::StatusOr<StoreStats> Stats() override ABSL_LOCKS_EXCLUDED(mu_);

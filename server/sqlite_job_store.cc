@@ -5,165 +5,25 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <limits>
 #include <utility>
 
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "server/sqlite_values.h"
 
 namespace roboemu::server {
-namespace {
 
-constexpr char kSchema[] = R"sql(
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS jobs (
-  id TEXT PRIMARY KEY,
-  display_name TEXT NOT NULL,
-  request BLOB NOT NULL,
-  state INTEGER NOT NULL,
-  create_us INTEGER,
-  start_us INTEGER,
-  end_us INTEGER,
-  error TEXT NOT NULL,
-  cycles INTEGER NOT NULL,
-  train_rms_pct REAL,
-  test_rms_pct REAL,
-  elapsed_seconds REAL,
-  stop_reason INTEGER NOT NULL,
-  model_id TEXT NOT NULL);
-CREATE INDEX IF NOT EXISTS jobs_by_time ON jobs (create_us DESC, id DESC);
-CREATE TABLE IF NOT EXISTS curves (
-  job_id TEXT NOT NULL,
-  cycle INTEGER NOT NULL,
-  train_rms_pct REAL,
-  test_rms_pct REAL,
-  learning_rate_hidden REAL,
-  learning_rate_output REAL,
-  elapsed_seconds REAL,
-  noise_applied INTEGER NOT NULL,
-  step_reversed INTEGER NOT NULL,
-  PRIMARY KEY (job_id, cycle));
-CREATE TABLE IF NOT EXISTS models (
-  id TEXT PRIMARY KEY,
-  job_id TEXT NOT NULL,
-  create_us INTEGER,
-  metadata BLOB NOT NULL,
-  emulator TEXT NOT NULL);
-CREATE INDEX IF NOT EXISTS models_by_time ON models (create_us DESC, id DESC);
-CREATE TABLE IF NOT EXISTS checkpoints (
-  job_id TEXT PRIMARY KEY,
-  cycle INTEGER NOT NULL,
-  data BLOB NOT NULL);
-)sql";
-
-constexpr const char* kStatements[] = {
-    "BEGIN IMMEDIATE",
-    "COMMIT",
-    "ROLLBACK",
-    "INSERT INTO jobs (display_name, request, state, create_us, start_us,"
-    " end_us, error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
-    " stop_reason, model_id, id) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-    "UPDATE jobs SET display_name=?, request=?, state=?, create_us=?,"
-    " start_us=?, end_us=?, error=?, cycles=?, train_rms_pct=?,"
-    " test_rms_pct=?, elapsed_seconds=?, stop_reason=?, model_id=?"
-    " WHERE id=?",
-    "SELECT id, display_name, request, state, create_us, start_us, end_us,"
-    " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
-    " stop_reason, model_id FROM jobs WHERE id=?",
-    "SELECT id, display_name, request, state, create_us, start_us, end_us,"
-    " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
-    " stop_reason, model_id FROM jobs"
-    " WHERE create_us < ?1 OR (create_us = ?1 AND id < ?2)"
-    " ORDER BY create_us DESC, id DESC LIMIT ?3",
-    "SELECT id, display_name, request, state, create_us, start_us, end_us,"
-    " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"
-    " stop_reason, model_id FROM jobs"
-    " WHERE state = ?4 AND (create_us < ?1 OR (create_us = ?1 AND id < ?2))"
-    " ORDER BY create_us DESC, id DESC LIMIT ?3",
-    "DELETE FROM jobs WHERE id=?",
-    "DELETE FROM curves WHERE job_id=?",
-    "UPDATE jobs SET state=?1, end_us=?2, error=?3 WHERE state IN (?4, ?5)",
-    "SELECT 1 FROM jobs WHERE id=?",
-    "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
-    " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
-    " noise_applied, step_reversed) VALUES (?,?,?,?,?,?,?,?,?)",
-    "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
-    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
-    " FROM curves WHERE job_id=? AND cycle >= ? ORDER BY cycle LIMIT ?",
-    "INSERT INTO models (id, job_id, create_us, metadata, emulator)"
-    " VALUES (?,?,?,?,?)",
-    "SELECT id, job_id, create_us, metadata, emulator FROM models WHERE id=?",
-    "SELECT id, job_id, create_us, metadata, '' FROM models"
-    " WHERE create_us < ?1 OR (create_us = ?1 AND id < ?2)"
-    " ORDER BY create_us DESC, id DESC LIMIT ?3",
-    "DELETE FROM models WHERE id=?",
-    "INSERT OR REPLACE INTO checkpoints (job_id, cycle, data) VALUES (?,?,?)",
-    "SELECT cycle, data FROM checkpoints WHERE job_id=?",
-    "DELETE FROM checkpoints WHERE job_id=?1",
-    "DELETE FROM curves WHERE job_id=?1 AND cycle > ?2",
-    "SELECT COUNT(*) FROM jobs",
-    "SELECT COUNT(*) FROM models",
-    "SELECT page_count * page_size FROM pragma_page_count(),"
-    " pragma_page_size()",
-};
-
-
-// Unset times are InfinitePast; they sort below any set one.
-int64_t ToMicros(absl::Time t) {
-  if (t == absl::InfinitePast()) return std::numeric_limits<int64_t>::min();
-  if (t == absl::InfiniteFuture()) return std::numeric_limits<int64_t>::max();
-  return absl::ToUnixMicros(t);
-}
-absl::Time FromMicros(int64_t us) {
-  if (us == std::numeric_limits<int64_t>::min()) return absl::InfinitePast();
-  if (us == std::numeric_limits<int64_t>::max()) return absl::InfiniteFuture();
-  return absl::FromUnixMicros(us);
-}
-
-void BindText(sqlite3_stmt* stmt, int index, absl::string_view text) {
-  sqlite3_bind_text(stmt, index, text.data(), static_cast<int>(text.size()),
-                    SQLITE_TRANSIENT);
-}
-void BindBlob(sqlite3_stmt* stmt, int index, absl::string_view blob) {
-  sqlite3_bind_blob(stmt, index, blob.data(), static_cast<int>(blob.size()),
-                    SQLITE_TRANSIENT);
-}
-// NaN is stored as NULL (SQLite has no NaN).
-void BindDouble(sqlite3_stmt* stmt, int index, double value) {
-  if (value != value) {
-    sqlite3_bind_null(stmt, index);
-  } else {
-    sqlite3_bind_double(stmt, index, value);
-  }
-}
-std::string ColumnText(sqlite3_stmt* stmt, int column) {
-  const void* data = sqlite3_column_blob(stmt, column);
-  const int size = sqlite3_column_bytes(stmt, column);
-  if (data == nullptr) return "";
-  return std::string(static_cast<const char*>(data), size);
-}
-double ColumnDouble(sqlite3_stmt* stmt, int column) {
-  if (sqlite3_column_type(stmt, column) == SQLITE_NULL) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  return sqlite3_column_double(stmt, column);
-}
-
-// Resets a statement and clears its bindings when it goes out of scope.
-class StmtReset {
- public:
-  explicit StmtReset(sqlite3_stmt* stmt) : stmt_(stmt) {}
-  ~StmtReset() {
-    sqlite3_reset(stmt_);
-    sqlite3_clear_bindings(stmt_);
-  }
-
- private:
-  sqlite3_stmt* stmt_;
-};
-
-}  // namespace
+using sqlite::BindBlob;
+using sqlite::BindDouble;
+using sqlite::BindText;
+using sqlite::ColumnDouble;
+using sqlite::ColumnText;
+using sqlite::ColumnTime;
+using sqlite::FromMicros;
+using sqlite::StmtReset;
+using sqlite::ToMicros;
 
 absl::StatusOr<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(
     const Options& options) {
@@ -208,44 +68,53 @@ absl::Status SqliteJobStore::Init(const Options& options) {
   // WAL lets readers in other processes proceed during a write.
   RETURN_IF_ERROR(exec("PRAGMA journal_mode=WAL"));
   RETURN_IF_ERROR(exec("PRAGMA synchronous=NORMAL"));
-  RETURN_IF_ERROR(exec("BEGIN IMMEDIATE"));
-  absl::Status schema = exec(kSchema);
-  if (!schema.ok()) {
-    exec("ROLLBACK").IgnoreError();
-    return schema;
-  }
-  // The version row is written once, by whoever creates the schema.
-  sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT value FROM meta WHERE key='schema_version'",
-                         -1, &stmt, nullptr) != SQLITE_OK) {
-    exec("ROLLBACK").IgnoreError();
-    return Error("store: reading schema version");
-  }
-  std::string version;
-  bool found = false;
-  if (sqlite3_step(stmt) == SQLITE_ROW) {
-    found = true;
-    version = ColumnText(stmt, 0);
-  }
-  sqlite3_finalize(stmt);
-  if (!found) {
-    const std::string insert = absl::StrCat(
-        "INSERT INTO meta (key, value) VALUES ('schema_version', '",
-        kSchemaVersion, "')");
-    absl::Status status = exec(insert.c_str());
-    if (!status.ok()) {
-      exec("ROLLBACK").IgnoreError();
-      return status;
+  auto migrate = [&]() -> absl::Status {
+    RETURN_IF_ERROR(exec(kSchema));
+    sqlite3_stmt* stmt = nullptr;
+    if (sqlite3_prepare_v2(db_,
+                           "SELECT value FROM meta WHERE key='schema_version'",
+                           -1, &stmt, nullptr) != SQLITE_OK) {
+      return Error("store: reading schema version");
     }
-  } else if (version != absl::StrCat(kSchemaVersion)) {
+    // No version row: the schema was created just now, at version 1.
+    std::string text = "1";
+    const bool found = sqlite3_step(stmt) == SQLITE_ROW;
+    if (found) text = ColumnText(stmt, 0);
+    sqlite3_finalize(stmt);
+    int version = 0;
+    if (!absl::SimpleAtoi(text, &version) || version < 1) {
+      return absl::DataLossError(absl::StrCat(
+          "store: meta.schema_version: must be a positive integer, got \"",
+          text, "\""));
+    }
+    if (version > kSchemaVersion) {
+      return absl::FailedPreconditionError(
+          NewerSchemaMessage(version, kSchemaVersion));
+    }
+    if (found && version == kSchemaVersion) return absl::OkStatus();
+    for (int from = version; from < kSchemaVersion; ++from) {
+      if (kMigrations[from - 1] == nullptr) {
+        return absl::InternalError(
+            absl::StrCat("store: no migration from version ", from));
+      }
+      RETURN_IF_ERROR(exec(kMigrations[from - 1]));
+    }
+    const std::string write = absl::StrCat(
+        "INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', '",
+        kSchemaVersion, "')");
+    return exec(write.c_str());
+  };
+  RETURN_IF_ERROR(exec("BEGIN IMMEDIATE"));
+  if (absl::Status migrated = migrate(); !migrated.ok()) {
     exec("ROLLBACK").IgnoreError();
-    return absl::FailedPreconditionError(
-        absl::StrCat("store: schema_version: must be ", kSchemaVersion,
-                     ", got ", version, " (", options.path, ")"));
+    return migrated;
   }
   RETURN_IF_ERROR(exec("COMMIT"));
   for (int i = 0; i < kNumStmts; ++i) {
+    if (kStatements[i] == nullptr) {
+      return absl::InternalError(
+          absl::StrCat("store: statement ", i, " has no SQL"));
+    }
     if (sqlite3_prepare_v3(db_, kStatements[i], -1, SQLITE_PREPARE_PERSISTENT,
                            &stmts_[i], nullptr) != SQLITE_OK) {
       return Error(absl::StrCat("store: preparing ", kStatements[i]));
@@ -308,7 +177,9 @@ absl::Status SqliteJobStore::Transaction(Fn body) {
   return status;
 }
 
-absl::Status SqliteJobStore::WriteJob(Stmt which, const JobRecord& job) {
+absl::Status SqliteJobStore::WriteJob(Stmt which, const JobRecord& job,
+                                      int64_t attempt) {
+  if (attempt < 0) return CheckAttempt(job.id, attempt, nullptr);
   sqlite3_stmt* stmt = stmts_[which];
   StmtReset reset(stmt);
   BindText(stmt, 1, job.display_name);
@@ -325,23 +196,62 @@ absl::Status SqliteJobStore::WriteJob(Stmt which, const JobRecord& job) {
   sqlite3_bind_int(stmt, 12, static_cast<int>(job.stop_reason));
   BindText(stmt, 13, job.model_id);
   BindText(stmt, 14, job.id);
+  if (which == kInsertJob) {
+    sqlite3_bind_int64(stmt, 15, job.attempt);
+    BindText(stmt, 16, job.replica_id);
+    sqlite3_bind_int64(stmt, 17, ToMicros(job.lease_deadline));
+    sqlite3_bind_int(stmt, 18, job.stop_requested ? 1 : 0);
+  } else {
+    sqlite3_bind_int64(stmt, 15, attempt);
+    sqlite3_bind_int(stmt, 16, v1::JOB_STATE_RUNNING);
+  }
   if (sqlite3_step(stmt) != SQLITE_DONE) {
     return Error(absl::StrCat("store: writing job ", job.id));
   }
   if (which == kUpdateJob && sqlite3_changes(db_) == 0) {
-    return absl::NotFoundError(absl::StrCat("job ", job.id));
+    return RejectedWrite(job.id, attempt);
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<JobRecord>> SqliteJobStore::ReadAttempt(
+    absl::string_view id) {
+  sqlite3_stmt* stmt = stmts_[kJobAttempt];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, id);
+  const int rc = sqlite3_step(stmt);
+  if (rc == SQLITE_DONE) return std::nullopt;
+  if (rc != SQLITE_ROW) return Error("store: reading a job's attempt");
+  JobRecord job;
+  job.attempt = sqlite3_column_int64(stmt, 0);
+  job.state = static_cast<v1::JobState>(sqlite3_column_int(stmt, 1));
+  return job;
+}
+
+absl::Status SqliteJobStore::RejectedWrite(absl::string_view id,
+                                           int64_t attempt) {
+  ASSIGN_OR_RETURN(std::optional<JobRecord> current, ReadAttempt(id));
+  return RejectedWriteError(id, attempt, current ? &*current : nullptr);
+}
+
+absl::Status SqliteJobStore::TrimCurve(absl::string_view id,
+                                       int64_t after_cycle) {
+  sqlite3_stmt* stmt = stmts_[kTruncateCurve];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, id);
+  sqlite3_bind_int64(stmt, 2, after_cycle);
+  if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: trim curve");
   return absl::OkStatus();
 }
 
 absl::Status SqliteJobStore::CreateJob(const JobRecord& job) {
   absl::MutexLock lock(&mu_);
-  return WriteJob(kInsertJob, job);
+  return WriteJob(kInsertJob, job, kNoAttempt);
 }
 
-absl::Status SqliteJobStore::UpdateJob(const JobRecord& job) {
+absl::Status SqliteJobStore::UpdateJob(const JobRecord& job, int64_t attempt) {
   absl::MutexLock lock(&mu_);
-  return WriteJob(kUpdateJob, job);
+  return WriteJob(kUpdateJob, job, attempt);
 }
 
 absl::Status SqliteJobStore::InsertModel(const ModelRecord& model) {
@@ -359,10 +269,11 @@ absl::Status SqliteJobStore::InsertModel(const ModelRecord& model) {
 }
 
 absl::Status SqliteJobStore::FinishJob(const JobRecord& job,
-                                       const ModelRecord* model) {
+                                       const ModelRecord* model,
+                                       int64_t attempt) {
   absl::MutexLock lock(&mu_);
   return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    RETURN_IF_ERROR(WriteJob(kUpdateJob, job));
+    RETURN_IF_ERROR(WriteJob(kUpdateJob, job, attempt));
     RETURN_IF_ERROR(
         StepWithId(kDeleteCheckpoint, job.id, "store: delete checkpoint"));
     if (model != nullptr) RETURN_IF_ERROR(InsertModel(*model));
@@ -400,6 +311,10 @@ absl::StatusOr<std::vector<JobRecord>> SqliteJobStore::ReadJobs(
     }
     job.stop_reason = static_cast<v1::StopReason>(reason);
     job.model_id = ColumnText(stmt, 13);
+    job.attempt = sqlite3_column_int64(stmt, 14);
+    job.replica_id = ColumnText(stmt, 15);
+    job.lease_deadline = ColumnTime(stmt, 16);
+    job.stop_requested = sqlite3_column_int(stmt, 17) != 0;
     jobs.push_back(std::move(job));
   }
   if (rc != SQLITE_DONE) return Error("store: reading jobs");
@@ -460,18 +375,14 @@ absl::StatusOr<int> SqliteJobStore::InterruptUnfinishedJobs(
 }
 
 absl::Status SqliteJobStore::AppendCurve(absl::string_view job_id,
-                                         absl::Span<const CycleReport> points) {
+                                         absl::Span<const CycleReport> points,
+                                         int64_t attempt) {
   absl::MutexLock lock(&mu_);
+  if (points.empty() || attempt < 0) {
+    ASSIGN_OR_RETURN(std::optional<JobRecord> current, ReadAttempt(job_id));
+    return CheckAttempt(job_id, attempt, current ? &*current : nullptr);
+  }
   return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
-    {
-      sqlite3_stmt* stmt = stmts_[kJobExists];
-      StmtReset reset(stmt);
-      BindText(stmt, 1, job_id);
-      const int rc = sqlite3_step(stmt);
-      if (rc == SQLITE_DONE)
-        return absl::NotFoundError(absl::StrCat("job ", job_id));
-      if (rc != SQLITE_ROW) return Error("store: append curve");
-    }
     sqlite3_stmt* stmt = stmts_[kInsertPoint];
     for (const CycleReport& point : points) {
       StmtReset reset(stmt);
@@ -484,9 +395,12 @@ absl::Status SqliteJobStore::AppendCurve(absl::string_view job_id,
       BindDouble(stmt, 7, point.elapsed_seconds);
       sqlite3_bind_int(stmt, 8, point.noise_applied ? 1 : 0);
       sqlite3_bind_int(stmt, 9, point.step_reversed ? 1 : 0);
+      sqlite3_bind_int64(stmt, 10, attempt);
+      sqlite3_bind_int(stmt, 11, v1::JOB_STATE_RUNNING);
       if (sqlite3_step(stmt) != SQLITE_DONE) {
         return Error(absl::StrCat("store: append curve of ", job_id));
       }
+      if (sqlite3_changes(db_) == 0) return RejectedWrite(job_id, attempt);
     }
     return absl::OkStatus();
   });
@@ -544,17 +458,10 @@ absl::StatusOr<int64_t> SqliteJobStore::QueryInt(Stmt which,
   return sqlite3_column_int64(stmt, 0);
 }
 
-absl::Status SqliteJobStore::PutCheckpoint(const CheckpointRecord& checkpoint) {
+absl::Status SqliteJobStore::PutCheckpoint(const CheckpointRecord& checkpoint,
+                                           int64_t attempt) {
   absl::MutexLock lock(&mu_);
-  {
-    sqlite3_stmt* stmt = stmts_[kJobExists];
-    StmtReset reset(stmt);
-    BindText(stmt, 1, checkpoint.job_id);
-    const int rc = sqlite3_step(stmt);
-    if (rc == SQLITE_DONE)
-      return absl::NotFoundError(absl::StrCat("job ", checkpoint.job_id));
-    if (rc != SQLITE_ROW) return Error("store: put checkpoint");
-  }
+  if (attempt < 0) return CheckAttempt(checkpoint.job_id, attempt, nullptr);
   // One statement is one transaction: the previous checkpoint is replaced
   // atomically, never lost before the new one is durable.
   sqlite3_stmt* stmt = stmts_[kPutCheckpoint];
@@ -562,9 +469,14 @@ absl::Status SqliteJobStore::PutCheckpoint(const CheckpointRecord& checkpoint) {
   BindText(stmt, 1, checkpoint.job_id);
   sqlite3_bind_int64(stmt, 2, checkpoint.cycle);
   BindBlob(stmt, 3, checkpoint.data);
+  sqlite3_bind_int64(stmt, 4, attempt);
+  sqlite3_bind_int(stmt, 5, v1::JOB_STATE_RUNNING);
   if (sqlite3_step(stmt) != SQLITE_DONE) {
-    return Error(absl::StrCat("store: writing checkpoint of ",
-                              checkpoint.job_id));
+    return Error(
+        absl::StrCat("store: writing checkpoint of ", checkpoint.job_id));
+  }
+  if (sqlite3_changes(db_) == 0) {
+    return RejectedWrite(checkpoint.job_id, attempt);
   }
   return absl::OkStatus();
 }
@@ -591,14 +503,81 @@ absl::Status SqliteJobStore::ResumeJob(const JobRecord& job,
                                        int64_t after_cycle) {
   absl::MutexLock lock(&mu_);
   return Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
-    RETURN_IF_ERROR(WriteJob(kUpdateJob, job));
-    sqlite3_stmt* stmt = stmts_[kTruncateCurve];
-    StmtReset reset(stmt);
-    BindText(stmt, 1, job.id);
-    sqlite3_bind_int64(stmt, 2, after_cycle);
-    if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: trim curve");
-    return absl::OkStatus();
+    RETURN_IF_ERROR(WriteJob(kUpdateJob, job, kNoAttempt));
+    RETURN_IF_ERROR(StepWithId(kClearLease, job.id, "store: clear lease"));
+    return TrimCurve(job.id, after_cycle);
   });
+}
+
+absl::StatusOr<std::optional<JobRecord>> SqliteJobStore::ClaimNextQueuedJob(
+    absl::string_view replica_id, absl::Time lease_deadline, absl::Time now) {
+  RETURN_IF_ERROR(CheckReplicaId(replica_id));
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kClaim];
+  StmtReset reset(stmt);
+  sqlite3_bind_int(stmt, 1, v1::JOB_STATE_RUNNING);
+  BindText(stmt, 2, replica_id);
+  sqlite3_bind_int64(stmt, 3, ToMicros(lease_deadline));
+  sqlite3_bind_int64(stmt, 4, ToMicros(now));
+  sqlite3_bind_int(stmt, 5, v1::JOB_STATE_QUEUED);
+  ASSIGN_OR_RETURN(std::vector<JobRecord> claimed, ReadJobs(stmt));
+  if (claimed.empty()) return std::nullopt;
+  return std::move(claimed.front());
+}
+
+absl::StatusOr<bool> SqliteJobStore::RenewLease(absl::string_view job_id,
+                                                int64_t attempt,
+                                                absl::Time lease_deadline) {
+  RETURN_IF_ERROR(CheckClaimedAttempt(attempt));
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kRenewLease];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, job_id);
+  sqlite3_bind_int64(stmt, 2, attempt);
+  sqlite3_bind_int64(stmt, 3, ToMicros(lease_deadline));
+  sqlite3_bind_int(stmt, 4, v1::JOB_STATE_RUNNING);
+  const int rc = sqlite3_step(stmt);
+  if (rc == SQLITE_ROW) return sqlite3_column_int(stmt, 0) != 0;
+  if (rc != SQLITE_DONE) return Error("store: renew lease");
+  return RejectedWrite(job_id, attempt);
+}
+
+absl::StatusOr<int> SqliteJobStore::RequeueExpiredLeases(absl::Time now) {
+  absl::MutexLock lock(&mu_);
+  int count = 0;
+  // Both statements pick the same jobs: nothing else writes in between.
+  RETURN_IF_ERROR(
+      Transaction([&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
+        for (Stmt which : {kTrimExpiredCurves, kRequeueExpired}) {
+          sqlite3_stmt* stmt = stmts_[which];
+          StmtReset reset(stmt);
+          sqlite3_bind_int(stmt, 1, v1::JOB_STATE_RUNNING);
+          sqlite3_bind_int64(stmt, 2, ToMicros(now));
+          if (which == kRequeueExpired) {
+            sqlite3_bind_int(stmt, 3, v1::JOB_STATE_QUEUED);
+          }
+          if (sqlite3_step(stmt) != SQLITE_DONE) {
+            return Error("store: requeue expired leases");
+          }
+        }
+        count = sqlite3_changes(db_);
+        return absl::OkStatus();
+      }));
+  return count;
+}
+
+absl::Status SqliteJobStore::RequestStop(absl::string_view job_id) {
+  absl::MutexLock lock(&mu_);
+  sqlite3_stmt* stmt = stmts_[kRequestStop];
+  StmtReset reset(stmt);
+  BindText(stmt, 1, job_id);
+  sqlite3_bind_int(stmt, 2, v1::JOB_STATE_QUEUED);
+  sqlite3_bind_int(stmt, 3, v1::JOB_STATE_RUNNING);
+  if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: request stop");
+  if (sqlite3_changes(db_) > 0) return absl::OkStatus();
+  ASSIGN_OR_RETURN(std::optional<JobRecord> current, ReadAttempt(job_id));
+  if (!current) return absl::NotFoundError(absl::StrCat("job ", job_id));
+  return NotStoppableError(job_id, current->state);
 }
 
 absl::StatusOr<StoreStats> SqliteJobStore::Stats() {
@@ -606,8 +585,8 @@ absl::StatusOr<StoreStats> SqliteJobStore::Stats() {
   StoreStats stats;
   ASSIGN_OR_RETURN(stats.jobs, QueryInt(kCountJobs, "store: count jobs"));
   ASSIGN_OR_RETURN(stats.models, QueryInt(kCountModels, "store: count models"));
-  const bool on_disk = !path_.empty() && path_ != ":memory:" &&
-                       path_.rfind("file:", 0) != 0;
+  const bool on_disk =
+      !path_.empty() && path_ != ":memory:" && path_.rfind("file:", 0) != 0;
   if (!on_disk) {
     ASSIGN_OR_RETURN(stats.bytes, QueryInt(kPageBytes, "store: page count"));
     return stats;

@@ -20,8 +20,9 @@ namespace roboemu::server {
 // WAL journal; one transaction per multi-row write. Thread-safe.
 class SqliteJobStore : public JobStore {
  public:
-  // Version of the schema this code reads and writes (table `meta`).
-  static constexpr int kSchemaVersion = 1;
+  // Version of the schema this code reads and writes (table `meta`); Open()
+  // migrates older ones.
+  static constexpr int kSchemaVersion = 2;
 
   struct Options {
     // Database file; ":memory:" for a private in-memory database.
@@ -30,9 +31,10 @@ class SqliteJobStore : public JobStore {
     int busy_timeout_ms = 5000;
   };
 
-  // Opens (creating if needed) the database and checks its schema version:
-  // FailedPrecondition for another version, DataLoss if it is not a roboemu
-  // database or is corrupt, Unavailable if it cannot be opened.
+  // Opens (creating if needed) the database and migrates its schema to
+  // kSchemaVersion: FailedPrecondition for a newer version, DataLoss if it
+  // is not a roboemu database or is corrupt, Unavailable if it cannot be
+  // opened.
   static absl::StatusOr<std::unique_ptr<SqliteJobStore>> Open(
       const Options& options);
 
@@ -40,13 +42,17 @@ class SqliteJobStore : public JobStore {
   SqliteJobStore(const SqliteJobStore&) = delete;
   SqliteJobStore& operator=(const SqliteJobStore&) = delete;
 
+  using JobStore::AppendCurve;
+  using JobStore::FinishJob;
+  using JobStore::PutCheckpoint;
+  using JobStore::UpdateJob;
+
   absl::Status CreateJob(const JobRecord& job) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status UpdateJob(const JobRecord& job) override
+  absl::Status UpdateJob(const JobRecord& job, int64_t attempt) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status FinishJob(const JobRecord& job,
-                         const ModelRecord* model) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status FinishJob(const JobRecord& job, const ModelRecord* model,
+                         int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<JobRecord> GetJob(absl::string_view id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<JobRecord>> ListJobs(
@@ -58,17 +64,27 @@ class SqliteJobStore : public JobStore {
                                               absl::string_view error) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status AppendCurve(absl::string_view job_id,
-                           absl::Span<const CycleReport> points) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+                           absl::Span<const CycleReport> points,
+                           int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view job_id,
                                                      int64_t from_cycle,
                                                      int limit) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint) override
-      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status PutCheckpoint(const CheckpointRecord& checkpoint,
+                             int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<CheckpointRecord> GetCheckpoint(
       absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::optional<JobRecord>> ClaimNextQueuedJob(
+      absl::string_view replica_id, absl::Time lease_deadline,
+      absl::Time now) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<bool> RenewLease(absl::string_view job_id, int64_t attempt,
+                                  absl::Time lease_deadline) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<int> RequeueExpiredLeases(absl::Time now) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status RequestStop(absl::string_view job_id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   // Bytes: the database file plus its -wal file; pages in use for
   // ":memory:".
@@ -114,8 +130,21 @@ class SqliteJobStore : public JobStore {
     kCountJobs,
     kCountModels,
     kPageBytes,
+    kJobAttempt,
+    kClearLease,
+    kClaim,
+    kRenewLease,
+    kTrimExpiredCurves,
+    kRequeueExpired,
+    kRequestStop,
     kNumStmts
   };
+
+  // The SQL (sqlite_job_store_sql.cc): version 1 of the schema, the
+  // migration from each version to the next, the statements in Stmt order.
+  static const char kSchema[];
+  static const char* const kMigrations[kSchemaVersion - 1];
+  static const char* const kStatements[kNumStmts];
 
   SqliteJobStore(sqlite3* db, std::string path)
       : path_(std::move(path)), db_(db) {}
@@ -125,7 +154,18 @@ class SqliteJobStore : public JobStore {
   // Runs a statement that returns no rows, then resets it.
   absl::Status Step(sqlite3_stmt* stmt, absl::string_view what)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status WriteJob(Stmt which, const JobRecord& job)
+  // kInsertJob, or kUpdateJob fenced by `attempt`.
+  absl::Status WriteJob(Stmt which, const JobRecord& job, int64_t attempt)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The status of a fenced write from `attempt` to job `id` that changed
+  // nothing (RejectedWriteError).
+  absl::Status RejectedWrite(absl::string_view id, int64_t attempt)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The job's attempt and state; nullopt if it does not exist.
+  absl::StatusOr<std::optional<JobRecord>> ReadAttempt(absl::string_view id)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Deletes the job's curve points with cycle > after_cycle.
+  absl::Status TrimCurve(absl::string_view id, int64_t after_cycle)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status InsertModel(const ModelRecord& model)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);

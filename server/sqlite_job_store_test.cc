@@ -46,21 +46,59 @@ TEST(SqliteJobStoreTest, ReopenKeepsEverything) {
   EXPECT_EQ((*store)->GetModel("model-p")->emulator, "emulator text");
 }
 
-TEST(SqliteJobStoreTest, RejectsAnotherSchemaVersion) {
+// Runs `sql` on the database file `path` with a connection of its own.
+void ExecSql(const std::string& path, const char* sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
+TEST(SqliteJobStoreTest, RejectsANewerSchemaVersion) {
   ::roboemu::testing::TempDir dir;
   SqliteJobStore::Options options;
   options.path = dir.File("old.db");
   ASSERT_THAT(SqliteJobStore::Open(options), IsOk());
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(options.path.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(
-      sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'",
-                   nullptr, nullptr, nullptr),
-      SQLITE_OK);
-  sqlite3_close(db);
+  ExecSql(options.path,
+          "UPDATE meta SET value='99' WHERE key='schema_version'");
   EXPECT_THAT(SqliteJobStore::Open(options),
               StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("schema_version: must be 1, got 99")));
+                       HasSubstr("store schema version 99 is newer than this "
+                                 "server's 2: upgrade roboemu-server")));
+}
+
+TEST(SqliteJobStoreTest, MigratesAVersion1Database) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("v1.db");
+  {
+    auto store = SqliteJobStore::Open(options);
+    ASSERT_THAT(store, IsOk());
+    ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
+  }
+  // Back to version 1: the jobs table without the queue columns.
+  ExecSql(options.path,
+          "DROP INDEX jobs_by_state;"
+          "ALTER TABLE jobs DROP COLUMN attempt;"
+          "ALTER TABLE jobs DROP COLUMN replica_id;"
+          "ALTER TABLE jobs DROP COLUMN lease_us;"
+          "ALTER TABLE jobs DROP COLUMN stop_requested;"
+          "UPDATE meta SET value='1' WHERE key='schema_version'");
+  auto store = SqliteJobStore::Open(options);
+  ASSERT_THAT(store, IsOk());
+  auto job = (*store)->GetJob("job-old");
+  ASSERT_THAT(job, IsOk());
+  EXPECT_EQ(job->display_name, "name of job-old");
+  EXPECT_EQ(job->attempt, 0);
+  EXPECT_EQ(job->replica_id, "");
+  EXPECT_EQ(job->lease_deadline, absl::InfinitePast());
+  EXPECT_FALSE(job->stop_requested);
+  auto claimed = (*store)->ClaimNextQueuedJob(
+      "replica-a", absl::FromUnixSeconds(100), absl::FromUnixSeconds(50));
+  ASSERT_THAT(claimed, IsOk());
+  ASSERT_TRUE(claimed->has_value());
+  EXPECT_EQ((*claimed)->attempt, 1);
 }
 
 TEST(SqliteJobStoreTest, RejectsAFileThatIsNotADatabase) {

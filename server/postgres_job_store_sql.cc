@@ -1,0 +1,157 @@
+#include "server/postgres_job_store_sql.h"
+
+#include <iterator>
+
+#include "server/postgres_job_store.h"
+
+namespace roboemu::server::postgres_sql {
+
+const char kMetaTable[] =
+    "CREATE TABLE IF NOT EXISTS meta (key text PRIMARY KEY, value text NOT "
+    "NULL)";
+
+// Ids sort as bytes (COLLATE "C"), as in the other stores. A job's curve
+// and checkpoint go with it (ON DELETE CASCADE).
+const char* const kMigrations[] = {
+    R"sql(
+CREATE TABLE jobs (
+  id text COLLATE "C" PRIMARY KEY,
+  display_name text NOT NULL,
+  request bytea NOT NULL,
+  state integer NOT NULL,
+  create_time timestamptz NOT NULL,
+  start_time timestamptz NOT NULL,
+  end_time timestamptz NOT NULL,
+  error text NOT NULL,
+  cycles bigint NOT NULL,
+  train_rms_pct double precision NOT NULL,
+  test_rms_pct double precision NOT NULL,
+  elapsed_seconds double precision NOT NULL,
+  stop_reason integer NOT NULL,
+  model_id text NOT NULL,
+  attempt bigint NOT NULL DEFAULT 0,
+  replica_id text NOT NULL DEFAULT '',
+  lease_deadline timestamptz NOT NULL DEFAULT '-infinity',
+  stop_requested boolean NOT NULL DEFAULT false);
+CREATE INDEX jobs_by_time ON jobs (create_time DESC, id DESC);
+CREATE INDEX jobs_by_state ON jobs (state, create_time, id);
+CREATE TABLE curves (
+  job_id text COLLATE "C" NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  cycle bigint NOT NULL,
+  train_rms_pct double precision NOT NULL,
+  test_rms_pct double precision NOT NULL,
+  learning_rate_hidden double precision NOT NULL,
+  learning_rate_output double precision NOT NULL,
+  elapsed_seconds double precision NOT NULL,
+  noise_applied boolean NOT NULL,
+  step_reversed boolean NOT NULL,
+  PRIMARY KEY (job_id, cycle));
+CREATE TABLE models (
+  id text COLLATE "C" PRIMARY KEY,
+  job_id text COLLATE "C" NOT NULL,
+  create_time timestamptz NOT NULL,
+  metadata bytea NOT NULL,
+  emulator text NOT NULL);
+CREATE INDEX models_by_time ON models (create_time DESC, id DESC);
+CREATE TABLE checkpoints (
+  job_id text COLLATE "C" PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
+  cycle bigint NOT NULL,
+  data bytea NOT NULL);
+)sql",
+};
+static_assert(std::size(kMigrations) == PostgresJobStore::kSchemaVersion);
+
+#define ROBOEMU_JOB_COLUMNS                                              \
+  "id, display_name, request, state, create_time, start_time, end_time," \
+  " error, cycles, train_rms_pct, test_rms_pct, elapsed_seconds,"        \
+  " stop_reason, model_id, attempt, replica_id, lease_deadline,"         \
+  " stop_requested"
+// The fence of a write from attempt $N: kNoAttempt, or the job is
+// $(N+1) (RUNNING) under that attempt.
+#define ROBOEMU_FENCE(attempt, running) \
+  "(" attempt " = 0 OR (attempt = " attempt " AND state = " running "))"
+
+const char* const kStatements[] = {
+    "SELECT pg_advisory_xact_lock($1)",
+    "SELECT value FROM meta WHERE key = 'schema_version'",
+    "INSERT INTO meta (key, value) VALUES ('schema_version', $1)"
+    " ON CONFLICT (key) DO UPDATE SET value = EXCLUDED.value",
+    "INSERT INTO jobs (" ROBOEMU_JOB_COLUMNS
+    ") VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14,"
+    " $15, $16, $17, $18)",
+    "UPDATE jobs SET display_name = $2, request = $3, state = $4,"
+    " create_time = $5, start_time = $6, end_time = $7, error = $8,"
+    " cycles = $9, train_rms_pct = $10, test_rms_pct = $11,"
+    " elapsed_seconds = $12, stop_reason = $13, model_id = $14"
+    " WHERE id = $1 AND " ROBOEMU_FENCE("$15", "$16"),
+    "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs WHERE id = $1",
+    // $4 = 0 lists every state.
+    "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs"
+    " WHERE ($4 = 0 OR state = $4) AND (create_time, id) < ($1, $2)"
+    " ORDER BY create_time DESC, id DESC LIMIT $3",
+    "DELETE FROM jobs WHERE id = $1",
+    "UPDATE jobs SET state = $1, end_time = $2, error = $3"
+    " WHERE state IN ($4, $5)",
+    "SELECT attempt, state FROM jobs WHERE id = $1",
+    // The job row is share-locked, so that a claim, requeue or other fenced
+    // write of the job waits for this one (and this one re-checks after).
+    "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
+    " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
+    " noise_applied, step_reversed)"
+    " SELECT $1, p.* FROM unnest($2, $3, $4, $5, $6, $7, $8, $9) AS p"
+    " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 AND "
+    ROBOEMU_FENCE("$10", "$11") " FOR SHARE)",
+    "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
+    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
+    " FROM curves WHERE job_id = $1 AND cycle >= $2 ORDER BY cycle LIMIT $3",
+    "DELETE FROM curves WHERE job_id = $1 AND cycle > $2",
+    "INSERT INTO models (id, job_id, create_time, metadata, emulator)"
+    " VALUES ($1, $2, $3, $4, $5)",
+    "SELECT id, job_id, create_time, metadata, emulator FROM models"
+    " WHERE id = $1",
+    "SELECT id, job_id, create_time, metadata, '' FROM models"
+    " WHERE (create_time, id) < ($1, $2)"
+    " ORDER BY create_time DESC, id DESC LIMIT $3",
+    "DELETE FROM models WHERE id = $1",
+    // One statement: the previous checkpoint is replaced atomically.
+    "INSERT INTO checkpoints (job_id, cycle, data) SELECT $1, $2, $3"
+    " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 AND "
+    ROBOEMU_FENCE("$4", "$5") " FOR SHARE)"
+    " ON CONFLICT (job_id) DO UPDATE"
+    " SET cycle = EXCLUDED.cycle, data = EXCLUDED.data",
+    "SELECT cycle, data FROM checkpoints WHERE job_id = $1",
+    "DELETE FROM checkpoints WHERE job_id = $1",
+    "SELECT (SELECT count(*) FROM jobs), (SELECT count(*) FROM models),"
+    " pg_total_relation_size('jobs') + pg_total_relation_size('curves') +"
+    " pg_total_relation_size('models') +"
+    " pg_total_relation_size('checkpoints') + pg_total_relation_size('meta')",
+    "UPDATE jobs SET replica_id = '', lease_deadline = '-infinity',"
+    " stop_requested = false WHERE id = $1",
+    // SKIP LOCKED: concurrent claimers each take a different job instead
+    // of queueing behind the first one's row lock.
+    "UPDATE jobs SET state = $1, attempt = attempt + 1, replica_id = $2,"
+    " lease_deadline = $3, start_time = $4"
+    " WHERE id = (SELECT id FROM jobs WHERE state = $5"
+    " ORDER BY create_time, id LIMIT 1 FOR UPDATE SKIP LOCKED)"
+    " RETURNING " ROBOEMU_JOB_COLUMNS,
+    "UPDATE jobs SET lease_deadline = $3"
+    " WHERE id = $1 AND attempt = $2 AND state = $4 RETURNING stop_requested",
+    // Jobs being written are skipped: the next sweep takes them.
+    "SELECT id FROM jobs WHERE state = $1 AND replica_id <> ''"
+    " AND lease_deadline < $2 FOR UPDATE SKIP LOCKED",
+    // Points after the checkpoint's cycle (all without one).
+    "DELETE FROM curves c WHERE c.job_id = ANY($1) AND NOT EXISTS"
+    " (SELECT 1 FROM checkpoints k"
+    " WHERE k.job_id = c.job_id AND k.cycle >= c.cycle)",
+    "UPDATE jobs j SET state = $2, replica_id = '',"
+    " lease_deadline = '-infinity', cycles = COALESCE((SELECT cycle"
+    " FROM checkpoints k WHERE k.job_id = j.id), 0) WHERE j.id = ANY($1)",
+    "UPDATE jobs SET stop_requested = true"
+    " WHERE id = $1 AND state IN ($2, $3)",
+};
+static_assert(std::size(kStatements) == kNumStmts);
+
+#undef ROBOEMU_FENCE
+#undef ROBOEMU_JOB_COLUMNS
+
+}  // namespace roboemu::server::postgres_sql

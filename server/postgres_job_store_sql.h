@@ -1,0 +1,55 @@
+// The SQL PostgresJobStore runs: its schema migrations and statements.
+// Internal to postgres_job_store.cc.
+#ifndef ROBOEMU_SERVER_POSTGRES_JOB_STORE_SQL_H_
+#define ROBOEMU_SERVER_POSTGRES_JOB_STORE_SQL_H_
+
+#include <cstdint>
+
+namespace roboemu::server::postgres_sql {
+
+// pg_advisory_xact_lock key serialising schema migrations ("roboemu").
+inline constexpr int64_t kMigrationLock = 0x726f626f656d75;
+
+// Creates the table holding the schema version.
+extern const char kMetaTable[];
+// Migration i takes the schema from version i to i + 1
+// (PostgresJobStore::kSchemaVersion of them).
+extern const char* const kMigrations[];
+
+// Statements, prepared on each connection on first use.
+enum Stmt {
+  kLock,
+  kReadVersion,
+  kWriteVersion,
+  kInsertJob,
+  kUpdateJob,
+  kGetJob,
+  kListJobs,
+  kDeleteJob,
+  kInterrupt,
+  kJobAttempt,
+  kAppendCurve,
+  kReadCurve,
+  kTruncateCurve,
+  kInsertModel,
+  kGetModel,
+  kListModels,
+  kDeleteModel,
+  kPutCheckpoint,
+  kGetCheckpoint,
+  kDeleteCheckpoint,
+  kStats,
+  kClearLease,
+  kClaim,
+  kRenewLease,
+  kLockExpired,
+  kTrimExpiredCurves,
+  kRequeueExpired,
+  kRequestStop,
+  kNumStmts
+};
+extern const char* const kStatements[kNumStmts];
+
+}  // namespace roboemu::server::postgres_sql
+
+#endif  // ROBOEMU_SERVER_POSTGRES_JOB_STORE_SQL_H_
