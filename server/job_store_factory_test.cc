@@ -7,8 +7,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "gmock/gmock.h"
+#include "grpcpp/client_context.h"
 #include "gtest/gtest.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
 #include "server/postgres_job_store.h"
+#include "server/server.h"
 #include "server/sqlite_job_store.h"
 #include "tests/testing/job_records.h"
 #include "tests/testing/postgres_cluster.h"
@@ -74,6 +77,40 @@ TEST(JobStoreFactoryTest, APostgresUrlOpensPostgres) {
       OpenJobStore(wrong),
       StatusIs(absl::StatusCode::kUnavailable,
                AllOf(HasSubstr(shown), Not(HasSubstr("wrong-password")))));
+}
+
+TEST(JobStoreFactoryTest, TheServerRunsOnAPostgresUrl) {
+  std::unique_ptr<PostgresCluster> cluster;
+  auto url = ::roboemu::testing::CreateTestDatabase(&cluster, "server");
+  ASSERT_THAT(url, IsOk());
+  {
+    auto store = OpenJobStore(*url);
+    ASSERT_THAT(store, IsOk());
+    ASSERT_THAT(
+        (*store)->CreateJob(MakeJob("job-pg", 1, v1::JOB_STATE_SUCCEEDED)),
+        IsOk());
+  }
+  Server::Options options;
+  options.listen_address = "";
+  options.store_path = *url;
+  auto server = Server::Start(options);
+  ASSERT_THAT(server, IsOk());
+  auto trainer = v1::Trainer::NewStub((*server)->InProcessChannel());
+  grpc::ClientContext get_context;
+  v1::GetJobRequest request;
+  request.set_job_id("job-pg");
+  v1::Job job;
+  ASSERT_TRUE(trainer->GetJob(&get_context, request, &job).ok());
+  EXPECT_EQ(job.display_name(), "name of job-pg");
+  EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
+  grpc::ClientContext status_context;
+  v1::ServerStatusResponse status;
+  ASSERT_TRUE(
+      trainer->ServerStatus(&status_context, v1::ServerStatusRequest(), &status)
+          .ok());
+  EXPECT_EQ(status.stored_jobs(), 1);
+  EXPECT_GT(status.store_bytes(), 0);
+  (*server)->Shutdown();
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "absl/time/clock.h"
+#include "server/job_store_factory.h"
 #include "server/server.h"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
   CLI::App app{"roboemu-server: trains and serves neural-network emulators"};
   app.add_option("--listen", options.listen_address, "host:port to listen on")
       ->capture_default_str();
-  app.add_option("--db", options.store_path, "SQLite database file")
+  app.add_option("--db", options.store_path,
+                 "SQLite database file, or postgresql:// URL")
       ->capture_default_str();
   app.add_option("--threads", options.pool_threads, "compute pool threads")
       ->capture_default_str()
@@ -122,7 +124,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::fprintf(stderr, "roboemu-server: listening on port %d, store %s\n",
-               (*server)->port(), options.store_path.c_str());
+               (*server)->port(),
+               roboemu::server::StoreDisplayName(options.store_path).c_str());
   if (!port_file.empty()) {
     // Write then rename, so a reader never sees a partial file.
     const std::string tmp = port_file + ".tmp";

@@ -11,8 +11,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "server/job_store_factory.h"
 #include "server/rpc_log_interceptor.h"
-#include "server/sqlite_job_store.h"
 
 namespace roboemu::server {
 
@@ -30,9 +30,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
                    MakeServerCredentials(options.security));
   std::unique_ptr<Server> server(new Server());
-  SqliteJobStore::Options store_options;
-  store_options.path = options.store_path;
-  ASSIGN_OR_RETURN(server->store_, SqliteJobStore::Open(store_options));
+  ASSIGN_OR_RETURN(server->store_, OpenJobStore(options.store_path));
   server->pool_ = std::make_unique<ThreadPool>(options.pool_threads);
   JobManager::Options manager_options;
   manager_options.max_running_jobs = options.max_running_jobs;

@@ -34,7 +34,8 @@ class Server {
     // host:port to listen on; port 0 picks a free one (see port()). Empty
     // listens nowhere (InProcessChannel only).
     std::string listen_address = "127.0.0.1:50051";
-    // SQLite database path (":memory:" for a throwaway store).
+    // SQLite database path (":memory:" for a throwaway store) or a
+    // postgresql:// URL (OpenJobStore).
     std::string store_path = "roboemu.db";
     // Threads of the shared compute pool.
     int pool_threads = 2;
