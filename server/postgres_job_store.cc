@@ -308,7 +308,12 @@ absl::StatusOr<std::vector<JobRecord>> PostgresJobStore::ListJobs(
 
 absl::Status PostgresJobStore::DeleteJob(absl::string_view id) {
   Borrowed connection(this);
-  return DeleteRow(*connection, sql::kDeleteJob, "job", id);
+  PgConnection& c = *connection;
+  return c.Transaction([&]() -> absl::Status {
+    RETURN_IF_ERROR(DeleteRow(c, sql::kDeleteJob, "job", id));
+    return Run(c, sql::kDeleteCurve, PgParams().Text(id), "deleting a curve")
+        .status();
+  });
 }
 
 absl::StatusOr<int> PostgresJobStore::InterruptUnfinishedJobs(

@@ -10,8 +10,11 @@ const char kMetaTable[] =
     "CREATE TABLE IF NOT EXISTS meta (key text PRIMARY KEY, value text NOT "
     "NULL)";
 
-// Ids sort as bytes (COLLATE "C"), as in the other stores. A job's curve
-// and checkpoint go with it (ON DELETE CASCADE).
+// Ids sort as bytes (COLLATE "C"), as in the other stores. A job's
+// checkpoint goes with it (ON DELETE CASCADE); its curve has no foreign
+// key, whose per-row check would more than double the cost of AppendCurve:
+// DeleteJob deletes the points in its transaction, and AppendCurve
+// share-locks the job row it checks.
 const char* const kMigrations[] = {
     R"sql(
 CREATE TABLE jobs (
@@ -36,7 +39,7 @@ CREATE TABLE jobs (
 CREATE INDEX jobs_by_time ON jobs (create_time DESC, id DESC);
 CREATE INDEX jobs_by_state ON jobs (state, create_time, id);
 CREATE TABLE curves (
-  job_id text COLLATE "C" NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  job_id text COLLATE "C" NOT NULL,
   cycle bigint NOT NULL,
   train_rms_pct double precision NOT NULL,
   test_rms_pct double precision NOT NULL,
@@ -105,6 +108,7 @@ const char* const kStatements[] = {
     " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
     " FROM curves WHERE job_id = $1 AND cycle >= $2 ORDER BY cycle LIMIT $3",
     "DELETE FROM curves WHERE job_id = $1 AND cycle > $2",
+    "DELETE FROM curves WHERE job_id = $1",
     "INSERT INTO models (id, job_id, create_time, metadata, emulator)"
     " VALUES ($1, $2, $3, $4, $5)",
     "SELECT id, job_id, create_time, metadata, emulator FROM models"

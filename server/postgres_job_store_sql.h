@@ -31,6 +31,7 @@ enum Stmt {
   kAppendCurve,
   kReadCurve,
   kTruncateCurve,
+  kDeleteCurve,
   kInsertModel,
   kGetModel,
   kListModels,
