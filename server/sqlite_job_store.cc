@@ -68,7 +68,7 @@ absl::Status SqliteJobStore::Init(const Options& options) {
   // WAL lets readers in other processes proceed during a write.
   RETURN_IF_ERROR(exec("PRAGMA journal_mode=WAL"));
   RETURN_IF_ERROR(exec("PRAGMA synchronous=NORMAL"));
-  auto migrate = [&]() -> absl::Status {
+  auto migrate = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) -> absl::Status {
     RETURN_IF_ERROR(exec(kSchema));
     sqlite3_stmt* stmt = nullptr;
     if (sqlite3_prepare_v2(db_,
