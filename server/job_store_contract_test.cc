@@ -130,6 +130,11 @@ TEST_P(JobStoreContractTest, ListsNewestFirstWithCursorAndFilter) {
   ids.clear();
   for (const JobRecord& j : *queued) ids.push_back(j.id);
   EXPECT_THAT(ids, ElementsAre("job-4", "job-3", "job-1"));
+  // A filter on UNSPECIFIED is a filter: no job has that state.
+  auto unspecified =
+      store_->ListJobs(v1::JOB_STATE_UNSPECIFIED, ListCursor(), 10);
+  ASSERT_THAT(unspecified, IsOk());
+  EXPECT_THAT(*unspecified, SizeIs(0));
 }
 
 TEST_P(JobStoreContractTest, CurveAppendsAndReadsFromCursor) {

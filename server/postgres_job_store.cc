@@ -299,6 +299,7 @@ absl::StatusOr<std::vector<JobRecord>> PostgresJobStore::ListJobs(
   params.Time(after.create_time)
       .Text(after.id)
       .Int64(limit)
+      .Bool(state.has_value())
       .Int32(state.value_or(v1::JOB_STATE_UNSPECIFIED));
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,

@@ -79,7 +79,9 @@ class PostgresJobStore : public JobStore {
       absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status ResumeJob(const JobRecord& job, int64_t after_cycle) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  // SELECT ... FOR UPDATE SKIP LOCKED: replicas never wait for each other.
+  // SELECT ... FOR UPDATE SKIP LOCKED: replicas never wait for each other
+  // (a queued job another transaction is writing that instant is left for
+  // the next claim).
   absl::StatusOr<std::optional<JobRecord>> ClaimNextQueuedJob(
       absl::string_view replica_id, absl::Time lease_deadline,
       absl::Time now) override ABSL_LOCKS_EXCLUDED(mu_);

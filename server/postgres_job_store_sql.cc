@@ -88,9 +88,9 @@ const char* const kStatements[] = {
     " elapsed_seconds = $12, stop_reason = $13, model_id = $14"
     " WHERE id = $1 AND " ROBOEMU_FENCE("$15", "$16"),
     "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs WHERE id = $1",
-    // $4 = 0 lists every state.
+    // $4 false lists every state.
     "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs"
-    " WHERE ($4 = 0 OR state = $4) AND (create_time, id) < ($1, $2)"
+    " WHERE (NOT $4 OR state = $5) AND (create_time, id) < ($1, $2)"
     " ORDER BY create_time DESC, id DESC LIMIT $3",
     "DELETE FROM jobs WHERE id = $1",
     "UPDATE jobs SET state = $1, end_time = $2, error = $3"

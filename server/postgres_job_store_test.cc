@@ -227,6 +227,15 @@ TEST_F(PostgresJobStoreTest, TextWithANulByteIsAnInvalidArgument) {
               StatusIs(absl::StatusCode::kNotFound));
 }
 
+TEST(PostgresClusterTest, MissingBinariesFailWithTheSetupHint) {
+  PostgresCluster::Options options;
+  options.bin_dir = "/nonexistent/postgresql/bin";
+  PostgresCluster cluster(options);
+  EXPECT_THAT(cluster.Start(),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("scripts/setup.sh installs postgresql")));
+}
+
 TEST(PostgresUrlTest, RedactionDropsEveryPassword) {
   EXPECT_EQ(RedactPostgresUrl("postgresql://user:secret@db.example:5432/jobs"),
             "postgresql://user@db.example:5432/jobs");
