@@ -12,7 +12,8 @@ set -euo pipefail
 build_packages=(
   build-essential cmake ninja-build pkg-config git
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libeigen3-dev libabsl-dev libsqlite3-dev libcli11-dev libcpp-httplib-dev
+  libeigen3-dev libabsl-dev libsqlite3-dev libpq-dev libcli11-dev
+  libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 test_packages=(
@@ -23,10 +24,12 @@ test_packages=(
   # the compose file and Kubernetes manifests, dashboard_test drives the web
   # pages in headless Chromium.
   openssl python3-yaml chromium chromium-driver python3-selenium
+  # The PostgreSQL store tests start a throwaway cluster (initdb, pg_ctl).
+  postgresql
 )
 peer_packages=(python3-torch libfann-dev libopenblas0-pthread)
-runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 libcpp-httplib0.11
-  ca-certificates)
+runtime_packages=(libgrpc++1.51 libprotobuf32 libsqlite3-0 libpq5
+  libcpp-httplib0.11 ca-certificates)
 
 case "${1:-}" in
   --runtime) packages=("${runtime_packages[@]}") ;;

@@ -1,5 +1,6 @@
-# roboemu_server_lib: gRPC services, job manager, store, the HTTP dashboard.
+# roboemu_server_lib: gRPC services, job manager, stores, the HTTP dashboard.
 # roboemu-server: main.
+find_package(PostgreSQL REQUIRED)  # PostgreSQL::PostgreSQL (libpq)
 
 # cpp-httplib from Debian (libcpp-httplib-dev): httplib.h and a compiled
 # part built with OpenSSL, zlib and Brotli, whose defines the header must
@@ -39,11 +40,16 @@ add_library(roboemu_server_lib
   http_server.cc
   in_memory_job_store.cc
   job_manager.cc
+  job_store.cc
+  job_store_factory.cc
   log.cc
   metrics.cc
   model_record_builder.cc
   model_registry.cc
   page_tokens.cc
+  postgres_connection.cc
+  postgres_job_store.cc
+  postgres_job_store_sql.cc
   record_views.cc
   resolved_job.cc
   roles.cc
@@ -55,12 +61,15 @@ add_library(roboemu_server_lib
   server_status.cc
   simulator_service.cc
   sqlite_job_store.cc
+  sqlite_job_store_sql.cc
+  sqlite_values.cc
   token_table.cc
   trainer_service.cc
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
 target_link_libraries(roboemu_server_lib PUBLIC
   roboemu_api roboemu_core roboemu_proto
   gRPC::grpc++ gRPC::grpc++_reflection protobuf::libprotobuf SQLite::SQLite3
+  PostgreSQL::PostgreSQL
   absl::status absl::statusor absl::strings absl::str_format
   absl::synchronization absl::time absl::flat_hash_map
   PkgConfig::HTTPLIB)
@@ -72,9 +81,10 @@ target_compile_definitions(roboemu_server_lib PRIVATE
 add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
-foreach(name auth curve_writer emulators_service job_manager log metrics
-    model_record_builder page_tokens record_views resolved_job roles server
-    server_flags simulator_service sqlite_job_store trainer_service)
+foreach(name auth curve_writer emulators_service job_manager job_store_contract
+    job_store_factory log metrics model_record_builder page_tokens
+    postgres_job_store record_views resolved_job roles server server_flags
+    simulator_service sqlite_job_store trainer_service)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

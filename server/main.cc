@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/time/clock.h"
+#include "server/job_store_factory.h"
 #include "server/server.h"
 #include "server/server_flags.h"
 
@@ -71,7 +72,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::fprintf(stderr, "roboemu-server: listening on port %d, store %s\n",
-               (*server)->port(), options.store_path.c_str());
+               (*server)->port(),
+               roboemu::server::StoreDisplayName(options.store_path).c_str());
   if (!port_file.empty()) {
     // Write then rename, so a reader never sees a partial file.
     const std::string tmp = port_file + ".tmp";
