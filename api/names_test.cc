@@ -74,11 +74,12 @@ TEST(AlgorithmNameTest, NamesRoundTripAndLmHasALongName) {
             v1::ALGORITHM_LEVENBERG_MARQUARDT);
   EXPECT_EQ(AlgorithmNames().size(), 7u);
   EXPECT_EQ(AlgorithmNames().at("online_cycled"), v1::ALGORITHM_ONLINE_CYCLED);
-  EXPECT_THAT(AlgorithmFromName("sgd"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       "algorithm: must be one of adam, batch, levenberg_marquardt, "
-                       "lm, online_cycled, online_fresh, "
-                       "rprop, got \"sgd\""));
+  EXPECT_THAT(
+      AlgorithmFromName("sgd"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               "algorithm: must be one of adam, batch, levenberg_marquardt, "
+               "lm, online_cycled, online_fresh, "
+               "rprop, got \"sgd\""));
 }
 
 }  // namespace

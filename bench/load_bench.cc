@@ -53,9 +53,8 @@ struct Options {
 
 // The kinds of call, in report order.
 enum Kind { kQuery1 = 0, kQuery100 = 1, kWatch = 2, kNumKinds = 3 };
-constexpr std::array<const char*, kNumKinds> kKindNames = {"Query 1 row",
-                                                           "Query 100 rows",
-                                                           "WatchJob"};
+constexpr std::array<const char*, kNumKinds> kKindNames = {
+    "Query 1 row", "Query 100 rows", "WatchJob"};
 
 // Latency histogram buckets: bucket b holds [kGrowth^b, kGrowth^(b+1)) us.
 constexpr double kGrowth = 1.01;
@@ -133,8 +132,8 @@ class LoadClient {
     const grpc::Status status = emulators_->Query(&context, request, &response);
     const double micros = MicrosSince(t0);
     if (!status.ok()) {
-      record->Error(kind, absl::StrCat(status.error_code(), " ",
-                                       status.error_message()));
+      record->Error(
+          kind, absl::StrCat(status.error_code(), " ", status.error_message()));
     } else if (response.outputs_size() != rows) {
       record->Error(kind, absl::StrCat(response.outputs_size(),
                                        " output rows for ", rows));
@@ -187,8 +186,7 @@ class LoadClient {
   }
 
   static double MicrosSince(Clock::time_point t0) {
-    return std::chrono::duration<double, std::micro>(Clock::now() - t0)
-        .count();
+    return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
   }
 
   const Options& options_;
@@ -248,12 +246,11 @@ std::string Report(const Options& options, double seconds,
     }
     quoted.push_back(absl::StrCat("\"", clean, "\""));
   }
-  return absl::StrCat("{\"seed\":", options.seed, ",\"threads\":",
-                      options.threads, ",\"seconds\":", seconds,
-                      ",\"histogram_growth\":", kGrowth, ",\"kinds\":{",
-                      absl::StrJoin(kinds, ","), "},\"errors\":", total_errors,
-                      ",\"error_samples\":[", absl::StrJoin(quoted, ","),
-                      "]}");
+  return absl::StrCat(
+      "{\"seed\":", options.seed, ",\"threads\":", options.threads,
+      ",\"seconds\":", seconds, ",\"histogram_growth\":", kGrowth,
+      ",\"kinds\":{", absl::StrJoin(kinds, ","), "},\"errors\":", total_errors,
+      ",\"error_samples\":[", absl::StrJoin(quoted, ","), "]}");
 }
 
 // Returns the model's per-input ranges from its spec (pose, then obstacle
@@ -270,9 +267,9 @@ std::string InputRanges(v1::Emulators::Stub& emulators,
   const grpc::Status status = emulators.GetModel(&context, request, &response);
   if (!status.ok()) return absl::StrCat("GetModel: ", status.error_message());
   const v1::EmulatorSpec& spec = response.spec();
-  const std::vector<v1::Range> pose = {spec.x(), spec.y(), spec.theta(),
-                                       spec.obstacle_x(), spec.obstacle_y(),
-                                       spec.obstacle_theta()};
+  const std::vector<v1::Range> pose = {
+      spec.x(),          spec.y(),          spec.theta(),
+      spec.obstacle_x(), spec.obstacle_y(), spec.obstacle_theta()};
   for (int i = 0; i < response.num_inputs(); ++i) {
     InputRange range;
     if (response.kind() == v1::EMULATOR_KIND_SENSORS &&
@@ -305,8 +302,8 @@ int Run(const Options& options) {
   std::vector<Record> records(options.threads);
   const Clock::time_point start = Clock::now();
   const Clock::time_point end =
-      start + std::chrono::microseconds(
-                  static_cast<int64_t>(options.seconds * 1e6));
+      start +
+      std::chrono::microseconds(static_cast<int64_t>(options.seconds * 1e6));
   std::vector<std::thread> threads;
   for (int t = 0; t < options.threads; ++t) {
     threads.emplace_back(

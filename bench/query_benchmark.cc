@@ -107,7 +107,8 @@ double Percentile(std::vector<double> v, double q) {
 }
 
 void AddRandomPose(roboemu::Rng& rng, v1::QueryRequest* request) {
-  // en1's pose region (docs/model.md §6): x in [0, 6), y in [0, 4.5), any heading.
+  // en1's pose region (docs/model.md §6): x in [0, 6), y in [0, 4.5), any
+  // heading.
   v1::Row* row = request->add_inputs();
   row->add_values(roboemu::Uniform(rng, 0, 6));
   row->add_values(roboemu::Uniform(rng, 0, 4.5));

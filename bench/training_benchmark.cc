@@ -1,6 +1,6 @@
-// Benchmarks of one batch training cycle (docs/model.md §8), the forward pass alone
-// and the single-core GEMM peak. bench/README.md says what is measured and
-// how the flops are counted; bench/run_training_bench.sh compares the
+// Benchmarks of one batch training cycle (docs/model.md §8), the forward pass
+// alone and the single-core GEMM peak. bench/README.md says what is measured
+// and how the flops are counted; bench/run_training_bench.sh compares the
 // results with the PyTorch and FANN peers.
 //
 // Names (the runner parses them):
@@ -16,13 +16,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "benchmark/benchmark.h"
-#include "core/nn/batch_gradient.h"
 #include "core/base/eigen.h"
+#include "core/base/random.h"
+#include "core/base/thread_pool.h"
+#include "core/nn/batch_gradient.h"
 #include "core/nn/mlp.h"
 #include "core/nn/network.h"
 #include "core/nn/pattern_source.h"
-#include "core/base/random.h"
-#include "core/base/thread_pool.h"
 #include "core/training/trainer.h"
 
 namespace roboemu {
@@ -64,8 +64,8 @@ double ForwardFlops(const Shape& s, int n) {
   return n * (2 * i * h + h + 2 * h * o + o);
 }
 
-// Random scaled patterns in [-1, 1] (docs/model.md §6); the values do not change the
-// speed of the cycle.
+// Random scaled patterns in [-1, 1] (docs/model.md §6); the values do not
+// change the speed of the cycle.
 PatternSet RandomPatterns(const Shape& s, int n, Rng& rng) {
   PatternSet set;
   set.inputs.resize(s.inputs, n);
@@ -94,14 +94,14 @@ void BM_TrainCycle(benchmark::State& state, Shape shape, int n, int threads) {
   Rng rng(1);
   const PatternSet patterns = RandomPatterns(shape, n, rng);
   Mlp<Scalar> mlp(shape.inputs, shape.hidden, shape.outputs);
-  mlp.SetParameters(InitialMlpWeights(shape.inputs, shape.hidden,
-                                      shape.outputs, 1.0, 0.1, rng));
+  mlp.SetParameters(InitialMlpWeights(shape.inputs, shape.hidden, shape.outputs,
+                                      1.0, 0.1, rng));
   // With one thread no pool: ParallelFor runs inline. Otherwise a pool of
   // `threads`, the caller being one of them, as the trainer uses it.
   std::unique_ptr<ThreadPool> pool;
   if (threads > 1) pool = std::make_unique<ThreadPool>(threads);
-  BatchGradient<Mlp<Scalar>> batch(mlp, patterns,
-                                   TrainingOptions().chunk_size, pool.get());
+  BatchGradient<Mlp<Scalar>> batch(mlp, patterns, TrainingOptions().chunk_size,
+                                   pool.get());
   VectorXd gradient(mlp.num_parameters());
   const Scalar step = static_cast<Scalar>(0.01 / n);  // rate on the mean
 
@@ -123,8 +123,8 @@ void BM_ForwardMlp(benchmark::State& state, Shape shape, int n) {
   const PatternSet patterns = RandomPatterns(shape, n, rng);
   const MatrixX<Scalar> inputs = patterns.inputs.cast<Scalar>();
   Mlp<Scalar> mlp(shape.inputs, shape.hidden, shape.outputs);
-  mlp.SetParameters(InitialMlpWeights(shape.inputs, shape.hidden,
-                                      shape.outputs, 1.0, 0.1, rng));
+  mlp.SetParameters(InitialMlpWeights(shape.inputs, shape.hidden, shape.outputs,
+                                      1.0, 0.1, rng));
   typename Mlp<Scalar>::Workspace ws(mlp, n);
   mlp.Forward(inputs, &ws);  // untimed: faults the workspace in
   for (auto _ : state) {
@@ -143,8 +143,8 @@ void BM_ForwardEvaluateNetwork(benchmark::State& state, Shape shape, int n) {
   network.num_inputs = shape.inputs;
   network.hidden_units = shape.hidden;
   network.num_outputs = shape.outputs;
-  network.weights = InitialMlpWeights(shape.inputs, shape.hidden,
-                                      shape.outputs, 1.0, 0.1, rng);
+  network.weights = InitialMlpWeights(shape.inputs, shape.hidden, shape.outputs,
+                                      1.0, 0.1, rng);
   MatrixXd outputs(shape.outputs, n);
   EvaluateNetwork(network, patterns.inputs, &outputs);  // untimed warm-up
   for (auto _ : state) {
@@ -169,9 +169,9 @@ void BM_GemmPeak(benchmark::State& state, int size) {
     benchmark::DoNotOptimize(c.data());
     benchmark::ClobberMemory();
   }
-  state.counters["GFLOPS"] = benchmark::Counter(
-      2.0 * size * size * size * 1e-9,
-      benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOPS"] =
+      benchmark::Counter(2.0 * size * size * size * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 
 template <typename Scalar>

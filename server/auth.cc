@@ -153,8 +153,7 @@ grpc::Status TokenAuthProcessor::Process(
   }
   absl::StatusOr<Role> role =
       tokens_.Authenticate(header == auth_metadata.end() ? nullptr : &value);
-  absl::Status allowed =
-      role.ok() ? CheckRole(*role, method) : role.status();
+  absl::Status allowed = role.ok() ? CheckRole(*role, method) : role.status();
   if (!allowed.ok()) return api::ToGrpcStatus(allowed);
   consumed_auth_metadata->insert(std::make_pair(
       std::string(header->first.data(), header->first.size()), value));

@@ -62,9 +62,9 @@ TEST(CheckSecurityTest, NonLoopbackNeedsTlsAndToken) {
   EXPECT_THAT(CheckSecurity("0.0.0.0:50051", SecurityOptions()),
               StatusIs(absl::StatusCode::kFailedPrecondition,
                        HasSubstr("0.0.0.0:50051 is not a loopback address")));
-  EXPECT_THAT(CheckSecurity("0.0.0.0:50051", Tls("")),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("--insecure")));
+  EXPECT_THAT(
+      CheckSecurity("0.0.0.0:50051", Tls("")),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("--insecure")));
   EXPECT_THAT(CheckSecurity("0.0.0.0:50051", Tls("t")), IsOk());
 }
 
@@ -86,9 +86,9 @@ TEST(CheckSecurityTest, TokenNeedsTls) {
   SecurityOptions options;
   options.token = "t";
   options.insecure = true;
-  EXPECT_THAT(CheckSecurity("127.0.0.1:0", options),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("needs TLS")));
+  EXPECT_THAT(
+      CheckSecurity("127.0.0.1:0", options),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("needs TLS")));
 }
 
 TEST(TokenAuthProcessorTest, ChecksBearerTokenExceptForHealth) {

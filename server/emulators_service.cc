@@ -46,10 +46,8 @@ absl::StatusOr<v1::Model> MetadataFromJson(absl::string_view json) {
   v1::Model model;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = true;
-  const auto status =
-      google::protobuf::util::JsonStringToMessage(
-          google::protobuf::StringPiece(json.data(), json.size()), &model,
-          options);
+  const auto status = google::protobuf::util::JsonStringToMessage(
+      google::protobuf::StringPiece(json.data(), json.size()), &model, options);
   if (!status.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("serialized.metadata: not a roboemu.v1.Model in JSON: ",

@@ -188,9 +188,8 @@ TEST_F(EmulatorsServiceTest, ImportRestoresTheExportedMetadata) {
   ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::Model imported,
                                Import(exported.serialized(), ""));
   ROBOEMU_ASSERT_OK_AND_ASSIGN(
-      v1::Model got,
-      CallRpc(*emulators_, &Stub::GetModel,
-              WithModelId<v1::GetModelRequest>(imported.id())));
+      v1::Model got, CallRpc(*emulators_, &Stub::GetModel,
+                             WithModelId<v1::GetModelRequest>(imported.id())));
   for (const v1::Model& m : {imported, got}) {
     EXPECT_NE(m.id(), original.id());
     EXPECT_EQ(m.job_id(), "");
@@ -203,7 +202,8 @@ TEST_F(EmulatorsServiceTest, ImportRestoresTheExportedMetadata) {
                 ElementsAreArray(original.test_rms_pct_per_output()));
     EXPECT_EQ(m.cycles(), 10);
     EXPECT_EQ(m.wall_seconds(), original.wall_seconds());
-    EXPECT_EQ(m.spec().SerializeAsString(), original.spec().SerializeAsString());
+    EXPECT_EQ(m.spec().SerializeAsString(),
+              original.spec().SerializeAsString());
     EXPECT_EQ(m.hidden_units(), original.hidden_units());
   }
   ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse again,
@@ -217,12 +217,11 @@ TEST_F(EmulatorsServiceTest, ImportRejectsCorruptMetadataJson) {
                                Export(model_id()));
   auto emulator = TrainedEmulator::Parse(exported.serialized());
   ASSERT_THAT(emulator, IsOk());
-  for (const char* bad : {"{\"preset\": \"en1v4\"", "[1, 2]",
-                          "{\"trainRmsPct\": \"high\"}"}) {
-    EXPECT_THAT(
-        Import((*emulator)->WithMetadata(bad).value()->Serialize(), ""),
-        StatusIs(absl::StatusCode::kInvalidArgument,
-                 StartsWith("serialized.metadata: ")))
+  for (const char* bad :
+       {"{\"preset\": \"en1v4\"", "[1, 2]", "{\"trainRmsPct\": \"high\"}"}) {
+    EXPECT_THAT(Import((*emulator)->WithMetadata(bad).value()->Serialize(), ""),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("serialized.metadata: ")))
         << bad;
   }
 }

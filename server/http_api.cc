@@ -14,10 +14,10 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "core/base/status_macros.h"
-#include "server/scene_svg.h"
 #include "api/grpc_status.h"
 #include "api/training_conversions.h"
+#include "core/base/status_macros.h"
+#include "server/scene_svg.h"
 
 namespace roboemu::server {
 namespace {

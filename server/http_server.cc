@@ -11,12 +11,12 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
+#include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/curve_follower.h"
 #include "server/log.h"
-#include "server/web_assets.h"
-#include "api/training_conversions.h"
 #include "server/record_views.h"
+#include "server/web_assets.h"
 
 namespace roboemu::server {
 namespace {

@@ -30,8 +30,9 @@ using ::testing::HasSubstr;
 class FakeTraining {
  public:
   TrainFunction Function() {
-    return [this](const ResolvedJob& job, ThreadPool*,
-                  const TrainingHooks& hooks) -> absl::StatusOr<TrainingResult> {
+    return [this](
+               const ResolvedJob& job, ThreadPool*,
+               const TrainingHooks& hooks) -> absl::StatusOr<TrainingResult> {
       const EmulatorSpec& spec = job.spec;
       const TrainingOptions& options = job.options;
       const ProgressCallback& progress = hooks.progress;
@@ -469,9 +470,9 @@ TEST_F(JobManagerTest, ResumeContinuesAnInterruptedJobFromItsCheckpoint) {
   EXPECT_THAT(store_.GetCheckpoint("job-crashed"),
               StatusIs(absl::StatusCode::kNotFound));
   // Finished now: no second resume.
-  EXPECT_THAT(manager_->Resume("job-crashed"),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("SUCCEEDED")));
+  EXPECT_THAT(
+      manager_->Resume("job-crashed"),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("SUCCEEDED")));
 }
 
 TEST_F(JobManagerTest, ResumeNeedsAnInterruptedJobWithACheckpoint) {
@@ -485,9 +486,9 @@ TEST_F(JobManagerTest, ResumeNeedsAnInterruptedJobWithACheckpoint) {
   fake_.Hold(1);
   const std::string running = Submit(1, 1000);
   WaitFor(running, v1::JOB_STATE_RUNNING);
-  EXPECT_THAT(manager_->Resume(running),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("RUNNING")));
+  EXPECT_THAT(
+      manager_->Resume(running),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("RUNNING")));
   fake_.Release();
   ASSERT_THAT(manager_->Stop(running), IsOk());
 }

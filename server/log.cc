@@ -59,10 +59,10 @@ std::string QuoteLogValue(absl::string_view value, size_t max_bytes) {
 }
 
 LogLine::LogLine(absl::string_view event) {
-  text_ = absl::StrCat(
-      "ts=",
-      absl::FormatTime("%Y-%m-%dT%H:%M:%E6SZ", absl::Now(), absl::UTCTimeZone()),
-      " event=", QuoteLogValue(event));
+  text_ = absl::StrCat("ts=",
+                       absl::FormatTime("%Y-%m-%dT%H:%M:%E6SZ", absl::Now(),
+                                        absl::UTCTimeZone()),
+                       " event=", QuoteLogValue(event));
 }
 
 LogLine& LogLine::Add(absl::string_view key, absl::string_view value) {
@@ -79,8 +79,9 @@ LogLine& LogLine::Add(absl::string_view key, double value) {
   // %.6g keeps lines short; NaN (an unevaluated test set) reads "nan".
   absl::StrAppend(&text_, " ", key, "=",
                   std::isfinite(value) ? absl::StrFormat("%.6g", value)
-                  : std::isnan(value)  ? std::string("nan")
-                                       : std::string(value > 0 ? "inf" : "-inf"));
+                  : std::isnan(value)
+                      ? std::string("nan")
+                      : std::string(value > 0 ? "inf" : "-inf"));
   return *this;
 }
 
@@ -90,8 +91,8 @@ void LogLine::Emit() const {
   // interleaved with other threads' lines.
   size_t done = 0;
   while (done < line.size()) {
-    const ssize_t n = ::write(STDERR_FILENO, line.data() + done,
-                              line.size() - done);
+    const ssize_t n =
+        ::write(STDERR_FILENO, line.data() + done, line.size() - done);
     if (n <= 0) return;  // nowhere to report a failing stderr
     done += static_cast<size_t>(n);
   }

@@ -28,8 +28,7 @@ TEST(QuoteLogValueTest, ANewlineCannotForgeALine) {
   const std::string quoted =
       QuoteLogValue("x\nts=2026-01-01T00:00:00Z event=job_finished\r\t");
   EXPECT_EQ(quoted.find('\n'), std::string::npos);
-  EXPECT_EQ(quoted,
-            "\"x\\nts=2026-01-01T00:00:00Z event=job_finished\\r\\t\"");
+  EXPECT_EQ(quoted, "\"x\\nts=2026-01-01T00:00:00Z event=job_finished\\r\\t\"");
 }
 
 TEST(QuoteLogValueTest, LongValuesAreCutAndMarked) {

@@ -15,7 +15,8 @@ class RpcLogInterceptor : public grpc::experimental::Interceptor {
   explicit RpcLogInterceptor(grpc::experimental::ServerRpcInfo* info)
       : info_(info) {}
 
-  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+  void Intercept(
+      grpc::experimental::InterceptorBatchMethods* methods) override {
     if (methods->QueryInterceptionHookPoint(
             grpc::experimental::InterceptionHookPoints::PRE_SEND_STATUS)) {
       const grpc::Status status = methods->GetSendStatus();
@@ -25,8 +26,8 @@ class RpcLogInterceptor : public grpc::experimental::Interceptor {
                                      : std::string();
         LogLine("rpc_failed")
             .Add("method", info_->method())
-            .Add("code", absl::StatusCodeToString(
-                             static_cast<absl::StatusCode>(status.error_code())))
+            .Add("code", absl::StatusCodeToString(static_cast<absl::StatusCode>(
+                             status.error_code())))
             .Add("message", status.error_message())
             .Add("peer", peer)
             .Emit();

@@ -27,8 +27,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
                      options.max_receive_message_bytes));
   }
   RETURN_IF_ERROR(CheckSecurity(options.listen_address, options.security));
-  RETURN_IF_ERROR(
-      CheckSecurity(options.http_listen_address, options.security));
+  RETURN_IF_ERROR(CheckSecurity(options.http_listen_address, options.security));
   ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
                    MakeServerCredentials(options.security));
   std::unique_ptr<Server> server(new Server());

@@ -21,7 +21,8 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
   JobManager::Options& manager = options.manager;
   app->add_option("--listen", options.listen_address, "host:port to listen on")
       ->capture_default_str();
-  app->add_option("--db", options.store_path, "SQLite database file, or postgresql:// URL")
+  app->add_option("--db", options.store_path,
+                  "SQLite database file, or postgresql:// URL")
       ->capture_default_str();
   app->add_option("--threads", options.pool_threads, "compute pool threads")
       ->capture_default_str()

@@ -76,13 +76,12 @@ TEST_F(ServerFlagsTest, UnderscoreSpellingsStillWorkAndEachUseLogsOneLine) {
 
 TEST_F(ServerFlagsTest, RenamesOnlyFlagsThatExistAndStopsAtDoubleDash) {
   std::ostringstream log;
-  EXPECT_THAT(
-      RenameDeprecatedFlags(app_,
-                            {"roboemu-server", "--no_such_flag=1", "--db",
-                             "--tls_cert", "--", "--tls_key"},
-                            log),
-      ElementsAre("roboemu-server", "--no_such_flag=1", "--db", "--tls-cert",
-                  "--", "--tls_key"));
+  EXPECT_THAT(RenameDeprecatedFlags(app_,
+                                    {"roboemu-server", "--no_such_flag=1",
+                                     "--db", "--tls_cert", "--", "--tls_key"},
+                                    log),
+              ElementsAre("roboemu-server", "--no_such_flag=1", "--db",
+                          "--tls-cert", "--", "--tls_key"));
   EXPECT_EQ(log.str(),
             "roboemu-server: --tls_cert is deprecated, use --tls-cert\n");
 }

@@ -11,8 +11,7 @@ namespace roboemu::server {
 
 ServerStatusReporter::ServerStatusReporter(std::string version,
                                            ThreadPool* pool,
-                                           JobManager* manager,
-                                           JobStore* store)
+                                           JobManager* manager, JobStore* store)
     : version_(std::move(version)),
       pool_(pool),
       manager_(manager),

@@ -85,8 +85,8 @@ class Values {
 // cycle, and the number of timed cycles.
 double TimeCycles(const Shape& shape, int n, double min_time, int warmup,
                   int repetitions, int64_t* cycles) {
-  fann* ann = fann_create_standard(3, shape.inputs, shape.hidden,
-                                   shape.outputs);
+  fann* ann =
+      fann_create_standard(3, shape.inputs, shape.hidden, shape.outputs);
   fann_set_activation_function_hidden(ann, FANN_SIGMOID_SYMMETRIC);
   fann_set_activation_steepness_hidden(ann, 1.0);
   fann_set_activation_function_output(ann, FANN_LINEAR);
@@ -176,8 +176,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       int64_t cycles = 0;
-      const double seconds = TimeCycles(shape, n, min_time, warmup,
-                                        repetitions, &cycles);
+      const double seconds =
+          TimeCycles(shape, n, min_time, warmup, repetitions, &cycles);
       std::printf(
           "{\"kind\": \"result\", \"impl\": \"fann\", \"variant\": "
           "\"train_epoch_batch\", \"shape\": \"%s\", \"n\": %d, "

@@ -1,6 +1,7 @@
-// The FNV-1a 64-bit checksum that the model text (core/emulator/trained_emulator.h)
-// and checkpoints (core/training/checkpoint.h) end with: it catches truncation and
-// corruption in storage, not tampering.
+// The FNV-1a 64-bit checksum that the model text
+// (core/emulator/trained_emulator.h) and checkpoints
+// (core/training/checkpoint.h) end with: it catches truncation and corruption
+// in storage, not tampering.
 #ifndef ROBOEMU_CORE_BASE_CHECKSUM_H_
 #define ROBOEMU_CORE_BASE_CHECKSUM_H_
 

@@ -12,9 +12,9 @@ namespace roboemu {
 // when all have finished. Runs inline, in chunk order, when `pool` is null,
 // has one thread, or num_chunks <= 1. Otherwise chunks are claimed
 // dynamically by the calling thread AND by up to num_threads() - 1 pool
-// workers (so one call keeps at most num_threads() cores busy), so the call makes
-// progress even when every worker is busy with other jobs: pool tasks never
-// wait on each other, and concurrent callers sharing one pool neither
+// workers (so one call keeps at most num_threads() cores busy), so the call
+// makes progress even when every worker is busy with other jobs: pool tasks
+// never wait on each other, and concurrent callers sharing one pool neither
 // deadlock nor starve. `fn` must be safe to call concurrently for different
 // chunks; results must not depend on which thread ran a chunk.
 //

@@ -11,10 +11,10 @@
 #define ROBOEMU_STATUS_CONCAT_(a, b) ROBOEMU_STATUS_CONCAT_INNER_(a, b)
 
 // Evaluates `expr` (an absl::Status) and returns it from the caller if not OK.
-#define RETURN_IF_ERROR(expr)                                       \
-  do {                                                              \
-    ::absl::Status roboemu_status_ = (expr);                        \
-    if (!roboemu_status_.ok()) return roboemu_status_;              \
+#define RETURN_IF_ERROR(expr)                          \
+  do {                                                 \
+    ::absl::Status roboemu_status_ = (expr);           \
+    if (!roboemu_status_.ok()) return roboemu_status_; \
   } while (false)
 
 // Evaluates `rexpr` (an absl::StatusOr<T>); on error returns its status,

@@ -1,11 +1,13 @@
-// A fixed-size pool of worker threads for the chunked gradients (docs/model.md §8).
+// A fixed-size pool of worker threads for the chunked gradients (docs/model.md
+// §8).
 //
 // Modelled on Ceres' internal ThreadPool: Schedule() queues a task, workers
 // run tasks in FIFO order, and the destructor drains the queue (every task
 // already scheduled still runs) and joins the workers. Thread-safe: any
 // number of threads may call Schedule() concurrently. Tasks must not block
-// waiting on other tasks of the same pool; ParallelFor (core/base/parallel_for.h)
-// keeps that rule by having its caller work on chunks too.
+// waiting on other tasks of the same pool; ParallelFor
+// (core/base/parallel_for.h) keeps that rule by having its caller work on
+// chunks too.
 #ifndef ROBOEMU_CORE_BASE_THREAD_POOL_H_
 #define ROBOEMU_CORE_BASE_THREAD_POOL_H_
 
@@ -57,10 +59,10 @@ class ThreadPool {
 
   // Returns the thread-seconds spent running work for this pool so far: the
   // workers' time inside tasks plus the time callers of ParallelFor
-  // (core/base/parallel_for.h) spent running chunks themselves (reported through
-  // AddBusyTime). Time spent waiting for work is not counted. Divided by
-  // (num_threads() x wall-clock seconds) it is the pool's utilisation; it can
-  // exceed that product while several ParallelFor callers run chunks at
+  // (core/base/parallel_for.h) spent running chunks themselves (reported
+  // through AddBusyTime). Time spent waiting for work is not counted. Divided
+  // by (num_threads() x wall-clock seconds) it is the pool's utilisation; it
+  // can exceed that product while several ParallelFor callers run chunks at
   // once. Cheap and thread-safe; never decreases.
   double BusySeconds() const {
     return static_cast<double>(busy_nanos_.load(std::memory_order_relaxed)) *

@@ -51,11 +51,13 @@ std::vector<std::string> StandardEmulatorNames() {
 absl::StatusOr<EmulatorSpec> StandardEmulatorSpec(absl::string_view name) {
   const double wt = EmulatorSpec().wall_thickness;
   // docs/model.md §6 pattern ranges.
-  if (name == "en1") return SensorsSpec("en1", "straight", 0, 6, wt - 0.5, wt + 4, 0);
+  if (name == "en1")
+    return SensorsSpec("en1", "straight", 0, 6, wt - 0.5, wt + 4, 0);
   if (name == "en2") {
     return SensorsSpec("en2", "l_shape", wt - 0.5, wt + 4, wt - 0.5, wt + 4, 0);
   }
-  if (name == "en3") return SensorsSpec("en3", "straight", 0, 6, wt - 0.5, wt + 4, 1);
+  if (name == "en3")
+    return SensorsSpec("en3", "straight", 0, 6, wt - 0.5, wt + 4, 1);
   if (name == "en4") {
     return SensorsSpec("en4", "l_shape", wt - 0.5, wt + 4, wt - 0.5, wt + 4, 1);
   }
@@ -88,9 +90,9 @@ absl::Status ValidateEmulatorSpec(const EmulatorSpec& spec) {
     RETURN_IF_ERROR(ValidateVehicleGeometry(spec.vehicle));
     RETURN_IF_ERROR(ValidateEnvironment(spec.environment));
     if (spec.num_obstacles < 0 || spec.num_obstacles > kMaxObstacles) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "emulator.num_obstacles: must be in [0, %d], got %d", kMaxObstacles,
-          spec.num_obstacles));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("emulator.num_obstacles: must be in [0, %d], got %d",
+                          kMaxObstacles, spec.num_obstacles));
     }
     RETURN_IF_ERROR(CheckRange("x", spec.x));
     RETURN_IF_ERROR(CheckRange("y", spec.y));
@@ -121,8 +123,9 @@ absl::Status ValidateEmulatorSpec(const EmulatorSpec& spec) {
         "emulator.kind: unknown kind %d", static_cast<int>(spec.kind)));
   }
   if (!std::isfinite(spec.wall_thickness)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "emulator.wall_thickness: must be finite, got %g", spec.wall_thickness));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("emulator.wall_thickness: must be finite, got %g",
+                        spec.wall_thickness));
   }
   return absl::OkStatus();
 }
@@ -147,7 +150,8 @@ std::vector<std::string> InputNames(const EmulatorSpec& spec) {
 }
 
 std::vector<std::string> OutputNames(const EmulatorSpec& spec) {
-  if (spec.kind == EmulatorKind::kDynamics) return {"forward", "left", "dtheta"};
+  if (spec.kind == EmulatorKind::kDynamics)
+    return {"forward", "left", "dtheta"};
   std::vector<std::string> names;
   for (int i = 0; i < NumSensors(spec.vehicle); ++i) {
     names.push_back(absl::StrCat("r", i));

@@ -44,8 +44,9 @@ struct EmulatorSpec {
   double zero_angle_probability = 0.1;
 };
 
-// Returns the spec with the defaults of docs/model.md for "en1", "en2", "en3", "en4", "dyn1"
-// and "en1_wide" (en1v1's wider range, docs/model.md §8); NotFound otherwise.
+// Returns the spec with the defaults of docs/model.md for "en1", "en2", "en3",
+// "en4", "dyn1" and "en1_wide" (en1v1's wider range, docs/model.md §8);
+// NotFound otherwise.
 absl::StatusOr<EmulatorSpec> StandardEmulatorSpec(absl::string_view name);
 std::vector<std::string> StandardEmulatorNames();
 

@@ -3,13 +3,13 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
-#include "core/emulator/encoding.h"
-#include "core/training/metrics.h"
-#include "core/emulator/patterns.h"
 #include "core/base/random.h"
-#include "core/emulator/sensor_patterns.h"
 #include "core/base/status_macros.h"
+#include "core/emulator/encoding.h"
+#include "core/emulator/patterns.h"
+#include "core/emulator/sensor_patterns.h"
 #include "core/emulator/trained_emulator.h"
+#include "core/training/metrics.h"
 
 namespace roboemu {
 namespace {
@@ -31,8 +31,7 @@ absl::Status VehicleLevelTestErrors(const EmulatorSpec& spec,
   vehicle.DrawPhysical(options.training_patterns, rng, &inputs, &targets);
   vehicle.DrawPhysical(options.test_patterns, rng, &inputs, &targets);
   ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
-                   TrainedEmulator::Create(spec, encoding,
-                                           result->network));
+                   TrainedEmulator::Create(spec, encoding, result->network));
   MatrixXd outputs;
   RETURN_IF_ERROR(emulator->Query(inputs.transpose(), &outputs, nullptr));
   const LinearScaling& scaling = vehicle.output_scaling();
@@ -76,8 +75,7 @@ absl::StatusOr<TrainingResult> TrainEmulator(const EmulatorSpec& spec,
   }
   ASSIGN_OR_RETURN(std::unique_ptr<EncodedPatternSource> source,
                    EncodedPatternSource::Create(spec, encoding));
-  ASSIGN_OR_RETURN(TrainingResult result,
-                   Train(*source, options, pool, hooks));
+  ASSIGN_OR_RETURN(TrainingResult result, Train(*source, options, pool, hooks));
   if (encoding.form == EmulatorForm::kPerSensor) {
     RETURN_IF_ERROR(VehicleLevelTestErrors(spec, encoding, options,
                                            source->vehicle_source(), &result));

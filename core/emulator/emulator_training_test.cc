@@ -2,12 +2,12 @@
 
 #include <memory>
 
-#include "core/training/metrics.h"
-#include "core/emulator/patterns.h"
 #include "core/base/random.h"
-#include "core/emulator/sensor_patterns.h"
 #include "core/base/thread_pool.h"
+#include "core/emulator/patterns.h"
+#include "core/emulator/sensor_patterns.h"
 #include "core/emulator/trained_emulator.h"
+#include "core/training/metrics.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -37,7 +37,8 @@ TEST(TrainEmulatorTest, SeedEncodingIsPlainTrain) {
   auto source = EmulatorPatternSource::Create(spec);
   ASSERT_TRUE(source.ok());
   auto plain = Train(**source, o, &pool, TrainingHooks{});
-  auto ours = TrainEmulator(spec, EmulatorEncoding(), o, &pool, TrainingHooks{});
+  auto ours =
+      TrainEmulator(spec, EmulatorEncoding(), o, &pool, TrainingHooks{});
   ASSERT_TRUE(plain.ok() && ours.ok()) << ours.status();
   EXPECT_EQ(ours->network.weights, plain->network.weights);
   EXPECT_EQ(ours->test_rms_pct_per_output, plain->test_rms_pct_per_output);

@@ -6,10 +6,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "core/world/dynamics.h"
 #include "core/base/geometry.h"
-#include "core/world/sensors.h"
 #include "core/base/status_macros.h"
+#include "core/world/dynamics.h"
+#include "core/world/sensors.h"
 
 namespace roboemu {
 namespace {
@@ -18,7 +18,8 @@ namespace {
 constexpr int kFlagsPerObstacle = 8;
 
 absl::Status Invalid(absl::string_view field, absl::string_view why) {
-  return absl::InvalidArgumentError(absl::StrCat("encoding.", field, ": ", why));
+  return absl::InvalidArgumentError(
+      absl::StrCat("encoding.", field, ": ", why));
 }
 
 // WrapAngle, leaving angles already in [-pi, pi) bit-exact (WrapAngle's
@@ -110,8 +111,8 @@ absl::Status ValidateEncoding(const EmulatorSpec& spec,
                               const EmulatorEncoding& e) {
   if (e.form != EmulatorForm::kWholeVehicle &&
       e.form != EmulatorForm::kPerSensor) {
-    return Invalid("form", absl::StrCat("unknown value ",
-                                        static_cast<int>(e.form)));
+    return Invalid("form",
+                   absl::StrCat("unknown value ", static_cast<int>(e.form)));
   }
   if (spec.kind == EmulatorKind::kDynamics) {
     if (e.form != EmulatorForm::kWholeVehicle) {
@@ -151,9 +152,8 @@ FeatureEncoder::FeatureEncoder(const EmulatorSpec& spec,
       sensors_(std::move(sensors)),
       scaling_(std::move(scaling)),
       num_inputs_(NumInputs(spec)),
-      num_network_outputs_(encoding.form == EmulatorForm::kPerSensor
-                               ? 1
-                               : NumOutputs(spec)),
+      num_network_outputs_(
+          encoding.form == EmulatorForm::kPerSensor ? 1 : NumOutputs(spec)),
       columns_per_scene_(encoding.form == EmulatorForm::kPerSensor
                              ? static_cast<int>(sensors_.size())
                              : 1) {}
@@ -199,8 +199,8 @@ absl::StatusOr<FeatureEncoder> FeatureEncoder::Create(
     }
     // Relative positions are rotations of (obstacle - reference), so each
     // coordinate is bounded by the largest distance between the regions.
-    const double reach = std::hypot(MaxGap(spec.obstacle_x, px),
-                                    MaxGap(spec.obstacle_y, py));
+    const double reach =
+        std::hypot(MaxGap(spec.obstacle_x, px), MaxGap(spec.obstacle_y, py));
     for (int k = 0; k < spec.num_obstacles; ++k) {
       if (e.relative_obstacles) {
         r.Add(-reach, reach);
@@ -248,8 +248,8 @@ void FeatureEncoder::RawColumn(const double* in, int column, double* raw,
   // (whole-vehicle form) or the sensor and its beam (per-sensor form).
   Vec2 ref{x, y};
   Vec2 dir{c, s};
-  double offset = 0.0;   // reference heading = theta + offset
-  Vec2 arm{0.0, 0.0};    // ref - (x, y), world frame
+  double offset = 0.0;  // reference heading = theta + offset
+  Vec2 arm{0.0, 0.0};   // ref - (x, y), world frame
   if (e.form == EmulatorForm::kPerSensor) {
     const Sensor& sensor = sensors_[column];
     const Pose pose{x, y, theta};
@@ -281,9 +281,15 @@ void FeatureEncoder::RawColumn(const double* in, int column, double* raw,
     const double along = Dot(dir, d), across = Cross(dir, d);
     const double dalong_dtheta = across + Cross(dir, arm);
     const double dacross_dtheta = -along - Dot(dir, arm);
-    w.Add(along, {{i, dir.x}, {i + 1, dir.y}, {0, -dir.x}, {1, -dir.y},
+    w.Add(along, {{i, dir.x},
+                  {i + 1, dir.y},
+                  {0, -dir.x},
+                  {1, -dir.y},
                   {2, dalong_dtheta}});
-    w.Add(across, {{i, -dir.y}, {i + 1, dir.x}, {0, dir.y}, {1, -dir.x},
+    w.Add(across, {{i, -dir.y},
+                   {i + 1, dir.x},
+                   {0, dir.y},
+                   {1, -dir.x},
                    {2, dacross_dtheta}});
     const double rel = otheta - theta - offset;
     w.Add(std::cos(rel), {{i + 2, -std::sin(rel)}, {2, std::sin(rel)}});

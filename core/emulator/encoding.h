@@ -46,13 +46,13 @@ struct EmulatorEncoding {
   // it the obstacle's world pose enters.
   bool relative_obstacles = false;
   // Dynamics: an extra input, +1 when angle < kStraightAngleThreshold
-  // (straight motion, docs/model.md §5) else -1, so the jump at angle 0 is not asked
-  // of a smooth function.
+  // (straight motion, docs/model.md §5) else -1, so the jump at angle 0 is not
+  // asked of a smooth function.
   bool straight_flag = false;
   // Sensors, per-sensor form: one extra input per wall, +1 when the beam
-  // points into that wall (a . u < -eps, docs/model.md §4) else -1. A beam inside a
-  // wall jumps from -R to +R as it turns past parallel; with the flag each
-  // side of that jump is a continuous function.
+  // points into that wall (a . u < -eps, docs/model.md §4) else -1. A beam
+  // inside a wall jumps from -R to +R as it turns past parallel; with the flag
+  // each side of that jump is a continuous function.
   bool wall_flags = false;
   // Sensors, per-sensor form: eight extra inputs per obstructing vehicle,
   // each +1 or -1: for each of its four corners (VehicleCorners order),
@@ -92,8 +92,8 @@ absl::Status ValidateEncoding(const EmulatorSpec& spec,
 class FeatureEncoder {
  public:
   // Returns InvalidArgument for an invalid spec or encoding.
-  static absl::StatusOr<FeatureEncoder> Create(const EmulatorSpec& spec,
-                                               const EmulatorEncoding& encoding);
+  static absl::StatusOr<FeatureEncoder> Create(
+      const EmulatorSpec& spec, const EmulatorEncoding& encoding);
 
   const EmulatorEncoding& encoding() const { return encoding_; }
   // Physical inputs per scene.

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <vector>
 
-#include "core/world/dynamics.h"
 #include "core/base/geometry.h"
 #include "core/base/random.h"
 #include "core/emulator/scaling.h"
+#include "core/world/dynamics.h"
 #include "core/world/sensors.h"
 #include "core/world/vehicle.h"
 #include "gmock/gmock.h"
@@ -223,8 +223,8 @@ TEST(EncodingTest, FlagsByHand) {
   EXPECT_FALSE(jacobians[24].topRows(8).isZero());
 }
 
-// The flags expose exactly the jumps of docs/model.md §4, checked against the sensor
-// model on random en4 scenes (both walls, one other vehicle):
+// The flags expose exactly the jumps of docs/model.md §4, checked against the
+// sensor model on random en4 scenes (both walls, one other vehicle):
 // - a sensor inside a wall reads below 0 iff it points into a wall it is in
 //   (rule 1), so its reading flips sign with that wall's flag;
 // - a sensor strictly inside the other vehicle (all four side flags set)
@@ -236,7 +236,8 @@ TEST(EncodingTest, FlagsMarkTheReadingRulesJumps) {
   auto encoder = FeatureEncoder::Create(spec, Flagged("en4"));
   ASSERT_TRUE(encoder.ok()) << encoder.status();
   auto walls_only = SensorModel::Create(spec.vehicle, spec.environment);
-  auto vehicle_only = SensorModel::Create(spec.vehicle, Environment{"none", {}});
+  auto vehicle_only =
+      SensorModel::Create(spec.vehicle, Environment{"none", {}});
   ASSERT_TRUE(walls_only.ok() && vehicle_only.ok());
   const std::vector<Sensor> sensors = SensorLayout(spec.vehicle);
   const double range = spec.vehicle.sensor_range;
@@ -310,11 +311,13 @@ TEST(EncodingTest, RejectsEncodingsThatDoNotApply) {
   EmulatorEncoding walls = Encoding(EmulatorForm::kWholeVehicle, true, false);
   walls.wall_flags = true;
   s = ValidateEncoding(Spec("en1"), walls);
-  EXPECT_THAT(s.message(), HasSubstr("encoding.wall_flags: needs form per_sensor"));
+  EXPECT_THAT(s.message(),
+              HasSubstr("encoding.wall_flags: needs form per_sensor"));
   EmulatorEncoding obstacles = Flagged("en1");
   obstacles.obstacle_flags = true;
   s = ValidateEncoding(Spec("en1"), obstacles);
-  EXPECT_THAT(s.message(), HasSubstr("encoding.obstacle_flags: the spec has no"));
+  EXPECT_THAT(s.message(),
+              HasSubstr("encoding.obstacle_flags: the spec has no"));
   EmulatorEncoding only_walls;
   only_walls.wall_flags = true;
   s = ValidateEncoding(Spec("dyn1"), only_walls);

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "absl/strings/str_format.h"
-#include "core/emulator/patterns.h"
 #include "core/base/status_macros.h"
+#include "core/emulator/patterns.h"
 
 namespace roboemu {
 namespace {
@@ -29,8 +29,9 @@ absl::Status MarkJumps(const EmulatorSpec& spec,
       RETURN_IF_ERROR(ComputeModelOutputs(spec, moved, &moved_readings));
       for (Eigen::Index p = 0; p < inputs.cols(); ++p) {
         for (Eigen::Index o = 0; o < readings.rows(); ++o) {
-          const double change = std::abs(moved_readings(o, p) - readings(o, p)) *
-                                out_per_physical(o);
+          const double change =
+              std::abs(moved_readings(o, p) - readings(o, p)) *
+              out_per_physical(o);
           if (change > kJumpThreshold) {
             (*classes)(o, p) = static_cast<int>(ReadingClass::kNearJump);
           }
@@ -50,9 +51,8 @@ absl::Status MarkObstructed(const EmulatorSpec& spec,
   EmulatorSpec alone = spec;
   alone.num_obstacles = 0;
   MatrixXd alone_readings;
-  RETURN_IF_ERROR(
-      ComputeModelOutputs(alone, inputs.topRows(NumInputs(alone)),
-                          &alone_readings));
+  RETURN_IF_ERROR(ComputeModelOutputs(alone, inputs.topRows(NumInputs(alone)),
+                                      &alone_readings));
   for (Eigen::Index p = 0; p < inputs.cols(); ++p) {
     for (Eigen::Index o = 0; o < readings.rows(); ++o) {
       if ((*classes)(o, p) == static_cast<int>(ReadingClass::kRest) &&

@@ -2,10 +2,10 @@
 
 #include <vector>
 
+#include "core/base/random.h"
+#include "core/emulator/patterns.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "core/emulator/patterns.h"
-#include "core/base/random.h"
 
 namespace roboemu {
 namespace {

@@ -36,8 +36,8 @@ void EmulatorPatternSource::DrawPhysical(int count, Rng& rng, MatrixXd* inputs,
   inputs->resize(num_inputs_, count);
   targets->resize(num_outputs_, count);
   if (spec_.kind == EmulatorKind::kDynamics) {
-    // docs/model.md §6 dyn1: go and turn from their two values, angle exactly 0 with
-    // probability zero_angle_probability.
+    // docs/model.md §6 dyn1: go and turn from their two values, angle exactly 0
+    // with probability zero_angle_probability.
     for (int p = 0; p < count; ++p) {
       Control c;
       c.go = UniformUnit(rng) < 0.5 ? 0 : 1;

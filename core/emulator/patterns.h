@@ -6,10 +6,10 @@
 
 #include "absl/status/statusor.h"
 #include "core/base/eigen.h"
-#include "core/emulator/emulator_spec.h"
-#include "core/nn/pattern_source.h"
 #include "core/base/random.h"
+#include "core/emulator/emulator_spec.h"
 #include "core/emulator/scaling.h"
+#include "core/nn/pattern_source.h"
 #include "core/world/sensors.h"
 
 namespace roboemu {

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gtest/gtest.h"
 #include "core/world/dynamics.h"
 #include "core/world/sensors.h"
+#include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
@@ -29,7 +29,8 @@ double MaxOf(const MatrixXd& m) {
 double MaxAbsOf(const MatrixXd& m) {
   double v = 0;
   for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) v = std::max(v, std::abs(m(i, j)));
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      v = std::max(v, std::abs(m(i, j)));
   }
   return v;
 }
@@ -60,7 +61,8 @@ TEST(EmulatorPatternSourceTest, SensorPatternsInRangeAndScaled) {
   EXPECT_GE(MinOf(out), -3.0);
   EXPECT_LE(MaxOf(out), 3.0);
   // Targets are the model's readings.
-  const SensorModel model = *SensorModel::Create(spec.vehicle, spec.environment);
+  const SensorModel model =
+      *SensorModel::Create(spec.vehicle, spec.environment);
   std::vector<double> r(34);
   for (int p = 0; p < 20; ++p) {
     model.ComputeReadings({in(0, p), in(1, p), in(2, p)},
@@ -96,8 +98,8 @@ TEST(EmulatorPatternSourceTest, Dyn1DrawsTwoValuesAndZeroAngles) {
     go += in(0, p) == 1;
     left += in(1, p) == 1;
     const Movement m = ComputeMovement(
-        spec.dynamics, {static_cast<int>(in(0, p)), static_cast<int>(in(1, p)),
-                        in(2, p)});
+        spec.dynamics,
+        {static_cast<int>(in(0, p)), static_cast<int>(in(1, p)), in(2, p)});
     ASSERT_EQ(out(0, p), m.forward);
     ASSERT_EQ(out(2, p), m.dtheta);
   }

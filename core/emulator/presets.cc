@@ -62,19 +62,18 @@ Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
   o.max_seconds = r.max_seconds;
   o.target_rms_pct = r.target_rms_pct;
   o.report_every = 20;
-  return Make(std::move(name), emulator,
-              absl::StrCat(DescribeEncoding(r.encoding), "; ", r.hidden_layers,
-                           " x ", r.hidden_units, " tanh, P = ",
-                           r.training_patterns, ", Adam lr 3e-3 x0.5 every ",
-                           r.decay_cycles, " cycles (floor 1e-5), ",
-                           r.minibatches,
-                           " minibatches, Nguyen-Widrow x2, output init 0.05, ",
-                           r.max_seconds, " s",
-                           r.target_rms_pct > 0
-                               ? absl::StrCat(" or training rms_pct ",
-                                              r.target_rms_pct)
-                               : ""),
-              o, r.encoding);
+  return Make(
+      std::move(name), emulator,
+      absl::StrCat(DescribeEncoding(r.encoding), "; ", r.hidden_layers, " x ",
+                   r.hidden_units, " tanh, P = ", r.training_patterns,
+                   ", Adam lr 3e-3 x0.5 every ", r.decay_cycles,
+                   " cycles (floor 1e-5), ", r.minibatches,
+                   " minibatches, Nguyen-Widrow x2, output init 0.05, ",
+                   r.max_seconds, " s",
+                   r.target_rms_pct > 0
+                       ? absl::StrCat(" or training rms_pct ", r.target_rms_pct)
+                       : ""),
+      o, r.encoding);
 }
 
 // Every jump of docs/model.md §4 an input: the walls' flags, and with obstacles
@@ -109,11 +108,11 @@ std::vector<Preset> BuildPresets() {
                          "2000 cycles of 400 patterns, 40 hidden",
                          o));
   o.target_rms_pct = 1.0;
-  presets.push_back(Make("en1v2", "en1",
-                         "en1v1 + stop at train rms 1.0 %, en1 range", o));
+  presets.push_back(
+      Make("en1v2", "en1", "en1v1 + stop at train rms 1.0 %, en1 range", o));
   o.algorithm = Algorithm::kOnlineCycled;
-  presets.push_back(Make("en1v3", "en1",
-                         "en1v2 + fixed set of P = 400 patterns cycled", o));
+  presets.push_back(
+      Make("en1v3", "en1", "en1v2 + fixed set of P = 400 patterns cycled", o));
   o.algorithm = Algorithm::kBatch;
   o.learning_rate_hidden = 0.15;
   o.learning_rate_output = 0.15;
@@ -124,16 +123,16 @@ std::vector<Preset> BuildPresets() {
                          o));
   o.learning_rate_hidden = 0.5;
   o.learning_rate_output = 0.1;
-  presets.push_back(Make("en1v5", "en1",
-                         "en1v4 + layer rates: hidden 0.5, output 0.1", o));
+  presets.push_back(
+      Make("en1v5", "en1", "en1v4 + layer rates: hidden 0.5, output 0.1", o));
   o.adaptive_rates = true;
   o.rate_increase = 1.05;
   o.rate_decrease = 0.7;
-  presets.push_back(Make("en1v6", "en1",
-                         "en1v5 + adaptive rates x1.05 up, x0.7 down", o));
+  presets.push_back(
+      Make("en1v6", "en1", "en1v5 + adaptive rates x1.05 up, x0.7 down", o));
   o.reverse_bad_steps = true;
-  presets.push_back(Make("en1v7", "en1",
-                         "en1v6 + reversal of bad steps (rates x0.7)", o));
+  presets.push_back(
+      Make("en1v7", "en1", "en1v6 + reversal of bad steps (rates x0.7)", o));
   o.momentum = 0.9;
   presets.push_back(Make("en1v8", "en1", "en1v7 + momentum 0.9", o));
   o.weight_noise = true;
@@ -154,14 +153,14 @@ std::vector<Preset> BuildPresets() {
 
   // Minibatches of 500 vehicles (17,000 sensor patterns): a larger set
   // costs no more per update and overfits less.
-  presets.push_back(Best("best_en1", "en1",
-                         {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
-  presets.push_back(Best("best_en2", "en2",
-                         {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
-  presets.push_back(Best("best_en3", "en3",
-                         {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
-  presets.push_back(Best("best_en4", "en4",
-                         {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
+  presets.push_back(
+      Best("best_en1", "en1", {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
+  presets.push_back(
+      Best("best_en2", "en2", {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
+  presets.push_back(
+      Best("best_en3", "en3", {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
+  presets.push_back(
+      Best("best_en4", "en4", {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
   presets.push_back(Best("best_dyn1", "dyn1",
                          {StraightFlag(), 64, 2, 8000, 16, 3000, 90, 0.05}));
   return presets;

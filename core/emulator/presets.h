@@ -1,5 +1,5 @@
-// Named training recipes: the seed's series (docs/model.md §8, the seed's Table 3.1)
-// and our best quick recipes. The table is immutable.
+// Named training recipes: the seed's series (docs/model.md §8, the seed's
+// Table 3.1) and our best quick recipes. The table is immutable.
 //
 // Seed series (cumulative options of one trainer; every preset not listed as
 // changing a value keeps the previous preset's value):

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "core/base/thread_pool.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/emulator_training.h"
-#include "core/training/metrics.h"
 #include "core/emulator/patterns.h"
-#include "core/base/thread_pool.h"
+#include "core/training/metrics.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
@@ -18,10 +18,9 @@ namespace {
 
 TEST(PresetsTest, AllNamedPresetsExistAndValidate) {
   const std::set<std::string> expected = {
-      "en1v1",  "en1v2",    "en1v3",    "en1v4",    "en1v5",
-      "en1v6",  "en1v7",    "en1v8",    "en1v10",   "en2v1",
-      "en3v1",  "en4v1",    "dyn1v1",   "best_en1", "best_en2",
-      "best_en3", "best_en4", "best_dyn1"};
+      "en1v1",  "en1v2",    "en1v3",    "en1v4",    "en1v5",    "en1v6",
+      "en1v7",  "en1v8",    "en1v10",   "en2v1",    "en3v1",    "en4v1",
+      "dyn1v1", "best_en1", "best_en2", "best_en3", "best_en4", "best_dyn1"};
   std::set<std::string> names;
   for (const Preset& p : AllPresets()) {
     EXPECT_TRUE(names.insert(p.name).second) << "duplicate " << p.name;
@@ -135,11 +134,11 @@ std::vector<std::string> PresetNames() {
   return names;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllPresets, PresetTrainsTest, ::testing::ValuesIn(PresetNames()),
-    [](const ::testing::TestParamInfo<std::string>& info) {
-      return info.param;
-    });
+INSTANTIATE_TEST_SUITE_P(AllPresets, PresetTrainsTest,
+                         ::testing::ValuesIn(PresetNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
 
 }  // namespace
 }  // namespace roboemu

@@ -15,9 +15,9 @@ LinearScaling::LinearScaling(VectorXd lo, VectorXd hi)
 
 absl::StatusOr<LinearScaling> LinearScaling::Create(VectorXd lo, VectorXd hi) {
   if (lo.size() != hi.size()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "scaling.hi: must have the size of lo (%d), got %d", lo.size(),
-        hi.size()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("scaling.hi: must have the size of lo (%d), got %d",
+                        lo.size(), hi.size()));
   }
   for (Eigen::Index i = 0; i < lo.size(); ++i) {
     if (!(std::isfinite(lo[i]) && std::isfinite(hi[i]) && lo[i] < hi[i])) {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gtest/gtest.h"
 #include "core/base/random.h"
+#include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
@@ -14,7 +14,8 @@ namespace {
 double MaxAbsOf(const MatrixXd& m) {
   double v = 0;
   for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) v = std::max(v, std::abs(m(i, j)));
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      v = std::max(v, std::abs(m(i, j)));
   }
   return v;
 }

@@ -1,16 +1,16 @@
-// Pattern sources for encoded emulators (core/emulator/encoding.h), including the
-// per-sensor form.
+// Pattern sources for encoded emulators (core/emulator/encoding.h), including
+// the per-sensor form.
 #ifndef ROBOEMU_CORE_EMULATOR_SENSOR_PATTERNS_H_
 #define ROBOEMU_CORE_EMULATOR_SENSOR_PATTERNS_H_
 
 #include <memory>
 
 #include "absl/status/statusor.h"
+#include "core/base/random.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
-#include "core/nn/pattern_source.h"
 #include "core/emulator/patterns.h"
-#include "core/base/random.h"
+#include "core/nn/pattern_source.h"
 
 namespace roboemu {
 

@@ -2,11 +2,11 @@
 
 #include <memory>
 
-#include "core/training/metrics.h"
-#include "core/nn/network.h"
-#include "core/emulator/patterns.h"
 #include "core/base/random.h"
+#include "core/emulator/patterns.h"
 #include "core/emulator/trained_emulator.h"
+#include "core/nn/network.h"
+#include "core/training/metrics.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
@@ -108,8 +108,8 @@ TEST(EncodedPatternSourceTest, PerSensorRmsPctIsTheVehicleLevelMeasure) {
   (*source)->vehicle_source().DrawPhysical(40, again, &inputs, &targets);
   ASSERT_TRUE((*emulator)->Query(inputs.transpose(), &outputs, nullptr).ok());
   const LinearScaling& scaling = (*emulator)->output_scaling();
-  const double vehicle_level = RmsPct(scaling.ToScaled(targets),
-                                      scaling.ToScaled(outputs.transpose()));
+  const double vehicle_level =
+      RmsPct(scaling.ToScaled(targets), scaling.ToScaled(outputs.transpose()));
   EXPECT_GT(per_column, 1.0);  // a random network is far off
   EXPECT_NEAR(per_column, vehicle_level, 1e-9 * vehicle_level);
 }

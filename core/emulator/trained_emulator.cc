@@ -18,8 +18,8 @@
 #include "absl/strings/strip.h"
 #include "core/base/checksum.h"
 #include "core/base/geometry.h"
-#include "core/nn/network.h"
 #include "core/base/status_macros.h"
+#include "core/nn/network.h"
 
 namespace roboemu {
 namespace {
@@ -57,8 +57,8 @@ absl::StatusOr<int> HeaderVersion(absl::string_view text) {
   int version = 0;
   if (!absl::ConsumePrefix(&line, kMagic) || !absl::ConsumePrefix(&line, " ") ||
       !absl::SimpleAtoi(line, &version)) {
-    return absl::DataLossError(absl::StrCat(
-        "emulator text line 1: expected \"", kMagic, " <version>\""));
+    return absl::DataLossError(absl::StrCat("emulator text line 1: expected \"",
+                                            kMagic, " <version>\""));
   }
   if (version < 1 || version > kVersion) {
     return absl::DataLossError(absl::StrFormat(
@@ -73,9 +73,9 @@ absl::StatusOr<int> HeaderVersion(absl::string_view text) {
 // U+10FFFF).
 absl::Status ValidateMetadata(absl::string_view metadata) {
   if (metadata.size() > TrainedEmulator::kMaxMetadataBytes) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "metadata: must be at most %d bytes, got %d",
-        TrainedEmulator::kMaxMetadataBytes, metadata.size()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("metadata: must be at most %d bytes, got %d",
+                        TrainedEmulator::kMaxMetadataBytes, metadata.size()));
   }
   const auto* bytes = reinterpret_cast<const unsigned char*>(metadata.data());
   const size_t n = metadata.size();
@@ -162,9 +162,9 @@ class Reader {
     const double d = std::strtod(s.c_str(), &end);
     if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE ||
         !std::isfinite(d)) {
-      return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: malformed number \"%s\"", line_number_,
-          absl::CHexEscape(v.substr(0, 60))));
+      return absl::DataLossError(
+          absl::StrFormat("emulator text line %d: malformed number \"%s\"",
+                          line_number_, absl::CHexEscape(v.substr(0, 60))));
     }
     return d;
   }
@@ -173,9 +173,9 @@ class Reader {
     ASSIGN_OR_RETURN(absl::string_view v, Value(key));
     int i = 0;
     if (!absl::SimpleAtoi(v, &i)) {
-      return absl::DataLossError(absl::StrFormat(
-          "emulator text line %d: malformed integer \"%s\"", line_number_,
-          absl::CHexEscape(v.substr(0, 60))));
+      return absl::DataLossError(
+          absl::StrFormat("emulator text line %d: malformed integer \"%s\"",
+                          line_number_, absl::CHexEscape(v.substr(0, 60))));
     }
     return i;
   }
@@ -254,8 +254,8 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
 }
 
 absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Create(
-    EmulatorSpec spec, const EmulatorEncoding& encoding,
-    NetworkWeights network, std::string metadata) {
+    EmulatorSpec spec, const EmulatorEncoding& encoding, NetworkWeights network,
+    std::string metadata) {
   ASSIGN_OR_RETURN(FeatureEncoder encoder,
                    FeatureEncoder::Create(spec, encoding));
   RETURN_IF_ERROR(ValidateNetworkWeights(network));
@@ -288,9 +288,9 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
                                     MatrixXd* outputs,
                                     std::vector<MatrixXd>* jacobians) const {
   if (inputs.cols() != num_inputs()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "query.inputs: must have %d columns (%s), got %d", num_inputs(),
-        spec_.name, inputs.cols()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("query.inputs: must have %d columns (%s), got %d",
+                        num_inputs(), spec_.name, inputs.cols()));
   }
   for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
     for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
@@ -326,8 +326,8 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
     MatrixXd j;
     for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
       NetworkJacobian(network_, scaled_in.col(r), &j);
-      (*jacobians)[r] = out_per.asDiagonal() * j *
-                        in_per.cwiseInverse().asDiagonal();
+      (*jacobians)[r] =
+          out_per.asDiagonal() * j * in_per.cwiseInverse().asDiagonal();
     }
   }
   return absl::OkStatus();
@@ -421,8 +421,7 @@ std::string TrainedEmulator::Serialize() const {
                   "\n");
   absl::StrAppend(&t, "encoding.relative_obstacles ",
                   e.relative_obstacles ? 1 : 0, "\n");
-  absl::StrAppend(&t, "encoding.straight_flag ", e.straight_flag ? 1 : 0,
-                  "\n");
+  absl::StrAppend(&t, "encoding.straight_flag ", e.straight_flag ? 1 : 0, "\n");
   absl::StrAppend(&t, "encoding.wall_flags ", e.wall_flags ? 1 : 0, "\n");
   absl::StrAppend(&t, "encoding.obstacle_flags ", e.obstacle_flags ? 1 : 0,
                   "\n");
@@ -437,8 +436,8 @@ std::string TrainedEmulator::Serialize() const {
   if (!metadata_.empty()) {
     absl::StrAppend(&t, "metadata ", metadata_.size(), "\n", metadata_, "\n");
   }
-  absl::StrAppend(&t, absl::StrFormat("checksum %016x\n",
-                                      ModelChecksum(t, kVersion)));
+  absl::StrAppend(
+      &t, absl::StrFormat("checksum %016x\n", ModelChecksum(t, kVersion)));
   return t;
 }
 
@@ -478,7 +477,8 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
     return absl::DataLossError("emulator text: unknown kind");
   }
   ASSIGN_OR_RETURN(s.vehicle.width, in.Double("vehicle.width"));
-  ASSIGN_OR_RETURN(s.vehicle.dist_axle_rear, in.Double("vehicle.dist_axle_rear"));
+  ASSIGN_OR_RETURN(s.vehicle.dist_axle_rear,
+                   in.Double("vehicle.dist_axle_rear"));
   ASSIGN_OR_RETURN(s.vehicle.dist_axle_front,
                    in.Double("vehicle.dist_axle_front"));
   ASSIGN_OR_RETURN(s.vehicle.sensor_range, in.Double("vehicle.sensor_range"));
@@ -568,17 +568,17 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> TrainedEmulator::Parse(
   if (has_metadata) {
     ASSIGN_OR_RETURN(const int length, in.Int("metadata"));
     if (length < 0 || length > kMaxMetadataBytes) {
-      return absl::DataLossError(absl::StrFormat(
-          "emulator text: metadata: bad length %d (at most %d)", length,
-          kMaxMetadataBytes));
+      return absl::DataLossError(
+          absl::StrFormat("emulator text: metadata: bad length %d (at most %d)",
+                          length, kMaxMetadataBytes));
     }
     ASSIGN_OR_RETURN(absl::string_view bytes, in.Bytes(length, "metadata"));
     metadata = std::string(bytes);
   }
   if (!in.AtEnd()) {
-    return absl::DataLossError(absl::StrCat(
-        "emulator text: unexpected text after ",
-        has_metadata ? "metadata" : "weights"));
+    return absl::DataLossError(
+        absl::StrCat("emulator text: unexpected text after ",
+                     has_metadata ? "metadata" : "weights"));
   }
   return Create(std::move(s), encoding, std::move(net), std::move(metadata));
 }

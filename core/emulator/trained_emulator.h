@@ -1,5 +1,6 @@
-// A trained emulator: a spec, the encoding of its inputs (core/emulator/encoding.h)
-// and the weights of its network, queried in physical units (docs/model.md §6).
+// A trained emulator: a spec, the encoding of its inputs
+// (core/emulator/encoding.h) and the weights of its network, queried in
+// physical units (docs/model.md §6).
 #ifndef ROBOEMU_CORE_EMULATOR_TRAINED_EMULATOR_H_
 #define ROBOEMU_CORE_EMULATOR_TRAINED_EMULATOR_H_
 
@@ -67,8 +68,7 @@ class TrainedEmulator {
   // Returns InvalidArgument for a wrong width or a non-finite value (the
   // message names row and column).
   absl::Status Query(const Eigen::Ref<const MatrixXd>& inputs,
-                     MatrixXd* outputs,
-                     std::vector<MatrixXd>* jacobians) const;
+                     MatrixXd* outputs, std::vector<MatrixXd>* jacobians) const;
 
   // Returns the portable text form, version 4 (docs/model-format.md
   // describes every line). One item per line in this fixed order:

@@ -6,23 +6,23 @@
 #include <string>
 #include <vector>
 
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 #include "absl/strings/str_cat.h"
 #include "core/base/random.h"
 #include "core/emulator/encoding.h"
 #include "core/emulator/test_emulators.h"
 #include "core/nn/network.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
 
-using ::testing::HasSubstr;
 using test_emulators::MakeEncoding;
 using test_emulators::RandomEmulator;
 using test_emulators::RandomNetwork;
 using test_emulators::TinyNetwork;
 using test_emulators::TinySpec;
+using ::testing::HasSubstr;
 
 TEST(TrainedEmulatorTest, QueryMatchesHandComputedNetwork) {
   auto e = TrainedEmulator::Create(TinySpec(), TinyNetwork());
@@ -46,8 +46,8 @@ TEST(TrainedEmulatorTest, QueryWrapsHeadings) {
   auto e = TrainedEmulator::Create(TinySpec(), TinyNetwork());
   ASSERT_TRUE(e.ok()) << e.status();
   MatrixXd in(3, 3);
-  in << 4.5, 3.0, kPi / 2,  //
-      4.5, 3.0, kPi / 2 + 2 * kPi, //
+  in << 4.5, 3.0, kPi / 2,          //
+      4.5, 3.0, kPi / 2 + 2 * kPi,  //
       4.5, 3.0, kPi / 2 - 4 * kPi;
   MatrixXd out;
   ASSERT_TRUE((*e)->Query(in, &out, nullptr).ok());
@@ -70,9 +70,8 @@ TEST(TrainedEmulatorTest, JacobianMatchesFiniteDifferences) {
   auto e = *TrainedEmulator::Create(spec, n);
   MatrixXd in(4, 6);
   for (int r = 0; r < 4; ++r) {
-    in.row(r) << Uniform(rng, 0, 6), Uniform(rng, 0, 4.5),
-        Uniform(rng, -3, 3), Uniform(rng, 0, 6), Uniform(rng, 0, 4.5),
-        Uniform(rng, -3, 3);
+    in.row(r) << Uniform(rng, 0, 6), Uniform(rng, 0, 4.5), Uniform(rng, -3, 3),
+        Uniform(rng, 0, 6), Uniform(rng, 0, 4.5), Uniform(rng, -3, 3);
   }
   MatrixXd out;
   std::vector<MatrixXd> jac;
@@ -121,7 +120,6 @@ TEST(TrainedEmulatorTest, CreateRejectsShapeMismatch) {
   EXPECT_FALSE(TrainedEmulator::Create(TinySpec(), n).ok());
 }
 
-
 // d physical output / d physical input against central differences, for
 // every form and encoding. Headings stay clear of the wrap at +/-pi (for
 // the beams too: their offsets are multiples of pi/2).
@@ -141,15 +139,15 @@ TEST(TrainedEmulatorTest, EncodedJacobiansMatchFiniteDifferences) {
     }
     cases.push_back({"en2", MakeEncoding(form, true, false), 2});
   }
-  EmulatorEncoding flagged =
-      MakeEncoding(EmulatorForm::kPerSensor, true, true);
+  EmulatorEncoding flagged = MakeEncoding(EmulatorForm::kPerSensor, true, true);
   flagged.wall_flags = true;
   flagged.obstacle_flags = true;
   cases.push_back({"en3", flagged, 2});
   flagged.relative_obstacles = false;
   cases.push_back({"en4", flagged, 1});
-  cases.push_back({"dyn1", MakeEncoding(EmulatorForm::kWholeVehicle, false,
-                                        false, true), 1});
+  cases.push_back(
+      {"dyn1", MakeEncoding(EmulatorForm::kWholeVehicle, false, false, true),
+       1});
   for (const Case& c : cases) {
     SCOPED_TRACE(absl::StrCat(c.spec, ", ", DescribeEncoding(c.encoding),
                               ", layers ", c.layers));

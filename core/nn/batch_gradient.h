@@ -61,8 +61,8 @@ class BatchGradient {
   // and one workspace per ParallelFor slot of `pool` (not owned, may be
   // null; every call must pass the same pool), of which at most
   // max_threads (> 0; 0 = all) work on it at once. chunk_size >= 1.
-  BatchGradient(const Network& net, const PatternSet& patterns,
-                int chunk_size, ThreadPool* pool, int max_threads = 0)
+  BatchGradient(const Network& net, const PatternSet& patterns, int chunk_size,
+                ThreadPool* pool, int max_threads = 0)
       : chunk_size_(std::max(1, chunk_size)),
         pool_(pool),
         max_threads_(max_threads),
@@ -98,8 +98,7 @@ class BatchGradient {
   // Returns E (eq. 3.1) summed over patterns [begin, end) and replaces
   // *gradient (already sized num_parameters) with dE/dw summed over them.
   // Chunks start at `begin`.
-  double Compute(const Network& net, int begin, int end,
-                 VectorXd* gradient) {
+  double Compute(const Network& net, int begin, int end, VectorXd* gradient) {
     assert(gradient->size() == net.num_parameters());
     const int chunks = NumChunks(begin, end);
     const int groups = NumGroups(chunks);
@@ -144,9 +143,9 @@ class BatchGradient {
         [&](int c, int slot) {
           const int first = c * chunk_size_;
           const int n = std::min(chunk_size_, p - first);
-          chunk_errors_[c] = net.Error(inputs_.middleCols(first, n),
-                                       targets_.middleCols(first, n),
-                                       &workspaces_[slot]);
+          chunk_errors_[c] =
+              net.Error(inputs_.middleCols(first, n),
+                        targets_.middleCols(first, n), &workspaces_[slot]);
         },
         max_threads_);
     double e = 0.0;

@@ -41,9 +41,8 @@ TEST(BatchGradientTest, EqualsOnePassOverAllPatterns) {
   // A sub-range is the pass over those patterns alone.
   const double e_sub = batch.Compute(mlp, 20, 55, &gradient);
   Mlp<double>::Workspace ws_sub(mlp, 35);
-  const double e_sub_ref = mlp.Gradient(set.inputs.middleCols(20, 35),
-                                        set.targets.middleCols(20, 35),
-                                        &ws_sub);
+  const double e_sub_ref = mlp.Gradient(
+      set.inputs.middleCols(20, 35), set.targets.middleCols(20, 35), &ws_sub);
   EXPECT_NEAR(e_sub, e_sub_ref, 1e-12 * e_sub_ref);
   EXPECT_LT((gradient - ws_sub.gradient).norm(),
             1e-12 * ws_sub.gradient.norm());
@@ -78,8 +77,8 @@ TEST(BatchGradientTest, BitIdenticalWithAnyPool) {
 // order within groups of kChunksPerGroup consecutive chunks, then the group
 // sums in order.
 template <typename Network>
-void TreeSum(const Network& net, const BatchGradient<Network>& batch,
-             int begin, int end, double* e, VectorXd* gradient) {
+void TreeSum(const Network& net, const BatchGradient<Network>& batch, int begin,
+             int end, double* e, VectorXd* gradient) {
   const int chunk = batch.chunk_size();
   const int group = BatchGradient<Network>::kChunksPerGroup * chunk;
   typename Network::Workspace ws(net, chunk);
@@ -91,9 +90,9 @@ void TreeSum(const Network& net, const BatchGradient<Network>& batch,
     VectorXd group_gradient = VectorXd::Zero(net.num_parameters());
     for (int first = g; first < std::min(g + group, end); first += chunk) {
       const int n = std::min(chunk, end - first);
-      const double chunk_e = net.Gradient(
-          batch.inputs().middleCols(first, n),
-          batch.targets().middleCols(first, n), &ws, chunk_gradient.data());
+      const double chunk_e = net.Gradient(batch.inputs().middleCols(first, n),
+                                          batch.targets().middleCols(first, n),
+                                          &ws, chunk_gradient.data());
       if (first == g) {
         group_e = chunk_e;
         group_gradient = chunk_gradient.cast<double>();

@@ -12,8 +12,8 @@ void InitialHiddenLayer(int fan_in, double hidden_scale, Rng& rng,
   const int h = static_cast<int>(layer.rows());
   auto w = layer.leftCols(fan_in);
   auto b = layer.col(fan_in);
-  const double beta = 0.7 * std::pow(static_cast<double>(h),
-                                     1.0 / static_cast<double>(fan_in));
+  const double beta =
+      0.7 * std::pow(static_cast<double>(h), 1.0 / static_cast<double>(fan_in));
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < fan_in; ++i) w(j, i) = Uniform(rng, -1.0, 1.0);
     const double norm = w.row(j).norm();
@@ -36,8 +36,8 @@ VectorXd InitialNetworkWeights(int num_inputs, int hidden_units,
                                int hidden_layers, int num_outputs,
                                double hidden_scale, double output_range,
                                Rng& rng) {
-  VectorXd params(DeepNumParameters(num_inputs, hidden_units, hidden_layers,
-                                    num_outputs));
+  VectorXd params(
+      DeepNumParameters(num_inputs, hidden_units, hidden_layers, num_outputs));
   const int h = hidden_units;
   Eigen::Index offset = 0;
   for (int l = 0; l < hidden_layers; ++l) {

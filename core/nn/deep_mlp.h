@@ -92,9 +92,10 @@ class Gemm {
   }
 
  private:
-  using Blocking = Eigen::internal::gemm_blocking_space<
-      Eigen::ColMajor, Scalar, Scalar, Eigen::Dynamic, Eigen::Dynamic,
-      Eigen::Dynamic, 1, false>;
+  using Blocking =
+      Eigen::internal::gemm_blocking_space<Eigen::ColMajor, Scalar, Scalar,
+                                           Eigen::Dynamic, Eigen::Dynamic,
+                                           Eigen::Dynamic, 1, false>;
   // A transposed column-major matrix is the same memory read row-major.
   using Product = Eigen::internal::general_matrix_matrix_product<
       Eigen::Index, Scalar, kTransA ? Eigen::RowMajor : Eigen::ColMajor, false,
@@ -146,8 +147,7 @@ class DeepMlp {
   };
 
   // A network with all parameters zero. Sizes must be >= 1.
-  DeepMlp(int num_inputs, int hidden_units, int hidden_layers,
-          int num_outputs)
+  DeepMlp(int num_inputs, int hidden_units, int hidden_layers, int num_outputs)
       : num_inputs_(num_inputs),
         hidden_units_(hidden_units),
         hidden_layers_(hidden_layers),

@@ -67,8 +67,7 @@ double NaiveError(const Shape& s, const VectorXd& w, const PatternSet& set) {
 TEST(DeepMlpTest, ParameterCountAndLayout) {
   EXPECT_EQ(DeepNumParameters(3, 40, 1, 34), MlpNumParameters(3, 40, 34));
   EXPECT_EQ(DeepNumParameters(4, 64, 2, 1), 64 * 5 + 64 * 65 + 1 * 65);
-  EXPECT_EQ(DeepNumParameters(8, 128, 3, 1),
-            128 * 9 + 2 * 128 * 129 + 129);
+  EXPECT_EQ(DeepNumParameters(8, 128, 3, 1), 128 * 9 + 2 * 128 * 129 + 129);
   DeepMlp<double> net(4, 5, 3, 2);
   EXPECT_EQ(net.num_parameters(), DeepNumParameters(4, 5, 3, 2));
   EXPECT_EQ(net.layer_offset(1), 5 * 5);
@@ -77,14 +76,14 @@ TEST(DeepMlpTest, ParameterCountAndLayout) {
 }
 
 TEST(DeepMlpTest, OneLayerInitialWeightsAreMlpsBitForBit) {
-  for (const Shape& s : {Shape{3, 40, 1, 34}, Shape{1, 7, 1, 1},
-                         Shape{8, 13, 1, 3}}) {
+  for (const Shape& s :
+       {Shape{3, 40, 1, 34}, Shape{1, 7, 1, 1}, Shape{8, 13, 1, 3}}) {
     for (double scale : {1.0, 2.5}) {
       Rng a(17), b(17);
       const VectorXd mlp =
           InitialMlpWeights(s.inputs, s.hidden, s.outputs, scale, 0.1, a);
-      const VectorXd deep = InitialNetworkWeights(
-          s.inputs, s.hidden, 1, s.outputs, scale, 0.1, b);
+      const VectorXd deep = InitialNetworkWeights(s.inputs, s.hidden, 1,
+                                                  s.outputs, scale, 0.1, b);
       EXPECT_EQ(mlp, deep);
       EXPECT_EQ(a, b);  // the same Rng draws
     }
@@ -139,13 +138,13 @@ TEST(DeepMlpTest, ForwardMatchesNaiveComputation) {
 
 // Back-propagation against central finite differences of E.
 TEST(DeepMlpTest, GradientMatchesFiniteDifferences) {
-  for (const Shape& s : {Shape{2, 5, 2, 3}, Shape{3, 4, 3, 2},
-                         Shape{1, 6, 2, 1}, Shape{4, 7, 3, 4},
-                         Shape{5, 3, 4, 2}}) {
+  for (const Shape& s :
+       {Shape{2, 5, 2, 3}, Shape{3, 4, 3, 2}, Shape{1, 6, 2, 1},
+        Shape{4, 7, 3, 4}, Shape{5, 3, 4, 2}}) {
     Rng rng(100 + s.inputs);
     const PatternSet set = RandomPatterns(s.inputs, s.outputs, 13, rng);
-    VectorXd w = InitialNetworkWeights(s.inputs, s.hidden, s.layers,
-                                       s.outputs, 1.5, 0.8, rng);
+    VectorXd w = InitialNetworkWeights(s.inputs, s.hidden, s.layers, s.outputs,
+                                       1.5, 0.8, rng);
     DeepMlp<double> net(s.inputs, s.hidden, s.layers, s.outputs);
     net.SetParameters(w);
     DeepMlp<double>::Workspace ws(net, 13);
@@ -168,8 +167,8 @@ TEST(DeepMlpTest, GradientMatchesFiniteDifferences) {
     }
     const double relative =
         (gradient - numeric).norm() / std::max(gradient.norm(), 1e-300);
-    EXPECT_LT(relative, 1e-6) << s.inputs << "-" << s.hidden << "x"
-                              << s.layers << "-" << s.outputs;
+    EXPECT_LT(relative, 1e-6)
+        << s.inputs << "-" << s.hidden << "x" << s.layers << "-" << s.outputs;
     EXPECT_GT(gradient.norm(), 1e-3);  // not trivially zero
   }
 }
@@ -206,8 +205,8 @@ void ExpectBitIdenticalAcrossThreads() {
   ThreadPool one(1), two(2), eight(8);
   std::vector<VectorXd> gradients;
   std::vector<double> errors, forward_errors;
-  for (ThreadPool* pool : {static_cast<ThreadPool*>(nullptr), &one, &two,
-                           &eight}) {
+  for (ThreadPool* pool :
+       {static_cast<ThreadPool*>(nullptr), &one, &two, &eight}) {
     BatchGradient<DeepMlp<Scalar>> batch(net, set, 64, pool);
     VectorXd g(net.num_parameters());
     errors.push_back(batch.Compute(net, 0, set.size(), &g));

@@ -48,27 +48,26 @@ struct FastTanhOp {
     namespace ei = Eigen::internal;
     const Packet ax = ei::pabs(x);
     const Packet z = ei::pmul(x, x);
-    const Packet p = ei::pmadd(ei::pmadd(ei::pset1<Packet>(kP0), z,
-                                         ei::pset1<Packet>(kP1)),
-                               z, ei::pset1<Packet>(kP2));
-    const Packet q = ei::pmadd(
-        ei::pmadd(ei::padd(z, ei::pset1<Packet>(kQ0)), z,
-                  ei::pset1<Packet>(kQ1)),
-        z, ei::pset1<Packet>(kQ2));
+    const Packet p =
+        ei::pmadd(ei::pmadd(ei::pset1<Packet>(kP0), z, ei::pset1<Packet>(kP1)),
+                  z, ei::pset1<Packet>(kP2));
+    const Packet q = ei::pmadd(ei::pmadd(ei::padd(z, ei::pset1<Packet>(kQ0)), z,
+                                         ei::pset1<Packet>(kQ1)),
+                               z, ei::pset1<Packet>(kQ2));
     const Packet clamped = ei::pmin(ax, ei::pset1<Packet>(kClamp));
     const Packet one = ei::pset1<Packet>(1.0);
     const Packet s = ei::pexp(ei::padd(clamped, clamped));
     // One division for both branches (a packet division costs as much as
     // the rest): lane by lane, the same operations as the scalar path.
     const Packet is_small = ei::pcmp_lt(ax, ei::pset1<Packet>(kSmall));
-    const Packet ratio = ei::pdiv(
-        ei::pselect(is_small, ei::pmul(ei::pmul(x, z), p),
-                    ei::pset1<Packet>(2.0)),
-        ei::pselect(is_small, q, ei::padd(s, one)));
+    const Packet ratio =
+        ei::pdiv(ei::pselect(is_small, ei::pmul(ei::pmul(x, z), p),
+                             ei::pset1<Packet>(2.0)),
+                 ei::pselect(is_small, q, ei::padd(s, one)));
     const Packet small = ei::padd(x, ratio);
     const Packet t = ei::psub(one, ratio);
-    const Packet large = ei::pselect(ei::pcmp_lt(x, ei::pzero(x)),
-                                     ei::pnegate(t), t);
+    const Packet large =
+        ei::pselect(ei::pcmp_lt(x, ei::pzero(x)), ei::pnegate(t), t);
     return ei::pselect(is_small, small, large);
   }
 };
@@ -85,15 +84,17 @@ struct FastTanhOp {
 // intermediate underflows.
 struct FastTanhFloatOp {
   float operator()(const float& x) const {
-    return Eigen::internal::pfirst(packetOp(Eigen::internal::pset1<
-        typename Eigen::internal::packet_traits<float>::type>(x)));
+    return Eigen::internal::pfirst(
+        packetOp(Eigen::internal::pset1<
+                 typename Eigen::internal::packet_traits<float>::type>(x)));
   }
 
   template <typename Packet>
   Packet packetOp(const Packet& a_x) const {
     namespace ei = Eigen::internal;
-    const Packet x = ei::pmax(ei::pmin(a_x, ei::pset1<Packet>(7.99881172180175781f)),
-                              ei::pset1<Packet>(-7.99881172180175781f));
+    const Packet x =
+        ei::pmax(ei::pmin(a_x, ei::pset1<Packet>(7.99881172180175781f)),
+                 ei::pset1<Packet>(-7.99881172180175781f));
     const Packet x2 = ei::pmul(x, x);
     Packet p = ei::pmadd(x2, ei::pset1<Packet>(-2.76076847742355e-16f),
                          ei::pset1<Packet>(2.00018790482477e-13f));

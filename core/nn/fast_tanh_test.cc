@@ -20,9 +20,9 @@ double MaxRelativeError(const std::vector<double>& xs) {
   double worst = 0.0;
   for (size_t i = 0; i < xs.size(); ++i) {
     const double expected = std::tanh(xs[i]);
-    const double err = expected == 0.0
-                           ? std::fabs(m(0, i))
-                           : std::fabs(m(0, i) - expected) / std::fabs(expected);
+    const double err =
+        expected == 0.0 ? std::fabs(m(0, i))
+                        : std::fabs(m(0, i) - expected) / std::fabs(expected);
     worst = std::max(worst, err);
   }
   return worst;

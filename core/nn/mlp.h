@@ -1,5 +1,5 @@
-// The emulator network of docs/model.md §6 for training: one tanh hidden layer, a
-// linear output layer, a bias on both, in float or double.
+// The emulator network of docs/model.md §6 for training: one tanh hidden layer,
+// a linear output layer, a bias on both, in float or double.
 //
 // All parameters live in ONE contiguous vector with the layout of
 // NetworkWeights (core/nn/network.h): W1 (hidden x inputs, column-major), b1
@@ -10,7 +10,8 @@
 // training starts:
 //   H = tanh(W1 X + b1),  Y = W2 H + b2,  Err = Y - D,
 //   dE/dW2 = Err H^T,  dE/db2 = sum_p Err,
-//   Delta = (W2^T Err) .* (1 - H.^2),  dE/dW1 = Delta X^T,  dE/db1 = sum_p Delta,
+//   Delta = (W2^T Err) .* (1 - H.^2),  dE/dW1 = Delta X^T,  dE/db1 = sum_p
+//   Delta,
 // where E is the seed's eq. 3.1, 1/2 sum_k e_k^2, summed over the patterns
 // (the trainer scales it). Forward() and Error() (shared with the
 // Levenberg-Marquardt Jacobian) run these as Eigen products; Gradient() runs
@@ -48,7 +49,8 @@ inline int MlpNumParameters(int num_inputs, int hidden_units, int num_outputs) {
 // uniformly in [-beta, beta]; every hidden weight and bias is then multiplied
 // by `hidden_scale` (> 1 gives sharper initial units). Output layer: W2
 // (column-major order) then b2, uniform in [-output_range, output_range].
-// Inputs are assumed scaled to [-1, 1] (docs/model.md §6), so no unit starts saturated.
+// Inputs are assumed scaled to [-1, 1] (docs/model.md §6), so no unit starts
+// saturated.
 VectorXd InitialMlpWeights(int num_inputs, int hidden_units, int num_outputs,
                            double hidden_scale, double output_range, Rng& rng);
 
@@ -100,7 +102,6 @@ void MlpForwardKernel(const Scalar* params, int num_inputs, int hidden_units,
   output.noalias() = w2b2 * hidden;
 }
 
-
 template <typename ScalarType>
 class Mlp {
  public:
@@ -144,8 +145,8 @@ class Mlp {
           h_pad(Vector::Zero(Eigen::Index{hidden_ld} * max_patterns)),
           err_pad(Vector::Zero(Eigen::Index{output_rows} * max_patterns)),
           delta_pad(Vector::Zero(Eigen::Index{hidden_rows} * max_patterns)),
-          x_aug(Vector::Ones(Eigen::Index{mlp.num_inputs() + 1} *
-                             max_patterns)),
+          x_aug(
+              Vector::Ones(Eigen::Index{mlp.num_inputs() + 1} * max_patterns)),
           weights(mlp),
           packed_gradient(Vector::Zero(mlp.packed_gradient_size())) {}
     int max_patterns() const { return static_cast<int>(hidden.cols()); }
@@ -157,13 +158,13 @@ class Mlp {
 
     // Gradient()'s padded pattern-major scratch (see panel_internal): unit
     // dimensions rounded up to whole SIMD packets, padding rows zero.
-    int hidden_rows = 0;  // hidden units, padded
-    int hidden_ld = 0;    // hidden units + the ones row, padded
-    int output_rows = 0;  // outputs, padded
-    Vector h_pad;         // hidden_ld x n: H, ones in row `hidden_units`
-    Vector err_pad;       // output_rows x n: Y - D
-    Vector delta_pad;     // hidden_rows x n: back-propagated Delta
-    Vector x_aug;         // (inputs + 1) x n: non-augmented inputs, then 1
+    int hidden_rows = 0;     // hidden units, padded
+    int hidden_ld = 0;       // hidden units + the ones row, padded
+    int output_rows = 0;     // outputs, padded
+    Vector h_pad;            // hidden_ld x n: H, ones in row `hidden_units`
+    Vector err_pad;          // output_rows x n: Y - D
+    Vector delta_pad;        // hidden_rows x n: back-propagated Delta
+    Vector x_aug;            // (inputs + 1) x n: non-augmented inputs, then 1
     PackedWeights weights;   // Gradient()'s own packing of the parameters
     Vector packed_gradient;  // Gradient()'s packed_gradient_size() result
   };
@@ -328,8 +329,8 @@ class Mlp {
     Scalar* delta = ws->delta_pad.data();
     auto delta_epilogue = [delta, hs, ldh, hp](int v, int p, const P& acc) {
       const P hv = ei::ploadu<P>(hs + Eigen::Index{p} * ldh + v * L);
-      const P d = ei::pmul(acc, ei::psub(ei::pset1<P>(Scalar(1)),
-                                         ei::pmul(hv, hv)));
+      const P d =
+          ei::pmul(acc, ei::psub(ei::pset1<P>(Scalar(1)), ei::pmul(hv, hv)));
       ei::pstoreu(delta + Eigen::Index{p} * hp + v * L, d);
     };
     mi::Panel<Scalar>(weights.w2t_pad.data(), hp, o, err, op, n, hp / L,

@@ -100,14 +100,13 @@ class ColumnwiseNetwork {
       for (size_t l = 0; l + 1 < layers_.size(); ++l) {
         double* h = hidden[l % 2].data();
         panel_internal::TanhLayer<double>(
-            layers_[l].panel.data(), layers_[l].rows_pad, layers_[l].depth,
-            in, ld_in, m, hidden_units_, h, hidden_ld_);
+            layers_[l].panel.data(), layers_[l].rows_pad, layers_[l].depth, in,
+            ld_in, m, hidden_units_, h, hidden_ld_);
         in = h;
         ld_in = hidden_ld_;
       }
       panel_internal::Panel<double>(top.panel.data(), top.rows_pad, top.depth,
-                                    in, ld_in, m, top.rows_pad / kLanes,
-                                    store);
+                                    in, ld_in, m, top.rows_pad / kLanes, store);
       outputs->middleCols(first, m) = out.topLeftCorner(top.rows, m);
     }
   }
@@ -138,8 +137,8 @@ int NumNetworkParameters(int num_inputs, int hidden_units, int num_outputs,
   if (hidden_layers == 1) {
     return MlpNumParameters(num_inputs, hidden_units, num_outputs);
   }
-  return static_cast<int>(DeepNumParameters(num_inputs, hidden_units,
-                                            hidden_layers, num_outputs));
+  return static_cast<int>(
+      DeepNumParameters(num_inputs, hidden_units, hidden_layers, num_outputs));
 }
 
 absl::Status ValidateNetworkWeights(const NetworkWeights& network) {
@@ -156,9 +155,9 @@ absl::Status ValidateNetworkWeights(const NetworkWeights& network) {
         "network.num_outputs: must be >= 1, got %d", network.num_outputs));
   }
   if (network.hidden_layers < 1 || network.hidden_layers > 4) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "network.hidden_layers: must be in [1, 4], got %d",
-        network.hidden_layers));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("network.hidden_layers: must be in [1, 4], got %d",
+                        network.hidden_layers));
   }
   const int64_t expected =
       DeepNumParameters(network.num_inputs, network.hidden_units,
@@ -175,9 +174,9 @@ absl::Status ValidateNetworkWeights(const NetworkWeights& network) {
   }
   for (Eigen::Index i = 0; i < network.weights.size(); ++i) {
     if (!std::isfinite(network.weights(i))) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "network.weights[%d]: must be finite, got %g", i,
-          network.weights(i)));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("network.weights[%d]: must be finite, got %g", i,
+                          network.weights(i)));
     }
   }
   return absl::OkStatus();

@@ -1,4 +1,5 @@
-// Double-precision evaluation of a trained network (docs/model.md §6) for queries.
+// Double-precision evaluation of a trained network (docs/model.md §6) for
+// queries.
 //
 // A NetworkWeights is the saved form of a trained network:
 // hidden_layers tanh hidden layers, a linear output layer, biases on all. These

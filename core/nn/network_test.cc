@@ -185,16 +185,16 @@ TEST(NetworkTest, EachColumnIsIndependentOfTheBatch) {
   struct Shape {
     int inputs, hidden, layers, outputs;
   };
-  for (const Shape& s : {Shape{3, 40, 1, 34}, Shape{6, 7, 1, 34},
-                         Shape{4, 64, 2, 1}, Shape{8, 13, 3, 3},
-                         Shape{5, 9, 4, 6}, Shape{1, 1, 1, 1}}) {
+  for (const Shape& s :
+       {Shape{3, 40, 1, 34}, Shape{6, 7, 1, 34}, Shape{4, 64, 2, 1},
+        Shape{8, 13, 3, 3}, Shape{5, 9, 4, 6}, Shape{1, 1, 1, 1}}) {
     const NetworkWeights n =
         RandomDeepNetwork(s.inputs, s.hidden, s.layers, s.outputs, 7);
     Rng rng(11);
     for (int size : {1, 2, 3, 4, 7, 9, 17, 64, 1000}) {
-      SCOPED_TRACE(testing::Message() << s.inputs << "-" << s.hidden << "x"
-                                      << s.layers << "-" << s.outputs
-                                      << ", batch " << size);
+      SCOPED_TRACE(testing::Message()
+                   << s.inputs << "-" << s.hidden << "x" << s.layers << "-"
+                   << s.outputs << ", batch " << size);
       const MatrixXd x = RandomInputs(s.inputs, size, rng);
       MatrixXd shifted(s.inputs, size + 3);
       shifted << RandomInputs(s.inputs, 3, rng), x;

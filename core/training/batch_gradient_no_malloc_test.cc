@@ -7,20 +7,20 @@
 // malloc guard: make the guard abort regardless.
 #include <cstdio>
 #include <cstdlib>
-#define eigen_assert(x)                                          \
-  do {                                                           \
-    if (!(x)) {                                                  \
+#define eigen_assert(x)                                         \
+  do {                                                          \
+    if (!(x)) {                                                 \
       std::fprintf(stderr, "Eigen assertion failed: %s\n", #x); \
-      std::abort();                                              \
-    }                                                            \
+      std::abort();                                             \
+    }                                                           \
   } while (false)
 
 #include <cmath>
 
 #include "core/nn/batch_gradient.h"
 #include "core/nn/mlp.h"
-#include "core/training/optimizer.h"
 #include "core/nn/pattern_source.h"
+#include "core/training/optimizer.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
@@ -45,7 +45,8 @@ void RunCyclesWithoutMalloc() {
   const int inputs = 3, hidden = 40, outputs = 34, patterns = 1000;
   const PatternSet set = MakePatterns(inputs, outputs, patterns, rng);
   Mlp<Scalar> mlp(inputs, hidden, outputs);
-  BatchGradient<Mlp<Scalar>> batch(mlp, set, 256, nullptr);  // last chunk partial
+  BatchGradient<Mlp<Scalar>> batch(mlp, set, 256,
+                                   nullptr);  // last chunk partial
   VectorXd weights = InitialMlpWeights(inputs, hidden, outputs, 1.0, 0.1, rng);
   VectorXd gradient(mlp.num_parameters());
   VectorXd step(mlp.num_parameters());

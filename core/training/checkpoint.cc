@@ -139,8 +139,7 @@ class Reader {
     RETURN_IF_ERROR(U64(&n));
     if (n != static_cast<uint64_t>(size)) {
       return absl::DataLossError(absl::StrFormat(
-          "resume_from: checkpoint vector of %d values, expected %d", n,
-          size));
+          "resume_from: checkpoint vector of %d values, expected %d", n, size));
     }
     if (n * 8 > in_.size()) return Truncated();
     v->resize(size);

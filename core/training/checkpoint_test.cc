@@ -27,8 +27,7 @@ class SmoothSource : public PatternSource {
       const double u = Uniform(rng, -1, 1);
       const double v = Uniform(rng, -1, 1);
       out->inputs.col(p) << u, v;
-      out->targets.col(p) << 0.6 * std::sin(1.5 * u) * std::cos(v),
-          0.5 * u * v;
+      out->targets.col(p) << 0.6 * std::sin(1.5 * u) * std::cos(v), 0.5 * u * v;
     }
   }
 };
@@ -136,9 +135,9 @@ TEST(CheckpointTest, CheckpointsComeEveryNCyclesAfterTheReport) {
   };
   ASSERT_TRUE(Train(source, o, nullptr, hooks).ok());
   const std::vector<std::string> expected = {
-      "report 1", "report 2", "report 3", "report 4",  "checkpoint 4",
-      "report 5", "report 6", "report 7", "report 8",  "checkpoint 8",
-      "report 9", "report 10"};
+      "report 1",     "report 2",     "report 3", "report 4",
+      "checkpoint 4", "report 5",     "report 6", "report 7",
+      "report 8",     "checkpoint 8", "report 9", "report 10"};
   EXPECT_EQ(events, expected);
 }
 
@@ -165,7 +164,8 @@ TEST(CheckpointTest, ResumedRunEndsBitIdenticalToUninterruptedRun) {
       const std::string name =
           config.name + (precision == Precision::kFloat ? "/float" : "/double");
       std::map<int64_t, std::string> checkpoints;
-      const TrainingResult full = RunRecording(source, o, nullptr, &checkpoints);
+      const TrainingResult full =
+          RunRecording(source, o, nullptr, &checkpoints);
       ASSERT_EQ(checkpoints.size(), 3u) << name;
       const int64_t c = o.checkpoint_every * 2;  // mid-way
       ASSERT_EQ(checkpoints.count(c), 1u) << name;
@@ -198,8 +198,8 @@ TEST(CheckpointTest, ResumedRunEndsBitIdenticalToUninterruptedRun) {
 TEST(CheckpointTest, BatchConfigurationReversesAndAddsNoise) {
   SmoothSource source;
   const TrainingOptions batch = EveryAlgorithm()[0].options;
-  absl::StatusOr<TrainingResult> r = Train(source, batch, nullptr, nullptr,
-                                           nullptr);
+  absl::StatusOr<TrainingResult> r =
+      Train(source, batch, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok());
   int reversed = 0, noise = 0;
   for (const CycleReport& c : r->curve) {
@@ -216,8 +216,7 @@ TEST(CheckpointTest, StopThenResumeWithOtherRunOptions) {
   SmoothSource source;
   TrainingOptions o = EveryAlgorithm()[4].options;  // Adam, mini-batches
   o.max_cycles = 30;
-  const TrainingResult full =
-      *Train(source, o, nullptr, nullptr, nullptr);
+  const TrainingResult full = *Train(source, o, nullptr, nullptr, nullptr);
 
   TrainingOptions first = o;
   first.checkpoint_every = 10;
@@ -315,9 +314,9 @@ TEST_F(CheckpointErrorsTest, TruncatedOrPaddedIsDataLoss) {
   }
   EXPECT_EQ(ResumeStatus(options_, checkpoint_ + "x").code(),
             absl::StatusCode::kDataLoss);
-  EXPECT_EQ(ResumeStatus(options_, "not a checkpoint at all, but long enough")
-                .code(),
-            absl::StatusCode::kDataLoss);
+  EXPECT_EQ(
+      ResumeStatus(options_, "not a checkpoint at all, but long enough").code(),
+      absl::StatusCode::kDataLoss);
 }
 
 TEST_F(CheckpointErrorsTest, OtherOptionsAreInvalidArgumentNamingTheField) {
@@ -392,10 +391,9 @@ TEST(DecodeCheckpointTest, WrongParameterCountIsDataLossAndStateUntouched) {
   TrainerState state;
   state.cycle = 5;
   state.weights = VectorXd::LinSpaced(4, 0, 1);
-  state.gradient = state.best_weights = state.gd.velocity =
-      state.rprop.step = state.rprop.previous_gradient =
-          state.rprop.previous_update = state.adam.m = state.adam.v =
-              state.weights;
+  state.gradient = state.best_weights = state.gd.velocity = state.rprop.step =
+      state.rprop.previous_gradient = state.rprop.previous_update =
+          state.adam.m = state.adam.v = state.weights;
   const std::string bytes = EncodeCheckpoint(o, 2, 2, state);
   TrainerState decoded;
   ASSERT_TRUE(DecodeCheckpoint(bytes, o, 2, 2, 4, &decoded).ok());

@@ -8,20 +8,20 @@
 // malloc guard: make the guard abort regardless.
 #include <cstdio>
 #include <cstdlib>
-#define eigen_assert(x)                                          \
-  do {                                                           \
-    if (!(x)) {                                                  \
+#define eigen_assert(x)                                         \
+  do {                                                          \
+    if (!(x)) {                                                 \
       std::fprintf(stderr, "Eigen assertion failed: %s\n", #x); \
-      std::abort();                                              \
-    }                                                            \
+      std::abort();                                             \
+    }                                                           \
   } while (false)
 
 #include <cmath>
 
 #include "core/nn/batch_gradient.h"
 #include "core/nn/deep_mlp.h"
-#include "core/training/optimizer.h"
 #include "core/nn/pattern_source.h"
+#include "core/training/optimizer.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {

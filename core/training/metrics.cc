@@ -9,8 +9,8 @@ double RmsPct(const Eigen::Ref<const MatrixXd>& targets,
               const Eigen::Ref<const MatrixXd>& outputs) {
   assert(targets.rows() == outputs.rows() && targets.cols() == outputs.cols());
   if (targets.size() == 0) return 0.0;
-  const double mean_sq = (targets - outputs).squaredNorm() /
-                         static_cast<double>(targets.size());
+  const double mean_sq =
+      (targets - outputs).squaredNorm() / static_cast<double>(targets.size());
   return 100.0 * std::sqrt(mean_sq);
 }
 
@@ -18,8 +18,9 @@ VectorXd RmsPctPerOutput(const Eigen::Ref<const MatrixXd>& targets,
                          const Eigen::Ref<const MatrixXd>& outputs) {
   assert(targets.rows() == outputs.rows() && targets.cols() == outputs.cols());
   if (targets.cols() == 0) return VectorXd::Zero(targets.rows());
-  const VectorXd mean_sq = (targets - outputs).array().square().rowwise().sum() /
-                           static_cast<double>(targets.cols());
+  const VectorXd mean_sq =
+      (targets - outputs).array().square().rowwise().sum() /
+      static_cast<double>(targets.cols());
   return 100.0 * mean_sq.array().sqrt();
 }
 

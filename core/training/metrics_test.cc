@@ -29,8 +29,8 @@ TEST(MetricsTest, ConstantPredictorUsesTrainingMeans) {
   MatrixXd train(1, 2), test(1, 2);
   train << 0.2, 0.6;  // mean 0.4
   test << 0.4, 1.0;   // errors 0, 0.6
-  EXPECT_NEAR(ConstantPredictorRmsPct(train, test),
-              100.0 * std::sqrt(0.36 / 2), 1e-12);
+  EXPECT_NEAR(ConstantPredictorRmsPct(train, test), 100.0 * std::sqrt(0.36 / 2),
+              1e-12);
 }
 
 TEST(MetricsTest, PerfectPredictionIsZero) {

@@ -1,4 +1,5 @@
-// Optimiser state and update rules of the trainer (docs/model.md §8 and beyond).
+// Optimiser state and update rules of the trainer (docs/model.md §8 and
+// beyond).
 //
 // Every algorithm keeps all of its state in one struct, so a checkpoint is
 // the TrainerState below plus the options: resuming from it reproduces the
@@ -24,7 +25,7 @@ namespace roboemu {
 struct GradientDescentState {
   double rate_hidden = 0.0;  // current rates (adaptive: they change)
   double rate_output = 0.0;
-  VectorXd velocity;         // last accepted step (momentum), zero at start
+  VectorXd velocity;  // last accepted step (momentum), zero at start
   // Weight noise (en1v10): the error to beat and the cycle it was set.
   double stall_reference_error = std::numeric_limits<double>::infinity();
   int64_t stall_start_cycle = 0;
@@ -56,12 +57,12 @@ struct LevenbergMarquardtState {
 // (core/training/checkpoint.h) stores all of it.
 struct TrainerState {
   Rng rng;
-  int64_t cycle = 0;         // cycles completed
+  int64_t cycle = 0;             // cycles completed
   double elapsed_seconds = 0.0;  // wall-clock time of the run so far
-  VectorXd weights;          // current accepted weights
-  double error = 0.0;        // E (eq. 3.1) summed over the training set
-  VectorXd gradient;         // mean dE/dw at `weights` (batch algorithms)
-  VectorXd best_weights;     // lowest training E seen
+  VectorXd weights;              // current accepted weights
+  double error = 0.0;            // E (eq. 3.1) summed over the training set
+  VectorXd gradient;             // mean dE/dw at `weights` (batch algorithms)
+  VectorXd best_weights;         // lowest training E seen
   double best_error = std::numeric_limits<double>::infinity();
   GradientDescentState gd;
   RpropState rprop;
@@ -120,8 +121,8 @@ inline void RpropUpdate(const TrainingOptions& options, double error,
 inline double AdamLearningRate(const TrainingOptions& options, int64_t cycle) {
   const double rate =
       options.adam_learning_rate *
-      std::pow(options.adam_decay, static_cast<double>(cycle) /
-                                       options.adam_decay_cycles);
+      std::pow(options.adam_decay,
+               static_cast<double>(cycle) / options.adam_decay_cycles);
   return std::max(rate, options.adam_min_learning_rate);
 }
 

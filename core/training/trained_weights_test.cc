@@ -27,7 +27,6 @@ class ProductSource : public PatternSource {
   }
 };
 
-
 TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   ProductSource source;
   TrainingOptions o;
@@ -36,7 +35,8 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   o.training_patterns = 100;
   o.test_patterns = 50;
   o.max_cycles = 50;
-  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  absl::StatusOr<TrainingResult> r =
+      Train(source, o, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
   const NetworkWeights saved = r->network;  // the saved form
   ASSERT_TRUE(ValidateNetworkWeights(saved).ok());
@@ -61,7 +61,6 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   EXPECT_TRUE(ws.gradient.isZero(0.0));
 }
 
-
 TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
   ProductSource source;
   TrainingOptions o;
@@ -71,7 +70,8 @@ TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
   o.training_patterns = 100;
   o.test_patterns = 50;
   o.max_cycles = 50;
-  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  absl::StatusOr<TrainingResult> r =
+      Train(source, o, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
   ASSERT_TRUE(ValidateNetworkWeights(r->network).ok());
   // The reported test error is that of EvaluateNetwork on the test set.
@@ -85,7 +85,6 @@ TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
                                        static_cast<double>(outputs.size()));
   EXPECT_NEAR(rms, r->test_rms_pct, 1e-12 * rms);
 }
-
 
 }  // namespace
 }  // namespace roboemu

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <type_traits>
-#include <vector>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_format.h"
 #include "core/base/status_macros.h"
@@ -42,7 +42,8 @@ absl::Status CheckInt(const char* field, int64_t value, int64_t lo,
 // Checks lo <= value <= hi (or lo < value when lo_open), value finite.
 absl::Status CheckReal(const char* field, double value, double lo, double hi,
                        bool lo_open = false, bool hi_open = false) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
+  const bool ok = std::isfinite(value) &&
+                  (lo_open ? value > lo : value >= lo) &&
                   (hi_open ? value < hi : value <= hi);
   if (!ok) {
     std::string rule;
@@ -118,10 +119,9 @@ class Run {
     // A resumed run counts the time before its checkpoint too.
     const double elapsed_before = state_.elapsed_seconds;
     auto elapsed = [&start, elapsed_before] {
-      return elapsed_before +
-             std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                           start)
-                 .count();
+      return elapsed_before + std::chrono::duration<double>(
+                                  std::chrono::steady_clock::now() - start)
+                                  .count();
     };
     if (!resumed_) InitializeState();
     TrainingResult result;
@@ -391,8 +391,8 @@ class Run {
     if (!options_.weight_noise) return;
     auto& gd = state_.gd;
     const int64_t cycles_done = state_.cycle + 1;
-    if (state_.error <
-        gd.stall_reference_error * (1.0 - options_.stall_relative_improvement)) {
+    if (state_.error < gd.stall_reference_error *
+                           (1.0 - options_.stall_relative_improvement)) {
       gd.stall_reference_error = state_.error;
       gd.stall_start_cycle = cycles_done;
       return;
@@ -495,11 +495,10 @@ TrainingResult RunTraining(const PatternSource& source,
                          Mlp<Scalar>(inputs, options.hidden_units, outputs));
     return run.Execute(hooks);
   }
-  Run<DeepMlp<Scalar>> run(
-      source, options, pool, std::move(train), std::move(test),
-      std::move(state), resumed,
-      DeepMlp<Scalar>(inputs, options.hidden_units, options.hidden_layers,
-                      outputs));
+  Run<DeepMlp<Scalar>> run(source, options, pool, std::move(train),
+                           std::move(test), std::move(state), resumed,
+                           DeepMlp<Scalar>(inputs, options.hidden_units,
+                                           options.hidden_layers, outputs));
   return run.Execute(hooks);
 }
 
@@ -532,61 +531,61 @@ absl::Status ValidateTrainingOptions(const TrainingOptions& o) {
                       "1 for the online and Levenberg-Marquardt algorithms",
                       absl::StrFormat("%d", o.hidden_layers));
   }
-  RETURN_IF_ERROR(CheckInt("training_patterns", o.training_patterns, 1,
-                            kMaxPatterns));
+  RETURN_IF_ERROR(
+      CheckInt("training_patterns", o.training_patterns, 1, kMaxPatterns));
   RETURN_IF_ERROR(CheckInt("test_patterns", o.test_patterns, 0, kMaxPatterns));
-  RETURN_IF_ERROR(CheckReal("hidden_init_scale", o.hidden_init_scale, 0, kInf,
-                             true));
+  RETURN_IF_ERROR(
+      CheckReal("hidden_init_scale", o.hidden_init_scale, 0, kInf, true));
   RETURN_IF_ERROR(CheckReal("output_init_range", o.output_init_range, 0, kInf));
-  RETURN_IF_ERROR(CheckReal("learning_rate_hidden", o.learning_rate_hidden, 0,
-                             kInf));
-  RETURN_IF_ERROR(CheckReal("learning_rate_output", o.learning_rate_output, 0,
-                             kInf));
+  RETURN_IF_ERROR(
+      CheckReal("learning_rate_hidden", o.learning_rate_hidden, 0, kInf));
+  RETURN_IF_ERROR(
+      CheckReal("learning_rate_output", o.learning_rate_output, 0, kInf));
   RETURN_IF_ERROR(CheckReal("rate_increase", o.rate_increase, 1, kInf));
   RETURN_IF_ERROR(CheckReal("rate_decrease", o.rate_decrease, 0, 1, true));
   RETURN_IF_ERROR(CheckReal("momentum", o.momentum, 0, 1, false, true));
   RETURN_IF_ERROR(CheckInt("stall_cycles", o.stall_cycles, 1, 1'000'000'000));
   RETURN_IF_ERROR(CheckReal("stall_relative_improvement",
-                             o.stall_relative_improvement, 0, 1, false, true));
+                            o.stall_relative_improvement, 0, 1, false, true));
   RETURN_IF_ERROR(CheckReal("noise_scale", o.noise_scale, 0, kInf));
-  RETURN_IF_ERROR(CheckReal("adam_learning_rate", o.adam_learning_rate, 0,
-                             kInf, true));
+  RETURN_IF_ERROR(
+      CheckReal("adam_learning_rate", o.adam_learning_rate, 0, kInf, true));
   RETURN_IF_ERROR(CheckReal("adam_beta1", o.adam_beta1, 0, 1, false, true));
   RETURN_IF_ERROR(CheckReal("adam_beta2", o.adam_beta2, 0, 1, false, true));
   RETURN_IF_ERROR(CheckReal("adam_epsilon", o.adam_epsilon, 0, kInf, true));
   RETURN_IF_ERROR(CheckReal("adam_decay", o.adam_decay, 0, 1, true));
-  RETURN_IF_ERROR(CheckInt("adam_decay_cycles", o.adam_decay_cycles, 1,
-                            1'000'000'000));
-  RETURN_IF_ERROR(CheckReal("adam_min_learning_rate", o.adam_min_learning_rate,
-                             0, kInf));
-  RETURN_IF_ERROR(CheckInt("adam_minibatches", o.adam_minibatches, 1,
-                            o.training_patterns));
-  RETURN_IF_ERROR(CheckReal("rprop_initial_step", o.rprop_initial_step, 0,
-                             kInf, true));
+  RETURN_IF_ERROR(
+      CheckInt("adam_decay_cycles", o.adam_decay_cycles, 1, 1'000'000'000));
+  RETURN_IF_ERROR(
+      CheckReal("adam_min_learning_rate", o.adam_min_learning_rate, 0, kInf));
+  RETURN_IF_ERROR(
+      CheckInt("adam_minibatches", o.adam_minibatches, 1, o.training_patterns));
+  RETURN_IF_ERROR(
+      CheckReal("rprop_initial_step", o.rprop_initial_step, 0, kInf, true));
   RETURN_IF_ERROR(CheckReal("rprop_increase", o.rprop_increase, 1, kInf));
-  RETURN_IF_ERROR(CheckReal("rprop_decrease", o.rprop_decrease, 0, 1, true,
-                             true));
-  RETURN_IF_ERROR(CheckReal("rprop_min_step", o.rprop_min_step, 0,
-                             o.rprop_initial_step));
+  RETURN_IF_ERROR(
+      CheckReal("rprop_decrease", o.rprop_decrease, 0, 1, true, true));
+  RETURN_IF_ERROR(
+      CheckReal("rprop_min_step", o.rprop_min_step, 0, o.rprop_initial_step));
   RETURN_IF_ERROR(CheckReal("rprop_max_step", o.rprop_max_step,
-                             o.rprop_initial_step, kInf));
-  RETURN_IF_ERROR(CheckReal("lm_initial_damping", o.lm_initial_damping, 0,
-                             kInf, true));
-  RETURN_IF_ERROR(CheckReal("lm_damping_increase", o.lm_damping_increase, 1,
-                             kInf, true));
-  RETURN_IF_ERROR(CheckReal("lm_damping_decrease", o.lm_damping_decrease, 0,
-                             1, true, true));
+                            o.rprop_initial_step, kInf));
+  RETURN_IF_ERROR(
+      CheckReal("lm_initial_damping", o.lm_initial_damping, 0, kInf, true));
+  RETURN_IF_ERROR(
+      CheckReal("lm_damping_increase", o.lm_damping_increase, 1, kInf, true));
+  RETURN_IF_ERROR(CheckReal("lm_damping_decrease", o.lm_damping_decrease, 0, 1,
+                            true, true));
   RETURN_IF_ERROR(CheckReal("lm_max_damping", o.lm_max_damping,
-                             o.lm_initial_damping, kInf));
+                            o.lm_initial_damping, kInf));
   RETURN_IF_ERROR(CheckInt("max_cycles", o.max_cycles, 0,
-                            std::numeric_limits<int64_t>::max()));
+                           std::numeric_limits<int64_t>::max()));
   RETURN_IF_ERROR(CheckReal("target_rms_pct", o.target_rms_pct, 0, kInf));
   RETURN_IF_ERROR(CheckReal("max_seconds", o.max_seconds, 0, kInf));
   RETURN_IF_ERROR(CheckInt("chunk_size", o.chunk_size, 1, 1 << 20));
   RETURN_IF_ERROR(CheckInt("max_threads", o.max_threads, 0, 1024));
   RETURN_IF_ERROR(CheckInt("report_every", o.report_every, 1, 1'000'000'000));
   RETURN_IF_ERROR(CheckInt("checkpoint_every", o.checkpoint_every, 0,
-                            std::numeric_limits<int64_t>::max()));
+                           std::numeric_limits<int64_t>::max()));
   return absl::OkStatus();
 }
 
@@ -600,8 +599,9 @@ absl::StatusOr<TrainingResult> Train(const PatternSource& source,
         "source: must have >= 1 inputs and outputs, got %d and %d",
         source.num_inputs(), source.num_outputs()));
   }
-  // Draw order from the job's Rng (docs/model.md §8 reproducibility): training set,
-  // test set, initial weights, then per-cycle draws (fresh patterns, noise).
+  // Draw order from the job's Rng (docs/model.md §8 reproducibility): training
+  // set, test set, initial weights, then per-cycle draws (fresh patterns,
+  // noise).
   TrainerState state;
   state.rng.seed(options.seed);
   PatternSet train;

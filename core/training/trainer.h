@@ -1,4 +1,5 @@
-// One trainer for every algorithm of docs/model.md §8 and the algorithms beyond it.
+// One trainer for every algorithm of docs/model.md §8 and the algorithms beyond
+// it.
 //
 // Train() is a blocking call: it builds the network, draws the pattern sets
 // from `source` with the job's seed, runs cycles until a stopping rule fires
@@ -36,7 +37,8 @@ enum class Algorithm {
 enum class Precision { kFloat, kDouble };
 
 // Every option of the trainer. Defaults are those of plain batch gradient
-// descent on the seed's network; the presets (core/emulator/presets.h) set the rest.
+// descent on the seed's network; the presets (core/emulator/presets.h) set the
+// rest.
 struct TrainingOptions {
   Algorithm algorithm = Algorithm::kBatch;
   Precision precision = Precision::kFloat;
@@ -59,7 +61,8 @@ struct TrainingOptions {
   double output_init_range = 0.1;
 
   // Gradient descent family (online and batch). Batch rates apply to the
-  // gradient of E averaged over the set (E of the report's eq. 3.1 per pattern).
+  // gradient of E averaged over the set (E of the report's eq. 3.1 per
+  // pattern).
   double learning_rate_hidden = 0.05;
   double learning_rate_output = 0.05;  // equal to hidden unless en1v5+
   bool adaptive_rates = false;         // en1v6
@@ -114,8 +117,8 @@ struct TrainingOptions {
   int report_every = 1;
   // Test-set rms_pct is computed at each report.
   bool evaluate_test_at_reports = true;
-  // Every this many cycles the run hands a checkpoint to TrainingHooks::checkpoint
-  // (0 = never).
+  // Every this many cycles the run hands a checkpoint to
+  // TrainingHooks::checkpoint (0 = never).
   int64_t checkpoint_every = 0;
 };
 
@@ -125,9 +128,9 @@ absl::Status ValidateTrainingOptions(const TrainingOptions& options);
 
 // One point of the error curve.
 struct CycleReport {
-  int64_t cycle = 0;           // cycles completed
-  double train_rms_pct = 0.0;  // docs/model.md §7 on the training set
-  double test_rms_pct = 0.0;   // on the test set (NaN if not evaluated)
+  int64_t cycle = 0;                  // cycles completed
+  double train_rms_pct = 0.0;         // docs/model.md §7 on the training set
+  double test_rms_pct = 0.0;          // on the test set (NaN if not evaluated)
   double learning_rate_hidden = 0.0;  // current rates (Adam: its rate;
   double learning_rate_output = 0.0;  // LM: the damping)
   double elapsed_seconds = 0.0;
@@ -136,7 +139,10 @@ struct CycleReport {
 };
 
 enum class StopReason {
-  kMaxCycles, kTargetReached, kTimeLimit, kStopRequested
+  kMaxCycles,
+  kTargetReached,
+  kTimeLimit,
+  kStopRequested
 };
 
 struct TrainingResult {
@@ -169,8 +175,8 @@ struct TrainingHooks {
 //
 // Semantics fixed here (docs/model.md §8 leaves them open):
 // - Draws from Rng(seed), in order: the training set (P patterns), the test
-//   set, the initial weights (InitialNetworkWeights, core/nn/deep_mlp.h), then per-cycle
-//   draws (kOnlineFresh's P fresh patterns, weight noise).
+//   set, the initial weights (InitialNetworkWeights, core/nn/deep_mlp.h), then
+//   per-cycle draws (kOnlineFresh's P fresh patterns, weight noise).
 // - kOnlineFresh updates on fresh patterns only; its training rms_pct (and
 //   the target and the best weights) are measured on the fixed training set.
 // - Every cycle-end E is that of the current accepted weights; the result's
@@ -182,12 +188,13 @@ struct TrainingHooks {
 //   noise_applied); momentum is reset.
 // - Levenberg-Marquardt always computes in double; a cycle is one accepted
 //   step (damping raised until E falls, or up to lm_max_damping: no step).
-// - CycleReport rates: kRprop reports its mean step size. `stop` (nullable) is read once per
-// cycle; when it becomes true the run ends within one cycle with
+// - CycleReport rates: kRprop reports its mean step size. `stop` (nullable) is
+// read once per cycle; when it becomes true the run ends within one cycle with
 // kStopRequested. Returns InvalidArgument for bad options.
 // - Every count, mean and rms_pct uses the size of the sets `source` actually
 //   returned (a source may return more columns than asked for).
-// - Checkpoints (core/training/checkpoint.h): with checkpoint_every = k > 0 the run
+// - Checkpoints (core/training/checkpoint.h): with checkpoint_every = k > 0 the
+// run
 //   calls hooks.checkpoint(c, bytes) after cycle c (and its report) whenever
 //   c % k == 0. The bytes are an opaque, versioned, checksummed string with
 //   the whole TrainerState; the pattern sets are not in it (they are redrawn
@@ -201,7 +208,8 @@ struct TrainingHooks {
 //   may differ between the runs.
 absl::StatusOr<TrainingResult> Train(const PatternSource& source,
                                      const TrainingOptions& options,
-                                     ThreadPool* pool, const TrainingHooks& hooks);
+                                     ThreadPool* pool,
+                                     const TrainingHooks& hooks);
 
 // Same as above with only a progress callback and a stop flag.
 absl::StatusOr<TrainingResult> Train(const PatternSource& source,

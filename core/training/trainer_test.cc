@@ -4,9 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "core/training/metrics.h"
-#include "core/nn/network.h"
 #include "core/base/thread_pool.h"
+#include "core/nn/network.h"
+#include "core/training/metrics.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
@@ -25,8 +25,7 @@ class SmoothSource : public PatternSource {
       const double u = Uniform(rng, -1, 1);
       const double v = Uniform(rng, -1, 1);
       out->inputs.col(p) << u, v;
-      out->targets.col(p) << 0.6 * std::sin(1.5 * u) * std::cos(v),
-          0.5 * u * v;
+      out->targets.col(p) << 0.6 * std::sin(1.5 * u) * std::cos(v), 0.5 * u * v;
     }
   }
 };
@@ -160,10 +159,9 @@ TEST(TrainerTest, ReportsEveryNCyclesAndAfterTheLast) {
   o.max_cycles = 20;
   o.report_every = 7;
   std::vector<int64_t> seen;
-  const TrainingResult r = MustTrain(source, o, nullptr,
-                                     [&](const CycleReport& c) {
-                                       seen.push_back(c.cycle);
-                                     });
+  const TrainingResult r =
+      MustTrain(source, o, nullptr,
+                [&](const CycleReport& c) { seen.push_back(c.cycle); });
   EXPECT_EQ(seen, (std::vector<int64_t>{7, 14, 20}));
   ASSERT_EQ(r.curve.size(), 3u);
   EXPECT_EQ(r.curve[2].cycle, 20);
@@ -384,11 +382,12 @@ TEST(TrainerTest, StopFlagFromCallbackEndsWithinOneCycle) {
   TrainingOptions o = SmallOptions();
   o.max_cycles = 1000000;
   std::atomic<bool> stop{false};
-  const TrainingResult r = MustTrain(source, o, nullptr,
-                                     [&](const CycleReport& c) {
-                                       if (c.cycle == 5) stop = true;
-                                     },
-                                     &stop);
+  const TrainingResult r = MustTrain(
+      source, o, nullptr,
+      [&](const CycleReport& c) {
+        if (c.cycle == 5) stop = true;
+      },
+      &stop);
   EXPECT_EQ(r.stop_reason, StopReason::kStopRequested);
   EXPECT_EQ(r.cycles, 5);
 }
@@ -422,8 +421,7 @@ TEST(TrainerTest, LevenbergMarquardtBeatsBatchOnReachableFloor) {
   // rounds differently from the forward pass that accepted it, hence the
   // absolute slack.
   for (size_t i = 1; i < lm.curve.size(); ++i) {
-    EXPECT_LE(lm.curve[i].train_rms_pct,
-              lm.curve[i - 1].train_rms_pct + 1e-12);
+    EXPECT_LE(lm.curve[i].train_rms_pct, lm.curve[i - 1].train_rms_pct + 1e-12);
   }
 }
 
@@ -547,8 +545,8 @@ class TripleSource : public PatternSource {
 TEST(DeepTrainerTest, UsesTheSetSizeTheSourceReturned) {
   TripleSource source;
   for (int layers : {1, 2}) {
-    for (Algorithm a : {Algorithm::kBatch, Algorithm::kAdam,
-                        Algorithm::kOnlineFresh}) {
+    for (Algorithm a :
+         {Algorithm::kBatch, Algorithm::kAdam, Algorithm::kOnlineFresh}) {
       if (layers > 1 && a == Algorithm::kOnlineFresh) continue;
       TrainingOptions o = SmallOptions();
       o.training_patterns = 50;  // 150 columns

@@ -64,11 +64,17 @@ double MaximizeOnInterval(const std::function<double(double)>& f, double lo,
     double fc = f(c), fd = f(d);
     for (int it = 0; it < 200 && b - a > 1e-15 * (1.0 + std::abs(a)); ++it) {
       if (fc > fd) {
-        b = d; d = c; fd = fc;
-        c = b - g * (b - a); fc = f(c);
+        b = d;
+        d = c;
+        fd = fc;
+        c = b - g * (b - a);
+        fc = f(c);
       } else {
-        a = c; c = d; fc = fd;
-        d = a + g * (b - a); fd = f(d);
+        a = c;
+        c = d;
+        fc = fd;
+        d = a + g * (b - a);
+        fd = f(d);
       }
     }
     best = std::max({best, fc, fd});
@@ -105,9 +111,8 @@ absl::Status ValidateDynamicsOptions(const DynamicsOptions& o) {
                      o.max_steer);
     }
   } else {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("dynamics.steering: unknown model %d",
-                        static_cast<int>(o.steering)));
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "dynamics.steering: unknown model %d", static_cast<int>(o.steering)));
   }
   return absl::OkStatus();
 }
@@ -122,9 +127,9 @@ absl::Status ValidateControl(const DynamicsOptions& o, const Control& c) {
         absl::StrFormat("control.turn: must be -1 or +1, got %d", c.turn));
   }
   if (!(std::isfinite(c.angle) && c.angle >= 0.0 && c.angle <= o.max_steer)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "control.angle: must be in [0, %.17g], got %.17g", o.max_steer,
-        c.angle));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("control.angle: must be in [0, %.17g], got %.17g",
+                        o.max_steer, c.angle));
   }
   return absl::OkStatus();
 }
@@ -140,7 +145,8 @@ Movement ComputeMovement(const DynamicsOptions& o, const Control& c) {
 Pose StepPose(const Pose& pose, const Movement& m) {
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   return {pose.x + m.forward * c - m.left * s,
-          pose.y + m.forward * s + m.left * c, WrapAngle(pose.theta + m.dtheta)};
+          pose.y + m.forward * s + m.left * c,
+          WrapAngle(pose.theta + m.dtheta)};
 }
 
 std::vector<Pose> Rollout(const DynamicsOptions& o, const Pose& start,

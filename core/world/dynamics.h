@@ -55,11 +55,13 @@ struct Movement {
   double dtheta = 0;   // change of heading, counter-clockwise positive
 };
 
-// Returns the movement for one interval (docs/model.md §5). Inputs must be valid.
+// Returns the movement for one interval (docs/model.md §5). Inputs must be
+// valid.
 Movement ComputeMovement(const DynamicsOptions& options,
                          const Control& control);
 
-// Returns the pose after `movement` (docs/model.md §5 pose update, theta wrapped).
+// Returns the pose after `movement` (docs/model.md §5 pose update, theta
+// wrapped).
 Pose StepPose(const Pose& pose, const Movement& movement);
 
 // Returns start followed by one pose per control.

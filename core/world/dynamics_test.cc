@@ -55,10 +55,10 @@ TEST(DynamicsTest, SeedIsRigidRotationAboutWheelPerpendiculars) {
     SCOPED_TRACE(a);
     const double b = 1.2 * a;
     // Outside (left) wheel at -W/2 steered by A, inside at +W/2 by SF*A.
-    const Vec2 cor = Intersect({-kW / 2, 0}, WheelPerp(a), {kW / 2, 0},
-                               WheelPerp(b));
-    ExpectMovementNear(ComputeMovement(Seed(), {1, -1, a}),
-                       RigidRightTurn(cor), 1e-12);
+    const Vec2 cor =
+        Intersect({-kW / 2, 0}, WheelPerp(a), {kW / 2, 0}, WheelPerp(b));
+    ExpectMovementNear(ComputeMovement(Seed(), {1, -1, a}), RigidRightTurn(cor),
+                       1e-12);
   }
 }
 

@@ -28,9 +28,9 @@ absl::StatusOr<Environment> NamedEnvironment(absl::string_view name,
   }
   if (name == "straight") return StraightWall(wall_thickness);
   if (name == "l_shape") return LShapedWall(wall_thickness);
-  return absl::InvalidArgumentError(absl::StrFormat(
-      "environment.name: must be one of %s, got \"%s\"",
-      absl::StrJoin(NamedEnvironmentNames(), ", "), name));
+  return absl::InvalidArgumentError(
+      absl::StrFormat("environment.name: must be one of %s, got \"%s\"",
+                      absl::StrJoin(NamedEnvironmentNames(), ", "), name));
 }
 
 absl::Status ValidateEnvironment(const Environment& environment) {
@@ -44,9 +44,8 @@ absl::Status ValidateEnvironment(const Environment& environment) {
           i, w.normal.x, w.normal.y));
     }
     if (!std::isfinite(w.offset)) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("environment.walls[%d].offset: must be finite, got %g",
-                          i, w.offset));
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "environment.walls[%d].offset: must be finite, got %g", i, w.offset));
     }
   }
   return absl::OkStatus();

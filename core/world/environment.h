@@ -1,5 +1,5 @@
-// Environments as data: a list of wall half-planes (docs/model.md §3). A new layout
-// needs no new code.
+// Environments as data: a list of wall half-planes (docs/model.md §3). A new
+// layout needs no new code.
 #ifndef ROBOEMU_CORE_WORLD_ENVIRONMENT_H_
 #define ROBOEMU_CORE_WORLD_ENVIRONMENT_H_
 

@@ -24,7 +24,8 @@ TEST(EnvironmentTest, NamedAndValidated) {
 TEST(EnvironmentTest, TransformMovesFaces) {
   // Rotating the straight wall by pi/2 about the origin: the wall fills
   // x > -WT, i.e. normal (-1, 0), offset WT; then shifting by (2, 0).
-  const Environment e = TransformEnvironment(StraightWall(0.5), kPi / 2, {2, 0});
+  const Environment e =
+      TransformEnvironment(StraightWall(0.5), kPi / 2, {2, 0});
   ASSERT_EQ(e.walls.size(), 1u);
   EXPECT_NEAR(e.walls[0].normal.x, -1.0, 1e-15);
   EXPECT_NEAR(e.walls[0].normal.y, 0.0, 1e-15);

@@ -190,9 +190,8 @@ void SensorModel::ComputeReadings(const Pose& main,
   }
 }
 
-void SensorModel::ComputeReadingsBatch(
-    const Eigen::Ref<const MatrixXd>& scenes,
-    Eigen::Ref<MatrixXd> readings) const {
+void SensorModel::ComputeReadingsBatch(const Eigen::Ref<const MatrixXd>& scenes,
+                                       Eigen::Ref<MatrixXd> readings) const {
   assert(scenes.rows() >= 3 && (scenes.rows() - 3) % 3 == 0);
   assert(readings.rows() == num_sensors() && readings.cols() == scenes.cols());
   const int num_obstacles = static_cast<int>((scenes.rows() - 3) / 3);

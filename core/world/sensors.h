@@ -7,8 +7,8 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/base/eigen.h"
-#include "core/world/environment.h"
 #include "core/base/geometry.h"
+#include "core/world/environment.h"
 #include "core/world/vehicle.h"
 
 namespace roboemu {
@@ -30,9 +30,9 @@ class SensorModel {
   const Environment& environment() const { return environment_; }
   const std::vector<Sensor>& sensors() const { return sensors_; }
 
-  // Returns the reading of one beam from `p` (world) along unit `u`, docs/model.md §4
-  // rules 1-4 then clamped to [-R, R]. `obstacles` are the poses of the
-  // obstructing vehicles (the main vehicle is not among them).
+  // Returns the reading of one beam from `p` (world) along unit `u`,
+  // docs/model.md §4 rules 1-4 then clamped to [-R, R]. `obstacles` are the
+  // poses of the obstructing vehicles (the main vehicle is not among them).
   double ReadBeam(Vec2 p, Vec2 u, absl::Span<const Pose> obstacles) const;
 
   // Writes the num_sensors() readings of the vehicle at `main` into

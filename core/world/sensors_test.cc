@@ -3,11 +3,11 @@
 #include <cmath>
 #include <vector>
 
+#include "core/base/random.h"
+#include "core/world/environment.h"
+#include "core/world/vehicle.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "core/world/environment.h"
-#include "core/base/random.h"
-#include "core/world/vehicle.h"
 
 namespace roboemu {
 namespace {
@@ -162,8 +162,8 @@ TEST(SensorModelTest, SeedEquation23) {
 std::vector<Pose> RandomPoses(Rng& rng, int n) {
   std::vector<Pose> poses;
   for (int i = 0; i < n; ++i) {
-    poses.push_back({Uniform(rng, -1, 6), Uniform(rng, -1, 5),
-                     Uniform(rng, -kPi, kPi)});
+    poses.push_back(
+        {Uniform(rng, -1, 6), Uniform(rng, -1, 5), Uniform(rng, -kPi, kPi)});
   }
   return poses;
 }
@@ -224,15 +224,16 @@ TEST(SensorModelTest, BatchEqualsPerScene) {
   MatrixXd in(9, scenes), out(34, scenes);
   for (int s = 0; s < scenes; ++s) {
     const std::vector<Pose> p = RandomPoses(rng, 3);
-    for (int k = 0; k < 3; ++k) in.col(s).segment(3 * k, 3) << p[k].x, p[k].y, p[k].theta;
+    for (int k = 0; k < 3; ++k)
+      in.col(s).segment(3 * k, 3) << p[k].x, p[k].y, p[k].theta;
   }
   m.ComputeReadingsBatch(in, out);
   std::vector<double> r(34);
   for (int s = 0; s < scenes; ++s) {
-    m.ComputeReadings({in(0, s), in(1, s), in(2, s)},
-                      {{in(3, s), in(4, s), in(5, s)},
-                       {in(6, s), in(7, s), in(8, s)}},
-                      absl::MakeSpan(r));
+    m.ComputeReadings(
+        {in(0, s), in(1, s), in(2, s)},
+        {{in(3, s), in(4, s), in(5, s)}, {in(6, s), in(7, s), in(8, s)}},
+        absl::MakeSpan(r));
     for (int i = 0; i < 34; ++i) ASSERT_EQ(out(i, s), r[i]);
   }
 }

@@ -54,7 +54,8 @@ std::vector<Sensor> SensorLayout(const VehicleGeometry& g) {
   sensors.reserve(NumSensors(g));
   const double length = g.dist_axle_rear + g.dist_axle_front;
   const double half_w = 0.5 * g.width;
-  // docs/model.md §2: side sensors from the rear, front/rear sensors from the right.
+  // docs/model.md §2: side sensors from the rear, front/rear sensors from the
+  // right.
   auto side = [&](Face face, int count, double v, double dv) {
     const double sep = length / count;
     for (int n = 0; n < count; ++n) {

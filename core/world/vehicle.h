@@ -41,8 +41,8 @@ struct Sensor {
   Vec2 direction;  // unit, body frame
 };
 
-// Returns the sensors in the output order of docs/model.md §2: right (from the rear),
-// left (from the rear), front (from the right), rear (from the right).
+// Returns the sensors in the output order of docs/model.md §2: right (from the
+// rear), left (from the rear), front (from the right), rear (from the right).
 // Side sensors are spaced (dist_axle_rear + dist_axle_front) / count.
 std::vector<Sensor> SensorLayout(const VehicleGeometry& geometry);
 

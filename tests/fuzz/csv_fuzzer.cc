@@ -40,8 +40,7 @@ std::vector<std::string> PickHeader(uint8_t selector, absl::string_view text) {
     case 1:
       return {"go", "turn", "angle"};
     case 2:
-      return {"x", "y", "theta", "obstacle_x", "obstacle_y",
-              "obstacle_theta"};
+      return {"x", "y", "theta", "obstacle_x", "obstacle_y", "obstacle_theta"};
     default:
       return OwnHeader(text);
   }

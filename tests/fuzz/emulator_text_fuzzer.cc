@@ -14,7 +14,8 @@
 
 namespace {
 
-// FNV-1a 64, the checksum of the text format (core/emulator/trained_emulator.h).
+// FNV-1a 64, the checksum of the text format
+// (core/emulator/trained_emulator.h).
 uint64_t Fnv1a(absl::string_view text) {
   uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) {
@@ -41,8 +42,7 @@ void CheckRoundTrip(absl::string_view text) {
   const std::string once = (*parsed)->Serialize();
   absl::StatusOr<std::shared_ptr<const roboemu::TrainedEmulator>> reparsed =
       roboemu::TrainedEmulator::Parse(once);
-  ROBOEMU_FUZZ_CHECK(reparsed.ok(),
-                     reparsed.status().ToString().c_str());
+  ROBOEMU_FUZZ_CHECK(reparsed.ok(), reparsed.status().ToString().c_str());
   ROBOEMU_FUZZ_CHECK((*reparsed)->Serialize() == once,
                      "Serialize(Parse(Serialize(x))) != Serialize(x)");
 }

@@ -7,13 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define ROBOEMU_FUZZ_CHECK(condition, message)                              \
-  do {                                                                      \
-    if (!(condition)) {                                                     \
-      std::fprintf(stderr, "%s:%d: fuzz check failed: %s: %s\n", __FILE__,  \
-                   __LINE__, #condition, (message));                        \
-      std::abort();                                                         \
-    }                                                                       \
+#define ROBOEMU_FUZZ_CHECK(condition, message)                             \
+  do {                                                                     \
+    if (!(condition)) {                                                    \
+      std::fprintf(stderr, "%s:%d: fuzz check failed: %s: %s\n", __FILE__, \
+                   __LINE__, #condition, (message));                       \
+      std::abort();                                                        \
+    }                                                                      \
   } while (false)
 
 #endif  // ROBOEMU_TESTS_FUZZ_FUZZ_CHECK_H_

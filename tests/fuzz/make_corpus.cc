@@ -16,9 +16,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "client/csv.h"
+#include "core/base/random.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/presets.h"
-#include "core/base/random.h"
 #include "roboemu/v1/emulators.pb.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "tests/fuzz/fixed_models.h"
@@ -143,9 +143,8 @@ void StartJobSeeds(CorpusWriter& out) {
   // Near-valid: one field wrong each.
   variant("bad_preset", [](v1::StartJobRequest& r) { r.set_preset("en9v9"); });
   variant("bad_no_emulator", [](v1::StartJobRequest& r) { r.clear_preset(); });
-  variant("bad_standard", [](v1::StartJobRequest& r) {
-    r.set_standard_emulator("en7");
-  });
+  variant("bad_standard",
+          [](v1::StartJobRequest& r) { r.set_standard_emulator("en7"); });
   variant("bad_hidden_zero", [](v1::StartJobRequest& r) {
     r.mutable_options()->set_hidden_units(0);
   });
@@ -162,7 +161,8 @@ void StartJobSeeds(CorpusWriter& out) {
     r.mutable_options()->set_algorithm(static_cast<v1::Algorithm>(99));
   });
   variant("bad_wall_normal", [](v1::StartJobRequest& r) {
-    v1::Wall* w = r.mutable_custom_emulator()->mutable_environment()->add_walls();
+    v1::Wall* w =
+        r.mutable_custom_emulator()->mutable_environment()->add_walls();
     w->mutable_normal()->set_x(0.6);
     w->mutable_normal()->set_y(0.6);
   });
@@ -271,9 +271,11 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
   std::string flipped = en1;
   flipped[flipped.size() / 3] ^= 1;
   out.Write("bad_checksum", flipped);
-  out.Write("bad_version",
-            absl::StrReplaceAll(en1, {{"roboemu-emulator 1", "roboemu-emulator 2"}}));
-  out.Write("bad_kind", absl::StrReplaceAll(en1, {{"kind sensors", "kind cars"}}));
+  out.Write(
+      "bad_version",
+      absl::StrReplaceAll(en1, {{"roboemu-emulator 1", "roboemu-emulator 2"}}));
+  out.Write("bad_kind",
+            absl::StrReplaceAll(en1, {{"kind sensors", "kind cars"}}));
   out.Write("bad_weights_count",
             absl::StrReplaceAll(en1, {{"\nweights ", "\nweights 9"}}));
   out.Write("bad_hidden_units",
@@ -288,14 +290,16 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
 // csv_fuzzer's selector byte: 0 x,y,theta; 1 go,turn,angle; 2 the six
 // obstacle columns; 3 the input's own first line.
 void CsvSeeds(CorpusWriter& out) {
-  auto csv = [&](const std::string& name, int selector, const std::string& text) {
+  auto csv = [&](const std::string& name, int selector,
+                 const std::string& text) {
     out.Write(name, std::string(1, static_cast<char>(selector)) + text);
   };
   roboemu::MatrixXd poses(3, 3);
   poses << 1.5, 2, 0.3, 0.1, 4.4, -3.14159, 5.999, 0, 1e-300;
   csv("poses_formatted", 0,
       roboemu::client::FormatNumericCsv({"x", "y", "theta"}, poses));
-  csv("poses_crlf_blank", 0, "x, y ,theta\r\n\r\n1,2,3\r\n  \n-0,0x1p-3,1e5\r\n");
+  csv("poses_crlf_blank", 0,
+      "x, y ,theta\r\n\r\n1,2,3\r\n  \n-0,0x1p-3,1e5\r\n");
   csv("controls", 1, "go,turn,angle\n1,1,0.3\n-1,0,0\n1,-1,-0.7\n");
   csv("obstacles", 2,
       "x,y,theta,obstacle_x,obstacle_y,obstacle_theta\n1.5,2,0.3,4,2.5,1.2\n");

@@ -74,7 +74,8 @@ void CheckAnswer(const TrainedEmulator& emulator,
       "one Jacobian per input row, only when asked");
   absl::StatusOr<roboemu::MatrixXd> inputs = roboemu::api::MatrixFromRows(
       request.inputs(), emulator.num_inputs(), "inputs");
-  ROBOEMU_FUZZ_CHECK(inputs.ok(), "the service accepted rows MatrixFromRows refuses");
+  ROBOEMU_FUZZ_CHECK(inputs.ok(),
+                     "the service accepted rows MatrixFromRows refuses");
   roboemu::MatrixXd outputs;
   std::vector<roboemu::MatrixXd> jacobians;
   const absl::Status direct = emulator.Query(

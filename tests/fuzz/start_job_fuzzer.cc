@@ -14,11 +14,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "api/job_states.h"
+#include "core/base/thread_pool.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
-#include "core/nn/network.h"
-#include "core/base/thread_pool.h"
 #include "core/emulator/trained_emulator.h"
+#include "core/nn/network.h"
 #include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "server/in_memory_job_store.h"
@@ -51,9 +51,10 @@ auto UntrainedNetwork = [](const roboemu::server::ResolvedJob& job,
   result.network.hidden_units = options.hidden_units;
   result.network.hidden_layers = options.hidden_layers;
   result.network.num_outputs = encoder->num_network_outputs();
-  result.network.weights = roboemu::VectorXd::Zero(roboemu::NumNetworkParameters(
-      result.network.num_inputs, result.network.hidden_units,
-      result.network.num_outputs, options.hidden_layers));
+  result.network.weights =
+      roboemu::VectorXd::Zero(roboemu::NumNetworkParameters(
+          result.network.num_inputs, result.network.hidden_units,
+          result.network.num_outputs, options.hidden_layers));
   result.test_rms_pct_per_output =
       roboemu::VectorXd::Zero(roboemu::NumOutputs(spec));
   return result;
@@ -79,7 +80,8 @@ void CheckAccepted(const v1::StartJobRequest& request,
                    roboemu::server::InMemoryJobStore& store) {
   absl::StatusOr<roboemu::server::ResolvedJob> resolved =
       roboemu::server::ResolveStartJobRequest(request);
-  ROBOEMU_FUZZ_CHECK(resolved.ok(), "StartJob accepted an unresolvable request");
+  ROBOEMU_FUZZ_CHECK(resolved.ok(),
+                     "StartJob accepted an unresolvable request");
   const absl::Status spec_ok = roboemu::ValidateEmulatorSpec(resolved->spec);
   ROBOEMU_FUZZ_CHECK(spec_ok.ok(), spec_ok.ToString().c_str());
   const absl::Status options_ok =
@@ -129,7 +131,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     ROBOEMU_FUZZ_CHECK(
         status.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||
             status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED,
-        absl::StrCat(status.error_code(), ": ", status.error_message()).c_str());
+        absl::StrCat(status.error_code(), ": ", status.error_message())
+            .c_str());
   }
   return 0;
 }

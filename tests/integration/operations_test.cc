@@ -35,8 +35,8 @@
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
-#include "tests/testing/trainer_calls.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/trainer_calls.h"
 
 namespace roboemu::testing {
 namespace {
@@ -291,8 +291,7 @@ class OperationsTest : public ::testing::Test {
   // The whole curve of a finished job (the shared Watch from cycle 0).
   std::vector<v1::CurvePoint> Curve(const std::string& id) {
     v1::Job final_job;
-    return testing::Watch(trainer_.get(), id, 0, &final_job,
-                          absl::Seconds(30));
+    return testing::Watch(trainer_.get(), id, 0, &final_job, absl::Seconds(30));
   }
 
   TempDir dir_;

@@ -43,7 +43,8 @@ std::string ReadAll(const std::string& path) {
   return text.str();
 }
 
-// Runs `command` in sh and returns its exit status (-1 if it did not exit normally).
+// Runs `command` in sh and returns its exit status (-1 if it did not exit
+// normally).
 int RunShell(const std::string& command) {
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -134,7 +135,8 @@ TEST_F(SecurityTest, HealthNeedsNoToken) {
 }
 
 TEST_F(SecurityTest, PlaintextClientFails) {
-  auto channel = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
+  auto channel =
+      grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
   HealthCheckResponse response;
   EXPECT_EQ(Check(channel, &response).error_code(),
             grpc::StatusCode::UNAVAILABLE);
@@ -144,9 +146,9 @@ TEST_F(SecurityTest, ClientTrustingAnotherCaFails) {
   // A second, unrelated self-signed certificate as the only trusted root.
   const std::string other = dir_.File("other.pem");
   ASSERT_EQ(RunShell(absl::StrCat("openssl req -x509 -newkey rsa:2048 -nodes "
-                             "-days 1 -subj /CN=localhost -keyout ",
-                             dir_.File("other.key"), " -out ", other,
-                             " 2>/dev/null")),
+                                  "-days 1 -subj /CN=localhost -keyout ",
+                                  dir_.File("other.key"), " -out ", other,
+                                  " 2>/dev/null")),
             0);
   grpc::SslCredentialsOptions ssl;
   ssl.pem_root_certs = ReadAll(other);
@@ -162,13 +164,13 @@ TEST_F(SecurityTest, CliHealthAndToken) {
   EXPECT_EQ(RunShell(Cli("health")), 1);  // plaintext
   EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca))), 1);
   EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca, " --token-file ",
-                                  dir_.File("wrong")))),
+                                      dir_.File("wrong")))),
             1);
   EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca, " --token-file ",
-                                  dir_.File("token")))),
+                                      dir_.File("token")))),
             0);
   EXPECT_EQ(RunShell(absl::StrCat("ROBOEMU_TOKEN=", kToken, " ",
-                             Cli(absl::StrCat("jobs", ca)))),
+                                  Cli(absl::StrCat("jobs", ca)))),
             0);
 }
 
@@ -176,24 +178,25 @@ TEST(ServerBinarySecurityTest, RefusesUnprotectedNonLoopbackAddress) {
   TempDir dir;
   // Exits 2 (a usage error) before binding anything.
   EXPECT_EQ(RunShell(absl::StrCat(ROBOEMU_SERVER_BINARY,
-                             " --listen 0.0.0.0:0 --db :memory: 2>",
-                             dir.File("err"))),
+                                  " --listen 0.0.0.0:0 --db :memory: 2>",
+                                  dir.File("err"))),
             2);
   EXPECT_THAT(ReadAll(dir.File("err")),
               ::testing::HasSubstr("0.0.0.0:0 is not a loopback address"));
   // A token without TLS is refused too: it would travel in plaintext.
-  EXPECT_EQ(RunShell(absl::StrCat("ROBOEMU_TOKEN=x ", ROBOEMU_SERVER_BINARY,
-                             " --listen 0.0.0.0:0 --db :memory: 2>/dev/null")),
-            2);
+  EXPECT_EQ(
+      RunShell(absl::StrCat("ROBOEMU_TOKEN=x ", ROBOEMU_SERVER_BINARY,
+                            " --listen 0.0.0.0:0 --db :memory: 2>/dev/null")),
+      2);
 }
 
 TEST(ServerBinarySecurityTest, InsecureAllowsNonLoopbackAddress) {
   TempDir dir;
   const std::string port_file = dir.File("port");
-  std::vector<std::string> args = {ROBOEMU_SERVER_BINARY, "--listen=0.0.0.0:0",
-                                   "--insecure", "--db=:memory:",
-                                   "--threads=1",
-                                   absl::StrCat("--port_file=", port_file)};
+  std::vector<std::string> args = {
+      ROBOEMU_SERVER_BINARY, "--listen=0.0.0.0:0",
+      "--insecure",          "--db=:memory:",
+      "--threads=1",         absl::StrCat("--port_file=", port_file)};
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
