@@ -54,9 +54,8 @@ roboemu_add_test(client_api_compat_test SOURCES api_compat_test.cc
   LIBS roboemu_client_lib)
 roboemu_add_test(client_commands_test SOURCES commands_test.cc
   LIBS roboemu_client_lib)
-roboemu_add_test(client_cli_test SOURCES cli_test.cc LIBS roboemu_client_lib)
-target_compile_definitions(client_cli_test PRIVATE
-  ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
+roboemu_add_test(client_cli_test SOURCES cli_test.cc
+  LIBS roboemu_client_lib roboemu_testing)
 add_dependencies(client_cli_test roboemu)
 
 # The rendered scene is well-formed XML with 34 titled beams.
@@ -76,7 +75,6 @@ if(TARGET roboemu-server)
   roboemu_add_test(client_remote_cli_test SOURCES remote_cli_test.cc
     LIBS roboemu_client_lib roboemu_testing)
   target_compile_definitions(client_remote_cli_test PRIVATE
-    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
     ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
   add_dependencies(client_remote_cli_test roboemu roboemu-server)
 endif()
@@ -91,7 +89,6 @@ if(TARGET roboemu-server)
   roboemu_add_test(client_reproduce_cli_test SOURCES reproduce_cli_test.cc
     LIBS roboemu_client_lib roboemu_testing)
   target_compile_definitions(client_reproduce_cli_test PRIVATE
-    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
     ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
   add_dependencies(client_reproduce_cli_test roboemu roboemu-server)
 endif()

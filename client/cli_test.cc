@@ -1,8 +1,7 @@
 // Runs the real `roboemu` binary.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -11,6 +10,7 @@
 #include "client/simulate_command.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/cli_runner.h"
 
 namespace roboemu::client {
 namespace {
@@ -27,23 +27,13 @@ void Write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-struct CliResult {
-  int exit_code;
-  std::string out, err;
-};
+using ::roboemu::testing::CliResult;
 
 // Runs `roboemu args < input`.
 CliResult RunCli(const std::string& args, const std::string& input) {
-  // Unique per process: ctest may run the cases concurrently.
-  const std::string dir =
-      absl::StrCat(::testing::TempDir(), "/cli_", getpid(), "_");
-  const std::string in = dir + "in.csv", out = dir + "out.txt",
-                    err = dir + "err.txt";
-  Write(in, input);
-  const std::string cmd = absl::StrCat(ROBOEMU_CLI_PATH, " ", args, " < ", in,
-                                       " > ", out, " 2> ", err);
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+  roboemu::testing::CliOptions options;
+  options.stdin_text = input;
+  return roboemu::testing::RunCli(roboemu::testing::SplitArgs(args), options);
 }
 
 TEST(CliTest, SimulateSensorsMatchesLibrary) {

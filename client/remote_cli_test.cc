@@ -19,6 +19,7 @@
 #include "gtest/gtest.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
+#include "tests/testing/cli_runner.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -38,10 +39,7 @@ void Write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using ::roboemu::testing::CliResult;
 
 std::vector<std::string> SensorNames(int n) {
   std::vector<std::string> names;
@@ -62,18 +60,15 @@ class RemoteCliTest : public ::testing::Test {
     address_ = absl::StrCat("127.0.0.1:", server_->port());
   }
 
-  // Runs `roboemu args` (with --server appended when `with_server`).
-  CliResult Run(const std::string& args, bool with_server = true) {
-    const std::string out = dir_.File("out.txt"), err = dir_.File("err.txt");
-    std::string command = absl::StrCat(ROBOEMU_CLI_PATH, " ", args);
-    if (with_server) absl::StrAppend(&command, " --server ", address_);
-    absl::StrAppend(&command, " > ", out, " 2> ", err, " < /dev/null");
-    const int status = std::system(command.c_str());
-    CliResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = Slurp(out);
-    result.err = Slurp(err);
-    return result;
+  // Runs `roboemu args` (with --server appended when `with_server`), stdin
+  // `input`.
+  CliResult Run(const std::string& args, bool with_server = true,
+                const std::string& input = "") {
+    std::vector<std::string> argv = roboemu::testing::SplitArgs(args);
+    if (with_server) argv.insert(argv.end(), {"--server", address_});
+    roboemu::testing::CliOptions options;
+    options.stdin_text = input;
+    return roboemu::testing::RunCli(argv, options);
   }
 
   // Trains the tiny job; returns it as reported by `train --wait --json`.
@@ -257,10 +252,10 @@ TEST_F(RemoteCliTest, QueryCsvHasSimulateShapeAndServerValues) {
   }
   // From stdin too.
   const std::string out = dir_.File("stdin_out.txt");
-  const std::string command =
-      absl::StrCat(ROBOEMU_CLI_PATH, " query ", job.model_id(), " -i - -o ",
-                   out, " --server ", address_, " < ", in);
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  const CliResult piped =
+      Run(absl::StrCat("query ", job.model_id(), " -i - -o ", out),
+          /*with_server=*/true, Slurp(in));
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
   EXPECT_EQ(Slurp(out), q.out);
 }
 

@@ -17,6 +17,7 @@
 #include "client/csv.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/cli_runner.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -39,10 +40,7 @@ void Write(const std::string& path, const std::string& text) {
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using ::roboemu::testing::CliResult;
 
 // Lines of a CSV file, each split at commas (no field here is quoted).
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
@@ -104,21 +102,14 @@ class ReproduceCliTest : public ::testing::Test {
   // Runs `roboemu args`; the server is the test's unless `embedded`, when
   // the command starts its own from ROBOEMU_SERVER_BINARY.
   CliResult Run(const std::string& args, bool embedded = false) {
-    const std::string out = dir_.File("out.txt"), err = dir_.File("err.txt");
-    std::string command = absl::StrCat(ROBOEMU_CLI_PATH, " ", args);
+    std::vector<std::string> argv = roboemu::testing::SplitArgs(args);
     if (embedded) {
-      absl::StrAppend(&command, " --server-binary ", ROBOEMU_SERVER_BINARY,
-                      " --server-threads 1");
+      argv.insert(argv.end(), {"--server-binary", ROBOEMU_SERVER_BINARY,
+                               "--server-threads", "1"});
     } else {
-      absl::StrAppend(&command, " --server ", address_);
+      argv.insert(argv.end(), {"--server", address_});
     }
-    absl::StrAppend(&command, " > ", out, " 2> ", err, " < /dev/null");
-    const int status = std::system(command.c_str());
-    CliResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = Slurp(out);
-    result.err = Slurp(err);
-    return result;
+    return roboemu::testing::RunCli(argv);
   }
 
   roboemu::testing::TempDir dir_;

@@ -1,12 +1,16 @@
 # roboemu_testing: matchers, the in-process TestServer, temp dirs and the
-# helper that runs the real roboemu-server binary.
+# helpers that run the real roboemu-server and roboemu binaries.
 add_library(roboemu_testing
+  testing/cli_runner.cc
   testing/server_process.cc
   testing/temp_dir.cc
   testing/test_server.cc
   testing/trainer_calls.cc)
 target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib
   roboemu_client_lib GTest::gmock)
+# RunCli runs this build's roboemu (tests that call it depend on it).
+target_compile_definitions(roboemu_testing PRIVATE
+  ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/testing/test_server_test.cc)
   roboemu_add_test(testing_test_server_test

@@ -2,14 +2,10 @@
 // resume after kill -9, kill -9 while jobs finish and publish models, bad
 // store paths at start-up, and `roboemu status`.
 #include <grpcpp/client_context.h>
-#include <poll.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -31,6 +27,7 @@
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "server/sqlite_job_store.h"
+#include "tests/testing/cli_runner.h"
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
@@ -43,101 +40,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::SizeIs;
-
-// What a child process did.
-struct Outcome {
-  bool exited = false;     // exited normally (not by a signal)
-  int exit_code = -1;      // when exited
-  int signal = 0;          // when killed by a signal
-  bool timed_out = false;  // still running at the deadline (then killed)
-  std::string out;
-  std::string err;
-  absl::Duration elapsed;
-
-  std::string Describe() const {
-    return absl::StrCat(timed_out ? "timed out; " : "",
-                        exited ? absl::StrCat("exit ", exit_code)
-                               : absl::StrCat("signal ", signal),
-                        " after ", absl::FormatDuration(elapsed),
-                        "\nstdout: ", out, "\nstderr: ", err);
-  }
-};
-
-// Runs `args` (no shell) with stdout and stderr on pipes, so the output is
-// captured even when the child may not write files. `max_file_bytes` >= 0
-// sets RLIMIT_FSIZE in the child (writes beyond it fail with EFBIG, as on a
-// full disk; SIGXFSZ is ignored so they fail rather than kill).
-Outcome RunProcess(const std::vector<std::string>& args, absl::Duration timeout,
-                   int64_t max_file_bytes = -1) {
-  Outcome outcome;
-  int out_pipe[2], err_pipe[2];
-  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) {
-    outcome.err = absl::StrCat("pipe: ", std::strerror(errno));
-    return outcome;
-  }
-  std::vector<std::string> copy = args;
-  std::vector<char*> argv;
-  for (std::string& arg : copy) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  const absl::Time start = absl::Now();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(out_pipe[1], STDOUT_FILENO);
-    dup2(err_pipe[1], STDERR_FILENO);
-    close(out_pipe[0]);
-    close(out_pipe[1]);
-    close(err_pipe[0]);
-    close(err_pipe[1]);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    if (max_file_bytes >= 0) {
-      signal(SIGXFSZ, SIG_IGN);
-      const rlimit limit = {static_cast<rlim_t>(max_file_bytes),
-                            static_cast<rlim_t>(max_file_bytes)};
-      setrlimit(RLIMIT_FSIZE, &limit);
-    }
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  close(out_pipe[1]);
-  close(err_pipe[1]);
-  const absl::Time deadline = start + timeout;
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  std::string* sinks[2] = {&outcome.out, &outcome.err};
-  int open_fds = 2;
-  while (open_fds > 0) {
-    const int64_t left_ms = absl::ToInt64Milliseconds(deadline - absl::Now());
-    if (left_ms <= 0) {
-      outcome.timed_out = true;
-      kill(pid, SIGKILL);
-      break;
-    }
-    if (poll(fds, 2, static_cast<int>(left_ms)) < 0 && errno != EINTR) break;
-    for (int i = 0; i < 2; ++i) {
-      if (fds[i].fd < 0 || fds[i].revents == 0) continue;
-      char buffer[4096];
-      const ssize_t n = read(fds[i].fd, buffer, sizeof(buffer));
-      if (n > 0) {
-        sinks[i]->append(buffer, n);
-      } else {
-        close(fds[i].fd);
-        fds[i].fd = -1;
-        --open_fds;
-      }
-    }
-  }
-  for (pollfd& fd : fds) {
-    if (fd.fd >= 0) close(fd.fd);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  outcome.elapsed = absl::Now() - start;
-  outcome.exited = WIFEXITED(status);
-  if (outcome.exited) outcome.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) outcome.signal = WTERMSIG(status);
-  return outcome;
-}
 
 // Sum of the sizes of the files that exist.
 int64_t FileBytes(const std::vector<std::string>& files) {
@@ -203,11 +105,11 @@ class OperationsTest : public ::testing::Test {
   std::string db() const { return dir_.File("roboemu.db"); }
 
   // `roboemu ARGS --server ADDR --timeout 10`.
-  Outcome Cli(std::vector<std::string> args) {
-    args.insert(args.begin(), ROBOEMU_CLI_PATH);
-    for (const char* flag : {"--server", address_.c_str(), "--timeout", "10"})
-      args.push_back(flag);
-    return RunProcess(args, absl::Seconds(30));
+  CliResult Cli(std::vector<std::string> args) {
+    args.insert(args.end(), {"--server", address_, "--timeout", "10"});
+    CliOptions options;
+    options.timeout = absl::Seconds(30);
+    return RunCli(args, options);
   }
 
   std::string Start(const v1::StartJobRequest& request) {
@@ -338,7 +240,7 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   EXPECT_GT(interrupted.cycles(), kEvery);
   EXPECT_LT(interrupted.cycles(), kCycles);
 
-  const Outcome resume = Cli({"resume", id, "--json"});
+  const CliResult resume = Cli({"resume", id, "--json"});
   ASSERT_TRUE(resume.exited && resume.exit_code == 0) << resume.Describe();
   EXPECT_THAT(resume.out, HasSubstr(id));
   // The resumed job restarts from its last checkpoint: a multiple of kEvery,
@@ -561,10 +463,13 @@ TEST_F(OperationsTest, BadStorePathFailsAtStartUp) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string port_file = dir_.File("port." + c.name.substr(0, 4));
-    const Outcome outcome = RunProcess(
+    CliOptions options;
+    options.timeout = absl::Seconds(10);
+    options.max_file_bytes = c.max_file_bytes;
+    const CliResult outcome = RunProcess(
         {ROBOEMU_SERVER_BINARY, "--listen=127.0.0.1:0",
          absl::StrCat("--port_file=", port_file), absl::StrCat("--db=", c.db)},
-        absl::Seconds(10), c.max_file_bytes);
+        options);
     EXPECT_FALSE(outcome.timed_out)
         << "still running after 10 s (serving?): " << outcome.Describe();
     EXPECT_TRUE(outcome.exited) << "crashed: " << outcome.Describe();
@@ -621,7 +526,7 @@ TEST_F(OperationsTest, StatusReportsVersionPoolJobsAndStore) {
   });
   ASSERT_EQ(Get(queued).state(), v1::JOB_STATE_QUEUED);
 
-  const Outcome busy = Cli({"status"});
+  const CliResult busy = Cli({"status"});
   ASSERT_TRUE(busy.exited && busy.exit_code == 0) << busy.Describe();
   std::fprintf(stderr, "%s", busy.out.c_str());
   EXPECT_EQ(Field(busy.out, "version"), ROBOEMU_EXPECTED_VERSION);
@@ -663,10 +568,10 @@ TEST_F(OperationsTest, StatusReportsVersionPoolJobsAndStore) {
   EXPECT_EQ(WaitFinished(running).state(), v1::JOB_STATE_STOPPED);
   EXPECT_EQ(WaitFinished(queued).state(), v1::JOB_STATE_STOPPED);
 
-  const Outcome quiet_json = Cli({"status", "--json"});
+  const CliResult quiet_json = Cli({"status", "--json"});
   ASSERT_TRUE(quiet_json.exited && quiet_json.exit_code == 0)
       << quiet_json.Describe();
-  const Outcome quiet = Cli({"status"});
+  const CliResult quiet = Cli({"status"});
   ASSERT_TRUE(quiet.exited && quiet.exit_code == 0) << quiet.Describe();
   // Nothing writes now: the store's size is its file and WAL on disk.
   const int64_t bytes = FileBytes({db(), db() + "-wal"});

@@ -23,6 +23,7 @@
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "server/server.h"
+#include "tests/testing/cli_runner.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
 
@@ -104,9 +105,13 @@ class SecurityTest : public ::testing::Test {
     return stub->Check(&context, HealthCheckRequest(), response);
   }
 
-  std::string Cli(const std::string& args) {
-    return absl::StrCat(ROBOEMU_CLI_PATH, " ", args, " --server ", address_,
-                        " --timeout 10 >/dev/null 2>&1");
+  // Runs `roboemu args --server ADDR --timeout 10`; returns its exit code
+  // (-1 if it did not exit normally).
+  int Cli(const std::string& args, const CliOptions& options = {}) {
+    std::vector<std::string> argv = SplitArgs(args);
+    argv.insert(argv.end(), {"--server", address_, "--timeout", "10"});
+    const CliResult result = RunCli(argv, options);
+    return result.exited ? result.exit_code : -1;
   }
 
   TempDir dir_;
@@ -162,18 +167,16 @@ TEST_F(SecurityTest, ClientTrustingAnotherCaFails) {
 
 TEST_F(SecurityTest, CliHealthAndToken) {
   const std::string ca = absl::StrCat(" --tls-ca ", cert_);
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("health", ca))), 0);
-  EXPECT_EQ(RunShell(Cli("health")), 1);  // plaintext
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca))), 1);
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca, " --token-file ",
-                                  dir_.File("wrong")))),
+  EXPECT_EQ(Cli(absl::StrCat("health", ca)), 0);
+  EXPECT_EQ(Cli("health"), 1);  // plaintext
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca)), 1);
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca, " --token-file ", dir_.File("wrong"))),
             1);
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca, " --token-file ",
-                                  dir_.File("token")))),
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca, " --token-file ", dir_.File("token"))),
             0);
-  EXPECT_EQ(RunShell(absl::StrCat("ROBOEMU_TOKEN=", kToken, " ",
-                             Cli(absl::StrCat("jobs", ca)))),
-            0);
+  CliOptions with_token;
+  with_token.env = {{"ROBOEMU_TOKEN", kToken}};
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca), with_token), 0);
 }
 
 TEST(ServerBinarySecurityTest, RefusesUnprotectedNonLoopbackAddress) {
