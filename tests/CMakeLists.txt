@@ -1,7 +1,8 @@
 # roboemu_testing: matchers, the in-process TestServer, temp dirs, a
-# throwaway PostgreSQL cluster and the helper that runs the real
-# roboemu-server binary.
+# throwaway PostgreSQL cluster and the helpers that run the real
+# roboemu-server and roboemu binaries.
 add_library(roboemu_testing
+  testing/cli_runner.cc
   testing/postgres_cluster.cc
   testing/rpc_requests.cc
   testing/server_process.cc
@@ -11,6 +12,9 @@ add_library(roboemu_testing
   testing/trainer_calls.cc)
 target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib
   roboemu_client_lib GTest::gmock)
+# RunCli runs this build's roboemu (tests that call it depend on it).
+target_compile_definitions(roboemu_testing PRIVATE
+  ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
   roboemu_add_test(integration_server_test
