@@ -201,7 +201,7 @@ class ClientTest(ServerTestCase):
 
     def test_export_import_round_trip(self):
         text = self.client.export_model(self.model)
-        self.assertTrue(text.startswith("roboemu-emulator 1\n"))
+        self.assertTrue(text.startswith("roboemu-emulator 4\n"))
         copy_id = self.client.import_model(text, display_name="copy")
         self.assertNotEqual(copy_id, self.model.id)
         copy = self.client.get_model(copy_id)
@@ -210,7 +210,13 @@ class ClientTest(ServerTestCase):
         x = self.inputs(4, seed=2)
         np.testing.assert_array_equal(self.client.query(copy, x),
                                       self.client.query(self.model, x))
-        self.assertEqual(self.client.export_model(copy_id), text)
+        # The network part is the same text; the metadata block now carries
+        # the copy's own display name.
+        def network_part(t):
+            return t[:t.index("\nmetadata ")]
+        again = self.client.export_model(copy_id)
+        self.assertEqual(network_part(again), network_part(text))
+        self.assertIn('"displayName":"copy"', again)
         self.client.delete_model(copy_id)
         self.assertFails("NOT_FOUND", self.client.get_model, copy_id)
         self.assertFails("DATA_LOSS", self.client.import_model,
