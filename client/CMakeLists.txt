@@ -64,6 +64,8 @@ add_test(NAME client_render_svg_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The server-backed subcommands.
+roboemu_add_test(client_chart_layout_test SOURCES chart_layout_test.cc
+  LIBS roboemu_client_lib roboemu_testing)
 roboemu_add_test(client_terminal_chart_test SOURCES terminal_chart_test.cc
   LIBS roboemu_client_lib)
 if(TARGET roboemu-server)

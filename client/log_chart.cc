@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <string>
 
 #include "absl/strings/str_format.h"
 
@@ -62,43 +63,73 @@ void LogChart::DrawAxes(const ChartLabels& labels) {
   grid.stroke = "#dddddd";
   grid.stroke_width = 0.8;
   grid.css_class = "grid";
+  SvgTextStyle tick;
+  tick.css_class = "tick";
   svg_.BeginGroup("axes");
   svg_.Polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, frame);
+  tick.anchor = "middle";
   for (double t : xticks_) {
     const double x = x0 + (x1 - x0) * t / xmax_;
     svg_.Line({x, y0}, {x, y1}, grid);
     svg_.Line({x, y0}, {x, y0 - 6}, frame);
-    const std::string label = absl::StrFormat("%g", t);
-    svg_.Text({x - 4.0 * label.size(), y0 - 22}, label, 14);
+    svg_.Text({x, y0 - 22}, absl::StrFormat("%g", t), kTickSize, tick);
   }
+  // The y tick labels end 10 units left of the axis; the widest sets where
+  // the y-axis title can go.
+  tick.anchor = "end";
+  double widest_tick = 0;
   for (int e = static_cast<int>(llo_); e <= static_cast<int>(lhi_); ++e) {
     for (int m = 1; m <= 9; ++m) {
       const double v = m * std::pow(10.0, e);
       if (std::log10(v) > lhi_ + 1e-12) break;
       const double y = Map(0, v).y;
       if (m == 1) {
+        const std::string label = absl::StrFormat("%g", v);
         svg_.Line({x0, y}, {x1, y}, grid);
         svg_.Line({x0 - 6, y}, {x0, y}, frame);
-        svg_.Text({x0 - 70, y - 5}, absl::StrFormat("%g", v), 14);
+        svg_.Text({x0 - 10, y - 5}, label, kTickSize, tick);
+        widest_tick =
+            std::max(widest_tick, EstimateTextWidth(label, kTickSize));
       } else {
         svg_.Line({x0 - 3, y}, {x0, y}, frame);
       }
     }
   }
-  svg_.Text({(x0 + x1) / 2 - 40, 8}, labels.x_axis, 15);
-  svg_.Text({8, y1 + 22}, labels.y_axis, 15);
-  svg_.Text({x0, kHeight - 25}, labels.title, 18);
+  SvgTextStyle axis_title;
+  axis_title.anchor = "middle";
+  axis_title.css_class = "x-label";
+  svg_.Text({(x0 + x1) / 2, 12}, labels.x_axis, kAxisTitleSize, axis_title);
+  // Turned a quarter counter-clockwise, its glyphs rise to the left of the
+  // baseline: the baseline sits a descent's width short of the tick labels.
+  axis_title.css_class = "y-label";
+  axis_title.rotate_degrees = 90;
+  const double baseline = std::max(
+      kAxisTitleSize, x0 - 10 - widest_tick - 8 - 0.25 * kAxisTitleSize);
+  svg_.Text({baseline, (y0 + y1) / 2}, labels.y_axis, kAxisTitleSize,
+            axis_title);
+  SvgTextStyle title;
+  title.anchor = "middle";
+  title.css_class = "title";
+  svg_.Text({(x0 + x1) / 2, kHeight - 30}, labels.title, kTitleSize, title);
   svg_.EndGroup();
 }
 
 void LogChart::DrawLegend(const std::vector<std::string>& names,
                           const std::string& dashed_note) {
+  constexpr double kTextX = x1 + 52;
+  double widest = 0;
+  for (const std::string& name : names) {
+    widest = std::max(widest, EstimateTextWidth(name, kLegendSize));
+  }
+  widest = std::max(widest, EstimateTextWidth(dashed_note, kLegendSize));
+  svg_.ExtendRight(kTextX + widest + 12);
   svg_.BeginGroup("legend");
-  auto entry = [this](size_t row, const SvgStyle& line,
-                      const std::string& text) {
+  SvgTextStyle text_style;
+  text_style.css_class = "legend-entry";
+  auto entry = [&](size_t row, const SvgStyle& line, const std::string& text) {
     const double y = y1 - 10 - 22.0 * row;
     svg_.Line({x1 + 15, y}, {x1 + 45, y}, line);
-    svg_.Text({x1 + 52, y - 5}, text, 13);
+    svg_.Text({kTextX, y - 5}, text, kLegendSize, text_style);
   };
   for (size_t k = 0; k < names.size(); ++k) {
     SvgStyle line;

@@ -73,11 +73,22 @@ struct SceneBox {
   double lo_x, lo_y, hi_x, hi_y;
 };
 
+// Text size of the scenes' legends, world units.
+constexpr double kLegendSize = 0.25;
+
+SvgTextStyle LegendText() {
+  SvgTextStyle style;
+  style.css_class = "legend-entry";
+  return style;
+}
+
 // Every vehicle and every beam at full range, plus a margin, plus
-// `legend_room` above for the legend.
+// `legend_room` above and the width of the legend, whose entries start 1.1
+// right of the left edge, with `legend_texts` whole.
 SceneBox SceneBounds(const VehicleGeometry& g, const SensorModel& sensors,
                      const Pose& pose, const std::vector<Pose>& obstacles,
-                     double legend_room) {
+                     double legend_room,
+                     const std::vector<std::string>& legend_texts) {
   SceneBox b{pose.x, pose.y, pose.x, pose.y};
   auto include = [&b](Vec2 p) {
     b.lo_x = std::min(b.lo_x, p.x);
@@ -97,8 +108,13 @@ SceneBox SceneBounds(const VehicleGeometry& g, const SensorModel& sensors,
             g.sensor_range * BodyDirectionToWorld(pose, s.direction));
   }
   const double margin = 0.5 + 0.05 * std::max(b.hi_x - b.lo_x, b.hi_y - b.lo_y);
-  return {b.lo_x - margin, b.lo_y - margin, b.hi_x + margin,
-          b.hi_y + margin + legend_room};
+  b = {b.lo_x - margin, b.lo_y - margin, b.hi_x + margin,
+       b.hi_y + margin + legend_room};
+  for (const std::string& text : legend_texts) {
+    b.hi_x = std::max(
+        b.hi_x, b.lo_x + 1.1 + EstimateTextWidth(text, kLegendSize) + 0.3);
+  }
+  return b;
 }
 
 // The obstacles, then the main vehicle, as one "vehicles" group.
@@ -115,6 +131,38 @@ void DrawVehicles(SvgWriter* svg, const VehicleGeometry& g, const Pose& pose,
               absl::StrFormat("main vehicle at (%g, %g, %g)", pose.x, pose.y,
                               pose.theta));
   svg->EndGroup();
+}
+
+// render --model: the model's beams solid blue, the analytical emulator's
+// dashed red with a dot at each reading; the legend says so.
+constexpr double kReadingDotRadius = 0.06;
+constexpr char kEmulatorLegend[] =
+    "analytical emulator: dashed red line, dot at its reading";
+
+SvgStyle ModelBeamStyle(const std::string& css_class) {
+  SvgStyle style;
+  style.stroke = "#1f77b4";
+  style.stroke_width = 0.03;
+  style.css_class = css_class;
+  return style;
+}
+
+SvgStyle EmulatorBeamStyle(const std::string& css_class) {
+  SvgStyle style;
+  style.stroke = "#d62728";
+  style.stroke_width = 0.015;
+  style.dash = "0.06 0.05";
+  style.css_class = css_class;
+  return style;
+}
+
+SvgStyle ReadingDotStyle(const std::string& css_class) {
+  SvgStyle style;
+  style.stroke = "#d62728";
+  style.fill = "#d62728";
+  style.stroke_width = 0.01;
+  style.css_class = css_class;
+  return style;
 }
 
 }  // namespace
@@ -187,9 +235,18 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   std::vector<double> readings(model.num_sensors());
   model.ComputeReadings(options.pose, options.obstacles,
                         absl::MakeSpan(readings));
+  const double range = g.sensor_range;
 
+  const struct {
+    double reading;
+    const char* text;
+  } rows[] = {
+      {range, "reading = R: nothing within range"},
+      {0.3 * range, "0 <= reading < R: distance, orange near, green far"},
+      {-0.5 * range, "reading < 0: inside a wall/vehicle, drawn backwards"}};
   const SceneBox box =
-      SceneBounds(g, model, options.pose, options.obstacles, 1.2);
+      SceneBounds(g, model, options.pose, options.obstacles, 1.2,
+                  {rows[0].text, rows[1].text, rows[2].text});
   const double lo_x = box.lo_x, lo_y = box.lo_y, hi_x = box.hi_x,
                hi_y = box.hi_y;
   SvgWriter svg(lo_x, lo_y, hi_x, hi_y, options.width_px);
@@ -199,7 +256,6 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   DrawVehicles(&svg, g, options.pose, options.obstacles);
 
   svg.BeginGroup("beams");
-  const double range = g.sensor_range;
   for (int i = 0; i < model.num_sensors(); ++i) {
     const Sensor& s = model.sensors()[i];
     const Vec2 p = BodyToWorld(options.pose, s.position);
@@ -219,15 +275,7 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
   svg.EndGroup();
 
   svg.BeginGroup("legend");
-  const double ts = 0.25;
   const Vec2 top{lo_x + 0.3, hi_y - 0.35};
-  const struct {
-    double reading;
-    const char* text;
-  } rows[] = {
-      {range, "reading = R: nothing within range"},
-      {0.3 * range, "0 <= reading < R: distance, orange near, green far"},
-      {-0.5 * range, "reading < 0: inside a wall/vehicle, drawn backwards"}};
   for (int k = 0; k < 3; ++k) {
     const Vec2 a{top.x, top.y - 0.35 * k};
     SvgStyle st;
@@ -235,7 +283,7 @@ absl::StatusOr<std::string> RenderScene(const RenderOptions& options) {
     st.stroke_width = 0.05;
     if (rows[k].reading < 0) st.dash = "0.08 0.05";
     svg.Line(a, a + Vec2{0.6, 0}, st);
-    svg.Text(a + Vec2{0.8, -0.08}, rows[k].text, ts);
+    svg.Text(a + Vec2{0.8, -0.08}, rows[k].text, kLegendSize, LegendText());
   }
   svg.EndGroup();
   return svg.ToString();
@@ -255,7 +303,10 @@ absl::StatusOr<std::string> RenderModelComparison(
   }
   std::vector<double> truth(sensors.num_sensors());
   sensors.ComputeReadings(pose, comparison.obstacles, absl::MakeSpan(truth));
-  const SceneBox box = SceneBounds(g, sensors, pose, comparison.obstacles, 0.9);
+  const std::string model_text = absl::StrCat(
+      "model ", comparison.model_id, ": solid blue line to its reading");
+  const SceneBox box = SceneBounds(g, sensors, pose, comparison.obstacles, 0.9,
+                                   {model_text, kEmulatorLegend});
   SvgWriter svg(box.lo_x, box.lo_y, box.hi_x, box.hi_y, comparison.width_px);
   DrawWalls(&svg, comparison.environment, box.lo_x, box.lo_y, box.hi_x,
             box.hi_y);
@@ -268,41 +319,24 @@ absl::StatusOr<std::string> RenderModelComparison(
     const double m = comparison.model_readings[i], e = truth[i];
     const std::string title = absl::StrFormat(
         "sensor %d: model %.6g, emulator %.6g, error %.3g", i, m, e, m - e);
-    SvgStyle beam;
-    beam.stroke = "#1f77b4";
-    beam.stroke_width = 0.03;
-    beam.css_class = "model-beam";
-    svg.Line(p, p + m * u, beam, title);
-    SvgStyle truth_line;
-    truth_line.stroke = "#d62728";
-    truth_line.stroke_width = 0.015;
-    truth_line.dash = "0.06 0.05";
-    truth_line.css_class = "emulator-beam";
-    svg.Line(p, p + e * u, truth_line, title);
-    SvgStyle marker;
-    marker.stroke = "#d62728";
-    marker.fill = "#d62728";
-    marker.stroke_width = 0.01;
-    marker.css_class = "emulator-reading";
-    svg.Circle(p + e * u, 0.06, marker, title);
+    svg.Line(p, p + m * u, ModelBeamStyle("model-beam"), title);
+    svg.Line(p, p + e * u, EmulatorBeamStyle("emulator-beam"), title);
+    svg.Circle(p + e * u, kReadingDotRadius,
+               ReadingDotStyle("emulator-reading"), title);
   }
   svg.EndGroup();
+  // The legend's samples are drawn with the beams' own styles.
   svg.BeginGroup("legend");
   const Vec2 top{box.lo_x + 0.3, box.hi_y - 0.35};
-  SvgStyle a;
-  a.stroke = "#1f77b4";
-  a.stroke_width = 0.05;
-  svg.Line(top, top + Vec2{0.6, 0}, a);
-  svg.Text(top + Vec2{0.8, -0.08},
-           absl::StrCat("model ", comparison.model_id, " (solid)"), 0.25);
-  SvgStyle b;
-  b.stroke = "#d62728";
-  b.stroke_width = 0.02;
-  b.dash = "0.06 0.05";
   const Vec2 second = top - Vec2{0, 0.35};
-  svg.Line(second, second + Vec2{0.6, 0}, b);
-  svg.Text(second + Vec2{0.8, -0.08},
-           "analytical emulator (dashed, dot at the reading)", 0.25);
+  svg.Line(top, top + Vec2{0.6, 0}, ModelBeamStyle("legend-model-beam"));
+  svg.Text(top + Vec2{0.8, -0.08}, model_text, kLegendSize, LegendText());
+  svg.Line(second, second + Vec2{0.6, 0},
+           EmulatorBeamStyle("legend-emulator-beam"));
+  svg.Circle(second + Vec2{0.6, 0}, kReadingDotRadius,
+             ReadingDotStyle("legend-emulator-reading"));
+  svg.Text(second + Vec2{0.8, -0.08}, kEmulatorLegend, kLegendSize,
+           LegendText());
   svg.EndGroup();
   return svg.ToString();
 }

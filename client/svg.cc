@@ -19,6 +19,13 @@ std::string Points(const std::vector<Vec2>& points) {
 
 }  // namespace
 
+double EstimateTextWidth(absl::string_view text, double size) {
+  // Characters, not bytes: UTF-8 continuation bytes do not count.
+  int chars = 0;
+  for (char c : text) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return 0.6 * size * chars;
+}
+
 SvgWriter::SvgWriter(double min_x, double min_y, double max_x, double max_y,
                      double width_px)
     : min_x_(min_x),
@@ -109,11 +116,29 @@ void SvgWriter::Circle(Vec2 centre, double radius, const SvgStyle& style,
 }
 
 void SvgWriter::Text(Vec2 at, absl::string_view text, double size,
-                     const std::string& fill) {
+                     const SvgTextStyle& style) {
   absl::StrAppend(&body_, "<text x=\"", Num(at.x), "\" y=\"", Num(-at.y),
                   "\" font-size=\"", Num(size),
-                  "\" font-family=\"sans-serif\" fill=\"", Escape(fill), "\">",
-                  Escape(text), "</text>\n");
+                  "\" font-family=\"sans-serif\" fill=\"", Escape(style.fill),
+                  "\"");
+  if (!style.anchor.empty()) {
+    absl::StrAppend(&body_, " text-anchor=\"", Escape(style.anchor), "\"");
+  }
+  if (style.rotate_degrees != 0) {
+    // SVG's y axis points down: a counter-clockwise turn is negative.
+    absl::StrAppend(&body_, " transform=\"rotate(", Num(-style.rotate_degrees),
+                    " ", Num(at.x), " ", Num(-at.y), ")\"");
+  }
+  if (!style.css_class.empty()) {
+    absl::StrAppend(&body_, " class=\"", Escape(style.css_class), "\"");
+  }
+  absl::StrAppend(&body_, ">", Escape(text), "</text>\n");
+}
+
+void SvgWriter::ExtendRight(double max_x) {
+  if (max_x <= max_x_) return;
+  width_px_ *= (max_x - min_x_) / (max_x_ - min_x_);
+  max_x_ = max_x;
 }
 
 void SvgWriter::BeginGroup(absl::string_view id, absl::string_view css_class) {

@@ -21,6 +21,19 @@ struct SvgStyle {
   std::string css_class;
 };
 
+// Text attributes; empty strings are omitted.
+struct SvgTextStyle {
+  std::string fill = "black";
+  std::string anchor;         // text-anchor: "middle" or "end"; "": start
+  double rotate_degrees = 0;  // counter-clockwise about the anchor point
+  std::string css_class;
+};
+
+// An estimate of the rendered width of `text` in a sans-serif font of
+// `size` (0.6 em per character, a little above the average of Latin
+// letters and digits), in the units of `size`. Layouts use it to make room.
+double EstimateTextWidth(absl::string_view text, double size);
+
 // Collects SVG elements and writes a standalone document. World coordinates
 // with y up are mapped to SVG's y-down user space by negating y, so the
 // viewBox is (min_x, -max_y, width, height). Not thread-safe.
@@ -40,12 +53,17 @@ class SvgWriter {
                 absl::string_view title = "");
   void Circle(Vec2 centre, double radius, const SvgStyle& style,
               absl::string_view title = "");
-  // Text anchored at `at` (its left end), `size` in world units, upright.
+  // Text whose baseline is anchored at `at` (its left end unless
+  // style.anchor says otherwise), `size` in world units.
   void Text(Vec2 at, absl::string_view text, double size,
-            const std::string& fill = "black");
+            const SvgTextStyle& style = {});
   // Groups following elements (<g id=... class=...>) until EndGroup().
   void BeginGroup(absl::string_view id, absl::string_view css_class = "");
   void EndGroup();
+
+  // Widens the visible rectangle to `max_x` (if larger), keeping the scale:
+  // the document grows by as many pixels.
+  void ExtendRight(double max_x);
 
   double min_x() const { return min_x_; }
   double min_y() const { return min_y_; }

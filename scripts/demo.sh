@@ -142,8 +142,8 @@ else
   step "Drawing $out/scene.svg and $out/curves.svg"
   "$cli" render --model "$model" --pose "${poses[0]}" -o "$out/scene.svg" \
     "${s[@]}"
-  echo "scene.svg: exact beams solid blue, the network's readings dashed red" \
-       "with a dot (hover a beam for its numbers)"
+  echo "scene.svg: the network's readings solid blue, the exact (analytical)" \
+       "ones dashed red with a dot at each (hover a beam for its numbers)"
 fi
 mkdir -p "$out"
 "$cli" plot "$job" -o "$out/curves.svg" "${s[@]}"
