@@ -13,6 +13,7 @@ add_library(roboemu_client_lib
   # The server-backed subcommands and what they share.
   connection.cc
   curve_chart.cc
+  delete_command.cc
   encoding_names.cc
   export_command.cc
   health_command.cc
@@ -25,7 +26,9 @@ add_library(roboemu_client_lib
   model_command.cc
   models_command.cc
   plot_command.cc
+  preset_names.cc
   progress_lines.cc
+  progress_throttle.cc
   query_command.cc
   resume_command.cc
   status_command.cc
@@ -52,6 +55,8 @@ target_link_libraries(roboemu PRIVATE roboemu_client_lib)
 roboemu_add_test(client_csv_test SOURCES csv_test.cc LIBS roboemu_client_lib)
 roboemu_add_test(client_api_compat_test SOURCES api_compat_test.cc
   LIBS roboemu_client_lib)
+roboemu_add_test(client_command_error_test SOURCES command_error_test.cc
+  LIBS roboemu_client_lib)
 roboemu_add_test(client_commands_test SOURCES commands_test.cc
   LIBS roboemu_client_lib)
 roboemu_add_test(client_cli_test SOURCES cli_test.cc
@@ -66,6 +71,8 @@ add_test(NAME client_render_svg_test
 # The server-backed subcommands.
 roboemu_add_test(client_chart_layout_test SOURCES chart_layout_test.cc
   LIBS roboemu_client_lib roboemu_testing)
+roboemu_add_test(client_job_follower_test SOURCES job_follower_test.cc
+  LIBS roboemu_client_lib)
 roboemu_add_test(client_terminal_chart_test SOURCES terminal_chart_test.cc
   LIBS roboemu_client_lib)
 if(TARGET roboemu-server)

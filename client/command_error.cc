@@ -3,16 +3,34 @@
 #include <iostream>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
+#include "client/json_output.h"
+
 namespace roboemu::client {
 
 std::string StatusCodeName(absl::StatusCode code) {
   return absl::StatusCodeToString(code);
 }
 
-int ReportError(const CommandError& error) {
+std::string ErrorJson(const absl::Status& status) {
+  return absl::StrCat(
+      "{\"error\":{\"code\":", JsonString(StatusCodeName(status.code())),
+      ",\"message\":", JsonString(status.message()), "}}");
+}
+
+int ReportError(const CommandError& error, bool json) {
   std::cerr << "roboemu: " << StatusCodeName(error.status.code()) << ": "
             << error.status.message() << "\n";
+  if (json) std::cout << ErrorJson(error.status) << "\n" << std::flush;
   return error.usage ? 2 : 1;
+}
+
+int FailUsage(bool json, absl::Status status) {
+  return ReportError(UsageError(std::move(status)), json);
+}
+
+int FailServer(bool json, absl::Status status) {
+  return ReportError(ServerError(std::move(status)), json);
 }
 
 int ExitCode(const absl::Status& status) {
@@ -28,17 +46,10 @@ int ExitCode(const absl::Status& status) {
   }
 }
 
-int FailOffline(const absl::Status& status) {
+int FailOffline(bool json, const absl::Status& status) {
   std::cerr << "roboemu: " << status.message() << "\n";
+  if (json) std::cout << ErrorJson(status) << "\n" << std::flush;
   return ExitCode(status);
-}
-
-int FailUsage(absl::Status status) {
-  return ReportError(UsageError(std::move(status)));
-}
-
-int FailServer(absl::Status status) {
-  return ReportError(ServerError(std::move(status)));
 }
 
 }  // namespace roboemu::client

@@ -22,10 +22,10 @@ int RunExportCommand(const ExportOptions& options) {
   const absl::StatusOr<v1::ExportModelResponse> response =
       ConnectAndCall(options.flags, &Stubs::emulators,
                      &v1::Emulators::Stub::ExportModel, request);
-  if (!response.ok()) return FailServer(response.status());
+  if (!response.ok()) return FailServer(options.flags.json, response.status());
   const absl::Status status =
       WriteOutput(options.output, response->serialized());
-  if (!status.ok()) return FailUsage(status);
+  if (!status.ok()) return FailUsage(options.flags.json, status);
   if (options.output == "-") return 0;
   return PrintReply(
       options.flags.json, response->model(),

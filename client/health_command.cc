@@ -32,7 +32,7 @@ int RunHealthCommand(const HealthOptions& options) {
   RemoteFlags flags = options.flags;
   flags.connect_seconds = flags.timeout_seconds;
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = Connect(flags);
-  if (!channel.ok()) return FailServer(channel.status());
+  if (!channel.ok()) return FailServer(options.flags.json, channel.status());
   std::unique_ptr<Health::Stub> stub = Health::NewStub(*channel);
   HealthCheckRequest request;
   request.set_service(options.service);
@@ -40,7 +40,8 @@ int RunHealthCommand(const HealthOptions& options) {
   grpc::ClientContext context;
   context.set_deadline(absl::ToChronoTime(deadline));
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) return FailServer(api::FromGrpcStatus(status));
+  if (!status.ok())
+    return FailServer(options.flags.json, api::FromGrpcStatus(status));
   if (flags.json) {
     std::cout << ToJson(response) << "\n";
   } else {

@@ -18,14 +18,14 @@ void AddImportCommand(CLI::App* app, ImportOptions* options) {
 
 int RunImportCommand(const ImportOptions& options) {
   absl::StatusOr<std::string> text = ReadInput(options.file);
-  if (!text.ok()) return FailUsage(text.status());
+  if (!text.ok()) return FailUsage(options.flags.json, text.status());
   v1::ImportModelRequest request;
   request.set_serialized(*std::move(text));
   request.set_display_name(options.name);
   const absl::StatusOr<v1::Model> model =
       ConnectAndCall(options.flags, &Stubs::emulators,
                      &v1::Emulators::Stub::ImportModel, request);
-  if (!model.ok()) return FailServer(model.status());
+  if (!model.ok()) return FailServer(options.flags.json, model.status());
   return PrintReply(options.flags.json, *model, model->id());
 }
 

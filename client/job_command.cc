@@ -38,7 +38,7 @@ int RunJobCommand(const JobOptions& options) {
   request.set_job_id(options.id);
   const absl::StatusOr<v1::Job> job = ConnectAndCall(
       options.flags, &Stubs::trainer, &v1::Trainer::Stub::GetJob, request);
-  if (!job.ok()) return FailServer(job.status());
+  if (!job.ok()) return FailServer(options.flags.json, job.status());
   return PrintReply(options.flags.json, *job, JobText(*job));
 }
 

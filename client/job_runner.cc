@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/api_compat.h"
+#include "client/job_follower.h"
 #include "client/progress_lines.h"
 
 namespace roboemu::client {
@@ -68,28 +69,23 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
                                              std::ostream& progress) {
   JobOutcome outcome;
   outcome.label = spec.label;
-  outcome.curve.label = spec.label;
   {
-    // No deadline: a watch lasts as long as the job.
-    grpc::ClientContext context;
-    v1::WatchJobRequest request;
-    request.set_job_id(job_id);
-    auto reader = stubs_.trainer->WatchJob(&context, request);
-    v1::WatchJobResponse event;
-    while (reader->Read(&event)) {
-      if (!event.has_point()) continue;
-      const v1::CurvePoint& p = event.point();
-      outcome.curve.cycle.push_back(static_cast<double>(p.cycle()));
-      outcome.curve.train_rms_pct.push_back(p.train_rms_pct());
-      outcome.curve.test_rms_pct.push_back(p.test_rms_pct());
-      progress << absl::StrFormat(
-                      "[%s] cycle %d  train %s  test %s  %.1fs\n", spec.label,
-                      p.cycle(), Pct(p.train_rms_pct(), "%"),
-                      Pct(p.test_rms_pct(), "%"), p.elapsed_seconds())
-               << std::flush;
-    }
-    absl::Status status = api::FromGrpcStatus(reader->Finish());
-    if (!status.ok()) return status;
+    // A line per point would be a line per cycle: at most one a second.
+    WatchPrinter::Options watch;
+    watch.mode = WatchMode::kPlain;
+    watch.out = &progress;
+    watch.clock = clock_;
+    watch.summary = false;
+    watch.line = [&spec](const v1::CurvePoint& p) {
+      return absl::StrFormat("[%s] cycle %d  train %s  test %s  %.1fs",
+                             spec.label, p.cycle(), Pct(p.train_rms_pct(), "%"),
+                             Pct(p.test_rms_pct(), "%"), p.elapsed_seconds());
+    };
+    WatchPrinter printer(std::move(watch));
+    absl::StatusOr<v1::Job> final_job = FollowJob(stubs_, job_id, &printer);
+    if (!final_job.ok()) return final_job.status();
+    outcome.curve = printer.curve();
+    outcome.curve.label = spec.label;
   }
   // The final state as GetJob reports it (what the report must agree with).
   v1::GetJobRequest get;

@@ -9,11 +9,13 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "client/connection.h"
 #include "client/embedded_server.h"
+#include "client/progress_throttle.h"
 #include "client/stubs.h"
 #include "client/terminal_chart.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
@@ -49,13 +51,17 @@ class JobRunner {
       int threads, std::ostream& progress);
 
   // Submits every job, then follows them in order, printing to `progress`
-  // "[label] cycle N  train X%  test Y%  Zs" per curve point and a summary
-  // per job. Fetches the model (and with `export_models` its text) of each.
-  // A failed StartJob or watch is returned at once; a job that ends FAILED
-  // or INTERRUPTED is an Internal error naming it.
+  // "[label] cycle N  train X%  test Y%  Zs" for a job's first curve point,
+  // then at most one a second, and its last, and a summary per job. Fetches the
+  // model (and with `export_models` its text) of each. A failed StartJob or
+  // watch is returned at once; a job that ends FAILED or INTERRUPTED is an
+  // Internal error naming it.
   absl::StatusOr<std::vector<JobOutcome>> Run(const std::vector<JobSpec>& jobs,
                                               bool export_models,
                                               std::ostream& progress);
+
+  // Paces the progress lines: absl::Now unless set (tests pass a fake).
+  void set_clock(Clock clock) { clock_ = std::move(clock); }
 
  private:
   JobRunner() = default;
@@ -67,6 +73,7 @@ class JobRunner {
   std::shared_ptr<EmbeddedServer> embedded_;
   RemoteFlags flags_;
   Stubs stubs_;
+  Clock clock_ = absl::Now;
 };
 
 // Statistics used by the reports. Quantile: linear interpolation between

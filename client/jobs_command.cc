@@ -27,13 +27,13 @@ int RunJobsCommand(const JobsOptions& options) {
   v1::ListJobsRequest request;
   if (!options.state.empty()) {
     absl::StatusOr<v1::JobState> state = api::JobStateFromName(options.state);
-    if (!state.ok()) return FailUsage(state.status());
+    if (!state.ok()) return FailUsage(options.flags.json, state.status());
     request.set_state(*state);
   }
   request.set_page_size(options.limit);
   const absl::StatusOr<v1::ListJobsResponse> response = ConnectAndCall(
       options.flags, &Stubs::trainer, &v1::Trainer::Stub::ListJobs, request);
-  if (!response.ok()) return FailServer(response.status());
+  if (!response.ok()) return FailServer(options.flags.json, response.status());
   if (options.flags.json) return PrintReply(true, *response, "");
   std::cout << absl::StrFormat("%-24s %-11s %7s %9s %9s %-24s %s\n", "ID",
                                "STATE", "CYCLES", "TRAIN%", "TEST%", "MODEL",

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "absl/strings/string_view.h"
 #include "google/protobuf/message.h"
 
 namespace roboemu::client {
@@ -12,6 +13,10 @@ namespace roboemu::client {
 // Returns `message` as JSON on one line: field names as in the proto, enums
 // by name; "{}" if it cannot be printed.
 std::string ToJson(const google::protobuf::Message& message);
+
+// Returns `text` as a JSON string literal, quotes included, escaped as
+// the proto3 JSON mapping does.
+std::string JsonString(absl::string_view text);
 
 // Prints `reply` as JSON with --json, else `text` (nothing when empty), on
 // stdout; returns 0 (the exit status of a command that succeeded).

@@ -2,9 +2,14 @@
 // dispatches; the commands live in roboemu_client_lib.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "client/command_error.h"
+#include "client/delete_command.h"
 #include "client/export_command.h"
 #include "client/health_command.h"
 #include "client/import_command.h"
@@ -45,6 +50,7 @@ int main(int argc, char** argv) {
   client::ExportOptions export_model;
   client::ImportOptions import_model;
   client::PlotCommandOptions plot;
+  client::DeleteOptions delete_options;
   client::HealthOptions health;
   client::ReproduceOptions reproduce;
   client::SweepOptions sweep;
@@ -63,6 +69,7 @@ int main(int argc, char** argv) {
   client::AddExportCommand(&app, &export_model);
   client::AddImportCommand(&app, &import_model);
   client::AddPlotCommand(&app, &plot);
+  client::AddDeleteCommand(&app, &delete_options);
   client::AddHealthCommand(&app, &health);
   client::AddReproduceCommand(&app, &reproduce);
   client::AddSweepCommand(&app, &sweep);
@@ -70,8 +77,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (app.exit(e) == 0) return 0;  // --help
+    // The command's --json flag was not parsed, but the script asked.
+    for (int i = 1; i < argc; ++i) {
+      if (std::string(argv[i]) == "--json") {
+        std::cout << client::ErrorJson(absl::InvalidArgumentError(e.what()))
+                  << "\n";
+        break;
+      }
+    }
+    return 2;
   }
 
   const std::vector<std::pair<CLI::App*, std::function<int()>>> commands = {
@@ -92,6 +107,8 @@ int main(int argc, char** argv) {
       {import_model.command,
        [&] { return client::RunImportCommand(import_model); }},
       {plot.command, [&] { return client::RunPlotCommand(plot); }},
+      {delete_options.command,
+       [&] { return client::RunDeleteCommand(delete_options); }},
       {health.command, [&] { return client::RunHealthCommand(health); }},
       {reproduce.command,
        [&] { return client::RunReproduceCommand(reproduce); }},

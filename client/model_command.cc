@@ -43,10 +43,10 @@ void AddModelCommand(CLI::App* app, ModelOptions* options) {
 
 int RunModelCommand(const ModelOptions& options) {
   absl::StatusOr<Stubs> stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(stubs.status());
+  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
   const absl::StatusOr<v1::Model> model =
       GetModel(options.flags, *stubs, options.id);
-  if (!model.ok()) return FailServer(model.status());
+  if (!model.ok()) return FailServer(options.flags.json, model.status());
   return PrintReply(options.flags.json, *model, ModelText(*model));
 }
 

@@ -26,7 +26,7 @@ int RunModelsCommand(const ModelsOptions& options) {
   const absl::StatusOr<v1::ListModelsResponse> response =
       ConnectAndCall(options.flags, &Stubs::emulators,
                      &v1::Emulators::Stub::ListModels, request);
-  if (!response.ok()) return FailServer(response.status());
+  if (!response.ok()) return FailServer(options.flags.json, response.status());
   if (options.flags.json) return PrintReply(true, *response, "");
   std::cout << absl::StrFormat("%-24s %-8s %-9s %-11s %9s %9s %-10s %s\n", "ID",
                                "KIND", "ENV", "SHAPE", "TRAIN%", "TEST%",

@@ -1,6 +1,5 @@
 #include "client/plot_command.h"
 
-#include <iostream>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -26,15 +25,15 @@ void AddPlotCommand(CLI::App* app, PlotCommandOptions* options) {
 
 int RunPlotCommand(const PlotCommandOptions& options) {
   absl::StatusOr<Stubs> stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(stubs.status());
+  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
   std::vector<Curve> curves;
   for (const std::string& id : options.ids) {
-    Curve curve;
     // The curve comes from WatchJob; for a running job this waits for it
     // to end.
-    absl::StatusOr<v1::Job> job =
-        FollowJob(*stubs, id, WatchMode::kSilent, std::cerr, &curve);
-    if (!job.ok()) return FailServer(job.status());
+    WatchPrinter printer(WatchPrinter::Options{});
+    absl::StatusOr<v1::Job> job = FollowJob(*stubs, id, &printer);
+    if (!job.ok()) return FailServer(options.flags.json, job.status());
+    Curve curve = printer.curve();
     curve.label = id;
     if (!job->request().preset().empty()) {
       absl::StrAppend(&curve.label, " (", job->request().preset(), ")");
@@ -47,7 +46,7 @@ int RunPlotCommand(const PlotCommandOptions& options) {
   plot.test_curves = !options.no_test;
   const absl::Status status =
       WriteOutput(options.output, RenderCurvesSvg(curves, plot));
-  return status.ok() ? 0 : FailUsage(status);
+  return status.ok() ? 0 : FailUsage(options.flags.json, status);
 }
 
 }  // namespace roboemu::client

@@ -115,66 +115,71 @@ int RunQueryCommand(const QueryOptions& options) {
                     (!options.control_text.empty() ? 1 : 0) +
                     (!options.input.empty() ? 1 : 0);
   if (modes != 1) {
-    return FailUsage(absl::InvalidArgumentError(
-        "query: give exactly one of --pose, --control or --input"));
+    return FailUsage(
+        options.flags.json,
+        absl::InvalidArgumentError(
+            "query: give exactly one of --pose, --control or --input"));
   }
   if (!options.obstacle_texts.empty() && options.pose_text.empty()) {
-    return FailUsage(
-        absl::InvalidArgumentError("query: --obstacle needs --pose"));
+    return FailUsage(options.flags.json, absl::InvalidArgumentError(
+                                             "query: --obstacle needs --pose"));
   }
   // Parse what needs no server first, so usage errors don't wait on it.
   std::vector<double> one_row;
   if (!options.pose_text.empty()) {
     auto pose = ParseNumbers(options.pose_text, "--pose", 3);
-    if (!pose.ok()) return FailUsage(pose.status());
+    if (!pose.ok()) return FailUsage(options.flags.json, pose.status());
     one_row = *pose;
     for (const std::string& text : options.obstacle_texts) {
       auto o = ParseNumbers(text, "--obstacle", 3);
-      if (!o.ok()) return FailUsage(o.status());
+      if (!o.ok()) return FailUsage(options.flags.json, o.status());
       one_row.insert(one_row.end(), o->begin(), o->end());
     }
   } else if (!options.control_text.empty()) {
     auto c = ParseNumbers(options.control_text, "--control", 3);
-    if (!c.ok()) return FailUsage(c.status());
+    if (!c.ok()) return FailUsage(options.flags.json, c.status());
     one_row = *c;
   }
   std::string csv_text;
   if (!options.input.empty()) {
     auto text = ReadInput(options.input);
-    if (!text.ok()) return FailUsage(text.status());
+    if (!text.ok()) return FailUsage(options.flags.json, text.status());
     csv_text = std::move(*text);
   }
   auto stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(stubs.status());
+  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
   auto model = GetModel(options.flags, *stubs, options.id);
-  if (!model.ok()) return FailServer(model.status());
+  if (!model.ok()) return FailServer(options.flags.json, model.status());
   const std::vector<std::string> in_header(model->input_names().begin(),
                                            model->input_names().end());
   MatrixXd inputs;
   if (options.input.empty()) {
     const bool sensors = model->kind() == v1::EMULATOR_KIND_SENSORS;
     if (sensors == options.pose_text.empty()) {
-      return FailUsage(absl::InvalidArgumentError(
-          absl::StrFormat("query: model %s is a %s emulator: use %s",
-                          model->id(), api::EmulatorKindName(model->kind()),
-                          sensors ? "--pose" : "--control")));
+      return FailUsage(options.flags.json,
+                       absl::InvalidArgumentError(absl::StrFormat(
+                           "query: model %s is a %s emulator: use %s",
+                           model->id(), api::EmulatorKindName(model->kind()),
+                           sensors ? "--pose" : "--control")));
     }
     if (static_cast<int>(one_row.size()) != model->num_inputs()) {
-      return FailUsage(absl::InvalidArgumentError(absl::StrFormat(
-          "query: model %s takes %d obstructing vehicles (--obstacle), got %d",
-          model->id(), (model->num_inputs() - 3) / 3,
-          options.obstacle_texts.size())));
+      return FailUsage(options.flags.json,
+                       absl::InvalidArgumentError(absl::StrFormat(
+                           "query: model %s takes %d obstructing vehicles "
+                           "(--obstacle), got %d",
+                           model->id(), (model->num_inputs() - 3) / 3,
+                           options.obstacle_texts.size())));
     }
     inputs = Eigen::Map<const RowMatrixXd>(one_row.data(), 1, one_row.size());
   } else {
     auto table = ParseNumericCsv(csv_text, in_header);
-    if (!table.ok()) return FailUsage(table.status());
+    if (!table.ok()) return FailUsage(options.flags.json, table.status());
     inputs = std::move(table->rows);
   }
   MatrixXd outputs, jac;
   absl::Status status = QueryRows(options.flags, *stubs, *model, inputs,
                                   options.jacobian, &outputs, &jac);
-  if (!status.ok()) return FailServer(status);
+  if (!status.ok()) return FailServer(options.flags.json, status);
   std::string text;
   if (options.flags.json) {
     v1::QueryResponse response;
@@ -197,7 +202,7 @@ int RunQueryCommand(const QueryOptions& options) {
     text = FormatNumericCsv(QueryOutputHeader(*model, options.jacobian), all);
   }
   status = WriteOutput(options.output, text);
-  return status.ok() ? 0 : FailUsage(status);
+  return status.ok() ? 0 : FailUsage(options.flags.json, status);
 }
 
 std::vector<std::string> QueryOutputHeader(const v1::Model& model,

@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/csv.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
@@ -45,6 +47,49 @@ std::vector<std::string> SensorNames(int n) {
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back(absl::StrCat("r", i));
   return names;
+}
+
+// The lines of `text`, without empty ones.
+std::vector<std::string> Lines(const std::string& text) {
+  return absl::StrSplit(text, '\n', absl::SkipEmpty());
+}
+
+// Expects `out` to be `points` CurvePoint lines of cycles 1, 2, ... (proto
+// field names) and then a Job line; returns the job.
+v1::Job PointsThenJob(const std::string& out, int points) {
+  const std::vector<std::string> lines = Lines(out);
+  v1::Job job;
+  EXPECT_EQ(lines.size(), static_cast<size_t>(points) + 1) << out;
+  if (lines.size() != static_cast<size_t>(points) + 1) return job;
+  for (int i = 0; i < points; ++i) {
+    v1::CurvePoint point;
+    EXPECT_TRUE(
+        google::protobuf::util::JsonStringToMessage(lines[i], &point).ok())
+        << lines[i];
+    EXPECT_EQ(point.cycle(), i + 1);
+    EXPECT_THAT(lines[i], HasSubstr("\"train_rms_pct\""));
+  }
+  EXPECT_TRUE(
+      google::protobuf::util::JsonStringToMessage(lines.back(), &job).ok())
+      << lines.back();
+  return job;
+}
+
+// The code of an {"error":{"code":...,"message":...}} line; "" if `line`
+// is not one.
+std::string ErrorCode(const std::string& line) {
+  google::protobuf::Struct parsed;
+  if (!google::protobuf::util::JsonStringToMessage(line, &parsed).ok() ||
+      parsed.fields().count("error") == 0) {
+    return "";
+  }
+  const google::protobuf::Struct& error =
+      parsed.fields().at("error").struct_value();
+  if (error.fields().count("message") == 0 ||
+      error.fields().at("message").string_value().empty()) {
+    return "";
+  }
+  return error.fields().at("code").string_value();
 }
 
 // en1: 12 + 12 + 5 + 5 sensors (docs/model.md §2 defaults).
@@ -352,6 +397,134 @@ TEST_F(RemoteCliTest, StopFinishedJobIsANoOp) {
   CliResult r = Run(absl::StrCat("stop ", job.id()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("succeeded"));
+}
+
+// One JSON object a line: the 30 recorded points in order, then the job.
+TEST_F(RemoteCliTest, WatchJsonPrintsEveryPointThenTheJob) {
+  const v1::Job job = TrainTiny();
+  CliResult r = Run(absl::StrCat("watch ", job.id(), " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const v1::Job last = PointsThenJob(r.out, 30);
+  EXPECT_EQ(last.id(), job.id());
+  EXPECT_EQ(last.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(last.model_id(), job.model_id());
+}
+
+TEST_F(RemoteCliTest, TrainWatchJsonPrintsEveryPointThenTheJob) {
+  CliResult r =
+      Run("train --preset en1v4 --hidden 4 --patterns 40 --test-patterns 20 "
+          "--max-cycles 5 --watch --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const v1::Job job = PointsThenJob(r.out, 5);
+  EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(job.cycles(), 5);
+}
+
+// Not a terminal: a thousand cycles give a line for the first, at most one
+// a second after it, and one for the last.
+TEST_F(RemoteCliTest, TrainWatchIntoAPipePrintsAtMostALineASecond) {
+  CliResult r =
+      Run("train --preset en1v4 --hidden 4 --patterns 40 --test-patterns 20 "
+          "--max-cycles 1000 --watch");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int lines = 0;
+  for (const std::string& line : Lines(r.out)) {
+    lines += absl::StartsWith(line, "cycle ");
+  }
+  const v1::Job job = [&] {
+    CliResult jobs = Run("jobs --limit 1 --json");
+    v1::ListJobsResponse response;
+    EXPECT_TRUE(
+        google::protobuf::util::JsonStringToMessage(jobs.out, &response).ok());
+    return response.jobs(0);
+  }();
+  EXPECT_EQ(job.cycles(), 1000);
+  EXPECT_GE(lines, 2);
+  EXPECT_LE(lines, 2 + std::ceil(job.elapsed_seconds())) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("cycle   1000 "));
+}
+
+TEST_F(RemoteCliTest, DeleteJobAndModel) {
+  const v1::Job job = TrainTiny();
+  CliResult r = Run(absl::StrCat("delete model ", job.model_id()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, absl::StrCat("deleted model ", job.model_id(), "\n"));
+  CliResult gone = Run(absl::StrCat("model ", job.model_id()));
+  EXPECT_EQ(gone.exit_code, 1);
+  EXPECT_THAT(gone.err, HasSubstr("NOT_FOUND"));
+
+  r = Run(absl::StrCat("delete job ", job.id(), " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::DeleteJobRequest echoed;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &echoed).ok())
+      << r.out;
+  EXPECT_EQ(echoed.job_id(), job.id());
+  gone = Run(absl::StrCat("job ", job.id()));
+  EXPECT_EQ(gone.exit_code, 1);
+  EXPECT_THAT(gone.err, HasSubstr("NOT_FOUND"));
+
+  CliResult again = Run(absl::StrCat("delete job ", job.id()));
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_THAT(again.err, HasSubstr("NOT_FOUND"));
+  EXPECT_EQ(Run("delete").exit_code, 2);
+  EXPECT_EQ(Run("delete job").exit_code, 2);
+
+  // A job still running is not deleted.
+  CliResult started = Run(
+      "train --preset en1v4 --hidden 4 --patterns 40 --max-cycles 100000000 "
+      "--report-every 1000");
+  ASSERT_EQ(started.exit_code, 0) << started.err;
+  const std::string running(absl::StripAsciiWhitespace(started.out));
+  CliResult busy = Run(absl::StrCat("delete job ", running));
+  EXPECT_EQ(busy.exit_code, 1);
+  EXPECT_THAT(busy.err, HasSubstr("FAILED_PRECONDITION"));
+  EXPECT_EQ(Run(absl::StrCat("stop ", running)).exit_code, 0);
+}
+
+// With --json a failed command also prints an error object on stdout; the
+// exit codes stay 2 for usage, 1 for the server and the connection.
+TEST_F(RemoteCliTest, JsonErrorsAreObjectsOnStdout) {
+  CliResult missing = Run("model no-such-model --json");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("roboemu: NOT_FOUND: "));
+  ASSERT_EQ(Lines(missing.out).size(), 1u) << missing.out;
+  EXPECT_EQ(ErrorCode(missing.out), "NOT_FOUND") << missing.out;
+
+  CliResult usage = Run("query m --pose 1,2 --json");
+  EXPECT_EQ(usage.exit_code, 2);
+  EXPECT_THAT(usage.err, HasSubstr("--pose"));
+  EXPECT_EQ(ErrorCode(usage.out), "INVALID_ARGUMENT") << usage.out;
+
+  CliResult flag = Run("jobs --no-such-flag --json");
+  EXPECT_EQ(flag.exit_code, 2);
+  EXPECT_EQ(ErrorCode(flag.out), "INVALID_ARGUMENT") << flag.out;
+
+  CliResult unreachable = Run("jobs --json --server 127.0.0.1:1", false);
+  EXPECT_EQ(unreachable.exit_code, 1);
+  EXPECT_EQ(ErrorCode(unreachable.out), "UNAVAILABLE") << unreachable.out;
+
+  CliResult watch = Run("watch no-such-job --json");
+  EXPECT_EQ(watch.exit_code, 1);
+  EXPECT_EQ(ErrorCode(watch.out), "NOT_FOUND") << watch.out;
+
+  // Without --json stdout stays empty.
+  EXPECT_EQ(Run("model no-such-model").out, "");
+}
+
+// The client and the server name the same mistake with the same code.
+TEST_F(RemoteCliTest, UnknownPresetIsInvalidArgumentNamingTheFlag) {
+  CliResult r = Run("train --preset nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("roboemu: INVALID_ARGUMENT: --preset: "));
+  EXPECT_THAT(r.err, HasSubstr("\"nope\""));
+  EXPECT_THAT(r.err, HasSubstr("en1v4"));  // the presets it knows
+  auto stub = v1::Trainer::NewStub(server_->channel());
+  v1::StartJobRequest request;
+  request.set_preset("nope");
+  v1::StartJobResponse response;
+  grpc::ClientContext context;
+  EXPECT_EQ(stub->StartJob(&context, request, &response).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 TEST_F(RemoteCliTest, ExitCodes) {

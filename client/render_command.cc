@@ -374,18 +374,22 @@ int RunModelRender(const RenderCommandOptions& options, const Pose& pose,
   std::vector<double> row = {pose.x, pose.y, pose.theta};
   for (const Pose& o : obstacles) row.insert(row.end(), {o.x, o.y, o.theta});
   absl::StatusOr<Stubs> stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(stubs.status());
+  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
   absl::StatusOr<v1::Model> model =
       GetModel(options.flags, *stubs, options.model_id);
-  if (!model.ok()) return FailServer(model.status());
+  if (!model.ok()) return FailServer(options.flags.json, model.status());
   if (model->kind() != v1::EMULATOR_KIND_SENSORS) {
-    return FailUsage(absl::InvalidArgumentError(absl::StrFormat(
-        "render --model: model %s is not a sensors emulator", model->id())));
+    return FailUsage(options.flags.json,
+                     absl::InvalidArgumentError(absl::StrFormat(
+                         "render --model: model %s is not a sensors emulator",
+                         model->id())));
   }
   if (static_cast<int>(row.size()) != model->num_inputs()) {
-    return FailUsage(absl::InvalidArgumentError(absl::StrFormat(
-        "render --model: model %s takes %d obstructing vehicles, got %d",
-        model->id(), (model->num_inputs() - 3) / 3, obstacles.size())));
+    return FailUsage(
+        options.flags.json,
+        absl::InvalidArgumentError(absl::StrFormat(
+            "render --model: model %s takes %d obstructing vehicles, got %d",
+            model->id(), (model->num_inputs() - 3) / 3, obstacles.size())));
   }
   ModelComparison comparison;
   comparison.model_id = model->id();
@@ -394,7 +398,7 @@ int RunModelRender(const RenderCommandOptions& options, const Pose& pose,
   comparison.width_px = options.render.width_px;
   absl::StatusOr<VehicleGeometry> vehicle = api::VehicleFromProto(
       model->spec().vehicle(), VehicleGeometry(), "spec.vehicle");
-  if (!vehicle.ok()) return FailServer(vehicle.status());
+  if (!vehicle.ok()) return FailServer(options.flags.json, vehicle.status());
   comparison.vehicle = *vehicle;
   // An older model names its environment only beside its spec.
   v1::Environment env_proto = model->spec().environment();
@@ -403,24 +407,25 @@ int RunModelRender(const RenderCommandOptions& options, const Pose& pose,
   }
   absl::StatusOr<Environment> env =
       api::EnvironmentFromProto(env_proto, "spec.environment");
-  if (!env.ok()) return FailServer(env.status());
+  if (!env.ok()) return FailServer(options.flags.json, env.status());
   comparison.environment = *std::move(env);
   MatrixXd outputs, jac;
   absl::Status status =
       QueryRows(options.flags, *stubs, *model,
                 Eigen::Map<const RowMatrixXd>(row.data(), 1, row.size()), false,
                 &outputs, &jac);
-  if (!status.ok()) return FailServer(status);
+  if (!status.ok()) return FailServer(options.flags.json, status);
   comparison.model_readings.assign(outputs.data(),
                                    outputs.data() + outputs.size());
   absl::StatusOr<std::string> svg = RenderModelComparison(comparison);
   if (!svg.ok()) {
-    return FailServer(absl::InternalError(
-        absl::StrCat("model ", model->id(),
-                     " does not fit its vehicle: ", svg.status().message())));
+    return FailServer(options.flags.json,
+                      absl::InternalError(absl::StrCat(
+                          "model ", model->id(), " does not fit its vehicle: ",
+                          svg.status().message())));
   }
   status = WriteOutput(options.render.output, *svg);
-  return status.ok() ? 0 : FailUsage(status);
+  return status.ok() ? 0 : FailUsage(options.flags.json, status);
 }
 
 }  // namespace
@@ -428,8 +433,9 @@ int RunModelRender(const RenderCommandOptions& options, const Pose& pose,
 int RunRenderCommand(const RenderCommandOptions& options) {
   const bool remote = !options.model_id.empty();
   // Errors before any server work are printed as the offline ones are.
-  auto fail = [remote](absl::Status status) {
-    return remote ? FailUsage(std::move(status)) : FailOffline(status);
+  auto fail = [&options, remote](absl::Status status) {
+    return remote ? FailUsage(options.flags.json, std::move(status))
+                  : FailOffline(options.flags.json, status);
   };
   if (remote && options.env_option->count() > 0) {
     return fail(absl::InvalidArgumentError(

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
@@ -327,6 +328,29 @@ TEST_F(ReproduceCliTest, TinySweepOnAnEmbeddedServer) {
                               "--max-cycles 20 --test-patterns 100 --out ",
                               out),
                  /*embedded=*/true));
+}
+
+// Into a pipe, a thousand cycles give a progress line for the first, at
+// most one a second after it, and one for the last.
+TEST_F(ReproduceCliTest, SweepPrintsAtMostAProgressLineASecond) {
+  const std::string out = dir_.File("sweep-progress");
+  const CliResult run = Run(absl::StrCat(
+      "sweep --emulator en1 --hidden 4 --patterns 50 --test-patterns 50 "
+      "--max-cycles 1000 --max-seconds 60 --out ",
+      out));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::vector<std::vector<std::string>> csv =
+      ReadCsv(absl::StrCat(out, "/sweep.csv"));
+  ASSERT_EQ(csv.size(), 2u);
+  EXPECT_EQ(csv[1][9], "1000");  // cycles
+  const double seconds = Number(csv[1][10]);
+  int lines = 0;
+  for (absl::string_view line : absl::StrSplit(run.out, '\n')) {
+    lines += absl::StartsWith(line, "[en1 h4 p50] cycle ");
+  }
+  EXPECT_GE(lines, 2);
+  EXPECT_LE(lines, 2 + std::ceil(seconds)) << run.out;
+  EXPECT_THAT(run.out, HasSubstr("[en1 h4 p50] cycle 1000 "));
 }
 
 TEST_F(ReproduceCliTest, BadEncodingIsAUsageError) {

@@ -190,7 +190,7 @@ int RunReproduceCommand(ReproduceOptions o) {
   absl::StatusOr<JobRunner> runner = JobRunner::OpenOrStartEmbedded(
       o.flags, o.server_option != nullptr && o.server_option->count() > 0,
       o.server_binary, o.server_threads, progress);
-  if (!runner.ok()) return FailServer(runner.status());
+  if (!runner.ok()) return FailServer(o.flags.json, runner.status());
 
   ReproduceReport report;
   report.quick = o.quick;
@@ -204,7 +204,7 @@ int RunReproduceCommand(ReproduceOptions o) {
   progress << "== Figure 4.1\n";
   absl::StatusOr<std::vector<JobOutcome>> figure =
       runner->Run(FigureJobs(o), /*export_models=*/false, progress);
-  if (!figure.ok()) return FailServer(figure.status());
+  if (!figure.ok()) return FailServer(o.flags.json, figure.status());
   for (size_t p = 0; p < FigurePresets().size(); ++p) {
     FigureSeries series;
     series.preset = FigurePresets()[p];
@@ -218,10 +218,11 @@ int RunReproduceCommand(ReproduceOptions o) {
   absl::StatusOr<std::vector<JobOutcome>> table = runner->Run(
       ModelJobs(o, SeedTable41(), o.table_cycles, o.table_seconds, false),
       /*export_models=*/true, progress);
-  if (!table.ok()) return FailServer(table.status());
+  if (!table.ok()) return FailServer(o.flags.json, table.status());
   absl::StatusOr<std::vector<EvaluatedModel>> table_models =
       Evaluate(o, SeedTable41(), *std::move(table), progress);
-  if (!table_models.ok()) return FailServer(table_models.status());
+  if (!table_models.ok())
+    return FailServer(o.flags.json, table_models.status());
   report.table = *std::move(table_models);
 
   if (o.best) {
@@ -229,16 +230,17 @@ int RunReproduceCommand(ReproduceOptions o) {
     absl::StatusOr<std::vector<JobOutcome>> best =
         runner->Run(ModelJobs(o, BestBars(), 0, o.best_seconds, true),
                     /*export_models=*/true, progress);
-    if (!best.ok()) return FailServer(best.status());
+    if (!best.ok()) return FailServer(o.flags.json, best.status());
     absl::StatusOr<std::vector<EvaluatedModel>> best_models =
         Evaluate(o, BestBars(), *std::move(best), progress);
-    if (!best_models.ok()) return FailServer(best_models.status());
+    if (!best_models.ok())
+      return FailServer(o.flags.json, best_models.status());
     report.best = *std::move(best_models);
   }
 
   report.total_seconds = absl::ToDoubleSeconds(absl::Now() - start);
   absl::Status status = WriteReproduceReport(report, o.out);
-  if (!status.ok()) return FailServer(status);
+  if (!status.ok()) return FailServer(o.flags.json, status);
   if (o.flags.json) {
     std::cout << "{\"report\": \"" << o.out << "/report.md\"}\n";
   } else {

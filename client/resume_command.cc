@@ -19,7 +19,7 @@ int RunResumeCommand(const ResumeOptions& options) {
   request.set_job_id(options.id);
   const absl::StatusOr<v1::Job> job = ConnectAndCall(
       options.flags, &Stubs::trainer, &v1::Trainer::Stub::ResumeJob, request);
-  if (!job.ok()) return FailServer(job.status());
+  if (!job.ok()) return FailServer(options.flags.json, job.status());
   return PrintReply(options.flags.json, *job,
                     absl::StrCat("resumed ", JobSummary(*job)));
 }

@@ -129,7 +129,7 @@ int RunSimulateCommand(const SimulateCommandOptions& options) {
     status = options.sensors->parsed() ? RunSimulateSensors(sim)
                                        : RunSimulateDynamics(sim);
   }
-  return status.ok() ? 0 : FailOffline(status);
+  return status.ok() ? 0 : FailOffline(/*json=*/false, status);
 }
 
 }  // namespace roboemu::client

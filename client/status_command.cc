@@ -69,7 +69,7 @@ int RunStatusCommand(const StatusOptions& options) {
   const absl::StatusOr<v1::ServerStatusResponse> response = ConnectAndCall(
       options.flags, &Stubs::trainer, &v1::Trainer::Stub::ServerStatus,
       v1::ServerStatusRequest());
-  if (!response.ok()) return FailServer(response.status());
+  if (!response.ok()) return FailServer(options.flags.json, response.status());
   if (options.flags.json) return PrintReply(true, *response, "");
   std::cout << FormatServerStatus(*response);
   return 0;

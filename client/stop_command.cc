@@ -16,7 +16,7 @@ int RunStopCommand(const StopOptions& options) {
   request.set_job_id(options.id);
   const absl::StatusOr<v1::Job> job = ConnectAndCall(
       options.flags, &Stubs::trainer, &v1::Trainer::Stub::StopJob, request);
-  if (!job.ok()) return FailServer(job.status());
+  if (!job.ok()) return FailServer(options.flags.json, job.status());
   return PrintReply(options.flags.json, *job, JobSummary(*job));
 }
 

@@ -18,6 +18,7 @@
 #include "client/command_error.h"
 #include "client/csv.h"
 #include "client/encoding_names.h"
+#include "client/preset_names.h"
 #include "client/report_charts.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/presets.h"
@@ -143,11 +144,8 @@ absl::StatusOr<std::vector<JobSpec>> BuildSweepJobs(const SweepOptions& o) {
   }
   std::string emulator = o.emulator;
   if (!o.preset.empty()) {
-    absl::StatusOr<Preset> preset = FindPreset(o.preset);
-    if (!preset.ok()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--preset: ", preset.status().message()));
-    }
+    absl::StatusOr<Preset> preset = PresetFromFlag(o.preset, "--preset");
+    if (!preset.ok()) return preset.status();
     if (emulator.empty()) emulator = preset->emulator;
   }
   for (const std::string& a : o.algorithms) {
@@ -218,15 +216,15 @@ int TrainingPatterns(const v1::StartJobRequest& request) {
 
 int RunSweepCommand(const SweepOptions& o) {
   absl::StatusOr<std::vector<JobSpec>> jobs = BuildSweepJobs(o);
-  if (!jobs.ok()) return FailUsage(jobs.status());
+  if (!jobs.ok()) return FailUsage(o.flags.json, jobs.status());
   std::ostream& progress = o.flags.json ? std::cerr : std::cout;
   absl::StatusOr<JobRunner> runner = JobRunner::OpenOrStartEmbedded(
       o.flags, o.server_option != nullptr && o.server_option->count() > 0,
       o.server_binary, o.server_threads, progress);
-  if (!runner.ok()) return FailServer(runner.status());
+  if (!runner.ok()) return FailServer(o.flags.json, runner.status());
   absl::StatusOr<std::vector<JobOutcome>> outcomes =
       runner->Run(*jobs, /*export_models=*/true, progress);
-  if (!outcomes.ok()) return FailServer(outcomes.status());
+  if (!outcomes.ok()) return FailServer(o.flags.json, outcomes.status());
 
   std::string csv =
       "label,job_id,emulator,encoding,layers,hidden,patterns,algorithm,"
@@ -293,8 +291,8 @@ int RunSweepCommand(const SweepOptions& o) {
     out << text;
     out.close();
     if (!out) {
-      return FailServer(
-          absl::PermissionDeniedError(absl::StrCat("cannot write ", path)));
+      return FailServer(o.flags.json, absl::PermissionDeniedError(
+                                          absl::StrCat("cannot write ", path)));
     }
   }
   std::cout << md << "sweep: " << o.out << "/sweep.md\n";

@@ -11,9 +11,9 @@
 #include "client/encoding_names.h"
 #include "client/job_follower.h"
 #include "client/json_output.h"
+#include "client/preset_names.h"
 #include "client/progress_lines.h"
 #include "client/stubs.h"
-#include "core/emulator/presets.h"
 
 namespace roboemu::client {
 
@@ -156,50 +156,49 @@ int RunTrainCommand(const TrainOptions& options) {
     request.set_standard_emulator(options.emulator);
   }
   if (request.preset().empty() && options.emulator.empty()) {
-    return FailUsage(absl::InvalidArgumentError(
-        "train: --preset or --emulator is required"));
+    return FailUsage(options.flags.json,
+                     absl::InvalidArgumentError(
+                         "train: --preset or --emulator is required"));
   }
+  std::string base = options.emulator;
   if (!request.preset().empty()) {
-    auto preset = FindPreset(request.preset());
-    if (!preset.ok()) return FailUsage(preset.status());
+    absl::StatusOr<Preset> preset =
+        PresetFromFlag(request.preset(), "--preset");
+    if (!preset.ok()) return FailUsage(options.flags.json, preset.status());
+    if (base.empty()) base = preset->emulator;
   }
   if (!options.encoding.empty()) {
     absl::StatusOr<v1::EmulatorEncoding> encoding =
         ParseEncodingName(options.encoding, "--encoding");
-    if (!encoding.ok()) return FailUsage(encoding.status());
+    if (!encoding.ok()) return FailUsage(options.flags.json, encoding.status());
     *request.mutable_options()->mutable_encoding() = *encoding;
   }
   if (options.use_custom_spec) {
     v1::EmulatorSpec spec = options.custom_spec;
-    std::string base = options.emulator;
-    if (base.empty()) base = FindPreset(request.preset())->emulator;
     spec.set_base(base);
     *request.mutable_custom_emulator() = spec;
   }
   auto stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(stubs.status());
+  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
   v1::StartJobResponse started;
   absl::Status status = Call(options.flags, stubs->trainer.get(),
                              &v1::Trainer::Stub::StartJob, request, &started);
-  if (!status.ok()) return FailServer(status);
+  if (!status.ok()) return FailServer(options.flags.json, status);
   if (!options.watch && !options.wait) {
     std::cout << (options.flags.json ? ToJson(started.job()) : started.job_id())
               << "\n";
     return 0;
   }
-  Curve curve;
-  // With --json the progress goes to stderr so stdout stays one JSON line.
-  std::ostream& progress = options.flags.json ? std::cerr : std::cout;
-  if (!options.flags.json) progress << "job " << started.job_id() << "\n";
-  auto job = FollowJob(
-      *stubs, started.job_id(),
-      options.watch ? InteractiveMode(options.flags.json) : WatchMode::kSilent,
-      progress, &curve);
-  if (!job.ok()) return FailServer(job.status());
-  if (options.flags.json) {
-    std::cout << ToJson(*job) << "\n";
-  } else if (!options.watch) {
-    std::cout << JobSummary(*job) << "\n";
+  // --watch --json: the points and then the job, one JSON object a line;
+  // --wait: only the job at the end.
+  WatchPrinter printer(
+      WatchPrinter::ToStdout(options.watch ? InteractiveMode(options.flags.json)
+                                           : WatchMode::kSilent));
+  if (!options.flags.json) std::cout << "job " << started.job_id() << "\n";
+  absl::StatusOr<v1::Job> job = FollowJob(*stubs, started.job_id(), &printer);
+  if (!job.ok()) return FailServer(options.flags.json, job.status());
+  if (!options.watch) {
+    PrintReply(options.flags.json, *job, JobSummary(*job));
   }
   if (job->state() == v1::JOB_STATE_FAILED ||
       job->state() == v1::JOB_STATE_INTERRUPTED) {

@@ -32,7 +32,8 @@ struct TrainOptions {
 void AddTrainCommand(CLI::App* app, TrainOptions* options);
 
 // Starts the job; prints its id (the job with --json), or with --wait its
-// summary, with --watch its progress. Returns 0; 2 for a usage error
+// summary (the job with --json), with --watch its progress as `watch`
+// does. Returns 0; 2 for a usage error
 // (neither --preset nor --emulator, an unknown preset or encoding); 1 for
 // an error of the server, or a job that ends FAILED or INTERRUPTED.
 int RunTrainCommand(const TrainOptions& options);

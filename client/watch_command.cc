@@ -1,10 +1,7 @@
 #include "client/watch_command.h"
 
-#include <iostream>
-
 #include "client/command_error.h"
 #include "client/job_follower.h"
-#include "client/json_output.h"
 #include "client/stubs.h"
 
 namespace roboemu::client {
@@ -16,15 +13,11 @@ void AddWatchCommand(CLI::App* app, WatchOptions* options) {
 
 int RunWatchCommand(const WatchOptions& options) {
   absl::StatusOr<Stubs> stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(stubs.status());
-  Curve curve;
-  std::ostream& progress = options.flags.json ? std::cerr : std::cout;
-  const absl::StatusOr<v1::Job> job =
-      FollowJob(*stubs, options.id, InteractiveMode(options.flags.json),
-                progress, &curve);
-  if (!job.ok()) return FailServer(job.status());
-  if (options.flags.json) return PrintReply(true, *job, "");
-  return 0;
+  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
+  WatchPrinter printer(
+      WatchPrinter::ToStdout(InteractiveMode(options.flags.json)));
+  const absl::StatusOr<v1::Job> job = FollowJob(*stubs, options.id, &printer);
+  return job.ok() ? 0 : FailServer(options.flags.json, job.status());
 }
 
 }  // namespace roboemu::client

@@ -14,9 +14,10 @@ using WatchOptions = IdCommandOptions;
 // Registers `watch ID` on `app`, bound to `options`.
 void AddWatchCommand(CLI::App* app, WatchOptions* options);
 
-// Follows the job (see FollowJob) and, with --json, prints the final job.
-// Returns 0, or 1 for an error of the server (NOT_FOUND for an unknown id)
-// or the connection.
+// Follows the job (see WatchPrinter): live on a terminal, else progress
+// lines; with --json every curve point as it arrives and then the final
+// job, one JSON object a line. Returns 0, or 1 for an error of the server
+// (NOT_FOUND for an unknown id) or the connection.
 int RunWatchCommand(const WatchOptions& options);
 
 }  // namespace roboemu::client
