@@ -105,6 +105,23 @@ NetworkWeights WithWeights(const Controller& shape, const VectorXd& weights) {
 
 }  // namespace
 
+ControllerTrainingOptions RecommendedTrainingOptions(const Task& task) {
+  ControllerTrainingOptions o;
+  o.controller = ControllerOptionsFor(task);
+  if (task.kind == TaskKind::kPass) {
+    o.batch_scenes = 8;
+    o.stages = {{100, 20}, {350, 60}};
+    o.final_rate_fraction = 0.3;
+    RolloutCostOptions& c = o.bptt.cost;
+    c.right_wall_distance = 0.8;
+    c.left_wall_distance = 2.6;
+    c.proximity_weight = 0.5;
+    c.proximity_margin = 0.4;
+    c.heading_weight = 3.0;
+  }
+  return o;
+}
+
 absl::Status ValidateControllerTrainingOptions(
     const Task& task, const ControllerTrainingOptions& o) {
   RETURN_IF_ERROR(ValidateTask(task));

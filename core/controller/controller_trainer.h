@@ -79,6 +79,16 @@ struct ControllerTrainingOptions {
   int64_t checkpoint_every = 0;
 };
 
+// Returns the measured recipe for `task`: the defaults above for
+// follow_wall. For pass: 8 scenes per step; K = 20 for 100 steps (each
+// vehicle learns its own lane) then 60 for 350 (they meet near step 40),
+// the rate decaying to 0.3 of its start; lanes 0.8 m from the wall on the
+// right and 2.6 m on the left, 0.8 m between the vehicles' sides when they
+// pass; a softer, wider proximity term (weight 0.5 within 0.4 m) and a
+// heading weight of 3, against which a vehicle no longer learns to circle
+// away from every encounter.
+ControllerTrainingOptions RecommendedTrainingOptions(const Task& task);
+
 // Returns OK or InvalidArgument naming the field, e.g.
 // "controller_training.batch_scenes: must be >= 1, got 0".
 absl::Status ValidateControllerTrainingOptions(

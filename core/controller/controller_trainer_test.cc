@@ -152,6 +152,22 @@ TEST(ControllerTrainerTest, StopsOnRequestAndAtTheTimeLimit) {
   EXPECT_LT(late.steps, 40);
 }
 
+TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
+  for (const char* name : {"follow_wall", "pass"}) {
+    const Task task = *NamedTask(name);
+    const ControllerTrainingOptions o = RecommendedTrainingOptions(task);
+    EXPECT_TRUE(ValidateControllerTrainingOptions(task, o).ok()) << name;
+  }
+  const ControllerTrainingOptions pass =
+      RecommendedTrainingOptions(*NamedTask("pass"));
+  EXPECT_EQ(pass.batch_scenes, 8);
+  ASSERT_EQ(pass.stages.size(), 2u);
+  EXPECT_EQ(pass.stages[1].rollout_steps, 60);
+  EXPECT_EQ(pass.bptt.cost.right_wall_distance, 0.8);
+  EXPECT_EQ(RecommendedTrainingOptions(*NamedTask("follow_wall")).batch_scenes,
+            ControllerTrainingOptions().batch_scenes);
+}
+
 TEST(ControllerTrainerTest, RejectsBadOptions) {
   const Fixture f;
   ControllerTrainingOptions o = Small(f.task);
