@@ -7,7 +7,6 @@
 #include "core/base/random.h"
 #include "core/base/thread_pool.h"
 #include "core/controller/analytical_world.h"
-#include "core/controller/emulated_world.h"
 #include "core/controller/task.h"
 #include "core/controller/test_worlds.h"
 #include "gmock/gmock.h"
@@ -19,8 +18,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing_worlds::Moved;
 using testing_worlds::RandomController;
-using testing_worlds::RandomEmulator;
-using testing_worlds::SmoothPerSensor;
+using testing_worlds::RandomWorld;
 
 double Cost(const Task& task, const TrainingWorld& world, const Controller& c,
             const std::vector<Scene>& scenes, const BpttOptions& options) {
@@ -77,39 +75,22 @@ TEST(BpttTest, GradientMatchesFiniteDifferencesOnTheAnalyticalModel) {
 }
 
 TEST(BpttTest, GradientMatchesFiniteDifferencesThroughEmulators) {
-  const Task task = *NamedTask("follow_wall");
-  EmulatorEncoding flag;
-  flag.straight_flag = true;
-  const auto sensors =
-      RandomEmulator("en1", SmoothPerSensor(false), 8, 2, 0.5, 3);
-  const auto dynamics = RandomEmulator("dyn1", flag, 8, 2, 0.5, 4);
-  ASSERT_NE(sensors, nullptr);
-  ASSERT_NE(dynamics, nullptr);
-  const EmulatedWorld world = *EmulatedWorld::Create(task, sensors, dynamics);
-  BpttOptions options;
-  options.steps = 40;
-  ExpectGradientMatchesFiniteDifferences(task, world, RandomController(task, 5),
-                                         SampleStartScenes(task, 4, 6),
-                                         options);
-}
-
-TEST(BpttTest, GradientMatchesFiniteDifferencesThroughTwoVehicleEmulators) {
-  // B starts 5-8 m ahead, so the vehicles read each other within 40 steps.
+  // follow_wall (en1-like), and pass (en3-like) with B 5-8 m ahead, so that
+  // the vehicles read each other within the 40 steps.
   PassOptions near;
   near.b_x = {5.0, 8.0};
-  const Task task = *MakePassTask(near);
-  EmulatorEncoding flag;
-  flag.straight_flag = true;
-  const auto sensors =
-      RandomEmulator("en3", SmoothPerSensor(true), 8, 2, 0.5, 7);
-  const auto dynamics = RandomEmulator("dyn1", flag, 8, 2, 0.5, 8);
-  ASSERT_NE(sensors, nullptr);
-  const EmulatedWorld world = *EmulatedWorld::Create(task, sensors, dynamics);
+  const Task tasks[] = {*NamedTask("follow_wall"), *MakePassTask(near)};
   BpttOptions options;
   options.steps = 40;
-  ExpectGradientMatchesFiniteDifferences(task, world, RandomController(task, 9),
-                                         SampleStartScenes(task, 3, 10),
-                                         options);
+  uint64_t seed = 3;
+  for (const Task& task : tasks) {
+    // 4 scenes of one vehicle, 3 of two.
+    const int scenes = task.vehicles.size() == 1 ? 4 : 3;
+    ExpectGradientMatchesFiniteDifferences(
+        task, RandomWorld(task, seed), RandomController(task, seed + 2),
+        SampleStartScenes(task, scenes, seed + 3), options);
+    seed += 4;
+  }
 }
 
 TEST(BpttTest, BitIdenticalOnOneTwoAndEightThreads) {

@@ -17,9 +17,19 @@ using testing_worlds::RandomEmulator;
 using testing_worlds::SmoothPerSensor;
 
 std::shared_ptr<const TrainedEmulator> Dynamics() {
-  EmulatorEncoding flag;
-  flag.straight_flag = true;
-  return RandomEmulator("dyn1", flag, 8, 2, 0.5, 1);
+  return testing_worlds::RandomDynamics(1);
+}
+
+// The readings and Jacobians of `world` at `poses`.
+struct Read {
+  MatrixXd readings;
+  std::vector<MatrixXd> jacobians;
+};
+Read ReadAll(const EmulatedWorld& world, const std::vector<Pose>& poses,
+             int vehicles) {
+  Read r;
+  EXPECT_TRUE(world.Readings(poses, vehicles, &r.readings, &r.jacobians).ok());
+  return r;
 }
 
 // Max |a - b|: batched and single queries may round differently.
@@ -43,9 +53,7 @@ TEST(EmulatedWorldTest, OneVehicleIsReadAtTheMiddleOfTheXRange) {
   // en1's x range is [0, 6]; y in [0, 4.5] is clamped.
   const std::vector<Pose> poses = {
       {0.0, 2.2, 0.1}, {17.0, 2.2, 0.1}, {5.0, 7.0, -0.3}};
-  MatrixXd readings;
-  std::vector<MatrixXd> jacobians;
-  ASSERT_TRUE(world.Readings(poses, 1, &readings, &jacobians).ok());
+  const auto [readings, jacobians] = ReadAll(world, poses, 1);
   EXPECT_TRUE(readings.col(0) == readings.col(1));
   EXPECT_LT(Gap(readings.col(0), QueryRow(*sensors, {3.0, 2.2, 0.1})), 1e-12);
   EXPECT_LT(Gap(readings.col(2), QueryRow(*sensors, {3.0, 4.5, -0.3})), 1e-12);
@@ -63,9 +71,7 @@ TEST(EmulatedWorldTest, TwoVehiclesAreSlidAroundTheMiddle) {
   // dx = 4: A at 3 - 2, B at 3 + 2; dx = 20 is clamped to 6.
   const std::vector<Pose> poses = {
       {10.0, 2.0, 0.1}, {14.0, 3.0, 3.0}, {0.0, 2.5, 0.0}, {20.0, 3.5, -3.1}};
-  MatrixXd readings;
-  std::vector<MatrixXd> jacobians;
-  ASSERT_TRUE(world.Readings(poses, 2, &readings, &jacobians).ok());
+  const auto [readings, jacobians] = ReadAll(world, poses, 2);
   EXPECT_LT(
       Gap(readings.col(0), QueryRow(*sensors, {1.0, 2.0, 0.1, 5.0, 3.0, 3.0})),
       1e-12);
@@ -92,9 +98,7 @@ TEST(EmulatedWorldTest, JacobiansMatchFiniteDifferencesOfTheReadings) {
       RandomEmulator("en3", SmoothPerSensor(true), 8, 2, 0.5, 4);
   const EmulatedWorld world = *EmulatedWorld::Create(task, sensors, Dynamics());
   const std::vector<Pose> scene = {{2.0, 2.0, 0.1}, {5.5, 3.0, 3.0}};
-  MatrixXd readings;
-  std::vector<MatrixXd> jacobians;
-  ASSERT_TRUE(world.Readings(scene, 2, &readings, &jacobians).ok());
+  const auto [readings, jacobians] = ReadAll(world, scene, 2);
   const double h = 1e-6;
   for (int c = 0; c < 6; ++c) {
     std::vector<Pose> up = scene, down = scene;

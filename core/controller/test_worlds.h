@@ -9,6 +9,8 @@
 
 #include "core/base/random.h"
 #include "core/controller/controller.h"
+#include "core/controller/emulated_world.h"
+#include "core/controller/task.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
 #include "core/emulator/trained_emulator.h"
@@ -52,6 +54,24 @@ inline std::shared_ptr<const TrainedEmulator> RandomEmulator(
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
       TrainedEmulator::Create(*spec, encoding, std::move(network));
   return emulator.ok() ? *emulator : nullptr;
+}
+
+// Returns a random dynamics emulator with the straight-motion flag.
+inline std::shared_ptr<const TrainedEmulator> RandomDynamics(uint64_t seed) {
+  EmulatorEncoding flag;
+  flag.straight_flag = true;
+  return RandomEmulator("dyn1", flag, 8, 2, 0.5, seed);
+}
+
+// Returns a world of small random emulators for `task`: en1-like for one
+// vehicle, en3-like for two, and RandomDynamics.
+inline EmulatedWorld RandomWorld(const Task& task, uint64_t seed) {
+  const bool two = task.vehicles.size() == 2;
+  return *EmulatedWorld::Create(
+      task,
+      RandomEmulator(two ? "en3" : "en1", SmoothPerSensor(two), 8, 2, 0.5,
+                     seed),
+      RandomDynamics(seed + 1));
 }
 
 // Returns a 2 x 32 controller for `task` whose outputs reach well into
