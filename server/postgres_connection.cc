@@ -95,26 +95,22 @@ std::string RedactPostgresUrl(absl::string_view url) {
   const size_t scheme_end = url.find("://");
   if (scheme_end == absl::string_view::npos) return std::string(url);
   const size_t authority = scheme_end + 3;
-  const size_t authority_end = url.find_first_of("/?", authority);
-  absl::string_view host_part =
-      url.substr(authority, authority_end == absl::string_view::npos
-                                ? absl::string_view::npos
-                                : authority_end - authority);
   std::string out(url.substr(0, authority));
-  if (const size_t at = host_part.rfind('@'); at != absl::string_view::npos) {
-    absl::string_view user = host_part.substr(0, at);
-    absl::StrAppend(&out, user.substr(0, user.find(':')), "@",
-                    host_part.substr(at + 1));
-  } else {
-    absl::StrAppend(&out, host_part);
-  }
-  if (authority_end == absl::string_view::npos) return out;
-  absl::string_view rest = url.substr(authority_end);
+  absl::string_view rest = url.substr(authority);
   const size_t query = rest.find('?');
-  absl::StrAppend(&out, rest.substr(0, query));
+  // The user info ends at the last '@' before the query, even where a
+  // password holds an unescaped '/' (which libpq would reject).
+  const size_t at = rest.substr(0, query).rfind('@');
+  if (at != absl::string_view::npos) {
+    const absl::string_view user = rest.substr(0, at);
+    absl::StrAppend(&out, user.substr(0, user.find(':')));
+    rest.remove_prefix(at);
+  }
+  absl::StrAppend(&out, rest.substr(0, rest.find('?')));
   if (query == absl::string_view::npos) return out;
   std::vector<absl::string_view> kept;
-  for (absl::string_view param : absl::StrSplit(rest.substr(query + 1), '&')) {
+  for (absl::string_view param :
+       absl::StrSplit(rest.substr(rest.find('?') + 1), '&')) {
     const absl::string_view key = param.substr(0, param.find('='));
     if (!absl::EqualsIgnoreCase(key, "password")) kept.push_back(param);
   }

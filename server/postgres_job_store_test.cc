@@ -246,7 +246,11 @@ TEST(PostgresUrlTest, RedactionDropsEveryPassword) {
             "postgresql://u@h/db?sslmode=require&x=1");
   EXPECT_EQ(RedactPostgresUrl("postgresql://u:a@b@h/db?PASSWORD=secret"),
             "postgresql://u@h/db");
+  EXPECT_EQ(RedactPostgresUrl("postgresql://u:pa/ss@h/db"),
+            "postgresql://u@h/db");
   EXPECT_EQ(RedactPostgresUrl("postgresql://host/db"), "postgresql://host/db");
+  EXPECT_EQ(RedactPostgresUrl("postgresql:///db?host=/run/pg&password=x"),
+            "postgresql:///db?host=/run/pg");
   EXPECT_TRUE(IsPostgresUrl("postgres://h/db"));
   EXPECT_TRUE(IsPostgresUrl("postgresql://h/db"));
   EXPECT_FALSE(IsPostgresUrl("/var/lib/roboemu/jobs.db"));
