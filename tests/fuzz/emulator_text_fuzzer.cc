@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
 #include "core/emulator/trained_emulator.h"
@@ -14,9 +15,12 @@
 
 namespace {
 
-// FNV-1a 64, the checksum of the text format (core/emulator/trained_emulator.h).
+// FNV-1a 64, the checksum of the text format (docs/model-format.md): the
+// published offset basis from version 4, another one before.
 uint64_t Fnv1a(absl::string_view text) {
-  uint64_t h = 1469598103934665603ULL;
+  uint64_t h = absl::StartsWith(text, "roboemu-emulator 4\n")
+                   ? 14695981039346656037ULL
+                   : 1469598103934665603ULL;
   for (unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ULL;

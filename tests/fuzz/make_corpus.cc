@@ -249,7 +249,7 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
       out.Write(absl::StrCat(name, "_h", hidden), text);
     }
   }
-  // Versions 2 and 3: encoded inputs, two hidden layers.
+  // Encoded inputs, two hidden layers, with and without flags.
   roboemu::EmulatorEncoding encoding;
   encoding.form = roboemu::EmulatorForm::kPerSensor;
   encoding.heading_cos_sin = true;
@@ -272,7 +272,7 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
   flipped[flipped.size() / 3] ^= 1;
   out.Write("bad_checksum", flipped);
   out.Write("bad_version",
-            absl::StrReplaceAll(en1, {{"roboemu-emulator 1", "roboemu-emulator 2"}}));
+            absl::StrReplaceAll(en1, {{"roboemu-emulator 4", "roboemu-emulator 9"}}));
   out.Write("bad_kind", absl::StrReplaceAll(en1, {{"kind sensors", "kind cars"}}));
   out.Write("bad_weights_count",
             absl::StrReplaceAll(en1, {{"\nweights ", "\nweights 9"}}));
