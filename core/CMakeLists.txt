@@ -34,3 +34,7 @@ add_test(NAME core_dependency_test
 add_test(NAME core_layering_test
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
     --root ${PROJECT_SOURCE_DIR})
+
+# The text-format test reads committed texts and docs/model-format.md.
+target_compile_definitions(core_trained_emulator_text_test PRIVATE
+  ROBOEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

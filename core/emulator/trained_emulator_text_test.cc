@@ -3,7 +3,9 @@
 // block, and the worked example of docs/model-format.md.
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -72,6 +74,33 @@ std::vector<std::string> BodyLines(
   return lines;
 }
 
+// A file of the source tree (ROBOEMU_SOURCE_DIR is set by the build), as
+// bytes; an unreadable file fails the test that reads it.
+std::string ReadSourceFile(absl::string_view path) {
+  const std::string full = absl::StrCat(ROBOEMU_SOURCE_DIR, "/", path);
+  std::ifstream in(full, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  EXPECT_TRUE(in.good()) << "cannot read " << full;
+  return bytes.str();
+}
+
+// Texts written by earlier builds, committed as they were.
+std::string ReadTestdata(absl::string_view name) {
+  return ReadSourceFile(absl::StrCat("core/emulator/testdata/", name));
+}
+
+// The worked example of docs/model-format.md (its first fenced block that
+// starts with a header line), byte for byte; its checksum was computed there
+// with the published FNV-1a parameters.
+std::string DocumentedExample() {
+  const std::string doc = ReadSourceFile("docs/model-format.md");
+  const size_t start = doc.find("```\nroboemu-emulator ");
+  if (start == std::string::npos) return "";
+  const size_t begin = start + 4;
+  return doc.substr(begin, doc.find("```", begin) - begin);
+}
+
 TEST(TrainedEmulatorTextTest, SerializeParseRoundTripIsExact) {
   // dyn1 with ackermann steering and awkward values.
   EmulatorSpec spec = *StandardEmulatorSpec("dyn1");
@@ -135,57 +164,18 @@ TEST(TrainedEmulatorTextTest, ParseRejectsCorruptText) {
       TrainedEmulator::Parse("hello\nchecksum 0000000000000000\n").ok());
 }
 
-// TinySpec() and TinyNetwork() as written by the build before version 2
-// (git 359106b), the version 1 of every model stored then.
-constexpr char kStoredVersion1Text[] = R"(roboemu-emulator 1
-name tiny \"one\"
-kind sensors
-vehicle.width 0x1p+0
-vehicle.dist_axle_rear 0x1p+1
-vehicle.dist_axle_front 0x1p-1
-vehicle.sensor_range 0x1.8p+1
-vehicle.right_sensors 1
-vehicle.left_sensors 0
-vehicle.front_sensors 0
-vehicle.rear_sensors 0
-environment.name straight
-environment.walls 1
-wall 0x0p+0 0x1p+0 0x1p-1
-wall_thickness 0x1p-1
-num_obstacles 0
-x 0x0p+0 0x1.8p+2
-y 0x0p+0 0x1p+2
-theta -0x1.921fb54442d18p+1 0x1.921fb54442d18p+1
-obstacle_x 0x0p+0 0x0p+0
-obstacle_y 0x0p+0 0x0p+0
-obstacle_theta 0x0p+0 0x0p+0
-dynamics.dist_per_interval 0x1p-2
-dynamics.steering seed
-dynamics.steer_scale 0x1.3333333333333p+0
-dynamics.wheelbase 0x1.8p+0
-dynamics.max_steer 0x1.3333333333333p-1
-dynamics.vehicle_width 0x1p+0
-zero_angle_probability 0x1.999999999999ap-4
-network.num_inputs 3
-network.hidden_units 2
-network.num_outputs 1
-weights 11
-0x1p-1
-0x1.999999999999ap-4
--0x1p-2
-0x1.999999999999ap-3
-0x1p+0
--0x1.3333333333333p-2
-0x1.999999999999ap-5
--0x1.999999999999ap-4
-0x1.6666666666666p-1
--0x1.3333333333333p+0
-0x1.3333333333333p-2
-checksum 2f9a97974339c8b5
-)";
+// The texts in core/emulator/testdata/, as earlier builds wrote them:
+// version1.txt: TinySpec() and TinyNetwork() by the build before version 2
+// (git 359106b), the version 1 of every model stored then; version2.txt:
+// TinySpec() per sensor with cos/sin beams and a 4-2x2-1 network, by the
+// build before version 4 (git 2298624); version3.txt: the same with wall
+// flags and a 5-2-1 network.
+std::string StoredText(int version) {
+  return ReadTestdata(absl::StrCat("version", version, ".txt"));
+}
 
 TEST(TrainedEmulatorTextTest, ParsesStoredVersion1Text) {
-  auto e = TrainedEmulator::Parse(kStoredVersion1Text);
+  auto e = TrainedEmulator::Parse(StoredText(1));
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_TRUE(IsSeedEncoding((*e)->encoding()));
   EXPECT_EQ((*e)->network().hidden_layers, 1);
@@ -197,152 +187,30 @@ TEST(TrainedEmulatorTextTest, ParsesStoredVersion1Text) {
   const std::string again = (*e)->Serialize();
   EXPECT_EQ(again.rfind("roboemu-emulator 4\n", 0), 0u);
   EXPECT_THAT(BodyLines(again, {"encoding.", "network.hidden_layers "}),
-              ElementsAreArray(BodyLines(kStoredVersion1Text, {})));
+              ElementsAreArray(BodyLines(StoredText(1), {})));
   EXPECT_EQ(
       again,
       TrainedEmulator::Create(TinySpec(), TinyNetwork()).value()->Serialize());
 }
-
-// TinySpec() per sensor with cos/sin beams and a 4-2x2-1 network, as
-// written by the build before version 4 (git 2298624): version 2.
-constexpr char kStoredVersion2Text[] = R"(roboemu-emulator 2
-name tiny \"one\"
-kind sensors
-vehicle.width 0x1p+0
-vehicle.dist_axle_rear 0x1p+1
-vehicle.dist_axle_front 0x1p-1
-vehicle.sensor_range 0x1.8p+1
-vehicle.right_sensors 1
-vehicle.left_sensors 0
-vehicle.front_sensors 0
-vehicle.rear_sensors 0
-environment.name straight
-environment.walls 1
-wall 0x0p+0 0x1p+0 0x1p-1
-wall_thickness 0x1p-1
-num_obstacles 0
-x 0x0p+0 0x1.8p+2
-y 0x0p+0 0x1p+2
-theta -0x1.921fb54442d18p+1 0x1.921fb54442d18p+1
-obstacle_x 0x0p+0 0x0p+0
-obstacle_y 0x0p+0 0x0p+0
-obstacle_theta 0x0p+0 0x0p+0
-dynamics.dist_per_interval 0x1p-2
-dynamics.steering seed
-dynamics.steer_scale 0x1.3333333333333p+0
-dynamics.wheelbase 0x1.8p+0
-dynamics.max_steer 0x1.3333333333333p-1
-dynamics.vehicle_width 0x1p+0
-zero_angle_probability 0x1.999999999999ap-4
-encoding.form per_sensor
-encoding.heading_cos_sin 1
-encoding.relative_obstacles 0
-encoding.straight_flag 0
-network.num_inputs 4
-network.hidden_units 2
-network.hidden_layers 2
-network.num_outputs 1
-weights 19
--0x1.8p-2
--0x1.ep-3
--0x1.8p-4
-0x1.8p-5
-0x1.8p-3
-0x1.5p-2
-0x1.ep-2
--0x1.1p-2
--0x1p-3
-0x1p-6
-0x1.4p-3
-0x1.3p-2
-0x1.cp-2
-0x1.28p-1
--0x1.4p-3
--0x1p-6
-0x1p-3
-0x1.1p-2
-0x1.ap-2
-checksum 4308fcd15ae76682
-)";
-
-// TinySpec() per sensor with cos/sin beams and wall flags and a 5-2-1
-// network, as written by the build before version 4: version 3.
-constexpr char kStoredVersion3Text[] = R"(roboemu-emulator 3
-name tiny \"one\"
-kind sensors
-vehicle.width 0x1p+0
-vehicle.dist_axle_rear 0x1p+1
-vehicle.dist_axle_front 0x1p-1
-vehicle.sensor_range 0x1.8p+1
-vehicle.right_sensors 1
-vehicle.left_sensors 0
-vehicle.front_sensors 0
-vehicle.rear_sensors 0
-environment.name straight
-environment.walls 1
-wall 0x0p+0 0x1p+0 0x1p-1
-wall_thickness 0x1p-1
-num_obstacles 0
-x 0x0p+0 0x1.8p+2
-y 0x0p+0 0x1p+2
-theta -0x1.921fb54442d18p+1 0x1.921fb54442d18p+1
-obstacle_x 0x0p+0 0x0p+0
-obstacle_y 0x0p+0 0x0p+0
-obstacle_theta 0x0p+0 0x0p+0
-dynamics.dist_per_interval 0x1p-2
-dynamics.steering seed
-dynamics.steer_scale 0x1.3333333333333p+0
-dynamics.wheelbase 0x1.8p+0
-dynamics.max_steer 0x1.3333333333333p-1
-dynamics.vehicle_width 0x1p+0
-zero_angle_probability 0x1.999999999999ap-4
-encoding.form per_sensor
-encoding.heading_cos_sin 1
-encoding.relative_obstacles 0
-encoding.straight_flag 0
-encoding.wall_flags 1
-encoding.obstacle_flags 0
-network.num_inputs 5
-network.hidden_units 2
-network.hidden_layers 1
-network.num_outputs 1
-weights 15
--0x1.8p-2
--0x1.ep-3
--0x1.8p-4
-0x1.8p-5
-0x1.8p-3
-0x1.5p-2
-0x1.ep-2
--0x1.1p-2
--0x1p-3
-0x1p-6
-0x1.4p-3
-0x1.3p-2
-0x1.cp-2
-0x1.28p-1
--0x1.4p-3
-checksum 4acf16874f4d6165
-)";
 
 // Weight i of the stored version 2 and 3 texts.
 double StoredWeight(int i) { return (i % 7 - 3) * 0.125 + i / 64.0; }
 
 TEST(TrainedEmulatorTextTest, ParsesStoredVersion2And3Texts) {
   struct Case {
-    const char* text;
+    std::string text;
     bool wall_flags;
     int inputs, layers, weights;
     std::vector<absl::string_view> added;  // the lines version 4 adds
   };
   const Case cases[] = {
-      {kStoredVersion2Text,
+      {StoredText(2),
        false,
        4,
        2,
        19,
        {"encoding.wall_flags ", "encoding.obstacle_flags "}},
-      {kStoredVersion3Text, true, 5, 1, 15, {}},
+      {StoredText(3), true, 5, 1, 15, {}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(absl::string_view(c.text).substr(0, 18));
@@ -380,13 +248,11 @@ TEST(TrainedEmulatorTextTest, ChecksumBasisFollowsTheVersion) {
   const std::string v4 =
       TrainedEmulator::Create(TinySpec(), TinyNetwork()).value()->Serialize();
   EXPECT_EQ(v4, WithChecksum(Body(v4), kStandardBasis));
-  EXPECT_EQ(kStoredVersion1Text,
-            WithChecksum(Body(kStoredVersion1Text), kLegacyBasis));
-  EXPECT_EQ(kStoredVersion3Text,
-            WithChecksum(Body(kStoredVersion3Text), kLegacyBasis));
+  EXPECT_EQ(StoredText(1), WithChecksum(Body(StoredText(1)), kLegacyBasis));
+  EXPECT_EQ(StoredText(3), WithChecksum(Body(StoredText(3)), kLegacyBasis));
   for (const std::string& wrong :
        {WithChecksum(Body(v4), kLegacyBasis),
-        WithChecksum(Body(kStoredVersion1Text), kStandardBasis)}) {
+        WithChecksum(Body(StoredText(1)), kStandardBasis)}) {
     const absl::Status s = TrainedEmulator::Parse(wrong).status();
     EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss);
     EXPECT_THAT(std::string(s.message()), HasSubstr("checksum mismatch"));
@@ -529,7 +395,7 @@ TEST(TrainedEmulatorTextTest, MetadataBlockIsLengthPrefixed) {
         absl::StrCat(body, "metadata -1\n\n"),
         absl::StrCat(body, "metadata x\nabc\n"),
         absl::StrCat(body, "metadata 3\nabc\nmore\n"),
-        absl::StrCat(Body(kStoredVersion1Text), "metadata 3\nabc\n")}) {
+        absl::StrCat(Body(StoredText(1)), "metadata 3\nabc\n")}) {
     const uint64_t basis = absl::StartsWith(bad, "roboemu-emulator 1")
                                ? kLegacyBasis
                                : kStandardBasis;
@@ -543,73 +409,15 @@ TEST(TrainedEmulatorTextTest, MetadataBlockIsLengthPrefixed) {
   EXPECT_EQ((*e)->metadata(), "abc");
 }
 
-// The worked example of docs/model-format.md, byte for byte; its checksum
-// was computed there with the published FNV-1a parameters.
-constexpr char kFormatExample[] = R"(roboemu-emulator 4
-name example
-kind sensors
-vehicle.width 0x1p+0
-vehicle.dist_axle_rear 0x1p+1
-vehicle.dist_axle_front 0x1p-1
-vehicle.sensor_range 0x1.8p+1
-vehicle.right_sensors 1
-vehicle.left_sensors 0
-vehicle.front_sensors 0
-vehicle.rear_sensors 0
-environment.name straight
-environment.walls 1
-wall 0x0p+0 0x1p+0 0x1p-1
-wall_thickness 0x1p-1
-num_obstacles 0
-x 0x0p+0 0x1.8p+2
-y 0x0p+0 0x1p+2
-theta -0x1.921fb54442d18p+1 0x1.921fb54442d18p+1
-obstacle_x 0x0p+0 0x0p+0
-obstacle_y 0x0p+0 0x0p+0
-obstacle_theta 0x0p+0 0x0p+0
-dynamics.dist_per_interval 0x1p-2
-dynamics.steering seed
-dynamics.steer_scale 0x1.3333333333333p+0
-dynamics.wheelbase 0x1.8p+0
-dynamics.max_steer 0x1.3333333333333p-1
-dynamics.vehicle_width 0x1p+0
-zero_angle_probability 0x1.999999999999ap-4
-encoding.form whole_vehicle
-encoding.heading_cos_sin 0
-encoding.relative_obstacles 0
-encoding.straight_flag 0
-encoding.wall_flags 0
-encoding.obstacle_flags 0
-network.num_inputs 3
-network.hidden_units 2
-network.hidden_layers 1
-network.num_outputs 1
-weights 11
-0x1p-1
-0x1.999999999999ap-4
--0x1p-2
-0x1.999999999999ap-3
-0x1p+0
--0x1.3333333333333p-2
-0x1.999999999999ap-5
--0x1.999999999999ap-4
-0x1.6666666666666p-1
--0x1.3333333333333p+0
-0x1.3333333333333p-2
-metadata 49
-{"displayName":"café example","trainRmsPct":1.5}
-checksum 6660703e4a70f4f4
-)";
-
 TEST(TrainedEmulatorTextTest, LoadsTheFormatDocumentsExample) {
-  auto e = TrainedEmulator::Parse(kFormatExample);
+  auto e = TrainedEmulator::Parse(DocumentedExample());
   ASSERT_TRUE(e.ok()) << e.status();
   EXPECT_EQ((*e)->spec().name, "example");
   EXPECT_EQ((*e)->network().weights, TinyNetwork().weights);
   EXPECT_EQ((*e)->metadata(),
             "{\"displayName\":\"caf\xc3\xa9 example\",\"trainRmsPct\":1.5}");
   // This build writes the same bytes.
-  EXPECT_EQ((*e)->Serialize(), kFormatExample);
+  EXPECT_EQ((*e)->Serialize(), DocumentedExample());
   // The example's query: scaled inputs (0.5, 0.5, 0.5), as in
   // QueryMatchesHandComputedNetwork.
   MatrixXd in(1, 3);

@@ -9,28 +9,12 @@
 
 #include "absl/strings/match.h"
 #include "core/base/thread_pool.h"
+#include "core/training/test_sources.h"
 #include "core/training/trainer.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
-
-// t0 = 0.6 sin(1.5 u) cos(v), t1 = 0.5 u v, inputs uniform in [-1, 1].
-class SmoothSource : public PatternSource {
- public:
-  int num_inputs() const override { return 2; }
-  int num_outputs() const override { return 2; }
-  void Draw(int count, Rng& rng, PatternSet* out) const override {
-    out->inputs.resize(2, count);
-    out->targets.resize(2, count);
-    for (int p = 0; p < count; ++p) {
-      const double u = Uniform(rng, -1, 1);
-      const double v = Uniform(rng, -1, 1);
-      out->inputs.col(p) << u, v;
-      out->targets.col(p) << 0.6 * std::sin(1.5 * u) * std::cos(v), 0.5 * u * v;
-    }
-  }
-};
 
 TrainingOptions BaseOptions() {
   TrainingOptions o;

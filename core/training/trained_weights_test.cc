@@ -5,27 +5,12 @@
 #include "core/nn/mlp.h"
 #include "core/nn/network.h"
 #include "core/nn/pattern_source.h"
+#include "core/training/test_sources.h"
 #include "core/training/trainer.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
-
-// A self-contained source for the round trip: y = (x0 x1, sin x0).
-class ProductSource : public PatternSource {
- public:
-  int num_inputs() const override { return 2; }
-  int num_outputs() const override { return 2; }
-  void Draw(int count, Rng& rng, PatternSet* out) const override {
-    out->inputs.resize(2, count);
-    out->targets.resize(2, count);
-    for (int p = 0; p < count; ++p) {
-      const double a = Uniform(rng, -1, 1), b = Uniform(rng, -1, 1);
-      out->inputs.col(p) << a, b;
-      out->targets.col(p) << a * b, std::sin(a);
-    }
-  }
-};
 
 TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   ProductSource source;

@@ -7,48 +7,11 @@
 #include "core/base/thread_pool.h"
 #include "core/nn/network.h"
 #include "core/training/metrics.h"
+#include "core/training/test_sources.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
-
-// A smooth 2-D function with outputs well inside [-1, 1]:
-// t0 = 0.6 sin(1.5 u) cos(v), t1 = 0.5 u v, inputs uniform in [-1, 1].
-class SmoothSource : public PatternSource {
- public:
-  int num_inputs() const override { return 2; }
-  int num_outputs() const override { return 2; }
-  void Draw(int count, Rng& rng, PatternSet* out) const override {
-    out->inputs.resize(2, count);
-    out->targets.resize(2, count);
-    for (int p = 0; p < count; ++p) {
-      const double u = Uniform(rng, -1, 1);
-      const double v = Uniform(rng, -1, 1);
-      out->inputs.col(p) << u, v;
-      out->targets.col(p) << 0.6 * std::sin(1.5 * u) * std::cos(v), 0.5 * u * v;
-    }
-  }
-};
-
-// Targets from a known 2-3-1 tanh network: a 2-3-1 network can fit them
-// exactly, so the error floor is 0.
-class TeacherSource : public PatternSource {
- public:
-  int num_inputs() const override { return 2; }
-  int num_outputs() const override { return 1; }
-  void Draw(int count, Rng& rng, PatternSet* out) const override {
-    out->inputs.resize(2, count);
-    out->targets.resize(1, count);
-    for (int p = 0; p < count; ++p) {
-      const double u = Uniform(rng, -1, 1);
-      const double v = Uniform(rng, -1, 1);
-      out->inputs.col(p) << u, v;
-      out->targets(0, p) = 0.5 * std::tanh(1.2 * u - 0.7 * v + 0.3) -
-                           0.4 * std::tanh(-0.5 * u + 1.1 * v - 0.2) +
-                           0.3 * std::tanh(0.8 * u + 0.9 * v) + 0.05;
-    }
-  }
-};
 
 TrainingOptions SmallOptions() {
   TrainingOptions o;
