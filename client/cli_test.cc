@@ -11,21 +11,14 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/cli_runner.h"
+#include "tests/testing/temp_dir.h"
 
 namespace roboemu::client {
 namespace {
 
+using ::roboemu::testing::ReadFile;
+using ::roboemu::testing::WriteFile;
 using ::testing::HasSubstr;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
-
-void Write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
 
 using ::roboemu::testing::CliResult;
 
@@ -53,7 +46,7 @@ TEST(CliTest, SimulateSensorsMatchesLibrary) {
 TEST(CliTest, SimulateDynamicsWithFlagsAndFiles) {
   const std::string dir = absl::StrCat(::testing::TempDir(), "/dyn_", getpid());
   const std::string input = "go,turn,angle\n1,1,0.2\n1,-1,0\n0,1,0.5\n";
-  Write(dir + "_in.csv", input);
+  WriteFile(dir + "_in.csv", input);
   const std::string out = dir + "_out.csv";
   const CliResult run =
       RunCli(absl::StrCat("simulate dynamics --steering ackermann "
@@ -68,8 +61,8 @@ TEST(CliTest, SimulateDynamicsWithFlagsAndFiles) {
   o.model.dynamics.wheelbase = 2;
   o.model.dynamics.dist_per_interval = 0.5;
   ASSERT_TRUE(ResolveModelFlags(&o.model).ok());
-  EXPECT_EQ(Slurp(out), *SimulateDynamics(o, input));
-  EXPECT_THAT(Slurp(out), HasSubstr("0.5,0,0\n0,0,0\n"));
+  EXPECT_EQ(ReadFile(out), *SimulateDynamics(o, input));
+  EXPECT_THAT(ReadFile(out), HasSubstr("0.5,0,0\n0,0,0\n"));
 }
 
 TEST(CliTest, MalformedInputFailsWithLineAndColumn) {
@@ -134,7 +127,7 @@ TEST(CliTest, RenderWritesSvg) {
           out,
       "");
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string svg = Slurp(out);
+  const std::string svg = ReadFile(out);
   EXPECT_THAT(svg, HasSubstr("<svg "));
   EXPECT_THAT(svg, HasSubstr("obstacle 2 at"));
   const CliResult bad =

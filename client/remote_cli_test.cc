@@ -28,18 +28,10 @@
 namespace roboemu::client {
 namespace {
 
+using ::roboemu::testing::ReadFile;
+using ::roboemu::testing::WriteFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
-
-void Write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
 
 using ::roboemu::testing::CliResult;
 
@@ -271,7 +263,7 @@ TEST_F(RemoteCliTest, QueryOnePoseMatchesServerOutputs) {
 TEST_F(RemoteCliTest, QueryCsvHasSimulateShapeAndServerValues) {
   const v1::Job job = TrainTiny();
   const std::string in = dir_.File("in.csv");
-  Write(in, "x,y,theta\n1,2,0.3\n2.5,1.5,-0.2\n0,3,3\n");
+  WriteFile(in, "x,y,theta\n1,2,0.3\n2.5,1.5,-0.2\n0,3,3\n");
   CliResult sim = Run(absl::StrCat("simulate sensors --env straight -i ", in),
                       /*with_server=*/false);
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
@@ -299,9 +291,9 @@ TEST_F(RemoteCliTest, QueryCsvHasSimulateShapeAndServerValues) {
   const std::string out = dir_.File("stdin_out.txt");
   const CliResult piped =
       Run(absl::StrCat("query ", job.model_id(), " -i - -o ", out),
-          /*with_server=*/true, Slurp(in));
+          /*with_server=*/true, ReadFile(in));
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
-  EXPECT_EQ(Slurp(out), q.out);
+  EXPECT_EQ(ReadFile(out), q.out);
 }
 
 TEST_F(RemoteCliTest, QueryJacobianAddsColumns) {
@@ -323,13 +315,13 @@ TEST_F(RemoteCliTest, ExportImportRoundTripQueriesIdentically) {
   const std::string file = dir_.File("model.txt");
   CliResult ex = Run(absl::StrCat("export ", job.model_id(), " -o ", file));
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
-  EXPECT_THAT(Slurp(file), ::testing::StartsWith("roboemu-emulator 4"));
+  EXPECT_THAT(ReadFile(file), ::testing::StartsWith("roboemu-emulator 4"));
   CliResult im = Run(absl::StrCat("import ", file));
   ASSERT_EQ(im.exit_code, 0) << im.err;
   const std::string imported(absl::StripAsciiWhitespace(im.out));
   EXPECT_NE(imported, job.model_id());
   const std::string in = dir_.File("in.csv");
-  Write(in, "x,y,theta\n1,2,0.3\n2.5,1.5,-0.2\n");
+  WriteFile(in, "x,y,theta\n1,2,0.3\n2.5,1.5,-0.2\n");
   CliResult a = Run(absl::StrCat("query ", job.model_id(), " -i ", in));
   CliResult b = Run(absl::StrCat("query ", imported, " -i ", in));
   ASSERT_EQ(a.exit_code, 0) << a.err;

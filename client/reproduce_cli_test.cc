@@ -20,24 +20,18 @@
 #include "gtest/gtest.h"
 #include "tests/testing/cli_runner.h"
 #include "tests/testing/server_process.h"
+#include "tests/testing/svg_elements.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::client {
 namespace {
 
+using ::roboemu::testing::ReadFile;
+using ::roboemu::testing::SvgElements;
+using ::roboemu::testing::WriteFile;
 using ::testing::ElementsAre;
 using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
-
-void Write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
@@ -47,7 +41,7 @@ using ::roboemu::testing::CliResult;
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
   for (absl::string_view line :
-       absl::StrSplit(Slurp(path), '\n', absl::SkipEmpty())) {
+       absl::StrSplit(ReadFile(path), '\n', absl::SkipEmpty())) {
     rows.push_back(absl::StrSplit(line, ','));
   }
   return rows;
@@ -58,36 +52,6 @@ double Number(const std::string& field) {
   EXPECT_TRUE(absl::SimpleAtod(field, &v))
       << "not a number: \"" << field << "\"";
   return v;
-}
-
-// "<tag> <class> <title>" for each element of class median, band or point
-// (Python's ElementTree parses the file); "ERROR ..." if it does not parse.
-std::vector<std::string> SvgElements(const roboemu::testing::TempDir& dir,
-                                     const std::string& svg_path) {
-  const std::string script = dir.File("check_svg.py");
-  const std::string out = dir.File("check_svg.out");
-  Write(
-      script,
-      "import sys, xml.etree.ElementTree as E\n"
-      "ns = '{http://www.w3.org/2000/svg}'\n"
-      "try:\n"
-      "    root = E.parse(sys.argv[1]).getroot()\n"
-      "except Exception as e:\n"
-      "    print('ERROR', e); sys.exit(0)\n"
-      "if root.tag != ns + 'svg':\n"
-      "    print('ERROR root', root.tag); sys.exit(0)\n"
-      "for e in root.iter():\n"
-      "    c = e.get('class')\n"
-      "    if c in ('median', 'band', 'point'):\n"
-      "        t = e.find(ns + 'title')\n"
-      "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
-  const std::string command =
-      absl::StrCat("/usr/bin/python3 ", script, " ", svg_path, " > ", out);
-  const int status = std::system(command.c_str());
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
-  std::vector<std::string> lines =
-      absl::StrSplit(Slurp(out), '\n', absl::SkipEmpty());
-  return lines;
 }
 
 class ReproduceCliTest : public ::testing::Test {
@@ -148,7 +112,7 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
     }
   }
   absl::StatusOr<CsvTable> figure =
-      ParseNumericCsv(Slurp(absl::StrCat(out, "/figure_4_1.csv")), header);
+      ParseNumericCsv(ReadFile(absl::StrCat(out, "/figure_4_1.csv")), header);
   ASSERT_TRUE(figure.ok()) << figure.status();
   ASSERT_EQ(figure->rows.rows(), 10);
   for (int i = 0; i < 10; ++i) {
@@ -236,7 +200,7 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
   EXPECT_EQ(Number(breakdown[1][4]), 0);
   EXPECT_EQ(Number(breakdown[2][4]), 0);
 
-  const std::string md = Slurp(absl::StrCat(out, "/report.md"));
+  const std::string md = ReadFile(absl::StrCat(out, "/report.md"));
   EXPECT_THAT(md, HasSubstr("## Figure 4.1\n"));
   EXPECT_THAT(md, HasSubstr("## Table 4.1\n\n| model | shape |"));
   EXPECT_THAT(md, HasSubstr("## The seed's protocol beside ours\n"));
@@ -248,7 +212,7 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
     EXPECT_THAT(md, HasSubstr(absl::StrCat("| ", e.preset, " | ", e.shape)));
   }
   // table_4_1.md is the report's Table 4.1 section.
-  const std::string table_md = Slurp(absl::StrCat(out, "/table_4_1.md"));
+  const std::string table_md = ReadFile(absl::StrCat(out, "/table_4_1.md"));
   EXPECT_THAT(table_md, ::testing::StartsWith("| model | shape |"));
   EXPECT_THAT(md, HasSubstr(absl::StrCat("## Table 4.1\n\n", table_md)));
 
@@ -299,7 +263,7 @@ void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
       EXPECT_LT(Number(row[c]), 200) << kSweepHeader[c];
     }
   }
-  const std::string md = Slurp(absl::StrCat(out, "/sweep.md"));
+  const std::string md = ReadFile(absl::StrCat(out, "/sweep.md"));
   EXPECT_THAT(md, HasSubstr("| en1 | per_sensor+cos_sin | 1 | 4 | 400 |"));
   EXPECT_THAT(md, HasSubstr("| en1 | per_sensor+cos_sin | 1 | 8 | 400 |"));
   const std::vector<std::string> points =

@@ -28,11 +28,14 @@
 #include "core/emulator/trained_emulator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/svg_elements.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::client {
 namespace {
 
+using ::roboemu::testing::ReadFile;
+using ::roboemu::testing::WriteFile;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -41,48 +44,12 @@ constexpr int kNearJump = static_cast<int>(ReadingClass::kNearJump);
 constexpr int kObstructed = static_cast<int>(ReadingClass::kObstructed);
 constexpr int kRest = static_cast<int>(ReadingClass::kRest);
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in),
-                     std::istreambuf_iterator<char>());
-}
-
-void Write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-// Parses `svg` as XML with Python's ElementTree and returns one line
-// "<tag> <class> <title>" per element whose class is median, band or point,
-// in document order; "ERROR ..." when it does not parse or the root is not
-// an <svg> element.
-std::vector<std::string> SvgElements(const roboemu::testing::TempDir& dir,
-                                     const std::string& svg) {
+// What SvgElements reports of the chart `svg`.
+std::vector<std::string> ChartElements(const roboemu::testing::TempDir& dir,
+                                       const std::string& svg) {
   const std::string svg_path = dir.File("chart.svg");
-  const std::string script_path = dir.File("check_svg.py");
-  const std::string out_path = dir.File("check_svg.out");
-  Write(svg_path, svg);
-  Write(
-      script_path,
-      "import sys, xml.etree.ElementTree as E\n"
-      "ns = '{http://www.w3.org/2000/svg}'\n"
-      "try:\n"
-      "    root = E.parse(sys.argv[1]).getroot()\n"
-      "except Exception as e:\n"
-      "    print('ERROR', e); sys.exit(0)\n"
-      "if root.tag != ns + 'svg':\n"
-      "    print('ERROR root', root.tag); sys.exit(0)\n"
-      "for e in root.iter():\n"
-      "    c = e.get('class')\n"
-      "    if c in ('median', 'band', 'point'):\n"
-      "        t = e.find(ns + 'title')\n"
-      "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
-  const std::string command = absl::StrCat("/usr/bin/python3 ", script_path,
-                                           " ", svg_path, " > ", out_path);
-  const int status = std::system(command.c_str());
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
-  std::vector<std::string> lines =
-      absl::StrSplit(Slurp(out_path), '\n', absl::SkipEmpty());
-  return lines;
+  WriteFile(svg_path, svg);
+  return roboemu::testing::SvgElements(dir, svg_path);
 }
 
 // ---------------------------------------------------------------- Quantile
@@ -374,7 +341,7 @@ class WriteReproduceReportTest : public ::testing::Test {
     ASSERT_TRUE(status.ok()) << status;
   }
   std::string Read(const std::string& name) {
-    return Slurp(absl::StrCat(out_, "/", name));
+    return ReadFile(absl::StrCat(out_, "/", name));
   }
 
   roboemu::testing::TempDir dir_;
@@ -450,7 +417,7 @@ TEST_F(WriteReproduceReportTest, ReportMarkdownSections) {
 
 TEST_F(WriteReproduceReportTest, FigureSvgHasOneBandAndOneMedianPerSeries) {
   EXPECT_THAT(
-      SvgElements(dir_, Read("figure_4_1.svg")),
+      ChartElements(dir_, Read("figure_4_1.svg")),
       ElementsAre("polygon band en1v4 min-max", "polyline median en1v4 median",
                   "polygon band en1v5 min-max",
                   "polyline median en1v5 median"));
@@ -458,7 +425,7 @@ TEST_F(WriteReproduceReportTest, FigureSvgHasOneBandAndOneMedianPerSeries) {
 
 TEST(WriteReproduceReportErrorTest, UnwritableFolderIsAnError) {
   roboemu::testing::TempDir dir;
-  Write(dir.File("file"), "x");
+  WriteFile(dir.File("file"), "x");
   const absl::Status status =
       WriteReproduceReport(SmallReport(), dir.File("file/report"));
   EXPECT_FALSE(status.ok());
@@ -499,20 +466,20 @@ TEST(WriteReproduceReportShapeTest, ShapeIsTheExportedNetworks) {
   r.best_seconds = 8;
   ASSERT_TRUE(WriteReproduceReport(r, dir.File("out")).ok());
   const std::vector<std::string> table = absl::StrSplit(
-      Slurp(dir.File("out/table_4_1.csv")), '\n', absl::SkipEmpty());
+      ReadFile(dir.File("out/table_4_1.csv")), '\n', absl::SkipEmpty());
   ASSERT_EQ(table.size(), 2u);
   EXPECT_THAT(table[1], HasSubstr(",en1,3-2-34,"));
-  const std::vector<std::string> best_csv =
-      absl::StrSplit(Slurp(dir.File("out/best.csv")), '\n', absl::SkipEmpty());
+  const std::vector<std::string> best_csv = absl::StrSplit(
+      ReadFile(dir.File("out/best.csv")), '\n', absl::SkipEmpty());
   ASSERT_EQ(best_csv.size(), 2u);
   EXPECT_THAT(best_csv[0], ::testing::EndsWith(",bar_rms_pct"));
   EXPECT_THAT(best_csv[1], ::testing::StartsWith("best_en1,job-1,model-1,en1,"
                                                  "4-8-8-1,1234,"));
-  EXPECT_EQ(Slurp(dir.File("out/best_curves.csv")),
+  EXPECT_EQ(ReadFile(dir.File("out/best_curves.csv")),
             "preset,cycle,train_rms_pct,test_rms_pct\n"
             "best_en1,10,4,5\n"
             "best_en1,20,2,3\n");
-  const std::string md = Slurp(dir.File("out/report.md"));
+  const std::string md = ReadFile(dir.File("out/report.md"));
   EXPECT_THAT(md, HasSubstr("## Best recipes against the bars\n"));
   // 12.5 % against a bar of 1 %: not met.
   EXPECT_THAT(md, HasSubstr("| best_en1 | 4-8-8-1 | 12.5 | <= 1 | no |"));
@@ -529,7 +496,7 @@ TEST(ReportChartsTest, BandChartSkipsNonPositiveValuesAndEmptySeries) {
   // Nothing drawable: neither a band nor a line.
   BandSeries empty{"empty", {1, 2}, {0, -1}, {0, NAN}, {-1, 0}};
   const std::vector<std::string> elements =
-      SvgElements(dir, RenderBandChart({good, empty}, {"t <&>", "x", "y"}));
+      ChartElements(dir, RenderBandChart({good, empty}, {"t <&>", "x", "y"}));
   EXPECT_THAT(elements, ElementsAre("polygon band good min-max",
                                     "polyline median good median"));
 }
@@ -541,8 +508,8 @@ TEST(ReportChartsTest, ScatterChartHasOneTitledPointPerDrawablePoint) {
       {2, 5, 1, "b & c"},
       {3, 0, 1, "zero"},  // not drawable on a log scale
       {-1, 4, 0, "negative"}};
-  EXPECT_THAT(SvgElements(dir, RenderScatterChart(points, {"adam seed", "lm"},
-                                                  {"title", "x", "y"})),
+  EXPECT_THAT(ChartElements(dir, RenderScatterChart(points, {"adam seed", "lm"},
+                                                    {"title", "x", "y"})),
               ElementsAre("circle point a: 10 % in 1 s", "circle point b & c"));
 }
 

@@ -6,6 +6,7 @@ add_library(roboemu_testing
   testing/postgres_cluster.cc
   testing/rpc_requests.cc
   testing/server_process.cc
+  testing/svg_elements.cc
   testing/temp_dir.cc
   testing/test_server.cc
   testing/tls_files.cc

@@ -31,6 +31,7 @@
 namespace roboemu::testing {
 namespace {
 
+using ::roboemu::testing::ReadFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::SizeIs;
@@ -365,13 +366,6 @@ TEST_F(ServerIntegrationTest, TenConcurrentJobsWithWatchersAndQueries) {
     EXPECT_THAT(Rpc(emulators_->Query(&context, query, &response)), IsOk())
         << i;
   }
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 TEST_F(ServerIntegrationTest, DashedFlagsWork) {

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -32,6 +35,16 @@ TempDir::~TempDir() {
 
 std::string TempDir::File(absl::string_view name) const {
   return absl::StrCat(path_, "/", name);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in),
+                     std::istreambuf_iterator<char>());
+}
+
+void WriteFile(const std::string& path, absl::string_view text) {
+  std::ofstream(path, std::ios::binary) << text;
 }
 
 }  // namespace roboemu::testing

@@ -1,4 +1,5 @@
-// A temporary directory removed, with its contents, on destruction.
+// A temporary directory removed, with its contents, on destruction, and
+// whole-file reads and writes for the tests that fill it.
 #ifndef ROBOEMU_TESTS_TESTING_TEMP_DIR_H_
 #define ROBOEMU_TESTS_TESTING_TEMP_DIR_H_
 
@@ -25,6 +26,11 @@ class TempDir {
  private:
   std::string path_;
 };
+
+// The bytes of the file at `path`; empty when it cannot be read.
+std::string ReadFile(const std::string& path);
+// Writes `text` to `path`, replacing what was there.
+void WriteFile(const std::string& path, absl::string_view text);
 
 }  // namespace roboemu::testing
 
