@@ -1,7 +1,9 @@
 # roboemu_api: the API edge that client and server share: absl <-> gRPC
-# status, proto <-> core conversions, the names of the API's enums.
+# status, proto <-> core conversions, the names of the API's enums, the
+# files that flags name.
 add_library(roboemu_api
   field_checks.cc
+  flag_files.cc
   grpc_status.cc
   job_states.cc
   model_conversions.cc
@@ -14,7 +16,7 @@ target_link_libraries(roboemu_api PUBLIC
   roboemu_core roboemu_proto gRPC::grpc++ protobuf::libprotobuf
   absl::status absl::statusor absl::strings absl::time)
 
-foreach(name field_checks grpc_status job_states model_conversions names
+foreach(name field_checks flag_files grpc_status job_states model_conversions names
     query_conversions time_conversions training_conversions
     world_conversions)
   roboemu_add_test(api_${name}_test SOURCES ${name}_test.cc LIBS roboemu_api)

@@ -2,13 +2,12 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "api/flag_files.h"
 
 namespace roboemu::client {
 
@@ -42,21 +41,7 @@ void AddIdCommand(CLI::App* parent, const std::string& name,
   options->command->add_option("id", options->id, id_help)->required();
 }
 
-namespace {
-
-absl::StatusOr<std::string> ReadFile(absl::string_view flag,
-                                     const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(flag, ": cannot read ", path));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
     const RemoteFlags& flags) {
@@ -67,7 +52,7 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
   std::string token;
   if (!flags.token_file.empty()) {
     absl::StatusOr<std::string> text =
-        ReadFile("--token-file", flags.token_file);
+        api::ReadFlagFile("--token-file", flags.token_file);
     if (!text.ok()) return text.status();
     token = std::string(absl::StripAsciiWhitespace(*text));
     if (token.empty()) {
@@ -81,7 +66,8 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
   std::shared_ptr<grpc::ChannelCredentials> credentials =
       grpc::InsecureChannelCredentials();
   if (!flags.tls_ca.empty()) {
-    absl::StatusOr<std::string> ca = ReadFile("--tls-ca", flags.tls_ca);
+    absl::StatusOr<std::string> ca =
+        api::ReadFlagFile("--tls-ca", flags.tls_ca);
     if (!ca.ok()) return ca.status();
     grpc::SslCredentialsOptions ssl;
     ssl.pem_root_certs = *std::move(ca);

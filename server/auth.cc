@@ -1,7 +1,5 @@
 #include "server/auth.h"
 
-#include <fstream>
-#include <sstream>
 #include <utility>
 
 #include "absl/strings/ascii.h"
@@ -9,24 +7,13 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "api/flag_files.h"
 #include "api/grpc_status.h"
 
 namespace roboemu::server {
 namespace {
 
 constexpr absl::string_view kHealthPrefix = "/grpc.health.v1.Health/";
-
-absl::StatusOr<std::string> ReadFile(const std::string& flag,
-                                     const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(flag, ": cannot read ", path));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The host part of "host:port", "[v6]:port" or "host".
 absl::string_view Host(absl::string_view address) {
@@ -77,12 +64,12 @@ absl::Status CheckSecurity(absl::string_view listen_address,
   const bool tls = !options.tls_cert_path.empty();
   if (tls != !options.tls_key_path.empty()) {
     return absl::InvalidArgumentError(
-        "tls_cert, tls_key: must be given together");
+        "--tls-cert, --tls-key: must be given together");
   }
   const bool has_token = !options.token.empty() || !options.tokens.empty();
   if (has_token && !tls) {
     return absl::InvalidArgumentError(
-        "token_file / ROBOEMU_TOKEN: a bearer token needs TLS (--tls-cert "
+        "--token-file / ROBOEMU_TOKEN: a bearer token needs TLS (--tls-cert "
         "and --tls-key); it would travel in plaintext");
   }
   if (listen_address.empty() || IsLoopbackAddress(listen_address) ||
@@ -103,9 +90,10 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     const SecurityOptions& options) {
   if (options.tls_cert_path.empty()) return grpc::InsecureServerCredentials();
   absl::StatusOr<std::string> cert =
-      ReadFile("tls_cert", options.tls_cert_path);
+      api::ReadFlagFile("--tls-cert", options.tls_cert_path);
   if (!cert.ok()) return cert.status();
-  absl::StatusOr<std::string> key = ReadFile("tls_key", options.tls_key_path);
+  absl::StatusOr<std::string> key =
+      api::ReadFlagFile("--tls-key", options.tls_key_path);
   if (!key.ok()) return key.status();
   grpc::SslServerCredentialsOptions ssl;
   ssl.pem_key_cert_pairs.push_back({*std::move(key), *std::move(cert)});
@@ -164,12 +152,12 @@ grpc::Status TokenAuthProcessor::Process(
 }
 
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFile("token_file", path);
+  absl::StatusOr<std::string> text = api::ReadFlagFile("--token-file", path);
   if (!text.ok()) return text.status();
   const std::string token(absl::StripAsciiWhitespace(*text));
   if (token.empty()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("token_file: ", path, " is empty"));
+        absl::StrCat("--token-file: ", path, " is empty"));
   }
   return token;
 }

@@ -79,7 +79,7 @@ TEST(CheckSecurityTest, CertAndKeyTogether) {
   options.tls_cert_path = "cert.pem";
   EXPECT_THAT(CheckSecurity("127.0.0.1:0", options),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("tls_cert, tls_key")));
+                       HasSubstr("--tls-cert, --tls-key")));
 }
 
 TEST(CheckSecurityTest, TokenNeedsTls) {

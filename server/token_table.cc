@@ -27,7 +27,7 @@ absl::StatusOr<TokenTable> TokenTable::Parse(absl::string_view text,
     std::vector<absl::string_view> fields =
         absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
     const std::string where =
-        absl::StrCat("token_file: ", path, " line ", number, ": ");
+        absl::StrCat("--token-file: ", path, " line ", number, ": ");
     if (fields.size() > 2) {
       return absl::InvalidArgumentError(
           absl::StrCat(where, "must be \"TOKEN\" or \"TOKEN ROLE\", got ",
@@ -50,7 +50,7 @@ absl::StatusOr<TokenTable> TokenTable::Parse(absl::string_view text,
   }
   if (table.empty()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("token_file: ", path, " holds no token"));
+        absl::StrCat("--token-file: ", path, " holds no token"));
   }
   return table;
 }
