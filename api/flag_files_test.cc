@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "absl/strings/str_cat.h"
 
 namespace roboemu::api {
 namespace {
@@ -19,8 +19,8 @@ using ::testing::HasSubstr;
 // A path of its own under the test's scratch directory.
 std::string ScratchPath(absl::string_view name) {
   const char* base = std::getenv("TEST_TMPDIR");
-  return absl::StrCat(base != nullptr ? base : "/tmp", "/flag_files_",
-                      getpid(), "_", name);
+  return absl::StrCat(base != nullptr ? base : "/tmp", "/flag_files_", getpid(),
+                      "_", name);
 }
 
 TEST(ReadFlagFileTest, ReturnsTheFileBytes) {

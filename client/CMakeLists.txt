@@ -5,6 +5,7 @@ add_library(roboemu_client_lib
   command_error.cc
   csv.cc
   file_io.cc
+  human_units.cc
   model_flags.cc
   render_command.cc
   simulate_command.cc
@@ -52,6 +53,8 @@ add_executable(roboemu main.cc)
 target_link_libraries(roboemu PRIVATE roboemu_client_lib)
 
 roboemu_add_test(client_csv_test SOURCES csv_test.cc LIBS roboemu_client_lib)
+roboemu_add_test(client_human_units_test SOURCES human_units_test.cc
+  LIBS roboemu_client_lib)
 roboemu_add_test(client_command_error_test SOURCES command_error_test.cc
   LIBS roboemu_client_lib)
 roboemu_add_test(client_commands_test SOURCES commands_test.cc

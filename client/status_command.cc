@@ -6,48 +6,21 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/time.h"
 #include "client/command_error.h"
+#include "client/human_units.h"
 #include "client/json_output.h"
 #include "client/stubs.h"
 
 namespace roboemu::client {
-namespace {
-
-// "1h02m03s", "4m05s", "7.2s".
-std::string Duration(double seconds) {
-  if (seconds < 60) return absl::StrFormat("%.1fs", seconds);
-  const int64_t total = static_cast<int64_t>(seconds);
-  if (total < 3600) {
-    return absl::StrFormat("%dm%02ds", total / 60, total % 60);
-  }
-  return absl::StrFormat("%dh%02dm%02ds", total / 3600, total / 60 % 60,
-                         total % 60);
-}
-
-// "512 B", "1.5 KiB", "12.0 MiB".
-std::string Bytes(int64_t bytes) {
-  if (bytes < 1024) return absl::StrFormat("%d B", bytes);
-  double value = static_cast<double>(bytes);
-  const char* unit = "B";
-  for (const char* next : {"KiB", "MiB", "GiB", "TiB"}) {
-    if (value < 1024) break;
-    value /= 1024;
-    unit = next;
-  }
-  return absl::StrFormat("%.1f %s", value, unit);
-}
-
-}  // namespace
-
 std::string FormatServerStatus(const v1::ServerStatusResponse& s) {
   const absl::Time start = absl::FromUnixSeconds(s.start_time().seconds());
   std::string out;
   absl::StrAppendFormat(&out, "%-8s %s\n", "version", s.version());
   absl::StrAppendFormat(
-      &out, "%-8s %s (since %s)\n", "uptime", Duration(s.uptime_seconds()),
+      &out, "%-8s %s (since %s)\n", "uptime", HumanDuration(s.uptime_seconds()),
       absl::FormatTime("%Y-%m-%dT%H:%M:%SZ", start, absl::UTCTimeZone()));
   absl::StrAppendFormat(&out, "%-8s %d threads, %.1f%% busy over the last %s\n",
                         "pool", s.pool_threads(), 100.0 * s.pool_utilization(),
-                        Duration(s.utilization_window_seconds()));
+                        HumanDuration(s.utilization_window_seconds()));
   absl::StrAppendFormat(&out, "%-8s %d running (max %d), %d queued (max %d)\n",
                         "jobs", s.running_jobs(), s.max_running_jobs(),
                         s.queued_jobs(), s.max_queued_jobs());
@@ -55,7 +28,7 @@ std::string FormatServerStatus(const v1::ServerStatusResponse& s) {
                         s.cycles_per_second());
   absl::StrAppendFormat(&out, "%-8s %d jobs (max %d), %d models, %s\n", "store",
                         s.stored_jobs(), s.max_stored_jobs(), s.stored_models(),
-                        Bytes(s.store_bytes()));
+                        HumanBytes(s.store_bytes()));
   return out;
 }
 

@@ -21,6 +21,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "client/human_units.h"
 #include "core/base/random.h"
 #include "core/emulator/trained_emulator.h"
 #include "gmock/gmock.h"
@@ -509,19 +510,6 @@ std::string Field(const std::string& text, const std::string& name) {
   return match[2];
 }
 
-// "512 B", "1.5 KiB", ...: the CLI's unit rule, for a size known here.
-std::string HumanBytes(int64_t bytes) {
-  if (bytes < 1024) return absl::StrFormat("%d B", bytes);
-  double value = static_cast<double>(bytes);
-  const char* unit = "B";
-  for (const char* next : {"KiB", "MiB", "GiB", "TiB"}) {
-    if (value < 1024) break;
-    value /= 1024;
-    unit = next;
-  }
-  return absl::StrFormat("%.1f %s", value, unit);
-}
-
 // `roboemu status` while one job trains and one waits, then
 // once both are stopped and the store is quiet.
 TEST_F(OperationsTest, StatusReportsVersionPoolJobsAndStore) {
@@ -590,8 +578,9 @@ TEST_F(OperationsTest, StatusReportsVersionPoolJobsAndStore) {
       << quiet_json.out;
   EXPECT_EQ(std::stoll(json_bytes[1]), bytes);
   EXPECT_EQ(Field(quiet.out, "jobs"), "0 running (max 1), 0 queued (max 4)");
-  EXPECT_EQ(Field(quiet.out, "store"),
-            absl::StrCat("2 jobs (max 50), 1 models, ", HumanBytes(bytes)));
+  EXPECT_EQ(
+      Field(quiet.out, "store"),
+      absl::StrCat("2 jobs (max 50), 1 models, ", client::HumanBytes(bytes)));
   EXPECT_EQ(Field(quiet.out, "version"), ROBOEMU_EXPECTED_VERSION);
 }
 
