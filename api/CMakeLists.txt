@@ -7,6 +7,7 @@ add_library(roboemu_api
   model_conversions.cc
   names.cc
   query_conversions.cc
+  text_fields.cc
   time_conversions.cc
   training_conversions.cc
   world_conversions.cc)
@@ -15,7 +16,7 @@ target_link_libraries(roboemu_api PUBLIC
   absl::status absl::statusor absl::strings absl::time)
 
 foreach(name field_checks grpc_status job_states model_conversions names
-    query_conversions time_conversions training_conversions
+    query_conversions text_fields time_conversions training_conversions
     world_conversions)
   roboemu_add_test(api_${name}_test SOURCES ${name}_test.cc LIBS roboemu_api)
 endforeach()

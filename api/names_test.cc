@@ -76,9 +76,9 @@ TEST(AlgorithmNameTest, NamesRoundTripAndLmHasALongName) {
   EXPECT_EQ(AlgorithmNames().at("online_cycled"), v1::ALGORITHM_ONLINE_CYCLED);
   EXPECT_THAT(AlgorithmFromName("sgd"),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       "algorithm: must be one of adam, batch, levenberg_marquardt, "
-                       "lm, online_cycled, online_fresh, "
-                       "rprop, got \"sgd\""));
+                       "algorithm: must be one of adam, batch, "
+                       "levenberg_marquardt, lm, online_cycled, "
+                       "online_fresh, rprop, got \"sgd\""));
 }
 
 }  // namespace

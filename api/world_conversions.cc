@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "api/field_checks.h"
+#include "api/text_fields.h"
 #include "core/base/status_macros.h"
 
 namespace roboemu::api {
@@ -60,6 +61,12 @@ absl::StatusOr<DynamicsOptions> DynamicsFromProto(
 absl::StatusOr<Environment> EnvironmentFromProto(const v1::Environment& proto,
                                                  absl::string_view path) {
   RETURN_IF_ERROR(CheckFinite(proto, path));
+  RETURN_IF_ERROR(CheckTextFields(proto, path));
+  if (proto.walls_size() > kMaxWalls) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(FieldPath(path, "walls"), ": at most ", kMaxWalls,
+                     ", got ", proto.walls_size()));
+  }
   Environment env;
   if (proto.walls_size() > 0) {
     env.name = proto.name().empty() ? "custom" : proto.name();
@@ -101,6 +108,7 @@ absl::StatusOr<Environment> EnvironmentFromProto(const v1::Environment& proto,
 absl::StatusOr<EmulatorSpec> EmulatorSpecFromProto(
     const v1::EmulatorSpec& proto, absl::string_view path) {
   RETURN_IF_ERROR(CheckFinite(proto, path));
+  RETURN_IF_ERROR(CheckTextFields(proto, path));
   const std::string base_name = proto.base().empty() ? "en1" : proto.base();
   absl::StatusOr<EmulatorSpec> base = StandardEmulatorSpec(base_name);
   if (!base.ok()) {

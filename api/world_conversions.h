@@ -16,6 +16,9 @@
 
 namespace roboemu::api {
 
+// Walls of an environment given by walls, at most.
+inline constexpr int kMaxWalls = 64;
+
 // Each returns `base` with the set fields of `proto` applied, validated.
 absl::StatusOr<VehicleGeometry> VehicleFromProto(
     const v1::VehicleGeometry& proto, const VehicleGeometry& base,
@@ -23,11 +26,12 @@ absl::StatusOr<VehicleGeometry> VehicleFromProto(
 absl::StatusOr<DynamicsOptions> DynamicsFromProto(
     const v1::DynamicsOptions& proto, const DynamicsOptions& base,
     absl::string_view path);
-// Walls if given, else the named layout ("straight" when empty).
+// Walls if given (at most kMaxWalls), else the named layout ("straight"
+// when empty). Names follow api/text_fields.h.
 absl::StatusOr<Environment> EnvironmentFromProto(const v1::Environment& proto,
                                                  absl::string_view path);
 // The standard emulator `proto.base` ("en1" when empty) with the set fields
-// of `proto` applied.
+// of `proto` applied. Names follow api/text_fields.h.
 absl::StatusOr<EmulatorSpec> EmulatorSpecFromProto(
     const v1::EmulatorSpec& proto, absl::string_view path);
 absl::StatusOr<Pose> PoseFromProto(const v1::Pose& proto,

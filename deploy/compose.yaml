@@ -30,7 +30,8 @@ services:
     cap_drop: [ALL]
     security_opt:
       - no-new-privileges:true
-    # Longer than --shutdown-seconds, so running jobs are persisted STOPPED.
+    # Longer than --shutdown-seconds, so running jobs are stored INTERRUPTED
+    # (resumable, checkpointed if due) and queued ones stay queued.
     stop_grace_period: 30s
     restart: unless-stopped
     healthcheck:

@@ -1,9 +1,11 @@
 # roboemu_server_lib: gRPC services, job manager, store. roboemu-server: main.
 add_library(roboemu_server_lib
+  active_calls.cc
   auth.cc
   curve_writer.cc
   default_train.cc
   emulators_service.cc
+  health_service.cc
   in_memory_job_store.cc
   job_manager.cc
   log.cc

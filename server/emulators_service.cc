@@ -6,7 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "api/grpc_status.h"
 #include "api/query_conversions.h"
-#include "api/time_conversions.h"
+#include "api/text_fields.h"
 #include "core/base/status_macros.h"
 #include "server/page_tokens.h"
 
@@ -14,9 +14,7 @@ namespace roboemu::server {
 namespace {
 
 absl::Status RequireId(absl::string_view id) {
-  if (id.empty())
-    return absl::InvalidArgumentError("model_id: must not be empty");
-  return absl::OkStatus();
+  return api::CheckId(id, "model_id");
 }
 
 }  // namespace
@@ -29,16 +27,11 @@ grpc::Status EmulatorsServiceImpl::ListModels(
                      PageSize(request->page_size(), "page_size"));
     ASSIGN_OR_RETURN(ListCursor cursor,
                      CursorFromPageToken(request->page_token(), "page_token"));
+    // One extra row tells whether another page follows.
     ASSIGN_OR_RETURN(std::vector<v1::Model> models,
                      registry_->List(cursor, limit + 1));
-    const bool more = static_cast<int>(models.size()) > limit;
-    if (more) models.resize(limit);
-    for (v1::Model& model : models) *response->add_models() = std::move(model);
-    if (more) {
-      const v1::Model& last = response->models(limit - 1);
-      response->set_next_page_token(
-          CursorToPageToken(api::TimeFromProto(last.create_time()), last.id()));
-    }
+    response->set_next_page_token(
+        FillPage(std::move(models), limit, response->mutable_models()));
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);
@@ -112,6 +105,13 @@ grpc::Status EmulatorsServiceImpl::ImportModel(
     if (request->serialized().empty()) {
       return absl::InvalidArgumentError("serialized: must not be empty");
     }
+    if (request->serialized().size() > kMaxModelTextBytes) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("serialized: must be at most ", kMaxModelTextBytes,
+                       " bytes, got ", request->serialized().size()));
+    }
+    RETURN_IF_ERROR(api::CheckText(request->display_name(), "display_name",
+                                   api::kMaxDisplayNameBytes));
     ASSIGN_OR_RETURN(*response, registry_->Import(request->serialized(),
                                                   request->display_name()));
     return absl::OkStatus();

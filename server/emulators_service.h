@@ -2,6 +2,8 @@
 #ifndef ROBOEMU_SERVER_EMULATORS_SERVICE_H_
 #define ROBOEMU_SERVER_EMULATORS_SERVICE_H_
 
+#include <cstddef>
+
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "server/model_registry.h"
 
@@ -12,6 +14,9 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
  public:
   // Rows per Query request, by default.
   static constexpr int kMaxQueryRows = 100000;
+  // Largest model text ImportModel takes: its ExportModel answer, the text
+  // and the metadata, then fits gRPC's default 4 MiB receive limit.
+  static constexpr size_t kMaxModelTextBytes = (4 << 20) - (128 << 10);
 
   // `registry` is not owned. Query refuses more than `max_query_rows` rows
   // (InvalidArgument naming the limit).

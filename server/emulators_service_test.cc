@@ -5,6 +5,10 @@
 #include <cmath>
 #include <string>
 
+#include "core/emulator/emulator_spec.h"
+#include "core/emulator/encoding.h"
+#include "core/emulator/trained_emulator.h"
+#include "core/nn/network.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/grpc_matchers.h"
@@ -196,6 +200,44 @@ TEST_F(EmulatorsServiceTest, DeletedModelIsNotFoundEverywhere) {
   EXPECT_THAT(Query(QueryRows(imported.id(), 1, 3)),
               StatusIs(absl::StatusCode::kNotFound));
   EXPECT_THAT(Export(imported.id()), StatusIs(absl::StatusCode::kNotFound));
+}
+
+// The model text of an en1 network whose emulator is called `name`.
+std::string ModelTextNamed(const std::string& name) {
+  EmulatorSpec spec = *StandardEmulatorSpec("en1");
+  spec.name = name;
+  NetworkWeights net;
+  net.num_inputs = 3;
+  net.hidden_units = 2;
+  net.num_outputs = 34;
+  net.weights = VectorXd::Constant(NumNetworkParameters(3, 2, 34, 1), 0.01);
+  auto emulator = TrainedEmulator::Create(spec, EmulatorEncoding(), net);
+  EXPECT_THAT(emulator, IsOk());
+  return emulator.ok() ? (*emulator)->Serialize() : "";
+}
+
+TEST_F(EmulatorsServiceTest, ImportRejectsABadNameInTheModelText) {
+  EXPECT_THAT(Import(ModelTextNamed("two\nlines"), ""),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "serialized.name: must be printable UTF-8, got U+000A "
+                       "at byte 3"));
+  EXPECT_THAT(Import(ModelTextNamed(std::string(65, 'n')), ""),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "serialized.name: must be at most 64 bytes, got 65"));
+  EXPECT_THAT(Import(ModelTextNamed("fine"), ""), IsOk());
+}
+
+TEST_F(EmulatorsServiceTest, ImportRejectsAHugeDisplayName) {
+  EXPECT_THAT(Import(ModelTextNamed("en1"), std::string(300, 'd')),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "display_name: must be at most 256 bytes, got 300"));
+}
+
+TEST_F(EmulatorsServiceTest, OverlongModelIdIsInvalidArgument) {
+  EXPECT_THAT(CallRpc(*emulators_, &Stub::GetModel,
+                      WithModelId<v1::GetModelRequest>(std::string(65, 'm'))),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "model_id: must be at most 64 bytes, got 65"));
 }
 
 }  // namespace

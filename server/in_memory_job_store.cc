@@ -78,13 +78,12 @@ absl::Status InMemoryJobStore::DeleteJob(absl::string_view id) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<int> InMemoryJobStore::InterruptUnfinishedJobs(
+absl::StatusOr<int> InMemoryJobStore::InterruptRunningJobs(
     absl::Time now, absl::string_view error) {
   absl::MutexLock lock(&mu_);
   int count = 0;
   for (auto& [id, job] : jobs_) {
-    if (job.state == v1::JOB_STATE_QUEUED ||
-        job.state == v1::JOB_STATE_RUNNING) {
+    if (job.state == v1::JOB_STATE_RUNNING) {
       job.state = v1::JOB_STATE_INTERRUPTED;
       job.end_time = now;
       job.error = std::string(error);

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "api/names.h"
+#include "api/text_fields.h"
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/curve_writer.h"
@@ -108,15 +109,17 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
     return absl::InvalidArgumentError(
         "JobManager: store and train are required");
   }
-  ASSIGN_OR_RETURN(
-      const int interrupted,
-      store->InterruptUnfinishedJobs(
-          NowMicros(), "the server stopped while the job was unfinished"));
+  ASSIGN_OR_RETURN(const int interrupted,
+                   store->InterruptRunningJobs(
+                       NowMicros(),
+                       "the server stopped while the job ran; ResumeJob "
+                       "continues it"));
   if (interrupted > 0) {
     LogLine("recovery").Add("interrupted_jobs", interrupted).Emit();
   }
   std::unique_ptr<JobManager> manager(
       new JobManager(options, store, pool, std::move(train)));
+  RETURN_IF_ERROR(manager->RequeueStoredJobs());
   for (int i = 0; i < options.max_running_jobs; ++i) {
     manager->runners_.emplace_back([m = manager.get()] { m->RunnerLoop(); });
   }
@@ -132,7 +135,65 @@ JobManager::JobManager(const Options& options, JobStore* store,
       pool_(pool),
       train_(std::move(train)) {}
 
-JobManager::~JobManager() { Shutdown(); }
+JobManager::~JobManager() { Shutdown(absl::Now()); }
+
+absl::StatusOr<std::shared_ptr<JobManager::ActiveJob>> JobManager::LoadJob(
+    const JobRecord& record) {
+  auto job = std::make_shared<ActiveJob>();
+  v1::StartJobRequest request;
+  if (!request.ParseFromString(record.request)) {
+    return absl::DataLossError(
+        absl::StrCat("store: job ", record.id, " has an unreadable request"));
+  }
+  ASSIGN_OR_RETURN(job->resolved, ResolveStartJobRequest(request));
+  RETURN_IF_ERROR(CheckLimits(job->resolved.options));
+  absl::StatusOr<CheckpointRecord> checkpoint =
+      store_->GetCheckpoint(record.id);
+  if (checkpoint.ok()) {
+    job->resume_from = std::move(checkpoint->data);
+    job->resume_cycle = checkpoint->cycle;
+  } else if (!absl::IsNotFound(checkpoint.status())) {
+    return checkpoint.status();
+  }
+  job->record = record;
+  return job;
+}
+
+absl::Status JobManager::RequeueStoredJobs() {
+  std::vector<JobRecord> queued;
+  ListCursor cursor;
+  while (true) {
+    ASSIGN_OR_RETURN(std::vector<JobRecord> page,
+                     store_->ListJobs(v1::JOB_STATE_QUEUED, cursor, 1000));
+    if (page.empty()) break;
+    cursor.create_time = page.back().create_time;
+    cursor.id = page.back().id;
+    for (JobRecord& record : page) queued.push_back(std::move(record));
+  }
+  // The listing is newest first; the queue runs oldest first.
+  std::reverse(queued.begin(), queued.end());
+  int requeued = 0;
+  for (JobRecord& record : queued) {
+    absl::StatusOr<std::shared_ptr<ActiveJob>> job = LoadJob(record);
+    absl::MutexLock lock(&mu_);
+    if (record.create_time > last_create_time_) {
+      last_create_time_ = record.create_time;
+    }
+    if (job.ok()) {
+      EnqueueLocked(*std::move(job));
+      ++requeued;
+      continue;
+    }
+    record.state = v1::JOB_STATE_FAILED;
+    record.end_time = NowMicros();
+    record.error =
+        absl::StrCat("queued again after a restart: ", job.status().ToString());
+    RETURN_IF_ERROR(store_->UpdateJob(record));
+    LogFinished(record);
+  }
+  if (requeued > 0) LogLine("recovery").Add("queued_jobs", requeued).Emit();
+  return absl::OkStatus();
+}
 
 absl::Time JobManager::NextCreateTime() {
   // Strictly increasing, so "newest first" is the submission order.
@@ -176,6 +237,14 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
 
 absl::StatusOr<JobRecord> JobManager::Submit(
     const v1::StartJobRequest& request) {
+  // What is stored is echoed by every view of the job: bound it first.
+  const size_t request_bytes = request.ByteSizeLong();
+  if (request_bytes > kMaxStartJobRequestBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("request: must be at most ", kMaxStartJobRequestBytes,
+                     " bytes serialized, got ", request_bytes));
+  }
+  RETURN_IF_ERROR(api::CheckTextFields(request, ""));
   ASSIGN_OR_RETURN(ResolvedJob resolved, ResolveStartJobRequest(request));
   RETURN_IF_ERROR(CheckLimits(resolved.options));
   auto job = std::make_shared<ActiveJob>();
@@ -227,7 +296,7 @@ void JobManager::EnqueueLocked(std::shared_ptr<ActiveJob> job) {
 }
 
 absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
-  auto job = std::make_shared<ActiveJob>();
+  std::shared_ptr<ActiveJob> job;
   JobRecord queued;
   {
     absl::MutexLock lock(&mu_);
@@ -246,33 +315,23 @@ absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
           absl::StrCat("job ", id, " is ", StateWord(record.state),
                        "; only an INTERRUPTED job can be resumed"));
     }
-    absl::StatusOr<CheckpointRecord> checkpoint = store_->GetCheckpoint(id);
-    if (absl::IsNotFound(checkpoint.status())) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id,
-          " has no checkpoint (it ran without "
-          "options.checkpoint_every or stopped before its first one)"));
-    }
-    RETURN_IF_ERROR(checkpoint.status());
     if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
           "job queue is full (", options_.max_queued_jobs, " jobs waiting)"));
     }
-    v1::StartJobRequest request;
-    if (!request.ParseFromString(record.request)) {
-      return absl::DataLossError(
-          absl::StrCat("store: job ", id, " has an unreadable request"));
-    }
-    ASSIGN_OR_RETURN(job->resolved, ResolveStartJobRequest(request));
-    RETURN_IF_ERROR(CheckLimits(job->resolved.options));
-    job->resume_from = std::move(checkpoint->data);
-    job->resume_cycle = checkpoint->cycle;
+    ASSIGN_OR_RETURN(job, LoadJob(record));
     record.state = v1::JOB_STATE_QUEUED;
     record.end_time = absl::InfinitePast();
     record.error.clear();
-    record.cycles = checkpoint->cycle;
+    record.cycles = job->resume_cycle;
     record.stop_reason = v1::STOP_REASON_UNSPECIFIED;
-    RETURN_IF_ERROR(store_->ResumeJob(record, checkpoint->cycle));
+    if (job->resume_from.empty()) {
+      // Without a checkpoint the run starts over: so do its figures.
+      record.train_rms_pct = 0.0;
+      record.test_rms_pct = 0.0;
+      record.elapsed_seconds = 0.0;
+    }
+    RETURN_IF_ERROR(store_->ResumeJob(record, job->resume_cycle));
     job->record = record;
     queued = record;
     LogLine("job_resumed")
@@ -336,7 +395,9 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     // The curve up to `cycle` must be stored before the checkpoint that a
     // resume would continue after it.
     note(curve.Flush());
-    note(SaveCheckpoint(record.id, cycle, data));
+    const absl::Status saved = SaveCheckpoint(record.id, cycle, data);
+    note(saved);
+    if (saved.ok() && job->stop_after_checkpoint.load()) job->stop.store(true);
   };
   absl::StatusOr<TrainingResult> result = train_(job->resolved, pool_, hooks);
   note(curve.Flush());
@@ -346,6 +407,24 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
   if (!result.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error = result.status().ToString();
+    Finish(job, std::move(record), nullptr);
+    return;
+  }
+  bool interrupted = false;
+  {
+    absl::MutexLock lock(&mu_);
+    interrupted = job->interrupted_by_shutdown &&
+                  result->stop_reason == StopReason::kStopRequested;
+  }
+  if (interrupted) {
+    // Resumable: no model, and the checkpoint (if any) stays.
+    absl::StatusOr<CheckpointRecord> checkpoint =
+        store_->GetCheckpoint(record.id);
+    record.state = v1::JOB_STATE_INTERRUPTED;
+    record.error = absl::StrCat(
+        "the server shut down while the job ran; ResumeJob continues it "
+        "from cycle ",
+        checkpoint.ok() ? checkpoint->cycle : 0);
     Finish(job, std::move(record), nullptr);
     return;
   }
@@ -359,11 +438,8 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     return;
   }
   RecordResult(*result, &record);
-  if (record.state == v1::JOB_STATE_STOPPED) {
-    absl::MutexLock lock(&mu_);
-    record.error = job->stopped_by_shutdown ? "stopped by server shutdown"
-                                            : "stopped on request";
-  }
+  if (record.state == v1::JOB_STATE_STOPPED)
+    record.error = "stopped on request";
   record.model_id = model->id;
   Finish(job, std::move(record), &*model);
 }
@@ -393,7 +469,10 @@ void JobManager::Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
     // Under mu_, so no caller sees the final state in the store while the
     // job is still active here (DeleteJob right after it would fail).
     absl::MutexLock lock(&mu_);
-    absl::Status status = store_->FinishJob(record, model);
+    // An interrupted job keeps its checkpoint for ResumeJob.
+    absl::Status status = record.state == v1::JOB_STATE_INTERRUPTED
+                              ? store_->UpdateJob(record)
+                              : store_->FinishJob(record, model);
     if (!status.ok()) {
       // The record must still leave RUNNING: retry without the model.
       record.state = v1::JOB_STATE_FAILED;
@@ -502,41 +581,85 @@ uint64_t JobManager::generation() {
 uint64_t JobManager::WaitForUpdate(uint64_t seen, absl::Duration timeout) {
   const absl::Time deadline = absl::Now() + timeout;
   absl::MutexLock lock(&mu_);
-  while (generation_ == seen && !shutting_down_) {
+  while (generation_ == seen && !joined_) {
     if (update_cv_.WaitWithDeadline(&mu_, deadline)) break;
   }
   return generation_;
 }
 
-void JobManager::Shutdown() {
-  std::vector<JobRecord> interrupted;
+bool JobManager::shutting_down() {
+  absl::MutexLock lock(&mu_);
+  return shutting_down_;
+}
+
+int JobManager::RunningLocked() const {
+  int running = 0;
+  for (const auto& [id, job] : active_) running += job->running ? 1 : 0;
+  return running;
+}
+
+void JobManager::StopForShutdownLocked(ActiveJob& job, absl::Time now,
+                                       absl::Duration budget) {
+  if (job.stop.load()) return;  // Stop() was first: it ends STOPPED
+  job.interrupted_by_shutdown = true;
+  const int64_t every = job.resolved.options.checkpoint_every;
+  const int64_t done = job.progress_cycle.load() - job.resume_cycle;
+  const double seconds = absl::ToDoubleSeconds(now - job.run_start);
+  if (every > 0 && done > 0 && seconds > 0) {
+    const int64_t cycle = job.progress_cycle.load();
+    const int64_t to_next = every - cycle % every;
+    if (absl::Seconds(to_next * seconds / done) <= budget) {
+      job.stop_after_checkpoint.store(true);
+      LogLine("job_checkpoint_at_shutdown")
+          .Add("job", job.record.id)
+          .Add("cycle", cycle + to_next)
+          .Emit();
+      return;
+    }
+  }
+  job.stop.store(true);
+}
+
+void JobManager::Shutdown(absl::Time deadline) {
+  int left_queued = 0;
   {
     absl::MutexLock lock(&mu_);
     if (joined_) return;
-    shutting_down_ = true;
-    for (auto& [id, job] : active_) {
-      if (job->running) {
-        job->stopped_by_shutdown = true;
-        job->stop.store(true);
+    if (!shutting_down_) {
+      shutting_down_ = true;
+      const absl::Time now = absl::Now();
+      for (auto& [id, job] : active_) {
+        if (job->running)
+          StopForShutdownLocked(*job, now, (deadline - now) / 2);
       }
+      // Their records stay QUEUED: the next Create queues them again.
+      for (const std::shared_ptr<ActiveJob>& job : queue_) {
+        active_.erase(job->record.id);
+      }
+      left_queued = static_cast<int>(queue_.size());
+      queue_.clear();
+      work_cv_.SignalAll();
+      BumpLocked();
     }
-    for (const std::shared_ptr<ActiveJob>& job : queue_) {
-      job->record.state = v1::JOB_STATE_INTERRUPTED;
-      job->record.end_time = NowMicros();
-      job->record.error = "the server shut down before the job started";
-      absl::Status status = store_->UpdateJob(job->record);
-      if (!status.ok()) LogStoreError(job->record.id, status);
-      interrupted.push_back(job->record);
-      active_.erase(job->record.id);
-    }
-    queue_.clear();
-    work_cv_.SignalAll();
-    BumpLocked();
   }
-  for (const JobRecord& record : interrupted) LogFinished(record);
+  if (left_queued > 0) {
+    LogLine("shutdown").Add("queued_jobs_kept", left_queued).Emit();
+  }
+  {
+    // Jobs running on to a checkpoint get until the deadline.
+    absl::MutexLock lock(&mu_);
+    auto idle = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+      return RunningLocked() == 0;
+    };
+    while (!idle()) {
+      if (update_cv_.WaitWithDeadline(&mu_, deadline)) break;
+    }
+    for (auto& [id, job] : active_) job->stop.store(true);
+  }
   for (std::thread& runner : runners_) runner.join();
   absl::MutexLock lock(&mu_);
   joined_ = true;
+  update_cv_.SignalAll();
 }
 
 }  // namespace roboemu::server

@@ -29,6 +29,10 @@
 
 namespace roboemu::server {
 
+// Largest StartJobRequest accepted, serialized: the stored request is part
+// of every view of its job, so this bounds a Job message.
+inline constexpr size_t kMaxStartJobRequestBytes = 64 << 10;
+
 // The training function a job runs: TrainEmulator on the job's spec,
 // encoding and options in production (DefaultTrainFunction()), a fake in
 // tests. `hooks` carries the progress and checkpoint callbacks, the stop flag
@@ -40,11 +44,14 @@ using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
 TrainFunction DefaultTrainFunction();
 
 // Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->
-// STOPPED; QUEUED -> INTERRUPTED at shutdown; QUEUED | RUNNING ->
-// INTERRUPTED when found in the store at Create (a previous process died);
-// INTERRUPTED -> QUEUED by Resume when the job has a checkpoint. Jobs that
-// end SUCCEEDED or STOPPED after running publish their best weights as a
-// model in the same store transaction, which also drops the checkpoint.
+// STOPPED; RUNNING -> INTERRUPTED at Shutdown, and when found RUNNING in the
+// store at Create (a previous process died); INTERRUPTED -> QUEUED by
+// Resume, from the job's checkpoint or, without one, from cycle 0 with its
+// curve reset. Queued jobs lose nothing to a shutdown: they stay QUEUED in
+// the store and the next Create queues them again (in submission order).
+// Jobs that end SUCCEEDED or STOPPED after running publish their best
+// weights as a model in the same store transaction, which also drops the
+// checkpoint; an INTERRUPTED job keeps its checkpoint and publishes none.
 //
 // Every job event (queued, started, checkpoint, resumed, finished, failed)
 // is one structured stderr line (server/log.h).
@@ -89,31 +96,35 @@ class JobManager {
     double cycles_per_second = 0.0;
   };
 
-  // Marks the store's unfinished jobs INTERRUPTED and starts the runners.
-  // `store` and `pool` are not owned and must outlive the manager.
+  // Marks the store's RUNNING jobs INTERRUPTED, queues its QUEUED ones
+  // again (a FAILED record for one whose request no longer resolves) and
+  // starts the runners. `store` and `pool` are not owned and must outlive
+  // the manager.
   static absl::StatusOr<std::unique_ptr<JobManager>> Create(
       const Options& options, JobStore* store, ThreadPool* pool,
       TrainFunction train);
 
-  // Calls Shutdown().
+  // Calls Shutdown(absl::Now()).
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
 
   // Validates and queues a job; returns it QUEUED. InvalidArgument naming
-  // the field, ResourceExhausted when the queue is full, Unavailable after
-  // Shutdown.
+  // the field (strings by api/text_fields.h; "request" beyond
+  // kMaxStartJobRequestBytes), ResourceExhausted when the queue is full,
+  // Unavailable after Shutdown.
   absl::StatusOr<JobRecord> Submit(const v1::StartJobRequest& request)
       ABSL_LOCKS_EXCLUDED(mu_);
   // Stops a job (see the state machine); returns its record after the
   // request: STOPPED if it was queued, still RUNNING if it was running (it
   // stops at its next cycle), unchanged if finished. NotFound if unknown.
   absl::StatusOr<JobRecord> Stop(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
-  // Requeues an INTERRUPTED job that has a checkpoint, under the same id: it
-  // continues from the checkpoint's cycle, whose later curve points are
-  // dropped. Returns it QUEUED. FailedPrecondition if the job is not
-  // INTERRUPTED or has no checkpoint, NotFound if unknown,
-  // ResourceExhausted when the queue is full, Unavailable after Shutdown.
+  // Requeues an INTERRUPTED job under the same id: it continues from its
+  // checkpoint's cycle, whose later curve points are dropped, or without a
+  // checkpoint starts again from cycle 0 with its curve and figures reset.
+  // Returns it QUEUED. FailedPrecondition if the job is not INTERRUPTED,
+  // NotFound if unknown, ResourceExhausted when the queue is full,
+  // Unavailable after Shutdown.
   absl::StatusOr<JobRecord> Resume(absl::string_view id)
       ABSL_LOCKS_EXCLUDED(mu_);
   // Returns the stored job. NotFound if unknown.
@@ -135,15 +146,23 @@ class JobManager {
   // Returns a counter that grows whenever a curve batch or a job state is
   // persisted.
   uint64_t generation() ABSL_LOCKS_EXCLUDED(mu_);
-  // Blocks until generation() != seen, Shutdown() or `timeout`; returns
-  // generation().
+  // Blocks until generation() != seen, the end of Shutdown() or `timeout`;
+  // returns generation().
   uint64_t WaitForUpdate(uint64_t seen, absl::Duration timeout)
       ABSL_LOCKS_EXCLUDED(mu_);
 
-  // Refuses new jobs, stops running ones at their next cycle (they end
-  // STOPPED with their model), marks queued ones INTERRUPTED, persists and
-  // joins the runners. Idempotent.
-  void Shutdown() ABSL_LOCKS_EXCLUDED(mu_);
+  // Returns true once Shutdown() has begun.
+  bool shutting_down() ABSL_LOCKS_EXCLUDED(mu_);
+
+  // Refuses new jobs and leaves the queued ones QUEUED in the store. A
+  // running job with checkpoints (options.checkpoint_every) whose next
+  // checkpoint is due within half the time to `deadline`, at the speed it
+  // has run so far, runs on to that checkpoint; every other running job
+  // stops at its next cycle, as do all at `deadline`. Jobs stopped so end
+  // INTERRUPTED, resumable from their latest checkpoint (or cycle 0); a job
+  // already asked to stop (Stop) ends STOPPED as usual. Joins the runners.
+  // Idempotent.
+  void Shutdown(absl::Time deadline) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
   // InvalidArgument if `options` exceed options_.max_*.
@@ -159,11 +178,28 @@ class JobManager {
     // The last reported cycle (written by the runner, read by
     // CurrentActivity without the runner taking mu_ every cycle).
     std::atomic<int64_t> progress_cycle{0};
+    // Set at Shutdown: the checkpoint hook sets `stop` after saving the
+    // next checkpoint.
+    std::atomic<bool> stop_after_checkpoint{false};
     bool running = false;
-    bool stopped_by_shutdown = false;
+    // Stopped by Shutdown (not by Stop): the run ends INTERRUPTED.
+    bool interrupted_by_shutdown = false;
     absl::Time run_start = absl::InfinitePast();  // when Run began
   };
 
+  // Returns a stored job ready to queue: its request resolved and checked,
+  // its checkpoint (if any) to resume from. DataLoss for an unreadable
+  // request, InvalidArgument for one that no longer resolves.
+  absl::StatusOr<std::shared_ptr<ActiveJob>> LoadJob(const JobRecord& record);
+  // Queues again the jobs the store holds QUEUED, oldest first.
+  absl::Status RequeueStoredJobs() ABSL_LOCKS_EXCLUDED(mu_);
+  // At Shutdown: asks `job`, running, to stop now or after its next
+  // checkpoint if that is due before `budget` has passed.
+  void StopForShutdownLocked(ActiveJob& job, absl::Time now,
+                             absl::Duration budget)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Returns the running jobs.
+  int RunningLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // Queues `job` (its record already QUEUED in the store) for a runner.
   void EnqueueLocked(std::shared_ptr<ActiveJob> job)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);

@@ -1,147 +1,27 @@
 #include "server/job_manager.h"
 
-#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "api/names.h"
-#include "core/emulator/emulator_spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/in_memory_job_store.h"
+#include "tests/testing/fake_training.h"
 #include "tests/testing/status_matchers.h"
 
 namespace roboemu::server {
 namespace {
 
+using ::roboemu::testing::FakeTraining;
 using ::roboemu::testing::IsOk;
 using ::roboemu::testing::StatusIs;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-// A fake trainer: one curve point per cycle; a job whose seed is listed in
-// `held` waits before each cycle until Release(); seed 666 fails. Records
-// the seeds in start order and the peak number running at once.
-class FakeTraining {
- public:
-  TrainFunction Function() {
-    return [this](const ResolvedJob& job, ThreadPool*,
-                  const TrainingHooks& hooks) -> absl::StatusOr<TrainingResult> {
-      const EmulatorSpec& spec = job.spec;
-      const TrainingOptions& options = job.options;
-      const ProgressCallback& progress = hooks.progress;
-      const std::atomic<bool>* stop = hooks.stop;
-      // A fake checkpoint is "ckpt:<cycle>"; resuming continues after it.
-      int64_t first_cycle = 1;
-      if (!hooks.resume_from.empty()) {
-        first_cycle = std::stoll(hooks.resume_from.substr(5)) + 1;
-      }
-      {
-        absl::MutexLock lock(&mu_);
-        started_.push_back(options.seed);
-        resumed_from_.push_back(hooks.resume_from);
-        ++running_;
-        if (running_ > peak_running_) peak_running_ = running_;
-      }
-      auto done = [this] {
-        absl::MutexLock lock(&mu_);
-        --running_;
-      };
-      if (options.seed == 666) {
-        done();
-        return absl::InternalError("fake training failed");
-      }
-      TrainingResult result;
-      result.stop_reason = StopReason::kMaxCycles;
-      for (int64_t cycle = first_cycle; cycle <= options.max_cycles; ++cycle) {
-        while (cycle > hold_after() && IsHeld(options.seed) && !stop->load()) {
-          absl::SleepFor(absl::Milliseconds(1));
-        }
-        if (stop->load()) {
-          result.stop_reason = StopReason::kStopRequested;
-          break;
-        }
-        CycleReport point;
-        point.cycle = cycle;
-        point.train_rms_pct = 100.0 / cycle;
-        point.test_rms_pct = 110.0 / cycle;
-        progress(point);
-        result.cycles = cycle;
-        result.curve.push_back(point);
-        if (options.checkpoint_every > 0 &&
-            cycle % options.checkpoint_every == 0) {
-          hooks.checkpoint(cycle, "ckpt:" + std::to_string(cycle));
-        }
-      }
-      const int in = NumInputs(spec), out = NumOutputs(spec);
-      const int hidden = options.hidden_units;
-      result.network.num_inputs = in;
-      result.network.hidden_units = hidden;
-      result.network.num_outputs = out;
-      result.network.weights =
-          VectorXd::Constant(hidden * in + hidden + out * hidden + out, 0.01);
-      result.train_rms_pct = result.cycles > 0 ? 100.0 / result.cycles : 100.0;
-      result.test_rms_pct = 1.1 * result.train_rms_pct;
-      result.test_rms_pct_per_output = VectorXd::Constant(out, 2.0);
-      done();
-      return result;
-    };
-  }
-
-  void Hold(uint64_t seed) {
-    absl::MutexLock lock(&mu_);
-    held_.push_back(seed);
-  }
-  void Release() {
-    absl::MutexLock lock(&mu_);
-    held_.clear();
-  }
-  // Held jobs run their first `cycles` cycles before waiting.
-  void HoldAfter(int64_t cycles) {
-    absl::MutexLock lock(&mu_);
-    hold_after_ = cycles;
-  }
-  // The resume_from of each run, in start order.
-  std::vector<std::string> resumed_from() {
-    absl::MutexLock lock(&mu_);
-    return resumed_from_;
-  }
-  std::vector<uint64_t> started() {
-    absl::MutexLock lock(&mu_);
-    return started_;
-  }
-  int peak_running() {
-    absl::MutexLock lock(&mu_);
-    return peak_running_;
-  }
-
- private:
-  bool IsHeld(uint64_t seed) {
-    absl::MutexLock lock(&mu_);
-    for (uint64_t s : held_) {
-      if (s == seed) return true;
-    }
-    return false;
-  }
-
-  int64_t hold_after() {
-    absl::MutexLock lock(&mu_);
-    return hold_after_;
-  }
-
-  absl::Mutex mu_;
-  int64_t hold_after_ ABSL_GUARDED_BY(mu_) = 0;
-  std::vector<std::string> resumed_from_ ABSL_GUARDED_BY(mu_);
-  std::vector<uint64_t> held_ ABSL_GUARDED_BY(mu_);
-  std::vector<uint64_t> started_ ABSL_GUARDED_BY(mu_);
-  int running_ ABSL_GUARDED_BY(mu_) = 0;
-  int peak_running_ ABSL_GUARDED_BY(mu_) = 0;
-};
 
 v1::StartJobRequest Request(uint64_t seed, int64_t cycles = 5) {
   v1::StartJobRequest request;
@@ -153,6 +33,16 @@ v1::StartJobRequest Request(uint64_t seed, int64_t cycles = 5) {
   request.mutable_options()->set_seed(seed);
   request.set_display_name("job with seed " + std::to_string(seed));
   return request;
+}
+
+std::vector<int64_t> CurveCycles(JobStore* store, const std::string& id) {
+  std::vector<int64_t> cycles;
+  auto curve = store->ReadCurve(id, 0, 100000);
+  EXPECT_THAT(curve, IsOk());
+  if (curve.ok()) {
+    for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
+  }
+  return cycles;
 }
 
 class JobManagerTest : public ::testing::Test {
@@ -193,6 +83,18 @@ class JobManagerTest : public ::testing::Test {
       }
       seen = manager_->WaitForUpdate(seen, absl::Milliseconds(50));
     }
+  }
+
+  // Waits (10 s at most) until the job has run `cycles` cycles.
+  void WaitUntilCycle(const std::string& id, int64_t cycles) {
+    const absl::Time deadline = absl::Now() + absl::Seconds(10);
+    auto job = manager_->Get(id);
+    while (job.ok() && job->cycles < cycles && absl::Now() < deadline) {
+      absl::SleepFor(absl::Milliseconds(2));
+      job = manager_->Get(id);
+    }
+    ASSERT_THAT(job, IsOk());
+    EXPECT_GE(job->cycles, cycles) << id;
   }
 
   InMemoryJobStore store_;
@@ -342,13 +244,14 @@ TEST_F(JobManagerTest, InvalidRequestIsRejectedBeforeQueueing) {
   EXPECT_TRUE(jobs->empty());
 }
 
-TEST_F(JobManagerTest, RecoveryMarksUnfinishedJobsInterrupted) {
+TEST_F(JobManagerTest, RecoveryInterruptsRunningAndRequeuesQueuedJobs) {
   JobRecord running;
   running.id = "job-running";
   running.state = v1::JOB_STATE_RUNNING;
   JobRecord queued;
   queued.id = "job-queued";
   queued.state = v1::JOB_STATE_QUEUED;
+  queued.request = Request(31, 3).SerializeAsString();
   JobRecord done;
   done.id = "job-done";
   done.state = v1::JOB_STATE_SUCCEEDED;
@@ -357,26 +260,125 @@ TEST_F(JobManagerTest, RecoveryMarksUnfinishedJobsInterrupted) {
   }
   StartManager();
   EXPECT_EQ(manager_->Get("job-running")->state, v1::JOB_STATE_INTERRUPTED);
-  EXPECT_EQ(manager_->Get("job-queued")->state, v1::JOB_STATE_INTERRUPTED);
   EXPECT_EQ(manager_->Get("job-done")->state, v1::JOB_STATE_SUCCEEDED);
+  // The queued job loses nothing: it runs.
+  const JobRecord ran = WaitFor("job-queued", v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(ran.cycles, 3);
+  EXPECT_FALSE(ran.model_id.empty());
+  EXPECT_THAT(fake_.started(), ElementsAre(31));
+}
+
+TEST_F(JobManagerTest, RecoveryFailsAQueuedJobWhoseRequestIsUnreadable) {
+  JobRecord queued;
+  queued.id = "job-garbled";
+  queued.state = v1::JOB_STATE_QUEUED;
+  queued.request = "\xff\xff";
+  ASSERT_THAT(store_.CreateJob(queued), IsOk());
+  StartManager();
+  const JobRecord failed = *manager_->Get("job-garbled");
+  EXPECT_EQ(failed.state, v1::JOB_STATE_FAILED);
+  EXPECT_THAT(failed.error, HasSubstr("unreadable request"));
   EXPECT_TRUE(fake_.started().empty());
 }
 
-TEST_F(JobManagerTest, ShutdownStopsRunningInterruptsQueuedRefusesNew) {
+TEST_F(JobManagerTest, ShutdownInterruptsRunningKeepsQueuedRefusesNew) {
   StartManager(/*max_running=*/1);
   fake_.Hold(1);
   const std::string running = Submit(1, 1000);
   WaitFor(running, v1::JOB_STATE_RUNNING);
   const std::string queued = Submit(2);
-  manager_->Shutdown();
-  const JobRecord stopped = *manager_->Get(running);
-  EXPECT_EQ(stopped.state, v1::JOB_STATE_STOPPED);
-  EXPECT_THAT(stopped.error, HasSubstr("shutdown"));
-  EXPECT_FALSE(stopped.model_id.empty());
-  EXPECT_EQ(manager_->Get(queued)->state, v1::JOB_STATE_INTERRUPTED);
+  manager_->Shutdown(absl::Now() + absl::Seconds(10));
+  EXPECT_TRUE(manager_->shutting_down());
+  const JobRecord interrupted = *manager_->Get(running);
+  EXPECT_EQ(interrupted.state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_THAT(interrupted.error, HasSubstr("shut down"));
+  EXPECT_THAT(interrupted.error, HasSubstr("from cycle 0"));
+  EXPECT_TRUE(interrupted.model_id.empty());
+  EXPECT_EQ(manager_->Get(queued)->state, v1::JOB_STATE_QUEUED);
   EXPECT_THAT(manager_->Submit(Request(3)),
               StatusIs(absl::StatusCode::kUnavailable));
-  manager_->Shutdown();  // idempotent
+  manager_->Shutdown(absl::Now());  // idempotent
+  EXPECT_THAT(fake_.started(), ElementsAre(1));
+
+  // The next manager runs the queued job; the interrupted one resumes from
+  // cycle 0 with its curve reset.
+  fake_.Release();
+  manager_.reset();
+  StartManager(/*max_running=*/1);
+  EXPECT_EQ(WaitFor(queued, v1::JOB_STATE_SUCCEEDED).cycles, 5);
+  ASSERT_THAT(manager_->Resume(running), IsOk());
+  const JobRecord done = WaitFor(running, v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(done.cycles, 1000);
+  const std::vector<int64_t> cycles = CurveCycles(&store_, running);
+  ASSERT_EQ(cycles.size(), 1000u);
+  EXPECT_EQ(cycles.front(), 1);
+  EXPECT_EQ(cycles.back(), 1000);
+}
+
+TEST_F(JobManagerTest, ShutdownLetsARunningJobReachADueCheckpoint) {
+  StartManager();
+  fake_.Pace(absl::Milliseconds(1));
+  v1::StartJobRequest request = Request(41, 1000000);
+  request.mutable_options()->set_checkpoint_every(20);
+  auto job = manager_->Submit(request);
+  ASSERT_THAT(job, IsOk());
+  // At ~1000 cycles/s the next checkpoint is due within 20 ms.
+  WaitUntilCycle(job->id, 30);
+  const int64_t at_shutdown = manager_->Get(job->id)->cycles;
+  manager_->Shutdown(absl::Now() + absl::Seconds(20));
+  const JobRecord interrupted = *manager_->Get(job->id);
+  EXPECT_EQ(interrupted.state, v1::JOB_STATE_INTERRUPTED);
+  auto checkpoint = store_.GetCheckpoint(job->id);
+  ASSERT_THAT(checkpoint, IsOk());
+  EXPECT_EQ(checkpoint->cycle % 20, 0);
+  EXPECT_GE(checkpoint->cycle, at_shutdown);
+  EXPECT_LT(checkpoint->cycle, at_shutdown + 40);
+  EXPECT_THAT(interrupted.error,
+              HasSubstr(absl::StrCat("from cycle ", checkpoint->cycle)));
+  EXPECT_TRUE(interrupted.model_id.empty());
+
+  // Resumed by the next manager, it continues after that checkpoint.
+  manager_.reset();
+  StartManager();
+  auto resumed = manager_->Resume(job->id);
+  ASSERT_THAT(resumed, IsOk());
+  EXPECT_EQ(resumed->cycles, checkpoint->cycle);
+  WaitUntilCycle(job->id, checkpoint->cycle + 1);
+  EXPECT_EQ(fake_.resumed_from().back(),
+            absl::StrCat("ckpt:", checkpoint->cycle));
+  ASSERT_THAT(manager_->Stop(job->id), IsOk());
+  WaitFor(job->id, v1::JOB_STATE_STOPPED);
+}
+
+TEST_F(JobManagerTest, ShutdownStopsAtOnceWhenNoCheckpointIsDueInTime) {
+  StartManager();
+  fake_.Pace(absl::Milliseconds(1));
+  v1::StartJobRequest request = Request(42, 1000000);
+  request.mutable_options()->set_checkpoint_every(900000);
+  auto job = manager_->Submit(request);
+  ASSERT_THAT(job, IsOk());
+  WaitUntilCycle(job->id, 10);
+  const absl::Time start = absl::Now();
+  manager_->Shutdown(start + absl::Seconds(20));
+  // One cycle to stop, not the 15 minutes to the checkpoint.
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5));
+  const JobRecord interrupted = *manager_->Get(job->id);
+  EXPECT_EQ(interrupted.state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_THAT(interrupted.error, HasSubstr("from cycle 0"));
+  EXPECT_THAT(store_.GetCheckpoint(job->id),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_F(JobManagerTest, ShutdownLeavesAJobStoppedOnRequestStopped) {
+  StartManager();
+  fake_.Hold(51);
+  const std::string id = Submit(51, 1000);
+  WaitFor(id, v1::JOB_STATE_RUNNING);
+  ASSERT_THAT(manager_->Stop(id), IsOk());
+  manager_->Shutdown(absl::Now() + absl::Seconds(10));
+  const JobRecord stopped = *manager_->Get(id);
+  EXPECT_EQ(stopped.state, v1::JOB_STATE_STOPPED);
+  EXPECT_FALSE(stopped.model_id.empty());
 }
 
 TEST_F(JobManagerTest, WaitForUpdateReturnsOnNewsOrTimeout) {
@@ -386,16 +388,6 @@ TEST_F(JobManagerTest, WaitForUpdateReturnsOnNewsOrTimeout) {
   EXPECT_EQ(manager_->WaitForUpdate(before, absl::Milliseconds(20)), before);
   Submit(1, 2);
   EXPECT_GT(manager_->WaitForUpdate(before, absl::Seconds(10)), before);
-}
-
-std::vector<int64_t> CurveCycles(JobStore* store, const std::string& id) {
-  std::vector<int64_t> cycles;
-  auto curve = store->ReadCurve(id, 0, 100000);
-  EXPECT_THAT(curve, IsOk());
-  if (curve.ok()) {
-    for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
-  }
-  return cycles;
 }
 
 TEST_F(JobManagerTest, CheckpointsReplaceThePreviousAndGoWhenTheJobEnds) {
@@ -469,25 +461,36 @@ TEST_F(JobManagerTest, ResumeContinuesAnInterruptedJobFromItsCheckpoint) {
   EXPECT_THAT(store_.GetCheckpoint("job-crashed"),
               StatusIs(absl::StatusCode::kNotFound));
   // Finished now: no second resume.
-  EXPECT_THAT(manager_->Resume("job-crashed"),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("SUCCEEDED")));
+  EXPECT_THAT(
+      manager_->Resume("job-crashed"),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("SUCCEEDED")));
 }
 
-TEST_F(JobManagerTest, ResumeNeedsAnInterruptedJobWithACheckpoint) {
+TEST_F(JobManagerTest, ResumeWithoutACheckpointStartsOverFromCycleZero) {
   ASSERT_NO_FATAL_FAILURE(StoreCrashedJob(&store_, "job-bare", false));
   StartManager(/*max_running=*/1);
-  EXPECT_THAT(manager_->Resume("job-bare"),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("no checkpoint")));
+  auto resumed = manager_->Resume("job-bare");
+  ASSERT_THAT(resumed, IsOk());
+  EXPECT_EQ(resumed->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(resumed->cycles, 0);
+  const JobRecord done = WaitFor("job-bare", v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(done.cycles, 10);
+  EXPECT_THAT(fake_.resumed_from(), ElementsAre(""));
+  // The first run's points 1..6 were dropped; the new run wrote each once.
+  EXPECT_THAT(CurveCycles(&store_, "job-bare"),
+              ElementsAre(1, 2, 3, 4, 5, 6, 7, 8, 9, 10));
+}
+
+TEST_F(JobManagerTest, ResumeNeedsAnInterruptedJob) {
+  StartManager(/*max_running=*/1);
   EXPECT_THAT(manager_->Resume("job-unknown"),
               StatusIs(absl::StatusCode::kNotFound));
   fake_.Hold(1);
   const std::string running = Submit(1, 1000);
   WaitFor(running, v1::JOB_STATE_RUNNING);
-  EXPECT_THAT(manager_->Resume(running),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("RUNNING")));
+  EXPECT_THAT(
+      manager_->Resume(running),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("RUNNING")));
   fake_.Release();
   ASSERT_THAT(manager_->Stop(running), IsOk());
 }

@@ -106,10 +106,11 @@ class JobStore {
       int limit) = 0;
   // Deletes a job, its curve and its checkpoint.
   virtual absl::Status DeleteJob(absl::string_view id) = 0;
-  // Marks every QUEUED or RUNNING job INTERRUPTED with `error` and end time
-  // `now`; returns how many.
-  virtual absl::StatusOr<int> InterruptUnfinishedJobs(
-      absl::Time now, absl::string_view error) = 0;
+  // Marks every RUNNING job INTERRUPTED with `error` and end time `now`,
+  // keeping its curve and checkpoint; returns how many. QUEUED jobs are
+  // left as they are.
+  virtual absl::StatusOr<int> InterruptRunningJobs(absl::Time now,
+                                                   absl::string_view error) = 0;
 
   // Appends points (cycles increasing) to a job's curve in one transaction.
   virtual absl::Status AppendCurve(absl::string_view job_id,

@@ -5,6 +5,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "api/model_conversions.h"
+#include "api/text_fields.h"
+#include "api/world_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/record_views.h"
 
@@ -61,6 +63,18 @@ absl::StatusOr<v1::Model> ModelRegistry::Import(
     absl::string_view text, absl::string_view display_name) {
   ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                    TrainedEmulator::Parse(text));
+  // The text's names end up in every view of the model.
+  const EmulatorSpec& spec = emulator->spec();
+  RETURN_IF_ERROR(
+      api::CheckText(spec.name, "serialized.name", api::kMaxNameBytes));
+  RETURN_IF_ERROR(api::CheckText(spec.environment.name,
+                                 "serialized.environment.name",
+                                 api::kMaxNameBytes));
+  if (spec.environment.walls.size() > static_cast<size_t>(api::kMaxWalls)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("serialized.environment.walls: at most ", api::kMaxWalls,
+                     ", got ", spec.environment.walls.size()));
+  }
   v1::Model metadata = api::DescribeEmulator(*emulator);
   metadata.set_display_name(std::string(display_name));
   ModelRecord record;

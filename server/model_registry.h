@@ -41,7 +41,9 @@ class ModelRegistry {
   // Returns the stored TrainedEmulator::Serialize() text.
   absl::StatusOr<std::string> Export(absl::string_view id);
   // Parses and stores a model (DataLoss for corrupt text, InvalidArgument
-  // for an invalid model); returns its metadata.
+  // for an invalid model, or one whose names break api/text_fields.h's rule
+  // or with more than api::kMaxWalls walls, naming "serialized.name", ...);
+  // returns its metadata.
   absl::StatusOr<v1::Model> Import(absl::string_view text,
                                    absl::string_view display_name);
   absl::Status Delete(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);

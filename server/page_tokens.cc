@@ -6,6 +6,8 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "api/text_fields.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::server {
 
@@ -26,6 +28,7 @@ absl::StatusOr<ListCursor> CursorFromPageToken(absl::string_view token,
                                                absl::string_view path) {
   ListCursor cursor;
   if (token.empty()) return cursor;
+  RETURN_IF_ERROR(api::CheckText(token, path, api::kMaxPageTokenBytes));
   std::pair<absl::string_view, absl::string_view> parts =
       absl::StrSplit(token, absl::MaxSplits('/', 1));
   int64_t micros = 0;

@@ -1,6 +1,9 @@
 #include "server/record_views.h"
 
+#include <string>
+
 #include "absl/strings/str_cat.h"
+#include "api/text_fields.h"
 #include "api/time_conversions.h"
 
 namespace roboemu::server {
@@ -8,12 +11,15 @@ namespace roboemu::server {
 absl::StatusOr<v1::Job> JobToProto(const JobRecord& job) {
   v1::Job proto;
   proto.set_id(job.id);
-  proto.set_display_name(job.display_name);
+  // Clamped: stores from before the limits may hold longer names.
+  proto.set_display_name(
+      std::string(api::ClampText(job.display_name, api::kMaxDisplayNameBytes)));
   proto.set_state(job.state);
   if (!proto.mutable_request()->ParseFromString(job.request)) {
     return absl::DataLossError(
         absl::StrCat("job ", job.id, ": corrupt request"));
   }
+  proto.mutable_request()->set_display_name(proto.display_name());
   api::TimeToProto(job.create_time, proto.mutable_create_time());
   if (job.start_time != absl::InfinitePast()) {
     api::TimeToProto(job.start_time, proto.mutable_start_time());
@@ -41,6 +47,8 @@ absl::StatusOr<v1::Model> ModelToProto(const ModelRecord& model) {
     return absl::DataLossError(
         absl::StrCat("model ", model.id, ": corrupt metadata"));
   }
+  proto.set_display_name(std::string(
+      api::ClampText(proto.display_name(), api::kMaxDisplayNameBytes)));
   proto.set_id(model.id);
   proto.set_job_id(model.job_id);
   api::TimeToProto(model.create_time, proto.mutable_create_time());

@@ -6,11 +6,13 @@
 #include <grpcpp/server_builder.h>
 
 #include <cstdio>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "server/log.h"
 #include "server/rpc_log_interceptor.h"
 #include "server/sqlite_job_store.h"
 
@@ -52,7 +54,13 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
       server->registry_.get(), options.max_query_rows);
   server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
 
-  grpc::EnableDefaultHealthCheckService(true);
+  server->health_service_ =
+      std::make_unique<HealthServiceImpl>(std::vector<std::string>{
+          v1::Trainer::service_full_name(), v1::Emulators::service_full_name(),
+          v1::Simulator::service_full_name()});
+
+  // Ours, which ends its watches at shutdown, instead of gRPC's default.
+  grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   if (!options.listen_address.empty()) {
@@ -64,14 +72,17 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
       std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>>
       interceptors;
   interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
+  interceptors.push_back(
+      std::make_unique<ActiveCallsInterceptorFactory>(&server->active_calls_));
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
   builder.RegisterService(server->trainer_service_.get());
   builder.RegisterService(server->emulators_service_.get());
   builder.RegisterService(server->simulator_service_.get());
+  builder.RegisterService(server->health_service_.get());
   server->grpc_server_ = builder.BuildAndStart();
   if (server->grpc_server_ == nullptr ||
       (!options.listen_address.empty() && server->port_ == 0)) {
-    server->manager_->Shutdown();
+    server->manager_->Shutdown(absl::Now());
     return absl::UnavailableError(
         absl::StrCat("listen: cannot bind ", options.listen_address));
   }
@@ -89,11 +100,16 @@ void Server::Shutdown(absl::Time deadline) {
     if (shutdown_started_) return;
     shutdown_started_ = true;
   }
-  // Jobs first, so open WatchJob streams see final states and end before
-  // the deadline cancels them.
-  if (manager_ != nullptr) manager_->Shutdown();
+  if (health_service_ != nullptr) health_service_->Shutdown();
+  // Jobs next, so open WatchJob streams see final states and end.
+  if (manager_ != nullptr) manager_->Shutdown(deadline);
   if (grpc_server_ != nullptr) {
-    grpc_server_->Shutdown(absl::ToChronoTime(deadline));
+    // gRPC's shutdown would also wait for idle connections to close, up to
+    // the deadline: wait for the open calls only, then stop at once.
+    if (!active_calls_.WaitUntilIdle(deadline)) {
+      LogLine("shutdown").Add("cancelled_calls", active_calls_.count()).Emit();
+    }
+    grpc_server_->Shutdown(absl::ToChronoTime(absl::Now()));
     grpc_server_->Wait();
   }
   absl::MutexLock lock(&mu_);

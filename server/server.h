@@ -15,8 +15,10 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "core/base/thread_pool.h"
+#include "server/active_calls.h"
 #include "server/auth.h"
 #include "server/emulators_service.h"
+#include "server/health_service.h"
 #include "server/job_manager.h"
 #include "server/job_store.h"
 #include "server/model_registry.h"
@@ -70,9 +72,13 @@ class Server {
   // Returns the bound port (0 without a listen address).
   int port() const { return port_; }
 
-  // Refuses new jobs and stops running ones at their next cycle (they are
-  // persisted STOPPED with their models), then stops the gRPC server,
-  // cancelling calls still open at `deadline`, and joins every thread.
+  // In order: the health status of the server and of each service becomes
+  // NOT_SERVING (health watchers receive it and their streams end); the
+  // job manager shuts down (JobManager::Shutdown: queued jobs stay queued,
+  // running ones are checkpointed if that fits and end INTERRUPTED); calls
+  // still open may finish until `deadline`; then the gRPC server stops,
+  // cancelling what is left and closing idle client connections at once,
+  // and every thread is joined.
   void Shutdown(absl::Time deadline = absl::Now() + absl::Seconds(5))
       ABSL_LOCKS_EXCLUDED(mu_);
   // Blocks until Shutdown() has completed.
@@ -94,6 +100,8 @@ class Server {
   std::unique_ptr<TrainerServiceImpl> trainer_service_;
   std::unique_ptr<EmulatorsServiceImpl> emulators_service_;
   std::unique_ptr<SimulatorServiceImpl> simulator_service_;
+  std::unique_ptr<HealthServiceImpl> health_service_;
+  ActiveCalls active_calls_;
   std::unique_ptr<grpc::Server> grpc_server_;
   int port_ = 0;
 

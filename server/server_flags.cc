@@ -38,7 +38,8 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
       "--port-file", flags->port_file,
       "write the bound port here once serving (for --listen=...:0)");
   app->add_option("--shutdown-seconds", flags->shutdown_seconds,
-                  "grace period for open calls at shutdown")
+                  "grace period at shutdown: running jobs may reach a "
+                  "checkpoint and open calls finish")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app->add_option("--tls-cert", options.security.tls_cert_path,

@@ -12,6 +12,7 @@
 
 #include "absl/synchronization/notification.h"
 #include "gmock/gmock.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/rpc_requests.h"
@@ -50,6 +51,24 @@ TEST_F(ServerTest, HealthServiceReportsServing) {
   }
   // HealthCheckResponse{status: SERVING (1)}: field 1, varint 1.
   EXPECT_EQ(bytes, std::string("\x08\x01", 2));
+}
+
+TEST_F(ServerTest, HealthAnswersForTheServerAndEachServiceByName) {
+  auto health = grpc::health::v1::Health::NewStub(server_.channel());
+  for (const char* service : {"", "roboemu.v1.Trainer", "roboemu.v1.Emulators",
+                              "roboemu.v1.Simulator"}) {
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    ROBOEMU_ASSERT_OK_AND_ASSIGN(
+        grpc::health::v1::HealthCheckResponse response,
+        CallRpc(*health, &grpc::health::v1::Health::Stub::Check, request));
+    EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING)
+        << service;
+  }
+  grpc::health::v1::HealthCheckRequest unknown;
+  unknown.set_service("roboemu.v1.Nope");
+  EXPECT_THAT(CallRpc(*health, &grpc::health::v1::Health::Stub::Check, unknown),
+              StatusIs(absl::StatusCode::kNotFound));
 }
 
 TEST_F(ServerTest, ConcurrentClientsOfEveryServiceGetConsistentAnswers) {

@@ -83,7 +83,7 @@ constexpr const char* kStatements[] = {
     " ORDER BY create_us DESC, id DESC LIMIT ?3",
     "DELETE FROM jobs WHERE id=?",
     "DELETE FROM curves WHERE job_id=?",
-    "UPDATE jobs SET state=?1, end_us=?2, error=?3 WHERE state IN (?4, ?5)",
+    "UPDATE jobs SET state=?1, end_us=?2, error=?3 WHERE state=?4",
     "SELECT 1 FROM jobs WHERE id=?",
     "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
     " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
@@ -445,7 +445,7 @@ absl::Status SqliteJobStore::DeleteJob(absl::string_view id) {
   });
 }
 
-absl::StatusOr<int> SqliteJobStore::InterruptUnfinishedJobs(
+absl::StatusOr<int> SqliteJobStore::InterruptRunningJobs(
     absl::Time now, absl::string_view error) {
   absl::MutexLock lock(&mu_);
   sqlite3_stmt* stmt = stmts_[kInterrupt];
@@ -453,8 +453,7 @@ absl::StatusOr<int> SqliteJobStore::InterruptUnfinishedJobs(
   sqlite3_bind_int(stmt, 1, v1::JOB_STATE_INTERRUPTED);
   sqlite3_bind_int64(stmt, 2, ToMicros(now));
   BindText(stmt, 3, error);
-  sqlite3_bind_int(stmt, 4, v1::JOB_STATE_QUEUED);
-  sqlite3_bind_int(stmt, 5, v1::JOB_STATE_RUNNING);
+  sqlite3_bind_int(stmt, 4, v1::JOB_STATE_RUNNING);
   if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: interrupt jobs");
   return sqlite3_changes(db_);
 }

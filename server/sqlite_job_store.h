@@ -54,7 +54,7 @@ class SqliteJobStore : public JobStore {
       int limit) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status DeleteJob(absl::string_view id) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::StatusOr<int> InterruptUnfinishedJobs(absl::Time now,
+  absl::StatusOr<int> InterruptRunningJobs(absl::Time now,
                                               absl::string_view error) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status AppendCurve(absl::string_view job_id,

@@ -216,17 +216,17 @@ TEST_P(JobStoreContractTest, ModelsListAndDelete) {
               StatusIs(absl::StatusCode::kNotFound));
 }
 
-TEST_P(JobStoreContractTest, InterruptsQueuedAndRunningOnly) {
+TEST_P(JobStoreContractTest, InterruptsRunningJobsOnly) {
   ASSERT_THAT(store_->CreateJob(MakeJob("q", 1, v1::JOB_STATE_QUEUED)), IsOk());
   ASSERT_THAT(store_->CreateJob(MakeJob("r", 2, v1::JOB_STATE_RUNNING)),
               IsOk());
   ASSERT_THAT(store_->CreateJob(MakeJob("s", 3, v1::JOB_STATE_SUCCEEDED)),
               IsOk());
-  auto count =
-      store_->InterruptUnfinishedJobs(absl::FromUnixMicros(9), "restart");
+  auto count = store_->InterruptRunningJobs(absl::FromUnixMicros(9), "restart");
   ASSERT_THAT(count, IsOk());
-  EXPECT_EQ(*count, 2);
-  EXPECT_EQ(store_->GetJob("q")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(*count, 1);
+  // A queued job loses nothing: it is run again.
+  EXPECT_EQ(store_->GetJob("q")->state, v1::JOB_STATE_QUEUED);
   EXPECT_EQ(store_->GetJob("r")->state, v1::JOB_STATE_INTERRUPTED);
   EXPECT_EQ(store_->GetJob("r")->error, "restart");
   EXPECT_EQ(store_->GetJob("r")->end_time, absl::FromUnixMicros(9));
@@ -260,9 +260,8 @@ TEST_P(JobStoreContractTest, CheckpointReplacesThePreviousAndEndsWithTheJob) {
 }
 
 TEST_P(JobStoreContractTest, ResumeJobRequeuesAndTrimsTheCurve) {
-  ASSERT_THAT(
-      store_->CreateJob(MakeJob("job-r", 1, v1::JOB_STATE_INTERRUPTED)),
-      IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-r", 1, v1::JOB_STATE_INTERRUPTED)),
+              IsOk());
   std::vector<CycleReport> points = {Point(1), Point(2), Point(3), Point(4)};
   ASSERT_THAT(store_->AppendCurve("job-r", points), IsOk());
   JobRecord requeued = MakeJob("job-r", 1, v1::JOB_STATE_QUEUED);

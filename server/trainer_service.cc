@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "api/grpc_status.h"
 #include "api/job_states.h"
+#include "api/text_fields.h"
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/page_tokens.h"
@@ -13,17 +14,9 @@
 namespace roboemu::server {
 namespace {
 
-absl::Status RequireId(absl::string_view id, absl::string_view path) {
-  if (id.empty()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": must not be empty"));
-  }
-  return absl::OkStatus();
-}
-
 absl::Status DoGet(JobManager* manager, absl::string_view id,
                    v1::Job* response) {
-  RETURN_IF_ERROR(RequireId(id, "job_id"));
+  RETURN_IF_ERROR(api::CheckId(id, "job_id"));
   ASSIGN_OR_RETURN(JobRecord record, manager->Get(id));
   ASSIGN_OR_RETURN(*response, JobToProto(record));
   return absl::OkStatus();
@@ -47,7 +40,7 @@ grpc::Status TrainerServiceImpl::StopJob(grpc::ServerContext*,
                                          const v1::StopJobRequest* request,
                                          v1::Job* response) {
   absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
+    RETURN_IF_ERROR(api::CheckId(request->job_id(), "job_id"));
     ASSIGN_OR_RETURN(JobRecord record, manager_->Stop(request->job_id()));
     ASSIGN_OR_RETURN(*response, JobToProto(record));
     return absl::OkStatus();
@@ -78,17 +71,14 @@ grpc::Status TrainerServiceImpl::ListJobs(grpc::ServerContext*,
     ASSIGN_OR_RETURN(ListCursor cursor,
                      CursorFromPageToken(request->page_token(), "page_token"));
     // One extra row tells whether another page follows.
-    ASSIGN_OR_RETURN(std::vector<JobRecord> jobs,
+    ASSIGN_OR_RETURN(std::vector<JobRecord> records,
                      manager_->List(state, cursor, limit + 1));
-    const bool more = static_cast<int>(jobs.size()) > limit;
-    if (more) jobs.resize(limit);
-    for (const JobRecord& job : jobs) {
-      ASSIGN_OR_RETURN(*response->add_jobs(), JobToProto(job));
+    std::vector<v1::Job> jobs;
+    for (const JobRecord& record : records) {
+      ASSIGN_OR_RETURN(jobs.emplace_back(), JobToProto(record));
     }
-    if (more) {
-      response->set_next_page_token(
-          CursorToPageToken(jobs.back().create_time, jobs.back().id));
-    }
+    response->set_next_page_token(
+        FillPage(std::move(jobs), limit, response->mutable_jobs()));
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);
@@ -97,7 +87,7 @@ grpc::Status TrainerServiceImpl::ListJobs(grpc::ServerContext*,
 grpc::Status TrainerServiceImpl::DeleteJob(grpc::ServerContext*,
                                            const v1::DeleteJobRequest* request,
                                            v1::DeleteJobResponse*) {
-  absl::Status status = RequireId(request->job_id(), "job_id");
+  absl::Status status = api::CheckId(request->job_id(), "job_id");
   if (status.ok()) status = manager_->Delete(request->job_id());
   return api::ToGrpcStatus(status);
 }
@@ -106,7 +96,7 @@ grpc::Status TrainerServiceImpl::ResumeJob(grpc::ServerContext*,
                                            const v1::ResumeJobRequest* request,
                                            v1::Job* response) {
   absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
+    RETURN_IF_ERROR(api::CheckId(request->job_id(), "job_id"));
     ASSIGN_OR_RETURN(JobRecord record, manager_->Resume(request->job_id()));
     ASSIGN_OR_RETURN(*response, JobToProto(record));
     return absl::OkStatus();
@@ -128,7 +118,7 @@ grpc::Status TrainerServiceImpl::WatchJob(
     grpc::ServerContext* context, const v1::WatchJobRequest* request,
     grpc::ServerWriter<v1::WatchJobResponse>* writer) {
   absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(RequireId(request->job_id(), "job_id"));
+    RETURN_IF_ERROR(api::CheckId(request->job_id(), "job_id"));
     if (request->from_cycle() < 0) {
       return absl::InvalidArgumentError(absl::StrCat(
           "from_cycle: must be >= 0, got ", request->from_cycle()));
@@ -168,6 +158,12 @@ grpc::Status TrainerServiceImpl::WatchJob(
         // after seeing it finds every remaining point.
         final_check = true;
         continue;
+      }
+      if (record.state == v1::JOB_STATE_QUEUED && manager_->shutting_down()) {
+        // It stays queued for the next server process.
+        return absl::UnavailableError(
+            absl::StrCat("the server is shutting down; job ", record.id,
+                         " stays QUEUED and runs after the restart"));
       }
       seen = manager_->WaitForUpdate(seen, options_.watch_poll);
     }

@@ -2,8 +2,10 @@
 // code it returns, the server's limits and ServerStatus.
 #include "server/trainer_service.h"
 
+#include <google/protobuf/unknown_field_set.h>
 #include <grpcpp/client_context.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -226,6 +228,66 @@ TEST_F(TrainerServiceTest, ResumeJobWithoutIdIsInvalidArgument) {
                        "job_id: must not be empty"));
 }
 
+// What a client stores must never make a response too big for gRPC's
+// default 4 MB receive limit, nor reach a log line: every string has a
+// length limit and a character rule, and the request a length limit.
+TEST_F(TrainerServiceTest, StartJobRejectsAHugeDisplayName) {
+  v1::StartJobRequest request = SmallJob(5);
+  request.set_display_name(std::string(4000000, 'n'));
+  EXPECT_THAT(Start(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "display_name: must be at most 256 bytes, got 4000000"));
+  request.set_display_name(std::string(256, 'n'));
+  EXPECT_THAT(Start(request), IsOk());
+}
+
+TEST_F(TrainerServiceTest, StartJobRejectsControlCharactersInStrings) {
+  v1::StartJobRequest request = SmallJob(5);
+  request.set_display_name("two\nlines");
+  EXPECT_THAT(Start(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "display_name: must be printable UTF-8, got U+000A at "
+                       "byte 3"));
+  request = SmallJob(5);
+  request.set_preset(std::string("en1v4\0", 6));
+  EXPECT_THAT(Start(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "preset: must be printable UTF-8, got U+0000 at byte "
+                       "5"));
+  request = SmallJob(5);
+  request.mutable_custom_emulator()->set_name("\xff");
+  EXPECT_THAT(Start(request), StatusIs(absl::StatusCode::kInvalidArgument,
+                                       StartsWith("custom_emulator.name: must "
+                                                  "be valid UTF-8")));
+}
+
+TEST_F(TrainerServiceTest, StartJobRejectsAnOversizedRequest) {
+  v1::StartJobRequest request = SmallJob(5);
+  request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+      1000, std::string(70000, 'u'));
+  EXPECT_THAT(Start(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("request: must be at most 65536 bytes "
+                                  "serialized, got 700")));
+}
+
+TEST_F(TrainerServiceTest, OverlongIdsAndPageTokensAreInvalidArguments) {
+  EXPECT_THAT(CallRpc(*trainer_, &Stub::GetJob,
+                      WithJobId<v1::GetJobRequest>(std::string(65, 'j'))),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "job_id: must be at most 64 bytes, got 65"));
+  EXPECT_THAT(CallRpc(*trainer_, &Stub::StopJob,
+                      WithJobId<v1::StopJobRequest>("job\n1")),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "job_id: must be printable UTF-8, got U+000A at byte "
+                       "3"));
+  v1::ListJobsRequest list;
+  list.set_page_token(std::string(129, '1'));
+  EXPECT_THAT(CallRpc(*trainer_, &Stub::ListJobs, list),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "page_token: must be at most 128 bytes, got 129"));
+}
+
 // A server whose options differ from TestServer's defaults.
 class TrainerServiceLimitsTest : public ::testing::Test {
  protected:
@@ -278,6 +340,38 @@ TEST_F(TrainerServiceLimitsTest, CurvePointsLimitRejectsFineReportsAtStart) {
   EXPECT_EQ(final_job.state(), v1::JOB_STATE_SUCCEEDED);
   ASSERT_THAT(points, SizeIs(50));
   EXPECT_EQ(points.back().cycle(), 100);
+}
+
+// 70 jobs whose requests (60 KB each, in unknown fields) add up to more
+// than 4 MB: every page fits the client's default receive limit, and the
+// pages list every job once.
+TEST_F(TrainerServiceLimitsTest, ListJobsPagesShrinkToFitTheReceiveLimit) {
+  Start([](server::Server::Options* o) { o->manager.max_queued_jobs = 100; });
+  std::vector<std::string> ids;
+  for (int i = 0; i < 70; ++i) {
+    v1::StartJobRequest request = SmallJob(1, i + 1);
+    request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+        1000, std::string(60000, 'u'));
+    ids.push_back(StartJob(trainer_.get(), request));
+  }
+  for (const std::string& id : ids) {
+    WaitForState(trainer_.get(), id, v1::JOB_STATE_SUCCEEDED);
+  }
+  v1::ListJobsRequest request;
+  request.set_page_size(1000);
+  std::vector<std::string> listed;
+  int pages = 0;
+  do {
+    ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ListJobsResponse page,
+                                 CallRpc(*trainer_, &Stub::ListJobs, request));
+    EXPECT_LT(page.ByteSizeLong(), 4u << 20);
+    for (const v1::Job& job : page.jobs()) listed.push_back(job.id());
+    request.set_page_token(page.next_page_token());
+    ++pages;
+  } while (!request.page_token().empty() && pages < 10);
+  EXPECT_GE(pages, 2);
+  std::reverse(listed.begin(), listed.end());  // newest first
+  EXPECT_EQ(listed, ids);
 }
 
 v1::ServerStatusResponse ServerStatus(Stub* trainer) {

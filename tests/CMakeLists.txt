@@ -1,6 +1,8 @@
-# roboemu_testing: matchers, the in-process TestServer, temp dirs and the
-# helper that runs the real roboemu-server binary.
+# roboemu_testing: matchers, the in-process TestServer, a fake training
+# function, temp dirs and the helper that runs the real roboemu-server
+# binary.
 add_library(roboemu_testing
+  testing/fake_training.cc
   testing/rpc_requests.cc
   testing/server_process.cc
   testing/temp_dir.cc

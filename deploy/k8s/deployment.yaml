@@ -18,7 +18,8 @@ spec:
       labels:
         app.kubernetes.io/name: roboemu
     spec:
-      # Longer than --shutdown-seconds: running jobs are stored STOPPED.
+      # Longer than --shutdown-seconds: running jobs reach a checkpoint and
+      # are stored INTERRUPTED (resumable), queued ones stay queued.
       terminationGracePeriodSeconds: 30
       automountServiceAccountToken: false
       securityContext:

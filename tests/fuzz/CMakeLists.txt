@@ -1,13 +1,17 @@
 # Fuzz targets (LLVMFuzzerTestOneInput) of the request decoders, the model
-# text reader and the CLI's CSV reader; their corpus is corpus/<target>/.
+# text reader, the CLI's CSV reader and the size of what listings return
+# (listing); their corpus is corpus/<target>/.
 #   every build:      fuzz_<target>_corpus (CTest) replays the committed
 #                     corpus, fuzz_<target>_generated the generator's seeds
 #   ROBOEMU_FUZZ=ON:  fuzz_<target>, the libFuzzer binaries (scripts/fuzz.sh)
 add_library(roboemu_fuzz_models STATIC fixed_models.cc)
 target_link_libraries(roboemu_fuzz_models PUBLIC roboemu_core)
+add_library(roboemu_fuzz_jobs STATIC fuzz_jobs.cc)
+target_link_libraries(roboemu_fuzz_jobs PUBLIC roboemu_server_lib)
 
-set(fuzz_targets start_job query emulator_text csv)
-set(fuzz_libs_start_job roboemu_server_lib)
+set(fuzz_targets start_job query emulator_text csv listing)
+set(fuzz_libs_start_job roboemu_fuzz_jobs)
+set(fuzz_libs_listing roboemu_fuzz_jobs roboemu_fuzz_models)
 set(fuzz_libs_query roboemu_server_lib roboemu_fuzz_models)
 set(fuzz_libs_emulator_text roboemu_core)
 set(fuzz_libs_csv roboemu_client_lib)

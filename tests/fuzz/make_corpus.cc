@@ -5,6 +5,8 @@
 // checksum). Run it again after a format change:
 //   roboemu_fuzz_make_corpus tests/fuzz/corpus
 // It never deletes: reproducers kept beside the seeds survive.
+#include <google/protobuf/unknown_field_set.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,9 +18,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "client/csv.h"
+#include "core/base/random.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/presets.h"
-#include "core/base/random.h"
 #include "roboemu/v1/emulators.pb.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "tests/fuzz/fixed_models.h"
@@ -143,9 +145,8 @@ void StartJobSeeds(CorpusWriter& out) {
   // Near-valid: one field wrong each.
   variant("bad_preset", [](v1::StartJobRequest& r) { r.set_preset("en9v9"); });
   variant("bad_no_emulator", [](v1::StartJobRequest& r) { r.clear_preset(); });
-  variant("bad_standard", [](v1::StartJobRequest& r) {
-    r.set_standard_emulator("en7");
-  });
+  variant("bad_standard",
+          [](v1::StartJobRequest& r) { r.set_standard_emulator("en7"); });
   variant("bad_hidden_zero", [](v1::StartJobRequest& r) {
     r.mutable_options()->set_hidden_units(0);
   });
@@ -162,7 +163,8 @@ void StartJobSeeds(CorpusWriter& out) {
     r.mutable_options()->set_algorithm(static_cast<v1::Algorithm>(99));
   });
   variant("bad_wall_normal", [](v1::StartJobRequest& r) {
-    v1::Wall* w = r.mutable_custom_emulator()->mutable_environment()->add_walls();
+    v1::Wall* w =
+        r.mutable_custom_emulator()->mutable_environment()->add_walls();
     w->mutable_normal()->set_x(0.6);
     w->mutable_normal()->set_y(0.6);
   });
@@ -271,9 +273,11 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
   std::string flipped = en1;
   flipped[flipped.size() / 3] ^= 1;
   out.Write("bad_checksum", flipped);
-  out.Write("bad_version",
-            absl::StrReplaceAll(en1, {{"roboemu-emulator 1", "roboemu-emulator 2"}}));
-  out.Write("bad_kind", absl::StrReplaceAll(en1, {{"kind sensors", "kind cars"}}));
+  out.Write(
+      "bad_version",
+      absl::StrReplaceAll(en1, {{"roboemu-emulator 1", "roboemu-emulator 2"}}));
+  out.Write("bad_kind",
+            absl::StrReplaceAll(en1, {{"kind sensors", "kind cars"}}));
   out.Write("bad_weights_count",
             absl::StrReplaceAll(en1, {{"\nweights ", "\nweights 9"}}));
   out.Write("bad_hidden_units",
@@ -288,14 +292,16 @@ bool EmulatorTextSeeds(CorpusWriter& out) {
 // csv_fuzzer's selector byte: 0 x,y,theta; 1 go,turn,angle; 2 the six
 // obstacle columns; 3 the input's own first line.
 void CsvSeeds(CorpusWriter& out) {
-  auto csv = [&](const std::string& name, int selector, const std::string& text) {
+  auto csv = [&](const std::string& name, int selector,
+                 const std::string& text) {
     out.Write(name, std::string(1, static_cast<char>(selector)) + text);
   };
   roboemu::MatrixXd poses(3, 3);
   poses << 1.5, 2, 0.3, 0.1, 4.4, -3.14159, 5.999, 0, 1e-300;
   csv("poses_formatted", 0,
       roboemu::client::FormatNumericCsv({"x", "y", "theta"}, poses));
-  csv("poses_crlf_blank", 0, "x, y ,theta\r\n\r\n1,2,3\r\n  \n-0,0x1p-3,1e5\r\n");
+  csv("poses_crlf_blank", 0,
+      "x, y ,theta\r\n\r\n1,2,3\r\n  \n-0,0x1p-3,1e5\r\n");
   csv("controls", 1, "go,turn,angle\n1,1,0.3\n-1,0,0\n1,-1,-0.7\n");
   csv("obstacles", 2,
       "x,y,theta,obstacle_x,obstacle_y,obstacle_theta\n1.5,2,0.3,4,2.5,1.2\n");
@@ -312,6 +318,42 @@ void CsvSeeds(CorpusWriter& out) {
   csv("empty", 0, "");
 }
 
+// The start_job seeds, and requests whose strings and sizes sit at and just
+// past the limits of what a client may store.
+void ListingSeeds(CorpusWriter& out) {
+  StartJobSeeds(out);
+  auto small = [] {
+    v1::StartJobRequest request;
+    request.set_preset("en1v4");
+    SmallOptions(request.mutable_options());
+    return request;
+  };
+  v1::StartJobRequest request = small();
+  request.set_display_name(std::string(256, 'n'));
+  out.Write("display_name_at_limit", request);
+  request.set_display_name(std::string(257, 'n'));
+  out.Write("bad_display_name_over_limit", request);
+  request.set_display_name("two\nlines");
+  out.Write("bad_display_name_newline", request);
+  request = small();
+  request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+      1000, std::string(60000, 'u'));
+  out.Write("unknown_fields_60k", request);
+  request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+      1001, std::string(10000, 'u'));
+  out.Write("bad_unknown_fields_70k", request);
+  request = small();
+  request.clear_preset();
+  v1::EmulatorSpec* spec = request.mutable_custom_emulator();
+  spec->set_name(std::string(64, 's'));
+  for (int i = 0; i < 64; ++i) {
+    v1::Wall* wall = spec->mutable_environment()->add_walls();
+    wall->mutable_normal()->set_y(1.0);
+    wall->set_offset(0.5 + i);
+  }
+  out.Write("custom_walls_at_limit", request);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -324,14 +366,19 @@ int main(int argc, char** argv) {
   CorpusWriter query(root / "query");
   CorpusWriter emulator_text(root / "emulator_text");
   CorpusWriter csv(root / "csv");
+  CorpusWriter listing(root / "listing");
   StartJobSeeds(start_job);
+  ListingSeeds(listing);
   QuerySeeds(query);
   const bool texts = EmulatorTextSeeds(emulator_text);
   CsvSeeds(csv);
-  std::printf("wrote %d start_job, %d query, %d emulator_text, %d csv seeds\n",
-              start_job.count(), query.count(), emulator_text.count(),
-              csv.count());
-  return texts && start_job.ok() && query.ok() && emulator_text.ok() && csv.ok()
+  std::printf(
+      "wrote %d start_job, %d query, %d emulator_text, %d csv, %d listing "
+      "seeds\n",
+      start_job.count(), query.count(), emulator_text.count(), csv.count(),
+      listing.count());
+  return texts && start_job.ok() && query.ok() && emulator_text.ok() &&
+                 csv.ok() && listing.ok()
              ? 0
              : 1;
 }

@@ -12,12 +12,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
-#include "absl/time/time.h"
-#include "api/job_states.h"
-#include "core/emulator/emulator_spec.h"
-#include "core/emulator/encoding.h"
-#include "core/nn/network.h"
 #include "core/base/thread_pool.h"
+#include "core/emulator/emulator_spec.h"
 #include "core/emulator/trained_emulator.h"
 #include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
@@ -26,52 +22,11 @@
 #include "server/resolved_job.h"
 #include "server/trainer_service.h"
 #include "tests/fuzz/fuzz_check.h"
+#include "tests/fuzz/fuzz_jobs.h"
 
 namespace {
 
 namespace v1 = ::roboemu::v1;
-using roboemu::EmulatorSpec;
-using roboemu::TrainingOptions;
-using roboemu::TrainingResult;
-
-// Stands in for training: zero weights of the requested shape, no cycles.
-// Generic in its trailing arguments so it fits the manager's TrainFunction
-// whatever hooks that passes after the spec and options.
-auto UntrainedNetwork = [](const roboemu::server::ResolvedJob& job,
-                           auto&&...) -> absl::StatusOr<TrainingResult> {
-  const EmulatorSpec& spec = job.spec;
-  const TrainingOptions& options = job.options;
-  // The network's widths follow the encoding (e.g. one output per sensor
-  // for the per-sensor form); the per-output errors are vehicle-level.
-  absl::StatusOr<roboemu::FeatureEncoder> encoder =
-      roboemu::FeatureEncoder::Create(spec, job.encoding);
-  if (!encoder.ok()) return encoder.status();
-  TrainingResult result;
-  result.network.num_inputs = encoder->num_features();
-  result.network.hidden_units = options.hidden_units;
-  result.network.hidden_layers = options.hidden_layers;
-  result.network.num_outputs = encoder->num_network_outputs();
-  result.network.weights = roboemu::VectorXd::Zero(roboemu::NumNetworkParameters(
-      result.network.num_inputs, result.network.hidden_units,
-      result.network.num_outputs, options.hidden_layers));
-  result.test_rms_pct_per_output =
-      roboemu::VectorXd::Zero(roboemu::NumOutputs(spec));
-  return result;
-};
-
-// Waits (bounded) for job `id` to end; returns its final record.
-roboemu::server::JobRecord AwaitEnd(roboemu::server::JobManager& manager,
-                                    const std::string& id) {
-  for (int attempt = 0; attempt < 600; ++attempt) {
-    const uint64_t seen = manager.generation();
-    absl::StatusOr<roboemu::server::JobRecord> record = manager.Get(id);
-    ROBOEMU_FUZZ_CHECK(record.ok(), record.status().ToString().c_str());
-    if (roboemu::api::IsTerminal(record->state)) return *record;
-    manager.WaitForUpdate(seen, absl::Milliseconds(100));
-  }
-  ROBOEMU_FUZZ_CHECK(false, "the job did not end within 60 s");
-  return {};
-}
 
 void CheckAccepted(const v1::StartJobRequest& request,
                    const v1::StartJobResponse& response,
@@ -79,7 +34,8 @@ void CheckAccepted(const v1::StartJobRequest& request,
                    roboemu::server::InMemoryJobStore& store) {
   absl::StatusOr<roboemu::server::ResolvedJob> resolved =
       roboemu::server::ResolveStartJobRequest(request);
-  ROBOEMU_FUZZ_CHECK(resolved.ok(), "StartJob accepted an unresolvable request");
+  ROBOEMU_FUZZ_CHECK(resolved.ok(),
+                     "StartJob accepted an unresolvable request");
   const absl::Status spec_ok = roboemu::ValidateEmulatorSpec(resolved->spec);
   ROBOEMU_FUZZ_CHECK(spec_ok.ok(), spec_ok.ToString().c_str());
   const absl::Status options_ok =
@@ -90,7 +46,8 @@ void CheckAccepted(const v1::StartJobRequest& request,
                          response.job().state() == v1::JOB_STATE_QUEUED,
                      "an accepted job is returned QUEUED under its id");
 
-  const roboemu::server::JobRecord done = AwaitEnd(manager, response.job_id());
+  const roboemu::server::JobRecord done =
+      roboemu::fuzz::AwaitEnd(manager, response.job_id());
   ROBOEMU_FUZZ_CHECK(done.state == v1::JOB_STATE_SUCCEEDED, done.error.c_str());
   absl::StatusOr<roboemu::server::ModelRecord> model =
       store.GetModel(done.model_id);
@@ -116,7 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.max_running_jobs = 1;
   absl::StatusOr<std::unique_ptr<roboemu::server::JobManager>> manager =
       roboemu::server::JobManager::Create(options, &store, pool,
-                                          UntrainedNetwork);
+                                          roboemu::fuzz::UntrainedTraining());
   ROBOEMU_FUZZ_CHECK(manager.ok(), manager.status().ToString().c_str());
   roboemu::server::TrainerServiceImpl service(
       roboemu::server::TrainerServiceImpl::Options{}, manager->get());
@@ -129,7 +86,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     ROBOEMU_FUZZ_CHECK(
         status.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||
             status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED,
-        absl::StrCat(status.error_code(), ": ", status.error_message()).c_str());
+        absl::StrCat(status.error_code(), ": ", status.error_message())
+            .c_str());
   }
   return 0;
 }

@@ -443,6 +443,9 @@ TEST_F(OperationsTest, KillNineWhileJobsFinishLosesNothingCommitted) {
       EXPECT_THAT((*store)->CheckIntegrity(), IsOk());
     }
     ASSERT_NO_FATAL_FAILURE(StartServer(flags_));
+    // Jobs queued at the kill lose nothing: the new server runs them. Let
+    // them end before the store is checked.
+    for (const auto& [id, max_cycles] : started) WaitFinished(id);
 
     const std::vector<v1::Job> jobs = ListJobs();
     std::map<std::string, v1::Job> by_id;

@@ -2,6 +2,7 @@
 // terminated with SIGTERM and restarted on the same store.
 #include <fcntl.h>
 #include <grpcpp/client_context.h>
+#include <grpcpp/create_channel.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -15,9 +16,12 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "core/base/geometry.h"
 #include "core/base/random.h"
 #include "gmock/gmock.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/simulator.grpc.pb.h"
@@ -263,10 +267,6 @@ TEST_F(ServerIntegrationTest, RestartKeepsJobsCurvesAndModels) {
   const std::vector<v1::CurvePoint> curve =
       Watch(trainer_.get(), done_id, &ignored);
   const std::string text = Export(done.model_id());
-  // One running and one queued job at the SIGTERM.
-  const std::string running_id = Start(SmallJob(100000000, 2));
-  const std::string queued_id = Start(SmallJob(100000000, 3));
-  WaitUntil(running_id, [](const v1::Job& j) { return j.cycles() > 0; });
 
   ASSERT_NO_FATAL_FAILURE(Restart());
 
@@ -281,19 +281,54 @@ TEST_F(ServerIntegrationTest, RestartKeepsJobsCurvesAndModels) {
   }
   EXPECT_EQ(Export(done.model_id()), text);
 
-  const v1::Job running_after = Get(running_id);
-  EXPECT_EQ(running_after.state(), v1::JOB_STATE_STOPPED);
-  EXPECT_THAT(running_after.error(), HasSubstr("shutdown"));
-  EXPECT_FALSE(running_after.model_id().empty());
-  EXPECT_FALSE(Export(running_after.model_id()).empty());
-  EXPECT_EQ(Get(queued_id).state(), v1::JOB_STATE_INTERRUPTED);
-
   grpc::ClientContext context;
   v1::ListModelsResponse models;
   ASSERT_THAT(
       Rpc(emulators_->ListModels(&context, v1::ListModelsRequest(), &models)),
       IsOk());
-  EXPECT_THAT(models.models(), SizeIs(2));
+  EXPECT_THAT(models.models(), SizeIs(1));
+}
+
+// SIGTERM with one job running and one queued: after the restart the queued
+// one runs, and the running one, checkpointed at the shutdown, is
+// INTERRUPTED until ResumeJob continues it to the end.
+TEST_F(ServerIntegrationTest, ShutdownLosesNoWork) {
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--threads=2", "--max-running-jobs=1"}));
+  v1::StartJobRequest timed = SmallJob(100000000, 2);
+  timed.mutable_options()->set_max_seconds(3.0);
+  timed.mutable_options()->set_checkpoint_every(50);
+  const std::string running_id = Start(timed);
+  const std::string queued_id = Start(SmallJob(20, 3));
+  WaitUntil(running_id, [](const v1::Job& j) { return j.cycles() > 0; });
+
+  ASSERT_NO_FATAL_FAILURE(Restart());
+
+  const v1::Job queued = WaitUntil(queued_id, [](const v1::Job& j) {
+    return j.state() == v1::JOB_STATE_SUCCEEDED;
+  });
+  EXPECT_EQ(queued.cycles(), 20);
+  EXPECT_FALSE(queued.model_id().empty());
+  const v1::Job interrupted = Get(running_id);
+  EXPECT_EQ(interrupted.state(), v1::JOB_STATE_INTERRUPTED);
+  EXPECT_THAT(interrupted.error(), HasSubstr("ResumeJob continues it"));
+  EXPECT_TRUE(interrupted.model_id().empty());
+  EXPECT_GT(interrupted.cycles(), 0);
+
+  v1::ResumeJobRequest resume;
+  resume.set_job_id(running_id);
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(
+      v1::Job resumed,
+      CallRpc(*trainer_, &v1::Trainer::Stub::ResumeJob, resume));
+  EXPECT_EQ(resumed.state(), v1::JOB_STATE_QUEUED);
+  // From a checkpoint: one of cycle 50, 100, ...
+  EXPECT_GT(resumed.cycles(), 0);
+  EXPECT_EQ(resumed.cycles() % 50, 0);
+  const v1::Job finished = WaitUntil(running_id, [](const v1::Job& j) {
+    return j.state() == v1::JOB_STATE_SUCCEEDED;
+  });
+  EXPECT_EQ(finished.stop_reason(), v1::STOP_REASON_TIME_LIMIT);
+  EXPECT_GE(finished.elapsed_seconds(), 3.0);
+  EXPECT_FALSE(finished.model_id().empty());
 }
 
 TEST_F(ServerIntegrationTest, KilledServerLeavesRunningJobInterrupted) {
@@ -396,6 +431,56 @@ TEST_F(ServerIntegrationTest, UnderscoreFlagsStillWorkAndLogTheirDeprecation) {
   ASSERT_THAT(log, HasSubstr(line));
   // One line for the one use.
   EXPECT_EQ(log.find(line), log.rfind(line));
+}
+
+using grpc::health::v1::Health;
+using grpc::health::v1::HealthCheckRequest;
+using grpc::health::v1::HealthCheckResponse;
+
+// On SIGTERM the health status goes NOT_SERVING first and watchers are
+// told; neither an open watch nor an idle connection holds the server for
+// its grace period, and a watch the client cancels is no failed call.
+TEST_F(ServerIntegrationTest, HealthWatchersSeeNotServingAndExitIsPrompt) {
+  ASSERT_NO_FATAL_FAILURE(
+      StartServerLoggingTo(dir_.File("server.log"), {"--threads=2"}));
+  const std::string address = absl::StrCat("127.0.0.1:", process_->port());
+  std::shared_ptr<grpc::Channel> idle =
+      grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  ASSERT_TRUE(idle->WaitForConnected(
+      absl::ToChronoTime(absl::Now() + absl::Seconds(10))));
+  std::unique_ptr<Health::Stub> health = Health::NewStub(
+      grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  {
+    grpc::ClientContext context;
+    auto reader = health->Watch(&context, HealthCheckRequest());
+    HealthCheckResponse response;
+    ASSERT_TRUE(reader->Read(&response));
+    EXPECT_EQ(response.status(), HealthCheckResponse::SERVING);
+    context.TryCancel();
+    while (reader->Read(&response)) {
+    }
+    reader->Finish();
+  }
+  grpc::ClientContext context;
+  HealthCheckRequest trainer;
+  trainer.set_service("roboemu.v1.Trainer");
+  auto reader = health->Watch(&context, trainer);
+  HealthCheckResponse response;
+  ASSERT_TRUE(reader->Read(&response));
+  EXPECT_EQ(response.status(), HealthCheckResponse::SERVING);
+
+  const absl::Time start = absl::Now();
+  absl::StatusOr<int> code = Terminate();
+  const absl::Duration exit_time = absl::Now() - start;
+  ASSERT_THAT(code, IsOk());
+  EXPECT_EQ(*code, 0);
+  EXPECT_LT(exit_time, absl::Seconds(2));
+  std::vector<HealthCheckResponse::ServingStatus> after;
+  while (reader->Read(&response)) after.push_back(response.status());
+  EXPECT_THAT(after, ::testing::ElementsAre(HealthCheckResponse::NOT_SERVING));
+  EXPECT_THAT(Rpc(reader->Finish()), IsOk());
+  EXPECT_THAT(ReadFile(dir_.File("server.log")),
+              Not(HasSubstr("grpc.health.v1.Health/Watch")));
 }
 
 TEST_F(ServerIntegrationTest, InvalidRequestsGetTheRightStatus) {
