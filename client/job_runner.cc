@@ -1,46 +1,25 @@
 #include "client/job_runner.h"
 
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/time/clock.h"
-#include "absl/time/time.h"
+#include "api/grpc_status.h"
+#include "api/job_states.h"
+#include "client/job_follower.h"
+#include "client/progress_lines.h"
 
 namespace roboemu::client {
-namespace {
-
-std::string Pct(double v) {
-  return std::isfinite(v) ? absl::StrFormat("%.4g%%", v) : "-";
-}
-
-bool Finished(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED ||
-         state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_INTERRUPTED;
-}
-
-}  // namespace
 
 absl::StatusOr<JobRunner> JobRunner::Open(const RemoteFlags& flags) {
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = Connect(flags);
-  if (!channel.ok()) return channel.status();
+  absl::StatusOr<Stubs> stubs = OpenStubs(flags);
+  if (!stubs.ok()) return stubs.status();
   JobRunner runner;
   runner.flags_ = flags;
-  runner.channel_ = *channel;
-  runner.trainer_ = v1::Trainer::NewStub(runner.channel_);
-  runner.emulators_ = v1::Emulators::NewStub(runner.channel_);
+  runner.stubs_ = *std::move(stubs);
   return runner;
 }
 
@@ -63,15 +42,14 @@ absl::StatusOr<std::vector<JobOutcome>> JobRunner::Run(
     std::ostream& progress) {
   std::vector<std::string> ids;
   for (const JobSpec& spec : jobs) {
-    grpc::ClientContext context;
-    SetDeadline(flags_, &context);
     v1::StartJobResponse started;
     absl::Status status =
-        FromGrpc(trainer_->StartJob(&context, spec.request, &started));
+        Call(flags_, stubs_.trainer.get(), &v1::Trainer::Stub::StartJob,
+             spec.request, &started);
     if (!status.ok()) {
-      return absl::Status(status.code(), absl::StrCat("starting job ",
-                                                      spec.label, ": ",
-                                                      status.message()));
+      return absl::Status(
+          status.code(),
+          absl::StrCat("starting job ", spec.label, ": ", status.message()));
     }
     ids.push_back(started.job_id());
   }
@@ -92,37 +70,31 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
                                              std::ostream& progress) {
   JobOutcome outcome;
   outcome.label = spec.label;
-  outcome.curve.label = spec.label;
   {
-    // No deadline: a watch lasts as long as the job.
-    grpc::ClientContext context;
-    v1::WatchJobRequest request;
-    request.set_job_id(job_id);
-    auto reader = trainer_->WatchJob(&context, request);
-    v1::WatchJobResponse event;
-    while (reader->Read(&event)) {
-      if (!event.has_point()) continue;
-      const v1::CurvePoint& p = event.point();
-      outcome.curve.cycle.push_back(static_cast<double>(p.cycle()));
-      outcome.curve.train_rms_pct.push_back(p.train_rms_pct());
-      outcome.curve.test_rms_pct.push_back(p.test_rms_pct());
-      progress << absl::StrFormat("[%s] cycle %d  train %s  test %s  %.1fs\n",
-                                  spec.label, p.cycle(),
-                                  Pct(p.train_rms_pct()),
-                                  Pct(p.test_rms_pct()), p.elapsed_seconds())
-               << std::flush;
-    }
-    absl::Status status = FromGrpc(reader->Finish());
-    if (!status.ok()) return status;
+    // A line per point would be a line per cycle: at most one a second.
+    WatchPrinter::Options watch;
+    watch.mode = WatchMode::kPlain;
+    watch.out = &progress;
+    watch.clock = clock_;
+    watch.summary = false;
+    watch.line = [&spec](const v1::CurvePoint& p) {
+      return absl::StrFormat("[%s] cycle %d  train %s  test %s  %.1fs",
+                             spec.label, p.cycle(), Pct(p.train_rms_pct(), "%"),
+                             Pct(p.test_rms_pct(), "%"), p.elapsed_seconds());
+    };
+    WatchPrinter printer(std::move(watch));
+    absl::StatusOr<v1::Job> final_job = FollowJob(stubs_, job_id, &printer);
+    if (!final_job.ok()) return final_job.status();
+    outcome.curve = printer.curve();
+    outcome.curve.label = spec.label;
   }
   // The final state as GetJob reports it (what the report must agree with).
-  grpc::ClientContext context;
-  SetDeadline(flags_, &context);
   v1::GetJobRequest get;
   get.set_job_id(job_id);
-  absl::Status status = FromGrpc(trainer_->GetJob(&context, get, &outcome.job));
+  absl::Status status = Call(flags_, stubs_.trainer.get(),
+                             &v1::Trainer::Stub::GetJob, get, &outcome.job);
   if (!status.ok()) return status;
-  if (!Finished(outcome.job.state())) {
+  if (!api::IsTerminal(outcome.job.state())) {
     return absl::InternalError(
         absl::StrCat("job ", job_id, " (", spec.label, ") still unfinished"));
   }
@@ -134,125 +106,25 @@ absl::StatusOr<JobOutcome> JobRunner::Follow(const JobSpec& spec,
   progress << absl::StrFormat(
                   "[%s] done: job %s, %d cycles, train %s, test %s, %.1fs\n",
                   spec.label, job_id, outcome.job.cycles(),
-                  Pct(outcome.job.train_rms_pct()),
-                  Pct(outcome.job.test_rms_pct()),
+                  Pct(outcome.job.train_rms_pct(), "%"),
+                  Pct(outcome.job.test_rms_pct(), "%"),
                   outcome.job.elapsed_seconds())
            << std::flush;
   if (outcome.job.model_id().empty()) return outcome;
-  grpc::ClientContext model_context;
-  SetDeadline(flags_, &model_context);
-  v1::GetModelRequest model_request;
-  model_request.set_model_id(outcome.job.model_id());
-  status = FromGrpc(
-      emulators_->GetModel(&model_context, model_request, &outcome.model));
-  if (!status.ok()) return status;
+  absl::StatusOr<v1::Model> model =
+      GetModel(flags_, stubs_, outcome.job.model_id());
+  if (!model.ok()) return model.status();
+  outcome.model = *std::move(model);
   if (export_models) {
-    grpc::ClientContext export_context;
-    SetDeadline(flags_, &export_context);
     v1::ExportModelRequest export_request;
     export_request.set_model_id(outcome.job.model_id());
     v1::ExportModelResponse exported;
-    status = FromGrpc(emulators_->ExportModel(&export_context, export_request,
-                                              &exported));
+    status = Call(flags_, stubs_.emulators.get(),
+                  &v1::Emulators::Stub::ExportModel, export_request, &exported);
     if (!status.ok()) return status;
     outcome.serialized = exported.serialized();
   }
   return outcome;
-}
-
-absl::StatusOr<std::unique_ptr<EmbeddedServer>> EmbeddedServer::Start(
-    const std::string& binary, int threads) {
-  std::string path = binary;
-  if (path.empty()) {
-    std::error_code error;
-    const std::filesystem::path self =
-        std::filesystem::read_symlink("/proc/self/exe", error);
-    if (error) {
-      return absl::FailedPreconditionError(
-          "--server-binary: cannot locate this executable; pass the path of "
-          "roboemu-server");
-    }
-    for (const std::filesystem::path& candidate :
-         {self.parent_path() / "roboemu-server",
-          self.parent_path().parent_path() / "server" / "roboemu-server"}) {
-      if (std::filesystem::exists(candidate)) {
-        path = candidate.string();
-        break;
-      }
-    }
-    if (path.empty()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "--server-binary: no roboemu-server beside ", self.string(),
-          "; pass its path or --server ADDR"));
-    }
-  }
-  const char* tmp = std::getenv("TMPDIR");
-  std::string dir_pattern = absl::StrCat(
-      tmp != nullptr && *tmp != '\0' ? tmp : "/tmp", "/roboemu-embedded.XXXXXX");
-  if (mkdtemp(dir_pattern.data()) == nullptr) {
-    return absl::InternalError(absl::StrCat("mkdtemp: ", std::strerror(errno)));
-  }
-  std::unique_ptr<EmbeddedServer> server(new EmbeddedServer());
-  server->dir_ = dir_pattern;
-  const std::string port_file = server->dir_ + "/port";
-  std::vector<std::string> args = {
-      path, "--listen=127.0.0.1:0", absl::StrCat("--port_file=", port_file),
-      absl::StrCat("--db=", server->dir_, "/store.db"),
-      absl::StrCat("--threads=", threads)};
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  server->pid_ = fork();
-  if (server->pid_ < 0) {
-    return absl::InternalError(absl::StrCat("fork: ", std::strerror(errno)));
-  }
-  if (server->pid_ == 0) {
-    // If this process dies without running the destructor (Ctrl-C, kill),
-    // the server goes with it instead of training on alone.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    // The server's log would interleave with the progress lines.
-    std::freopen((server->dir_ + "/server.log").c_str(), "w", stderr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  const absl::Time deadline = absl::Now() + absl::Seconds(30);
-  int port = 0;
-  while (true) {
-    std::ifstream in(port_file);
-    if (in >> port && port > 0) break;
-    int status = 0;
-    if (waitpid(server->pid_, &status, WNOHANG) == server->pid_) {
-      server->pid_ = -1;
-      return absl::UnavailableError(
-          absl::StrCat(path, " exited before serving, status ", status));
-    }
-    if (absl::Now() > deadline) {
-      return absl::UnavailableError(absl::StrCat(path, " did not start"));
-    }
-    absl::SleepFor(absl::Milliseconds(20));
-  }
-  server->address_ = absl::StrCat("127.0.0.1:", port);
-  return server;
-}
-
-EmbeddedServer::~EmbeddedServer() {
-  if (pid_ > 0) {
-    kill(pid_, SIGTERM);
-    const absl::Time deadline = absl::Now() + absl::Seconds(30);
-    int status = 0;
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (absl::Now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      absl::SleepFor(absl::Milliseconds(20));
-    }
-  }
-  if (!dir_.empty()) {
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
 }
 
 double Quantile(std::vector<double> values, double q) {

@@ -11,12 +11,14 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "client/csv.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/cli_runner.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -39,10 +41,7 @@ void Write(const std::string& path, const std::string& text) {
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using ::roboemu::testing::CliResult;
 
 // Lines of a CSV file, each split at commas (no field here is quoted).
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
@@ -56,7 +55,8 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 
 double Number(const std::string& field) {
   double v = NAN;
-  EXPECT_TRUE(absl::SimpleAtod(field, &v)) << "not a number: \"" << field << "\"";
+  EXPECT_TRUE(absl::SimpleAtod(field, &v))
+      << "not a number: \"" << field << "\"";
   return v;
 }
 
@@ -66,20 +66,21 @@ std::vector<std::string> SvgElements(const roboemu::testing::TempDir& dir,
                                      const std::string& svg_path) {
   const std::string script = dir.File("check_svg.py");
   const std::string out = dir.File("check_svg.out");
-  Write(script,
-        "import sys, xml.etree.ElementTree as E\n"
-        "ns = '{http://www.w3.org/2000/svg}'\n"
-        "try:\n"
-        "    root = E.parse(sys.argv[1]).getroot()\n"
-        "except Exception as e:\n"
-        "    print('ERROR', e); sys.exit(0)\n"
-        "if root.tag != ns + 'svg':\n"
-        "    print('ERROR root', root.tag); sys.exit(0)\n"
-        "for e in root.iter():\n"
-        "    c = e.get('class')\n"
-        "    if c in ('median', 'band', 'point'):\n"
-        "        t = e.find(ns + 'title')\n"
-        "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
+  Write(
+      script,
+      "import sys, xml.etree.ElementTree as E\n"
+      "ns = '{http://www.w3.org/2000/svg}'\n"
+      "try:\n"
+      "    root = E.parse(sys.argv[1]).getroot()\n"
+      "except Exception as e:\n"
+      "    print('ERROR', e); sys.exit(0)\n"
+      "if root.tag != ns + 'svg':\n"
+      "    print('ERROR root', root.tag); sys.exit(0)\n"
+      "for e in root.iter():\n"
+      "    c = e.get('class')\n"
+      "    if c in ('median', 'band', 'point'):\n"
+      "        t = e.find(ns + 'title')\n"
+      "        print(e.tag[len(ns):], c, t.text if t is not None else '-')\n");
   const std::string command =
       absl::StrCat("/usr/bin/python3 ", script, " ", svg_path, " > ", out);
   const int status = std::system(command.c_str());
@@ -102,21 +103,14 @@ class ReproduceCliTest : public ::testing::Test {
   // Runs `roboemu args`; the server is the test's unless `embedded`, when
   // the command starts its own from ROBOEMU_SERVER_BINARY.
   CliResult Run(const std::string& args, bool embedded = false) {
-    const std::string out = dir_.File("out.txt"), err = dir_.File("err.txt");
-    std::string command = absl::StrCat(ROBOEMU_CLI_PATH, " ", args);
+    std::vector<std::string> argv = roboemu::testing::SplitArgs(args);
     if (embedded) {
-      absl::StrAppend(&command, " --server-binary ", ROBOEMU_SERVER_BINARY,
-                      " --server-threads 1");
+      argv.insert(argv.end(), {"--server-binary", ROBOEMU_SERVER_BINARY,
+                               "--server-threads", "1"});
     } else {
-      absl::StrAppend(&command, " --server ", address_);
+      argv.insert(argv.end(), {"--server", address_});
     }
-    absl::StrAppend(&command, " > ", out, " 2> ", err, " < /dev/null");
-    const int status = std::system(command.c_str());
-    CliResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = Slurp(out);
-    result.err = Slurp(err);
-    return result;
+    return roboemu::testing::RunCli(argv);
   }
 
   roboemu::testing::TempDir dir_;
@@ -129,15 +123,16 @@ const char* const kFigurePresets[] = {"en1v4", "en1v5", "en1v6",
 
 TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
   const std::string out = dir_.File("report");
-  const CliResult run = Run(absl::StrCat(
-      "reproduce --seeds 2 --figure-cycles 20 --table-cycles 50 "
-      "--table-seconds 1 --test-patterns 100 --draws 20 --out ",
-      out));
+  const CliResult run = Run(
+      absl::StrCat("reproduce --seeds 2 --figure-cycles 20 --table-cycles 50 "
+                   "--table-seconds 1 --test-patterns 100 --draws 20 --out ",
+                   out));
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
-  EXPECT_THAT(run.out, HasSubstr(absl::StrCat("report: ", out, "/report.md\n")));
-  for (const char* name : {"report.md", "figure_4_1.svg", "figure_4_1.csv",
-                           "table_4_1.md", "table_4_1.csv",
-                           "error_breakdown.csv"}) {
+  EXPECT_THAT(run.out,
+              HasSubstr(absl::StrCat("report: ", out, "/report.md\n")));
+  for (const char* name :
+       {"report.md", "figure_4_1.svg", "figure_4_1.csv", "table_4_1.md",
+        "table_4_1.csv", "error_breakdown.csv"}) {
     EXPECT_TRUE(Exists(absl::StrCat(out, "/", name))) << name;
   }
   // No --best: none of its files.
@@ -205,7 +200,8 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
     const double cycles = Number(row[5]);
     EXPECT_GE(cycles, 1);
     EXPECT_LE(cycles, 50);  // --table-cycles
-    EXPECT_THAT(row[6], ::testing::AnyOf("max_cycles", "time_limit", "target"));
+    EXPECT_THAT(row[6],
+                ::testing::AnyOf("max_cycles", "time_limit", "target_reached"));
     for (int c : {7, 8, 9, 11, 12, 13, 14, 15}) {
       const double v = Number(row[c]);
       EXPECT_TRUE(std::isfinite(v)) << table[0][c];
@@ -266,8 +262,8 @@ TEST_F(ReproduceCliTest, SmallestReproduceWritesTheWholeReport) {
 }
 
 const std::vector<std::string> kSweepHeader = {
-    "label",   "job_id",   "emulator",   "encoding", "layers",
-    "hidden",  "patterns", "algorithm",  "parameters", "cycles",
+    "label",   "job_id",        "emulator",    "encoding",   "layers",
+    "hidden",  "patterns",      "algorithm",   "parameters", "cycles",
     "seconds", "train_rms_pct", "test_rms_pct"};
 
 // A 2 x 1 grid: two hidden sizes, one composed encoding. Per-sensor with
@@ -309,10 +305,10 @@ void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
   const std::vector<std::string> points =
       SvgElements(dir, absl::StrCat(out, "/sweep.svg"));
   ASSERT_EQ(points.size(), 2u) << ::testing::PrintToString(points);
-  EXPECT_THAT(points[0],
-              ::testing::StartsWith("circle point en1 h4 per_sensor+cos_sin: "));
-  EXPECT_THAT(points[1],
-              ::testing::StartsWith("circle point en1 h8 per_sensor+cos_sin: "));
+  EXPECT_THAT(points[0], ::testing::StartsWith(
+                             "circle point en1 h4 per_sensor+cos_sin: "));
+  EXPECT_THAT(points[1], ::testing::StartsWith(
+                             "circle point en1 h8 per_sensor+cos_sin: "));
 }
 
 TEST_F(ReproduceCliTest, TinySweepAgainstARunningServer) {
@@ -334,14 +330,36 @@ TEST_F(ReproduceCliTest, TinySweepOnAnEmbeddedServer) {
                  /*embedded=*/true));
 }
 
+// Into a pipe, a thousand cycles give a progress line for the first, at
+// most one a second after it, and one for the last.
+TEST_F(ReproduceCliTest, SweepPrintsAtMostAProgressLineASecond) {
+  const std::string out = dir_.File("sweep-progress");
+  const CliResult run = Run(absl::StrCat(
+      "sweep --emulator en1 --hidden 4 --patterns 50 --test-patterns 50 "
+      "--max-cycles 1000 --max-seconds 60 --out ",
+      out));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::vector<std::vector<std::string>> csv =
+      ReadCsv(absl::StrCat(out, "/sweep.csv"));
+  ASSERT_EQ(csv.size(), 2u);
+  EXPECT_EQ(csv[1][9], "1000");  // cycles
+  const double seconds = Number(csv[1][10]);
+  int lines = 0;
+  for (absl::string_view line : absl::StrSplit(run.out, '\n')) {
+    lines += absl::StartsWith(line, "[en1 h4 p50] cycle ");
+  }
+  EXPECT_GE(lines, 2);
+  EXPECT_LE(lines, 2 + std::ceil(seconds)) << run.out;
+  EXPECT_THAT(run.out, HasSubstr("[en1 h4 p50] cycle 1000 "));
+}
+
 TEST_F(ReproduceCliTest, BadEncodingIsAUsageError) {
-  const CliResult run = Run(
-      absl::StrCat("sweep --emulator en1 --encodings seed,per_sensor+per_sensor "
-                   "--out ",
-                   dir_.File("never")));
+  const CliResult run = Run(absl::StrCat(
+      "sweep --emulator en1 --encodings seed,per_sensor+per_sensor "
+      "--out ",
+      dir_.File("never")));
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_THAT(run.err,
-              HasSubstr("--encodings: repeated token \"per_sensor\""));
+  EXPECT_THAT(run.err, HasSubstr("--encodings: repeated token \"per_sensor\""));
   EXPECT_FALSE(Exists(dir_.File("never/sweep.csv")));
 }
 

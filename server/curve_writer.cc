@@ -44,6 +44,9 @@ absl::Status CurveWriter::Flush() {
   absl::Status status = pending_.empty()
                             ? absl::OkStatus()
                             : store_->AppendCurve(record_->id, pending_);
+  if (status.ok() && options_.points_written != nullptr) {
+    options_.points_written->Increment(pending_.size());
+  }
   kept_points_ += static_cast<int64_t>(pending_.size());
   record_->cycles = last.cycle;
   record_->train_rms_pct = last.train_rms_pct;

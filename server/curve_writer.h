@@ -11,6 +11,7 @@
 #include "absl/time/time.h"
 #include "core/training/trainer.h"
 #include "server/job_store.h"
+#include "server/metrics.h"
 
 namespace roboemu::server {
 
@@ -31,6 +32,8 @@ class CurveWriter {
     absl::Duration flush_interval = absl::Milliseconds(100);
     // Points the job keeps in the store, those of earlier runs included.
     int64_t max_points = 100000;
+    // Counts the points stored (may be null). Not owned.
+    Counter* points_written = nullptr;
   };
 
   // `store` and `record` (the runner's copy of the job's record) are not

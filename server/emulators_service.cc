@@ -1,13 +1,18 @@
 #include "server/emulators_service.h"
 
+#include <google/protobuf/util/json_util.h>
+
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "api/grpc_status.h"
 #include "api/query_conversions.h"
 #include "api/text_fields.h"
 #include "core/base/status_macros.h"
+#include "core/emulator/emulator_spec.h"
 #include "server/page_tokens.h"
 
 namespace roboemu::server {
@@ -15,6 +20,87 @@ namespace {
 
 absl::Status RequireId(absl::string_view id) {
   return api::CheckId(id, "model_id");
+}
+
+// The metadata block of an exported text (TrainedEmulator::metadata()):
+// the stored v1.Model in protobuf's JSON mapping, without what only this
+// server knows (id, job id, time of publication).
+absl::StatusOr<std::string> MetadataToJson(v1::Model model) {
+  model.clear_id();
+  model.clear_job_id();
+  model.clear_create_time();
+  std::string json;
+  const auto status = google::protobuf::util::MessageToJsonString(
+      model, &json, google::protobuf::util::JsonPrintOptions());
+  if (!status.ok()) {
+    return absl::InternalError(
+        absl::StrCat("metadata: ", status.message().ToString()));
+  }
+  return json;
+}
+
+// Returns the v1.Model of an exported text's metadata block; unknown fields
+// (a newer server's) are ignored.
+absl::StatusOr<v1::Model> MetadataFromJson(absl::string_view json) {
+  v1::Model model;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  const auto status = google::protobuf::util::JsonStringToMessage(
+      google::protobuf::StringPiece(json.data(), json.size()), &model, options);
+  if (!status.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("serialized.metadata: not a roboemu.v1.Model in JSON: ",
+                     status.message().ToString()));
+  }
+  return model;
+}
+
+// InvalidArgument unless the metadata block of an imported text keeps the
+// limits of what a client stores (api/text_fields.h): it is shown in every
+// view of the model.
+absl::Status CheckExportedMetadata(const v1::Model& exported,
+                                   const TrainedEmulator& emulator) {
+  RETURN_IF_ERROR(api::CheckTextFields(exported, "serialized.metadata"));
+  const size_t outputs = OutputNames(emulator.spec()).size();
+  if (static_cast<size_t>(exported.test_rms_pct_per_output_size()) > outputs) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("serialized.metadata.test_rms_pct_per_output: at most ",
+                     outputs, " values (one per output), got ",
+                     exported.test_rms_pct_per_output_size()));
+  }
+  return absl::OkStatus();
+}
+
+// Copies into *model what training alone knows of a model (the rest follows
+// from the emulator) from `exported`, the metadata it was exported with.
+void RestoreTrainingFields(const v1::Model& exported, v1::Model* model) {
+  if (model->display_name().empty()) {
+    model->set_display_name(exported.display_name());
+  }
+  model->set_algorithm(exported.algorithm());
+  model->set_preset(exported.preset());
+  model->set_train_rms_pct(exported.train_rms_pct());
+  model->set_test_rms_pct(exported.test_rms_pct());
+  *model->mutable_test_rms_pct_per_output() =
+      exported.test_rms_pct_per_output();
+  model->set_cycles(exported.cycles());
+  model->set_wall_seconds(exported.wall_seconds());
+}
+
+// Returns a model's metadata: the stored record's, with an imported
+// model's training figures (preset, algorithm, rms_pct, cycles, ...) from
+// the metadata block of its text.
+absl::StatusOr<v1::Model> ModelView(ModelRegistry* registry,
+                                    absl::string_view id) {
+  ASSIGN_OR_RETURN(v1::Model model, registry->GetMetadata(id));
+  if (!model.job_id().empty()) return model;
+  ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                   registry->Get(id));
+  if (emulator->metadata().empty()) return model;
+  ASSIGN_OR_RETURN(const v1::Model exported,
+                   MetadataFromJson(emulator->metadata()));
+  RestoreTrainingFields(exported, &model);
+  return model;
 }
 
 }  // namespace
@@ -42,7 +128,7 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
                                             v1::Model* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
-    ASSIGN_OR_RETURN(*response, registry_->GetMetadata(request->model_id()));
+    ASSIGN_OR_RETURN(*response, ModelView(registry_, request->model_id()));
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);
@@ -51,6 +137,7 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
 grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          const v1::QueryRequest* request,
                                          v1::QueryResponse* response) {
+  const absl::Time start = absl::Now();
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
     if (request->inputs_size() > max_query_rows_) {
@@ -71,6 +158,11 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
     for (const MatrixXd& jacobian : jacobians) {
       api::MatrixToFlatRow(jacobian, response->mutable_jacobians());
     }
+    if (metrics_.rows != nullptr) metrics_.rows->Increment(inputs.rows());
+    if (metrics_.duration_seconds != nullptr) {
+      metrics_.duration_seconds->Observe(
+          absl::ToDoubleSeconds(absl::Now() - start));
+    }
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);
@@ -90,9 +182,13 @@ grpc::Status EmulatorsServiceImpl::ExportModel(
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
     ASSIGN_OR_RETURN(*response->mutable_model(),
-                     registry_->GetMetadata(request->model_id()));
-    ASSIGN_OR_RETURN(*response->mutable_serialized(),
-                     registry_->Export(request->model_id()));
+                     ModelView(registry_, request->model_id()));
+    ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                     registry_->Get(request->model_id()));
+    ASSIGN_OR_RETURN(const std::string metadata,
+                     MetadataToJson(response->model()));
+    ASSIGN_OR_RETURN(emulator, emulator->WithMetadata(metadata));
+    response->set_serialized(emulator->Serialize());
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);
@@ -112,8 +208,16 @@ grpc::Status EmulatorsServiceImpl::ImportModel(
     }
     RETURN_IF_ERROR(api::CheckText(request->display_name(), "display_name",
                                    api::kMaxDisplayNameBytes));
+    ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                     TrainedEmulator::Parse(request->serialized()));
+    v1::Model exported;
+    if (!emulator->metadata().empty()) {
+      ASSIGN_OR_RETURN(exported, MetadataFromJson(emulator->metadata()));
+      RETURN_IF_ERROR(CheckExportedMetadata(exported, *emulator));
+    }
     ASSIGN_OR_RETURN(*response, registry_->Import(request->serialized(),
                                                   request->display_name()));
+    RestoreTrainingFields(exported, response);
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);

@@ -21,6 +21,7 @@ namespace roboemu::testing {
 namespace {
 
 using ::testing::ElementsAre;
+using ::testing::ElementsAreArray;
 using ::testing::SizeIs;
 using ::testing::StartsWith;
 using Stub = v1::Emulators::Stub;
@@ -157,7 +158,7 @@ TEST_F(EmulatorsServiceTest, GetModelOfUnknownIdIsNotFound) {
 TEST_F(EmulatorsServiceTest, ExportThenImportAnswersBitExactly) {
   ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse exported,
                                Export(model_id()));
-  EXPECT_THAT(exported.serialized(), StartsWith("roboemu-emulator 1"));
+  EXPECT_THAT(exported.serialized(), StartsWith("roboemu-emulator 4"));
   EXPECT_EQ(exported.model().id(), model_id());
   ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::Model imported,
                                Import(exported.serialized(), "copy"));
@@ -174,6 +175,57 @@ TEST_F(EmulatorsServiceTest, ExportThenImportAnswersBitExactly) {
     for (int c = 0; c < 34; ++c) {
       EXPECT_EQ(original.outputs(r).values(c), copy.outputs(r).values(c));
     }
+  }
+}
+
+// The exported text carries the model's metadata: importing it restores
+// what training alone knows (preset, algorithm, rms_pct figures, cycles,
+// wall time, display name), and the copy exports the same text.
+TEST_F(EmulatorsServiceTest, ImportRestoresTheExportedMetadata) {
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse exported,
+                               Export(model_id()));
+  const v1::Model& original = exported.model();
+  ASSERT_EQ(original.preset(), "en1v4");
+  ASSERT_GT(original.train_rms_pct(), 0.0);
+  ASSERT_EQ(original.cycles(), 10);
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::Model imported,
+                               Import(exported.serialized(), ""));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(
+      v1::Model got, CallRpc(*emulators_, &Stub::GetModel,
+                             WithModelId<v1::GetModelRequest>(imported.id())));
+  for (const v1::Model& m : {imported, got}) {
+    EXPECT_NE(m.id(), original.id());
+    EXPECT_EQ(m.job_id(), "");
+    EXPECT_EQ(m.display_name(), "small");
+    EXPECT_EQ(m.preset(), "en1v4");
+    EXPECT_EQ(m.algorithm(), original.algorithm());
+    EXPECT_EQ(m.train_rms_pct(), original.train_rms_pct());
+    EXPECT_EQ(m.test_rms_pct(), original.test_rms_pct());
+    EXPECT_THAT(m.test_rms_pct_per_output(),
+                ElementsAreArray(original.test_rms_pct_per_output()));
+    EXPECT_EQ(m.cycles(), 10);
+    EXPECT_EQ(m.wall_seconds(), original.wall_seconds());
+    EXPECT_EQ(m.spec().SerializeAsString(),
+              original.spec().SerializeAsString());
+    EXPECT_EQ(m.hidden_units(), original.hidden_units());
+  }
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse again,
+                               Export(imported.id()));
+  EXPECT_EQ(again.serialized(), exported.serialized());
+}
+
+// A text whose metadata is not a Model in JSON is refused, naming the block.
+TEST_F(EmulatorsServiceTest, ImportRejectsCorruptMetadataJson) {
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse exported,
+                               Export(model_id()));
+  auto emulator = TrainedEmulator::Parse(exported.serialized());
+  ASSERT_THAT(emulator, IsOk());
+  for (const char* bad :
+       {"{\"preset\": \"en1v4\"", "[1, 2]", "{\"trainRmsPct\": \"high\"}"}) {
+    EXPECT_THAT(Import((*emulator)->WithMetadata(bad).value()->Serialize(), ""),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("serialized.metadata: ")))
+        << bad;
   }
 }
 
@@ -217,9 +269,10 @@ std::string ModelTextNamed(const std::string& name) {
 }
 
 TEST_F(EmulatorsServiceTest, ImportRejectsABadNameInTheModelText) {
-  EXPECT_THAT(Import(ModelTextNamed("two\nlines"), ""),
+  // (The text format itself refuses line breaks in names.)
+  EXPECT_THAT(Import(ModelTextNamed("two\tcols"), ""),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       "serialized.name: must be printable UTF-8, got U+000A "
+                       "serialized.name: must be printable UTF-8, got U+0009 "
                        "at byte 3"));
   EXPECT_THAT(Import(ModelTextNamed(std::string(65, 'n')), ""),
               StatusIs(absl::StatusCode::kInvalidArgument,

@@ -130,7 +130,8 @@ JobManager::JobManager(const Options& options, JobStore* store,
                        ThreadPool* pool, TrainFunction train)
     : options_(options),
       curve_options_{options.curve_flush_points, options.curve_flush_interval,
-                     options.max_curve_points_per_job},
+                     options.max_curve_points_per_job,
+                     options.curve_points_written},
       store_(store),
       pool_(pool),
       train_(std::move(train)) {}
@@ -237,14 +238,15 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
 
 absl::StatusOr<JobRecord> JobManager::Submit(
     const v1::StartJobRequest& request) {
-  // What is stored is echoed by every view of the job: bound it first.
+  // What is stored is echoed by every view of the job: bound it first,
+  // naming the field when one string is the cause.
+  RETURN_IF_ERROR(api::CheckTextFields(request, ""));
   const size_t request_bytes = request.ByteSizeLong();
   if (request_bytes > kMaxStartJobRequestBytes) {
     return absl::InvalidArgumentError(
         absl::StrCat("request: must be at most ", kMaxStartJobRequestBytes,
                      " bytes serialized, got ", request_bytes));
   }
-  RETURN_IF_ERROR(api::CheckTextFields(request, ""));
   ASSIGN_OR_RETURN(ResolvedJob resolved, ResolveStartJobRequest(request));
   RETURN_IF_ERROR(CheckLimits(resolved.options));
   auto job = std::make_shared<ActiveJob>();
@@ -557,8 +559,9 @@ JobManager::Activity JobManager::CurrentActivity() {
     const double seconds = absl::ToDoubleSeconds(now - job->run_start);
     const int64_t cycles =
         job->progress_cycle.load(std::memory_order_relaxed) - job->resume_cycle;
-    if (seconds > 0 && cycles > 0)
-      activity.cycles_per_second += cycles / seconds;
+    const double rate = seconds > 0 && cycles > 0 ? cycles / seconds : 0.0;
+    activity.cycles_per_second += rate;
+    activity.job_cycles_per_second.emplace_back(id, rate);
   }
   return activity;
 }

@@ -25,6 +25,7 @@
 #include "server/curve_writer.h"
 #include "server/id_generator.h"
 #include "server/job_store.h"
+#include "server/metrics.h"
 #include "server/resolved_job.h"
 
 namespace roboemu::server {
@@ -85,6 +86,8 @@ class JobManager {
     // report_every exceeds it (InvalidArgument naming options.report_every)
     // and the runner stops persisting points beyond it.
     int64_t max_curve_points_per_job = 100000;
+    // Counts the curve points stored; not owned, may be null.
+    Counter* curve_points_written = nullptr;
   };
 
   // What is running now, for ServerStatus.
@@ -94,6 +97,8 @@ class JobManager {
     // Summed over running jobs: cycles completed in this run divided by the
     // seconds since it started.
     double cycles_per_second = 0.0;
+    // Per running job: its id and its share of cycles_per_second.
+    std::vector<std::pair<std::string, double>> job_cycles_per_second;
   };
 
   // Marks the store's RUNNING jobs INTERRUPTED, queues its QUEUED ones

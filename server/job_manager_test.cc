@@ -117,7 +117,7 @@ TEST_F(JobManagerTest, QueuedRunningSucceededPublishesModelAndCurve) {
   auto model = store_.GetModel(job.model_id);
   ASSERT_THAT(model, IsOk());
   EXPECT_EQ(model->job_id, id);
-  EXPECT_THAT(model->emulator, HasSubstr("roboemu-emulator 1"));
+  EXPECT_THAT(model->emulator, HasSubstr("roboemu-emulator 4"));
   auto curve = store_.ReadCurve(id, 0, 100);
   ASSERT_THAT(curve, IsOk());
   std::vector<int64_t> cycles;
@@ -319,6 +319,8 @@ TEST_F(JobManagerTest, ShutdownLetsARunningJobReachADueCheckpoint) {
   StartManager();
   fake_.Pace(absl::Milliseconds(1));
   v1::StartJobRequest request = Request(41, 1000000);
+  // Within the fixture's 1000 curve points.
+  request.mutable_options()->set_report_every(1000);
   request.mutable_options()->set_checkpoint_every(20);
   auto job = manager_->Submit(request);
   ASSERT_THAT(job, IsOk());
@@ -354,6 +356,8 @@ TEST_F(JobManagerTest, ShutdownStopsAtOnceWhenNoCheckpointIsDueInTime) {
   StartManager();
   fake_.Pace(absl::Milliseconds(1));
   v1::StartJobRequest request = Request(42, 1000000);
+  // Within the fixture's 1000 curve points.
+  request.mutable_options()->set_report_every(1000);
   request.mutable_options()->set_checkpoint_every(900000);
   auto job = manager_->Submit(request);
   ASSERT_THAT(job, IsOk());

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/time/clock.h"
+#include "server/job_store_factory.h"
 #include "server/server.h"
 #include "server/server_flags.h"
 
@@ -32,24 +33,27 @@ int main(int argc, char** argv) {
   // Usage errors (exit 2): an unreadable token file, or security flags that
   // don't fit --listen.
   if (!token_file.empty()) {
-    absl::StatusOr<std::string> token =
-        roboemu::server::ReadTokenFile(token_file);
-    if (!token.ok()) {
+    absl::StatusOr<roboemu::server::TokenTable> tokens =
+        roboemu::server::TokenTable::ReadFile(token_file);
+    if (!tokens.ok()) {
       std::fprintf(stderr, "roboemu-server: %s\n",
-                   std::string(token.status().message()).c_str());
+                   std::string(tokens.status().message()).c_str());
       return 2;
     }
-    options.security.token = *std::move(token);
+    options.security.tokens = *std::move(tokens);
   } else if (const char* env = std::getenv("ROBOEMU_TOKEN");
              env != nullptr && *env != '\0') {
     options.security.token = env;
   }
-  if (absl::Status status = roboemu::server::CheckSecurity(
-          options.listen_address, options.security);
-      !status.ok()) {
-    std::fprintf(stderr, "roboemu-server: %s\n",
-                 std::string(status.message()).c_str());
-    return 2;
+  for (const std::string& address :
+       {options.listen_address, options.http_listen_address}) {
+    if (absl::Status status =
+            roboemu::server::CheckSecurity(address, options.security);
+        !status.ok()) {
+      std::fprintf(stderr, "roboemu-server: %s\n",
+                   std::string(status.message()).c_str());
+      return 2;
+    }
   }
 
   // Block the signals before any thread starts, so every thread inherits
@@ -68,7 +72,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::fprintf(stderr, "roboemu-server: listening on port %d, store %s\n",
-               (*server)->port(), options.store_path.c_str());
+               (*server)->port(),
+               roboemu::server::StoreDisplayName(options.store_path).c_str());
   if (!port_file.empty()) {
     // Write then rename, so a reader never sees a partial file.
     const std::string tmp = port_file + ".tmp";

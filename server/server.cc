@@ -12,9 +12,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "server/job_store_factory.h"
 #include "server/log.h"
 #include "server/rpc_log_interceptor.h"
-#include "server/sqlite_job_store.h"
 
 namespace roboemu::server {
 
@@ -29,17 +29,20 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
                      options.max_receive_message_bytes));
   }
   RETURN_IF_ERROR(CheckSecurity(options.listen_address, options.security));
+  RETURN_IF_ERROR(CheckSecurity(options.http_listen_address, options.security));
   ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
                    MakeServerCredentials(options.security));
   std::unique_ptr<Server> server(new Server());
-  SqliteJobStore::Options store_options;
-  store_options.path = options.store_path;
-  ASSIGN_OR_RETURN(server->store_, SqliteJobStore::Open(store_options));
+  server->metrics_ = std::make_unique<ServerMetrics>();
+  ASSIGN_OR_RETURN(server->store_, OpenJobStore(options.store_path));
   server->pool_ = std::make_unique<ThreadPool>(options.pool_threads);
+  JobManager::Options manager_options = options.manager;
+  manager_options.curve_points_written =
+      server->metrics_->curve_points_written();
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(
-          options.manager, server->store_.get(), server->pool_.get(),
+          manager_options, server->store_.get(), server->pool_.get(),
           options.train ? options.train : DefaultTrainFunction()));
   server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
                                                       server->store_.get());
@@ -51,7 +54,9 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
       trainer_options, server->manager_.get(), server->status_.get());
   server->emulators_service_ = std::make_unique<EmulatorsServiceImpl>(
-      server->registry_.get(), options.max_query_rows);
+      server->registry_.get(), options.max_query_rows,
+      QueryMetrics{server->metrics_->query_duration(),
+                   server->metrics_->query_rows()});
   server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
 
   server->health_service_ =
@@ -86,6 +91,29 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
     return absl::UnavailableError(
         absl::StrCat("listen: cannot bind ", options.listen_address));
   }
+  if (!options.http_listen_address.empty()) {
+    server->http_api_ = std::make_unique<HttpApi>(
+        server->trainer_service_.get(), server->emulators_service_.get(),
+        server->manager_.get(), server->registry_.get());
+    HttpServer::Options http_options;
+    http_options.listen_address = options.http_listen_address;
+    http_options.security = options.security;
+    http_options.watch_poll = options.watch_poll;
+    server->metrics_status_ = std::make_unique<ServerStatusReporter>(
+        ROBOEMU_VERSION, server->pool_.get(), server->manager_.get(),
+        server->store_.get());
+    Server* self = server.get();
+    absl::StatusOr<std::unique_ptr<HttpServer>> http = HttpServer::Start(
+        http_options, server->http_api_.get(), server->manager_.get(), [self] {
+          return self->metrics_->Scrape(self->manager_.get(),
+                                        self->metrics_status_.get());
+        });
+    if (!http.ok()) {
+      server->Shutdown();
+      return http.status();
+    }
+    server->http_server_ = *std::move(http);
+  }
   return server;
 }
 
@@ -103,6 +131,7 @@ void Server::Shutdown(absl::Time deadline) {
   if (health_service_ != nullptr) health_service_->Shutdown();
   // Jobs next, so open WatchJob streams see final states and end.
   if (manager_ != nullptr) manager_->Shutdown(deadline);
+  if (http_server_ != nullptr) http_server_->Stop();
   if (grpc_server_ != nullptr) {
     // gRPC's shutdown would also wait for idle connections to close, up to
     // the deadline: wait for the open calls only, then stop at once.

@@ -19,9 +19,12 @@
 #include "server/auth.h"
 #include "server/emulators_service.h"
 #include "server/health_service.h"
+#include "server/http_api.h"
+#include "server/http_server.h"
 #include "server/job_manager.h"
 #include "server/job_store.h"
 #include "server/model_registry.h"
+#include "server/server_metrics.h"
 #include "server/server_status.h"
 #include "server/simulator_service.h"
 #include "server/trainer_service.h"
@@ -36,7 +39,8 @@ class Server {
     // host:port to listen on; port 0 picks a free one (see port()). Empty
     // listens nowhere (InProcessChannel only).
     std::string listen_address = "127.0.0.1:50051";
-    // SQLite database path (":memory:" for a throwaway store).
+    // SQLite database path (":memory:" for a throwaway store) or a
+    // postgresql:// URL (OpenJobStore).
     std::string store_path = "roboemu.db";
     // Threads of the shared compute pool.
     int pool_threads = 2;
@@ -56,6 +60,9 @@ class Server {
     int max_receive_message_bytes = 4 << 20;
     // Rows per Emulators.Query call (InvalidArgument beyond).
     int max_query_rows = EmulatorsServiceImpl::kMaxQueryRows;
+    // host:port of the dashboard's HTTP port (server/http_server.h), under
+    // the same CheckSecurity() rules and TLS files; empty serves none.
+    std::string http_listen_address;
   };
 
   // Opens the store (recovering unfinished jobs; FailedPrecondition when it
@@ -71,14 +78,18 @@ class Server {
 
   // Returns the bound port (0 without a listen address).
   int port() const { return port_; }
+  // Returns the bound HTTP port (0 without an HTTP listen address).
+  int http_port() const {
+    return http_server_ == nullptr ? 0 : http_server_->port();
+  }
 
   // In order: the health status of the server and of each service becomes
   // NOT_SERVING (health watchers receive it and their streams end); the
   // job manager shuts down (JobManager::Shutdown: queued jobs stay queued,
-  // running ones are checkpointed if that fits and end INTERRUPTED); calls
-  // still open may finish until `deadline`; then the gRPC server stops,
-  // cancelling what is left and closing idle client connections at once,
-  // and every thread is joined.
+  // running ones are checkpointed if that fits and end INTERRUPTED); the
+  // HTTP port stops; calls still open may finish until `deadline`; then the
+  // gRPC server stops, cancelling what is left and closing idle client
+  // connections at once, and every thread is joined.
   void Shutdown(absl::Time deadline = absl::Now() + absl::Seconds(5))
       ABSL_LOCKS_EXCLUDED(mu_);
   // Blocks until Shutdown() has completed.
@@ -92,6 +103,7 @@ class Server {
   Server() = default;
 
   // Constant after Start; destroyed in reverse order of construction.
+  std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<JobManager> manager_;
@@ -102,6 +114,10 @@ class Server {
   std::unique_ptr<SimulatorServiceImpl> simulator_service_;
   std::unique_ptr<HealthServiceImpl> health_service_;
   ActiveCalls active_calls_;
+  // The scrapes' own window of pool utilisation.
+  std::unique_ptr<ServerStatusReporter> metrics_status_;
+  std::unique_ptr<HttpApi> http_api_;
+  std::unique_ptr<HttpServer> http_server_;
   std::unique_ptr<grpc::Server> grpc_server_;
   int port_ = 0;
 

@@ -21,7 +21,8 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
   JobManager::Options& manager = options.manager;
   app->add_option("--listen", options.listen_address, "host:port to listen on")
       ->capture_default_str();
-  app->add_option("--db", options.store_path, "SQLite database file")
+  app->add_option("--db", options.store_path,
+                  "SQLite database file, or postgresql:// URL")
       ->capture_default_str();
   app->add_option("--threads", options.pool_threads, "compute pool threads")
       ->capture_default_str()
@@ -47,8 +48,9 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
   app->add_option("--tls-key", options.security.tls_key_path,
                   "PEM private key of --tls-cert");
   app->add_option("--token-file", flags->token_file,
-                  "file holding the bearer token every call must carry "
-                  "(default: env ROBOEMU_TOKEN); needs TLS");
+                  "file of the bearer tokens calls must carry: one token "
+                  "(admin) or \"TOKEN ROLE\" lines, ROLE viewer, trainer "
+                  "or admin (default: env ROBOEMU_TOKEN, admin); needs TLS");
   app->add_option("--max-receive-message-bytes",
                   options.max_receive_message_bytes,
                   "largest request accepted (RESOURCE_EXHAUSTED beyond)")
@@ -78,6 +80,9 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
                   "most input rows per Query call")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app->add_option("--http-listen", options.http_listen_address,
+                  "host:port of the web dashboard, its JSON API and /metrics "
+                  "(off by default; the TLS and token rules of --listen)");
   app->add_flag("--insecure", options.security.insecure,
                 "allow a non-loopback --listen without TLS and a token");
 }

@@ -255,10 +255,13 @@ TEST_F(TrainerServiceTest, StartJobRejectsControlCharactersInStrings) {
                        "preset: must be printable UTF-8, got U+0000 at byte "
                        "5"));
   request = SmallJob(5);
-  request.mutable_custom_emulator()->set_name("\xff");
-  EXPECT_THAT(Start(request), StatusIs(absl::StatusCode::kInvalidArgument,
-                                       StartsWith("custom_emulator.name: must "
-                                                  "be valid UTF-8")));
+  // A C1 control (U+0085, next line); gRPC itself refuses to send text
+  // that is not UTF-8 (api/text_fields_test.cc covers that rule).
+  request.mutable_custom_emulator()->set_name("\xc2\x85");
+  EXPECT_THAT(Start(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "custom_emulator.name: must be printable UTF-8, got "
+                       "U+0085 at byte 0"));
 }
 
 TEST_F(TrainerServiceTest, StartJobRejectsAnOversizedRequest) {

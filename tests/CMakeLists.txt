@@ -1,14 +1,21 @@
 # roboemu_testing: matchers, the in-process TestServer, a fake training
-# function, temp dirs and the helper that runs the real roboemu-server
-# binary.
+# function, temp dirs, a throwaway PostgreSQL cluster and the helpers that
+# run the real roboemu-server and roboemu binaries.
 add_library(roboemu_testing
+  testing/cli_runner.cc
   testing/fake_training.cc
+  testing/postgres_cluster.cc
   testing/rpc_requests.cc
   testing/server_process.cc
   testing/temp_dir.cc
   testing/test_server.cc
+  testing/tls_files.cc
   testing/trainer_calls.cc)
-target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib GTest::gmock)
+target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib
+  roboemu_client_lib GTest::gmock)
+# RunCli runs this build's roboemu (tests that call it depend on it).
+target_compile_definitions(roboemu_testing PRIVATE
+  ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
   roboemu_add_test(integration_server_test
@@ -51,4 +58,42 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/operations_test.cc)
     ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
     ROBOEMU_EXPECTED_VERSION="${PROJECT_VERSION}")
   add_dependencies(integration_operations_test roboemu-server roboemu)
+endif()
+
+# The Python client (clients/python) against the real server. Its stubs come
+# from the roboemu_python_stubs target, built by default.
+if(EXISTS ${PROJECT_SOURCE_DIR}/clients/python/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/clients/python
+    ${CMAKE_BINARY_DIR}/clients/python)
+  add_test(NAME python_client_test
+    COMMAND /usr/bin/python3
+      ${PROJECT_SOURCE_DIR}/clients/python/tests/client_test.py
+      --server $<TARGET_FILE:roboemu-server>
+      --stubs $<TARGET_PROPERTY:roboemu_python_stubs,STUBS_DIR>)
+  set_tests_properties(python_client_test PROPERTIES TIMEOUT 300
+    ENVIRONMENT "TEST_TMPDIR=${ROBOEMU_TEST_TMPDIR}")
+endif()
+
+# Token roles on the gRPC and the HTTP port of one TLS server.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/roles_test.cc)
+  roboemu_add_test(integration_roles_test
+    SOURCES integration/roles_test.cc
+    LIBS roboemu_testing)
+endif()
+
+# The HTTP port: /metrics after known activity, event streams, JSON API.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/http_api_test.cc)
+  roboemu_add_test(integration_http_api_test
+    SOURCES integration/http_api_test.cc
+    LIBS roboemu_testing)
+endif()
+
+# The dashboard in headless Chromium against the real server (fails, naming
+# scripts/setup.sh, when chromium, chromium-driver or python3-selenium are
+# missing).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dashboard_test.py)
+  add_test(NAME integration_dashboard_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/dashboard_test.py
+      --server $<TARGET_FILE:roboemu-server>)
+  set_tests_properties(integration_dashboard_test PROPERTIES TIMEOUT 300)
 endif()

@@ -1,4 +1,4 @@
-// The trainer's saved weights evaluate exactly as its own forward pass did.
+// The trainer's saved weights evaluate as its own forward pass did.
 #include <cmath>
 
 #include "core/base/random.h"
@@ -27,7 +27,6 @@ class ProductSource : public PatternSource {
   }
 };
 
-
 TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   ProductSource source;
   TrainingOptions o;
@@ -36,7 +35,8 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   o.training_patterns = 100;
   o.test_patterns = 50;
   o.max_cycles = 50;
-  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  absl::StatusOr<TrainingResult> r =
+      Train(source, o, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
   const NetworkWeights saved = r->network;  // the saved form
   ASSERT_TRUE(ValidateNetworkWeights(saved).ok());
@@ -49,9 +49,17 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   mlp.Forward(queries.inputs, &ws);
   MatrixXd outputs;
   EvaluateNetwork(saved, queries.inputs, &outputs);
-  EXPECT_EQ(outputs, ws.output);
+  // The trainer's forward-only pass runs Eigen's products: equal to
+  // rounding (core/nn/network.h).
+  ASSERT_EQ(outputs.rows(), 2);
+  ASSERT_EQ(outputs.cols(), 300);
+  EXPECT_LE((outputs - ws.output).cwiseAbs().maxCoeff(),
+            1e-12 * ws.output.cwiseAbs().maxCoeff());
+  // Its gradient pass runs EvaluateNetwork's kernels: with those outputs as
+  // targets every error is exactly zero.
+  EXPECT_EQ(mlp.Gradient(queries.inputs, outputs, &ws), 0.0);
+  EXPECT_TRUE(ws.gradient.isZero(0.0));
 }
-
 
 TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
   ProductSource source;
@@ -62,7 +70,8 @@ TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
   o.training_patterns = 100;
   o.test_patterns = 50;
   o.max_cycles = 50;
-  absl::StatusOr<TrainingResult> r = Train(source, o, nullptr, nullptr, nullptr);
+  absl::StatusOr<TrainingResult> r =
+      Train(source, o, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
   ASSERT_TRUE(ValidateNetworkWeights(r->network).ok());
   // The reported test error is that of EvaluateNetwork on the test set.
@@ -76,7 +85,6 @@ TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
                                        static_cast<double>(outputs.size()));
   EXPECT_NEAR(rms, r->test_rms_pct, 1e-12 * rms);
 }
-
 
 }  // namespace
 }  // namespace roboemu

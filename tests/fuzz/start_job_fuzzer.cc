@@ -15,6 +15,7 @@
 #include "core/base/thread_pool.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/trained_emulator.h"
+#include "core/nn/network.h"
 #include "core/training/trainer.h"
 #include "roboemu/v1/trainer.pb.h"
 #include "server/in_memory_job_store.h"

@@ -23,8 +23,10 @@
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "server/server.h"
+#include "tests/testing/cli_runner.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/tls_files.h"
 
 namespace roboemu::testing {
 namespace {
@@ -42,7 +44,8 @@ std::string ReadAll(const std::string& path) {
   return text.str();
 }
 
-// Runs `command` in sh and returns its exit status (-1 if it did not exit normally).
+// Runs `command` in sh and returns its exit status (-1 if it did not exit
+// normally).
 int RunShell(const std::string& command) {
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -51,15 +54,10 @@ int RunShell(const std::string& command) {
 class SecurityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    cert_ = dir_.File("cert.pem");
-    key_ = dir_.File("key.pem");
-    ASSERT_EQ(RunShell(absl::StrCat(
-                  "openssl req -x509 -newkey rsa:2048 -nodes -days 1 "
-                  "-subj /CN=localhost "
-                  "-addext subjectAltName=IP:127.0.0.1,DNS:localhost "
-                  "-keyout ",
-                  key_, " -out ", cert_, " 2>/dev/null")),
-              0);
+    absl::StatusOr<TlsFiles> tls = MakeTlsFiles(dir_);
+    ASSERT_THAT(tls, IsOk());
+    cert_ = tls->cert;
+    key_ = tls->key;
     std::ofstream(dir_.File("token")) << kToken << "\n";
     std::ofstream(dir_.File("wrong")) << "correct-horse-battery-stapl3\n";
     server::Server::Options options;
@@ -104,9 +102,13 @@ class SecurityTest : public ::testing::Test {
     return stub->Check(&context, HealthCheckRequest(), response);
   }
 
-  std::string Cli(const std::string& args) {
-    return absl::StrCat(ROBOEMU_CLI_PATH, " ", args, " --server ", address_,
-                        " --timeout 10 >/dev/null 2>&1");
+  // Runs `roboemu args --server ADDR --timeout 10`; returns its exit code
+  // (-1 if it did not exit normally).
+  int Cli(const std::string& args, const CliOptions& options = {}) {
+    std::vector<std::string> argv = SplitArgs(args);
+    argv.insert(argv.end(), {"--server", address_, "--timeout", "10"});
+    const CliResult result = RunCli(argv, options);
+    return result.exited ? result.exit_code : -1;
   }
 
   TempDir dir_;
@@ -138,7 +140,8 @@ TEST_F(SecurityTest, HealthNeedsNoToken) {
 }
 
 TEST_F(SecurityTest, PlaintextClientFails) {
-  auto channel = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
+  auto channel =
+      grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
   HealthCheckResponse response;
   EXPECT_EQ(Check(channel, &response).error_code(),
             grpc::StatusCode::UNAVAILABLE);
@@ -148,9 +151,9 @@ TEST_F(SecurityTest, ClientTrustingAnotherCaFails) {
   // A second, unrelated self-signed certificate as the only trusted root.
   const std::string other = dir_.File("other.pem");
   ASSERT_EQ(RunShell(absl::StrCat("openssl req -x509 -newkey rsa:2048 -nodes "
-                             "-days 1 -subj /CN=localhost -keyout ",
-                             dir_.File("other.key"), " -out ", other,
-                             " 2>/dev/null")),
+                                  "-days 1 -subj /CN=localhost -keyout ",
+                                  dir_.File("other.key"), " -out ", other,
+                                  " 2>/dev/null")),
             0);
   grpc::SslCredentialsOptions ssl;
   ssl.pem_root_certs = ReadAll(other);
@@ -162,42 +165,41 @@ TEST_F(SecurityTest, ClientTrustingAnotherCaFails) {
 
 TEST_F(SecurityTest, CliHealthAndToken) {
   const std::string ca = absl::StrCat(" --tls-ca ", cert_);
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("health", ca))), 0);
-  EXPECT_EQ(RunShell(Cli("health")), 1);  // plaintext
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca))), 1);
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca, " --token-file ",
-                                  dir_.File("wrong")))),
+  EXPECT_EQ(Cli(absl::StrCat("health", ca)), 0);
+  EXPECT_EQ(Cli("health"), 1);  // plaintext
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca)), 1);
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca, " --token-file ", dir_.File("wrong"))),
             1);
-  EXPECT_EQ(RunShell(Cli(absl::StrCat("jobs", ca, " --token-file ",
-                                  dir_.File("token")))),
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca, " --token-file ", dir_.File("token"))),
             0);
-  EXPECT_EQ(RunShell(absl::StrCat("ROBOEMU_TOKEN=", kToken, " ",
-                             Cli(absl::StrCat("jobs", ca)))),
-            0);
+  CliOptions with_token;
+  with_token.env = {{"ROBOEMU_TOKEN", kToken}};
+  EXPECT_EQ(Cli(absl::StrCat("jobs", ca), with_token), 0);
 }
 
 TEST(ServerBinarySecurityTest, RefusesUnprotectedNonLoopbackAddress) {
   TempDir dir;
   // Exits 2 (a usage error) before binding anything.
   EXPECT_EQ(RunShell(absl::StrCat(ROBOEMU_SERVER_BINARY,
-                             " --listen 0.0.0.0:0 --db :memory: 2>",
-                             dir.File("err"))),
+                                  " --listen 0.0.0.0:0 --db :memory: 2>",
+                                  dir.File("err"))),
             2);
   EXPECT_THAT(ReadAll(dir.File("err")),
               ::testing::HasSubstr("0.0.0.0:0 is not a loopback address"));
   // A token without TLS is refused too: it would travel in plaintext.
-  EXPECT_EQ(RunShell(absl::StrCat("ROBOEMU_TOKEN=x ", ROBOEMU_SERVER_BINARY,
-                             " --listen 0.0.0.0:0 --db :memory: 2>/dev/null")),
-            2);
+  EXPECT_EQ(
+      RunShell(absl::StrCat("ROBOEMU_TOKEN=x ", ROBOEMU_SERVER_BINARY,
+                            " --listen 0.0.0.0:0 --db :memory: 2>/dev/null")),
+      2);
 }
 
 TEST(ServerBinarySecurityTest, InsecureAllowsNonLoopbackAddress) {
   TempDir dir;
   const std::string port_file = dir.File("port");
-  std::vector<std::string> args = {ROBOEMU_SERVER_BINARY, "--listen=0.0.0.0:0",
-                                   "--insecure", "--db=:memory:",
-                                   "--threads=1",
-                                   absl::StrCat("--port_file=", port_file)};
+  std::vector<std::string> args = {
+      ROBOEMU_SERVER_BINARY, "--listen=0.0.0.0:0",
+      "--insecure",          "--db=:memory:",
+      "--threads=1",         absl::StrCat("--port_file=", port_file)};
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);

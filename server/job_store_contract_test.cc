@@ -1,0 +1,588 @@
+// The JobStore contract, one suite run against every implementation:
+// in memory, SQLite in memory and on disk, PostgreSQL.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/time.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/in_memory_job_store.h"
+#include "server/job_store.h"
+#include "server/postgres_job_store.h"
+#include "server/sqlite_job_store.h"
+#include "tests/testing/job_records.h"
+#include "tests/testing/postgres_cluster.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/testing/temp_dir.h"
+
+namespace roboemu::server {
+namespace {
+
+using ::roboemu::testing::IsOk;
+using ::roboemu::testing::MakeJob;
+using ::roboemu::testing::Point;
+using ::roboemu::testing::PostgresCluster;
+using ::roboemu::testing::StatusIs;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::SizeIs;
+
+// The same contract for every implementation. PostgreSQL: one cluster for
+// the suite, a fresh database per test.
+class JobStoreContractTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  static void TearDownTestSuite() { cluster_.reset(); }
+
+  void SetUp() override {
+    if (GetParam() == "memory") {
+      store_ = std::make_unique<InMemoryJobStore>();
+    } else if (GetParam() == "postgres") {
+      auto url = ::roboemu::testing::CreateTestDatabase(&cluster_, "contract");
+      ASSERT_THAT(url, IsOk());
+      PostgresJobStore::Options options;
+      options.url = *url;
+      auto store = PostgresJobStore::Open(options);
+      ASSERT_THAT(store, IsOk());
+      store_ = *std::move(store);
+    } else {
+      SqliteJobStore::Options options;
+      options.path =
+          GetParam() == "sqlite_memory" ? ":memory:" : dir_.File("db");
+      auto store = SqliteJobStore::Open(options);
+      ASSERT_THAT(store, IsOk());
+      store_ = *std::move(store);
+    }
+  }
+
+  static std::unique_ptr<PostgresCluster> cluster_;
+  ::roboemu::testing::TempDir dir_;
+  std::unique_ptr<JobStore> store_;
+};
+
+std::unique_ptr<PostgresCluster> JobStoreContractTest::cluster_;
+
+TEST_P(JobStoreContractTest, CreateGetUpdateRoundTrips) {
+  JobRecord job = MakeJob("job-a", 1000);
+  ASSERT_THAT(store_->CreateJob(job), IsOk());
+  EXPECT_THAT(store_->CreateJob(job),
+              StatusIs(absl::StatusCode::kAlreadyExists));
+  auto got = store_->GetJob("job-a");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->display_name, "name of job-a");
+  EXPECT_EQ(got->request, job.request);
+  EXPECT_EQ(got->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(got->create_time, absl::FromUnixMicros(1000));
+  EXPECT_EQ(got->start_time, absl::InfinitePast());
+
+  job.state = v1::JOB_STATE_FAILED;
+  job.error = "boom";
+  job.cycles = 7;
+  job.train_rms_pct = 1.5;
+  job.test_rms_pct = std::nan("");
+  job.stop_reason = v1::STOP_REASON_TIME_LIMIT;
+  job.start_time = absl::FromUnixMicros(2000);
+  ASSERT_THAT(store_->UpdateJob(job), IsOk());
+  got = store_->GetJob("job-a");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->state, v1::JOB_STATE_FAILED);
+  EXPECT_EQ(got->error, "boom");
+  EXPECT_EQ(got->cycles, 7);
+  EXPECT_EQ(got->train_rms_pct, 1.5);
+  EXPECT_TRUE(std::isnan(got->test_rms_pct));
+  EXPECT_EQ(got->stop_reason, v1::STOP_REASON_TIME_LIMIT);
+  EXPECT_EQ(got->start_time, absl::FromUnixMicros(2000));
+
+  EXPECT_THAT(store_->GetJob("nope"), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->UpdateJob(MakeJob("nope", 1)),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, ListsNewestFirstWithCursorAndFilter) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-1", 100)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-2", 200, v1::JOB_STATE_RUNNING)),
+              IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-3", 300)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-4", 300)), IsOk());  // same time
+  auto all = store_->ListJobs(std::nullopt, ListCursor(), 10);
+  ASSERT_THAT(all, IsOk());
+  std::vector<std::string> ids;
+  for (const JobRecord& j : *all) ids.push_back(j.id);
+  EXPECT_THAT(ids, ElementsAre("job-4", "job-3", "job-2", "job-1"));
+
+  auto page = store_->ListJobs(std::nullopt, ListCursor(), 2);
+  ASSERT_THAT(page, IsOk());
+  ASSERT_THAT(*page, SizeIs(2));
+  ListCursor cursor{page->back().create_time, page->back().id};
+  auto rest = store_->ListJobs(std::nullopt, cursor, 10);
+  ASSERT_THAT(rest, IsOk());
+  ids.clear();
+  for (const JobRecord& j : *rest) ids.push_back(j.id);
+  EXPECT_THAT(ids, ElementsAre("job-2", "job-1"));
+
+  auto queued = store_->ListJobs(v1::JOB_STATE_QUEUED, ListCursor(), 10);
+  ASSERT_THAT(queued, IsOk());
+  ids.clear();
+  for (const JobRecord& j : *queued) ids.push_back(j.id);
+  EXPECT_THAT(ids, ElementsAre("job-4", "job-3", "job-1"));
+  // A filter on UNSPECIFIED is a filter: no job has that state.
+  auto unspecified =
+      store_->ListJobs(v1::JOB_STATE_UNSPECIFIED, ListCursor(), 10);
+  ASSERT_THAT(unspecified, IsOk());
+  EXPECT_THAT(*unspecified, SizeIs(0));
+}
+
+TEST_P(JobStoreContractTest, CurveAppendsAndReadsFromCursor) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 1)), IsOk());
+  std::vector<CycleReport> first = {Point(1), Point(2), Point(3)};
+  ASSERT_THAT(store_->AppendCurve("job-c", first), IsOk());
+  std::vector<CycleReport> second = {Point(4), Point(5)};
+  ASSERT_THAT(store_->AppendCurve("job-c", second), IsOk());
+  auto points = store_->ReadCurve("job-c", 3, 2);
+  ASSERT_THAT(points, IsOk());
+  ASSERT_THAT(*points, SizeIs(2));
+  EXPECT_EQ((*points)[0].cycle, 3);
+  EXPECT_EQ((*points)[1].cycle, 4);
+  EXPECT_EQ((*points)[0].train_rms_pct, 10.0 / 4);
+  EXPECT_EQ((*points)[0].test_rms_pct, 11.0 / 4);
+  EXPECT_EQ((*points)[0].learning_rate_output, 0.25);
+  EXPECT_EQ((*points)[0].elapsed_seconds, 0.375);
+  EXPECT_FALSE((*points)[0].noise_applied);
+  EXPECT_TRUE((*points)[0].step_reversed);
+  EXPECT_TRUE((*points)[1].noise_applied);
+  auto all = store_->ReadCurve("job-c", 0, 100);
+  ASSERT_THAT(all, IsOk());
+  EXPECT_THAT(*all, SizeIs(5));
+  EXPECT_THAT(store_->AppendCurve("nope", first),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->ReadCurve("nope", 0, 1),
+              StatusIs(absl::StatusCode::kNotFound));
+
+  ASSERT_THAT(store_->DeleteJob("job-c"), IsOk());
+  EXPECT_THAT(store_->GetJob("job-c"), StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->DeleteJob("job-c"),
+              StatusIs(absl::StatusCode::kNotFound));
+  // A new job with the same id starts with an empty curve.
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 2)), IsOk());
+  auto empty = store_->ReadCurve("job-c", 0, 100);
+  ASSERT_THAT(empty, IsOk());
+  EXPECT_THAT(*empty, SizeIs(0));
+}
+
+TEST_P(JobStoreContractTest, FinishJobWritesJobAndModelTogether) {
+  JobRecord job = MakeJob("job-f", 1, v1::JOB_STATE_RUNNING);
+  ASSERT_THAT(store_->CreateJob(job), IsOk());
+  ModelRecord model{"model-1", "job-f", absl::FromUnixMicros(50), "meta",
+                    "text"};
+  job.state = v1::JOB_STATE_SUCCEEDED;
+  job.model_id = "model-1";
+  ASSERT_THAT(store_->FinishJob(job, &model), IsOk());
+  EXPECT_EQ(store_->GetJob("job-f")->state, v1::JOB_STATE_SUCCEEDED);
+  auto got = store_->GetModel("model-1");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->job_id, "job-f");
+  EXPECT_EQ(got->metadata, "meta");
+  EXPECT_EQ(got->emulator, "text");
+  EXPECT_EQ(got->create_time, absl::FromUnixMicros(50));
+
+  // A duplicate model id rolls back the job update too.
+  job.state = v1::JOB_STATE_FAILED;
+  EXPECT_THAT(store_->FinishJob(job, &model),
+              StatusIs(absl::StatusCode::kAlreadyExists));
+  EXPECT_EQ(store_->GetJob("job-f")->state, v1::JOB_STATE_SUCCEEDED);
+}
+
+TEST_P(JobStoreContractTest, ModelsListAndDelete) {
+  ASSERT_THAT(
+      store_->PutModel({"model-a", "", absl::FromUnixMicros(1), "m", "t"}),
+      IsOk());
+  ASSERT_THAT(
+      store_->PutModel({"model-b", "", absl::FromUnixMicros(2), "m", "t"}),
+      IsOk());
+  EXPECT_THAT(
+      store_->PutModel({"model-b", "", absl::FromUnixMicros(2), "m", "t"}),
+      StatusIs(absl::StatusCode::kAlreadyExists));
+  auto models = store_->ListModels(ListCursor(), 10);
+  ASSERT_THAT(models, IsOk());
+  ASSERT_THAT(*models, SizeIs(2));
+  EXPECT_EQ((*models)[0].id, "model-b");
+  EXPECT_EQ((*models)[1].id, "model-a");
+  ASSERT_THAT(store_->DeleteModel("model-a"), IsOk());
+  EXPECT_THAT(store_->GetModel("model-a"),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->DeleteModel("model-a"),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, InterruptsUnclaimedRunningJobsOnly) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("q", 1, v1::JOB_STATE_QUEUED)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("r", 2, v1::JOB_STATE_RUNNING)),
+              IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("s", 3, v1::JOB_STATE_SUCCEEDED)),
+              IsOk());
+  JobRecord claimed = MakeJob("c", 4, v1::JOB_STATE_RUNNING);
+  claimed.attempt = 1;
+  claimed.replica_id = "replica-b";
+  claimed.lease_deadline = absl::FromUnixMicros(100);
+  ASSERT_THAT(store_->CreateJob(claimed), IsOk());
+  auto count = store_->InterruptRunningJobs(absl::FromUnixMicros(9), "restart");
+  ASSERT_THAT(count, IsOk());
+  EXPECT_EQ(*count, 1);
+  // A queued job loses nothing: it is run again.
+  EXPECT_EQ(store_->GetJob("q")->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(store_->GetJob("r")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(store_->GetJob("r")->error, "restart");
+  EXPECT_EQ(store_->GetJob("r")->end_time, absl::FromUnixMicros(9));
+  EXPECT_EQ(store_->GetJob("s")->state, v1::JOB_STATE_SUCCEEDED);
+  // Another replica's job is its lease's business.
+  EXPECT_EQ(store_->GetJob("c")->state, v1::JOB_STATE_RUNNING);
+}
+
+TEST_P(JobStoreContractTest, CheckpointReplacesThePreviousAndEndsWithTheJob) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 1)), IsOk());
+  EXPECT_THAT(store_->GetCheckpoint("job-c"),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->PutCheckpoint({"job-unknown", 1, "x"}),
+              StatusIs(absl::StatusCode::kNotFound));
+  const std::string bytes("\x00\x01binary\xff", 9);
+  ASSERT_THAT(store_->PutCheckpoint({"job-c", 10, "first"}), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-c", 20, bytes}), IsOk());
+  auto checkpoint = store_->GetCheckpoint("job-c");
+  ASSERT_THAT(checkpoint, IsOk());
+  EXPECT_EQ(checkpoint->job_id, "job-c");
+  EXPECT_EQ(checkpoint->cycle, 20);
+  EXPECT_EQ(checkpoint->data, bytes);
+  JobRecord done = MakeJob("job-c", 1, v1::JOB_STATE_SUCCEEDED);
+  ASSERT_THAT(store_->FinishJob(done, nullptr), IsOk());
+  EXPECT_THAT(store_->GetCheckpoint("job-c"),
+              StatusIs(absl::StatusCode::kNotFound));
+  // DeleteJob drops it too.
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-d", 2)), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-d", 5, "x"}), IsOk());
+  ASSERT_THAT(store_->DeleteJob("job-d"), IsOk());
+  EXPECT_THAT(store_->GetCheckpoint("job-d"),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, ResumeJobRequeuesAndTrimsTheCurve) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-r", 1, v1::JOB_STATE_INTERRUPTED)),
+              IsOk());
+  std::vector<CycleReport> points = {Point(1), Point(2), Point(3), Point(4)};
+  ASSERT_THAT(store_->AppendCurve("job-r", points), IsOk());
+  JobRecord requeued = MakeJob("job-r", 1, v1::JOB_STATE_QUEUED);
+  requeued.cycles = 2;
+  ASSERT_THAT(store_->ResumeJob(requeued, 2), IsOk());
+  EXPECT_EQ(store_->GetJob("job-r")->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(store_->GetJob("job-r")->cycles, 2);
+  auto curve = store_->ReadCurve("job-r", 0, 10);
+  ASSERT_THAT(curve, IsOk());
+  ASSERT_THAT(*curve, SizeIs(2));
+  EXPECT_EQ((*curve)[1].cycle, 2);
+  // The resumed run's points append after them.
+  std::vector<CycleReport> more = {Point(3)};
+  EXPECT_THAT(store_->AppendCurve("job-r", more), IsOk());
+  EXPECT_THAT(store_->ResumeJob(MakeJob("job-x", 1), 0),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, StatsCountJobsAndModels) {
+  auto empty = store_->Stats();
+  ASSERT_THAT(empty, IsOk());
+  EXPECT_EQ(empty->jobs, 0);
+  EXPECT_EQ(empty->models, 0);
+  for (const char* id : {"job-1", "job-2", "job-3"}) {
+    ASSERT_THAT(store_->CreateJob(MakeJob(id, 1)), IsOk());
+  }
+  ASSERT_THAT(store_->PutModel({"model-1", "job-1", absl::FromUnixMicros(2),
+                                "meta", std::string(100000, 'w')}),
+              IsOk());
+  ASSERT_THAT(store_->DeleteJob("job-3"), IsOk());
+  auto stats = store_->Stats();
+  ASSERT_THAT(stats, IsOk());
+  EXPECT_EQ(stats->jobs, 2);
+  EXPECT_EQ(stats->models, 1);
+  // The model's text alone is 100000 bytes.
+  EXPECT_GE(stats->bytes, 100000);
+  EXPECT_GT(stats->bytes, empty->bytes);
+}
+
+// Times of the queue tests: seconds after an arbitrary start.
+absl::Time At(int seconds) { return absl::FromUnixSeconds(1000 + seconds); }
+
+TEST_P(JobStoreContractTest, CreateStoresTheQueueStateAndUpdateKeepsIt) {
+  JobRecord job = MakeJob("job-q", 1, v1::JOB_STATE_RUNNING);
+  job.attempt = 3;
+  job.replica_id = "replica-x";
+  job.lease_deadline = At(60);
+  job.stop_requested = true;
+  ASSERT_THAT(store_->CreateJob(job), IsOk());
+  JobRecord update = MakeJob("job-q", 1, v1::JOB_STATE_RUNNING);
+  update.cycles = 9;
+  ASSERT_THAT(store_->UpdateJob(update), IsOk());
+  auto got = store_->GetJob("job-q");
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->cycles, 9);
+  EXPECT_EQ(got->attempt, 3);
+  EXPECT_EQ(got->replica_id, "replica-x");
+  EXPECT_EQ(got->lease_deadline, At(60));
+  EXPECT_TRUE(got->stop_requested);
+}
+
+TEST_P(JobStoreContractTest, ClaimTakesTheOldestQueuedJob) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-c", 300)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-a", 100)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-b", 200)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-r", 50, v1::JOB_STATE_RUNNING)),
+              IsOk());
+  EXPECT_THAT(
+      store_->ClaimNextQueuedJob("", At(10), At(0)),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("replica_id")));
+  std::vector<std::string> order;
+  for (int i = 0; i < 3; ++i) {
+    auto claimed = store_->ClaimNextQueuedJob("replica-1", At(10 + i), At(i));
+    ASSERT_THAT(claimed, IsOk());
+    ASSERT_TRUE(claimed->has_value());
+    const JobRecord& job = **claimed;
+    order.push_back(job.id);
+    EXPECT_EQ(job.state, v1::JOB_STATE_RUNNING);
+    EXPECT_EQ(job.attempt, 1);
+    EXPECT_EQ(job.replica_id, "replica-1");
+    EXPECT_EQ(job.lease_deadline, At(10 + i));
+    EXPECT_EQ(job.start_time, At(i));
+    EXPECT_EQ(job.display_name, "name of " + job.id);
+  }
+  EXPECT_THAT(order, ElementsAre("job-a", "job-b", "job-c"));
+  auto none = store_->ClaimNextQueuedJob("replica-1", At(10), At(0));
+  ASSERT_THAT(none, IsOk());
+  EXPECT_FALSE(none->has_value());
+  auto stored = store_->GetJob("job-b");
+  ASSERT_THAT(stored, IsOk());
+  EXPECT_EQ(stored->state, v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(stored->attempt, 1);
+  EXPECT_EQ(stored->replica_id, "replica-1");
+  EXPECT_EQ(stored->lease_deadline, At(11));
+}
+
+TEST_P(JobStoreContractTest, ConcurrentClaimersNeverGetTheSameJob) {
+  constexpr int kJobs = 200;
+  constexpr int kThreads = 8;
+  constexpr int kClaimsEach = 50;
+  for (int i = 0; i < kJobs; ++i) {
+    ASSERT_THAT(store_->CreateJob(MakeJob(absl::StrCat("job-", i), i)), IsOk());
+  }
+  std::vector<std::vector<std::string>> claimed(kThreads);
+  std::vector<absl::Status> errors(kThreads);
+  absl::Notification go;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      const std::string replica = absl::StrCat("replica-", t);
+      go.WaitForNotification();
+      for (int i = 0; i < kClaimsEach; ++i) {
+        auto job = store_->ClaimNextQueuedJob(replica, At(60), At(0));
+        if (!job.ok()) {
+          errors[t] = job.status();
+          return;
+        }
+        if (job->has_value()) {
+          EXPECT_EQ((*job)->attempt, 1);
+          EXPECT_EQ((*job)->replica_id, replica);
+          claimed[t].push_back((*job)->id);
+        }
+      }
+    });
+  }
+  go.Notify();
+  for (std::thread& thread : threads) thread.join();
+  std::map<std::string, int> claims;
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_THAT(errors[t], IsOk());
+    for (const std::string& id : claimed[t]) ++claims[id];
+  }
+  // 400 claims on 200 jobs: every job exactly once.
+  EXPECT_EQ(claims.size(), static_cast<size_t>(kJobs));
+  for (const auto& [id, count] : claims) EXPECT_EQ(count, 1) << id;
+  auto queued = store_->ListJobs(v1::JOB_STATE_QUEUED, ListCursor(), 10);
+  ASSERT_THAT(queued, IsOk());
+  EXPECT_THAT(*queued, SizeIs(0));
+}
+
+TEST_P(JobStoreContractTest, AStaleAttemptCannotWrite) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-s", 1)), IsOk());
+  auto first = store_->ClaimNextQueuedJob("replica-1", At(10), At(0));
+  ASSERT_THAT(first, IsOk());
+  ASSERT_TRUE(first->has_value());
+  ASSERT_EQ((*first)->attempt, 1);
+  std::vector<CycleReport> early = {Point(1), Point(2)};
+  ASSERT_THAT(store_->AppendCurve("job-s", early, 1), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-s", 2, "at two"}, 1), IsOk());
+  JobRecord progress = **first;
+  progress.cycles = 2;
+  ASSERT_THAT(store_->UpdateJob(progress, 1), IsOk());
+  // Attempts that never ran this job.
+  std::vector<CycleReport> late = {Point(3)};
+  EXPECT_THAT(store_->AppendCurve("job-s", late, 2),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  EXPECT_THAT(store_->AppendCurve("job-s", late, -1),
+              StatusIs(absl::StatusCode::kInvalidArgument));
+  EXPECT_THAT(store_->AppendCurve("job-unknown", late, 1),
+              StatusIs(absl::StatusCode::kNotFound));
+
+  // The lease runs out; replica 2 takes the job over.
+  auto requeued = store_->RequeueExpiredLeases(At(11));
+  ASSERT_THAT(requeued, IsOk());
+  ASSERT_EQ(*requeued, 1);
+  auto second = store_->ClaimNextQueuedJob("replica-2", At(30), At(12));
+  ASSERT_THAT(second, IsOk());
+  ASSERT_TRUE(second->has_value());
+  ASSERT_EQ((*second)->attempt, 2);
+
+  // Replica 1 does not know yet: none of its writes lands.
+  EXPECT_THAT(
+      store_->AppendCurve("job-s", late, 1),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("attempt 1")));
+  EXPECT_THAT(store_->PutCheckpoint({"job-s", 3, "stale"}, 1),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  JobRecord stale = progress;
+  stale.state = v1::JOB_STATE_SUCCEEDED;
+  stale.cycles = 3;
+  stale.model_id = "model-stale";
+  EXPECT_THAT(store_->UpdateJob(stale, 1),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  ModelRecord model{"model-stale", "job-s", At(13), "meta", "text"};
+  EXPECT_THAT(store_->FinishJob(stale, &model, 1),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  EXPECT_THAT(store_->RenewLease("job-s", 1, At(40)),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  auto job = store_->GetJob("job-s");
+  ASSERT_THAT(job, IsOk());
+  EXPECT_EQ(job->state, v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(job->cycles, 2);
+  EXPECT_EQ(job->replica_id, "replica-2");
+  EXPECT_EQ(job->lease_deadline, At(30));
+  auto curve = store_->ReadCurve("job-s", 0, 10);
+  ASSERT_THAT(curve, IsOk());
+  EXPECT_THAT(*curve, SizeIs(2));
+  EXPECT_EQ(store_->GetCheckpoint("job-s")->data, "at two");
+  EXPECT_THAT(store_->GetModel("model-stale"),
+              StatusIs(absl::StatusCode::kNotFound));
+
+  // The current attempt writes.
+  EXPECT_THAT(store_->AppendCurve("job-s", late, 2), IsOk());
+  EXPECT_THAT(store_->PutCheckpoint({"job-s", 3, "at three"}, 2), IsOk());
+  EXPECT_THAT(store_->RenewLease("job-s", 2, At(50)), IsOk());
+  stale.model_id = "model-2";
+  model.id = "model-2";
+  EXPECT_THAT(store_->FinishJob(stale, &model, 2), IsOk());
+  EXPECT_EQ(store_->GetJob("job-s")->state, v1::JOB_STATE_SUCCEEDED);
+  // Finished: even the last attempt no longer writes.
+  EXPECT_THAT(store_->AppendCurve("job-s", late, 2),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+}
+
+TEST_P(JobStoreContractTest, AnExpiredLeaseIsRequeuedAndReclaimed) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-e", 1)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-n", 2)), IsOk());
+  // Running without a claim: no lease to expire.
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-u", 3, v1::JOB_STATE_RUNNING)),
+              IsOk());
+  ASSERT_THAT(store_->ClaimNextQueuedJob("replica-1", At(10), At(0)), IsOk());
+  ASSERT_THAT(store_->ClaimNextQueuedJob("replica-1", At(10), At(0)), IsOk());
+  std::vector<CycleReport> points = {Point(1), Point(2), Point(3), Point(4)};
+  ASSERT_THAT(store_->AppendCurve("job-e", points, 1), IsOk());
+  ASSERT_THAT(store_->AppendCurve("job-n", points, 1), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-e", 2, "at two"}, 1), IsOk());
+
+  EXPECT_EQ(*store_->RequeueExpiredLeases(At(5)), 0);
+  auto stop = store_->RenewLease("job-e", 1, At(20));
+  ASSERT_THAT(stop, IsOk());
+  EXPECT_FALSE(*stop);
+  // job-n's lease ended at 10, job-e's now at 20.
+  EXPECT_EQ(*store_->RequeueExpiredLeases(At(15)), 1);
+  EXPECT_EQ(store_->GetJob("job-n")->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(store_->GetJob("job-e")->state, v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(*store_->RequeueExpiredLeases(At(25)), 1);
+
+  auto job = store_->GetJob("job-e");
+  ASSERT_THAT(job, IsOk());
+  EXPECT_EQ(job->state, v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(job->attempt, 1);
+  EXPECT_EQ(job->replica_id, "");
+  EXPECT_EQ(job->lease_deadline, absl::InfinitePast());
+  EXPECT_EQ(job->cycles, 2);
+  EXPECT_EQ(store_->GetJob("job-u")->state, v1::JOB_STATE_RUNNING);
+  // Resumable from its checkpoint: the curve stops there.
+  auto curve = store_->ReadCurve("job-e", 0, 10);
+  ASSERT_THAT(curve, IsOk());
+  ASSERT_THAT(*curve, SizeIs(2));
+  EXPECT_EQ((*curve)[1].cycle, 2);
+  EXPECT_EQ(store_->GetCheckpoint("job-e")->cycle, 2);
+  // Without a checkpoint it starts over.
+  EXPECT_EQ(store_->GetJob("job-n")->cycles, 0);
+  EXPECT_THAT(*store_->ReadCurve("job-n", 0, 10), SizeIs(0));
+
+  // Oldest first: job-e, at attempt 2, by another replica.
+  auto reclaimed = store_->ClaimNextQueuedJob("replica-2", At(40), At(26));
+  ASSERT_THAT(reclaimed, IsOk());
+  ASSERT_TRUE(reclaimed->has_value());
+  EXPECT_EQ((*reclaimed)->id, "job-e");
+  EXPECT_EQ((*reclaimed)->attempt, 2);
+  EXPECT_EQ((*reclaimed)->replica_id, "replica-2");
+  std::vector<CycleReport> resumed = {Point(3)};
+  EXPECT_THAT(store_->AppendCurve("job-e", resumed, 2), IsOk());
+  EXPECT_THAT(*store_->ReadCurve("job-e", 0, 10), SizeIs(3));
+}
+
+TEST_P(JobStoreContractTest, RenewLeaseReportsAStopRequest) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-1", 1)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-2", 2)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-d", 3, v1::JOB_STATE_SUCCEEDED)),
+              IsOk());
+  // Asked while queued: the claimer learns it at once.
+  ASSERT_THAT(store_->RequestStop("job-1"), IsOk());
+  auto claimed = store_->ClaimNextQueuedJob("replica-1", At(10), At(0));
+  ASSERT_THAT(claimed, IsOk());
+  ASSERT_TRUE(claimed->has_value());
+  EXPECT_TRUE((*claimed)->stop_requested);
+  EXPECT_EQ(*store_->RenewLease("job-1", 1, At(20)), true);
+
+  ASSERT_THAT(store_->ClaimNextQueuedJob("replica-1", At(10), At(0)), IsOk());
+  EXPECT_EQ(*store_->RenewLease("job-2", 1, At(20)), false);
+  ASSERT_THAT(store_->RequestStop("job-2"), IsOk());
+  EXPECT_EQ(*store_->RenewLease("job-2", 1, At(30)), true);
+  EXPECT_TRUE(store_->GetJob("job-2")->stop_requested);
+
+  EXPECT_THAT(store_->RequestStop("job-d"),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("JOB_STATE_SUCCEEDED")));
+  EXPECT_THAT(store_->RequestStop("job-x"),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->RenewLease("job-x", 1, At(30)),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_THAT(store_->RenewLease("job-2", 0, At(30)),
+              StatusIs(absl::StatusCode::kInvalidArgument));
+
+  // A resume starts afresh: no replica, no lease, no stop request.
+  JobRecord interrupted = MakeJob("job-2", 2, v1::JOB_STATE_INTERRUPTED);
+  ASSERT_THAT(store_->UpdateJob(interrupted), IsOk());
+  ASSERT_THAT(store_->ResumeJob(MakeJob("job-2", 2), 0), IsOk());
+  auto resumed = store_->GetJob("job-2");
+  ASSERT_THAT(resumed, IsOk());
+  EXPECT_FALSE(resumed->stop_requested);
+  EXPECT_EQ(resumed->replica_id, "");
+  EXPECT_EQ(resumed->lease_deadline, absl::InfinitePast());
+  EXPECT_EQ(resumed->attempt, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Stores, JobStoreContractTest,
+                         ::testing::Values("memory", "sqlite_memory",
+                                           "sqlite_file", "postgres"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace roboemu::server
