@@ -472,11 +472,20 @@ TEST_F(JobManagerTest, ResumeContinuesAnInterruptedJobFromItsCheckpoint) {
 
 TEST_F(JobManagerTest, ResumeWithoutACheckpointStartsOverFromCycleZero) {
   ASSERT_NO_FATAL_FAILURE(StoreCrashedJob(&store_, "job-bare", false));
+  // The figures of the first run, which the new one replaces.
+  JobRecord crashed = *store_.GetJob("job-bare");
+  crashed.train_rms_pct = 5.0;
+  crashed.test_rms_pct = 6.0;
+  crashed.elapsed_seconds = 7.0;
+  ASSERT_THAT(store_.UpdateJob(crashed), IsOk());
   StartManager(/*max_running=*/1);
   auto resumed = manager_->Resume("job-bare");
   ASSERT_THAT(resumed, IsOk());
   EXPECT_EQ(resumed->state, v1::JOB_STATE_QUEUED);
   EXPECT_EQ(resumed->cycles, 0);
+  EXPECT_EQ(resumed->train_rms_pct, 0.0);
+  EXPECT_EQ(resumed->test_rms_pct, 0.0);
+  EXPECT_EQ(resumed->elapsed_seconds, 0.0);
   const JobRecord done = WaitFor("job-bare", v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(done.cycles, 10);
   EXPECT_THAT(fake_.resumed_from(), ElementsAre(""));
