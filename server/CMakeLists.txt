@@ -83,10 +83,10 @@ target_compile_definitions(roboemu_server_lib PRIVATE
 add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
-foreach(name auth curve_writer emulators_service job_manager job_store_contract
-    job_store_factory log metrics model_record_builder page_tokens
-    postgres_job_store record_views resolved_job roles server server_flags
-    simulator_service sqlite_job_store trainer_service)
+foreach(name auth curve_writer emulators_service health_service job_manager
+    job_store_contract job_store_factory log metrics model_record_builder
+    page_tokens postgres_job_store record_views resolved_job roles server
+    server_flags simulator_service sqlite_job_store trainer_service)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc
       LIBS roboemu_server_lib roboemu_testing)

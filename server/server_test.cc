@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "gmock/gmock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
@@ -51,6 +53,29 @@ TEST_F(ServerTest, HealthServiceReportsServing) {
   }
   // HealthCheckResponse{status: SERVING (1)}: field 1, varint 1.
   EXPECT_EQ(bytes, std::string("\x08\x01", 2));
+}
+
+// Shutdown tells a watcher NOT_SERVING and ends its stream, so the watch
+// holds the server for none of its grace period.
+TEST_F(ServerTest, ShutdownSendsNotServingToHealthWatchersAndEndsThem) {
+  auto health = grpc::health::v1::Health::NewStub(server_.channel());
+  grpc::ClientContext context;
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service("roboemu.v1.Emulators");
+  auto reader = health->Watch(&context, request);
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(reader->Read(&response));
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  const absl::Time start = absl::Now();
+  std::thread shutdown(
+      [&] { server_.server().Shutdown(start + absl::Seconds(30)); });
+  ASSERT_TRUE(reader->Read(&response));
+  EXPECT_EQ(response.status(),
+            grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  EXPECT_FALSE(reader->Read(&response));
+  EXPECT_THAT(Rpc(reader->Finish()), IsOk());
+  shutdown.join();
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5));
 }
 
 TEST_F(ServerTest, HealthAnswersForTheServerAndEachServiceByName) {
