@@ -219,21 +219,28 @@ TEST_P(JobStoreContractTest, ModelsListAndDelete) {
               StatusIs(absl::StatusCode::kNotFound));
 }
 
-TEST_P(JobStoreContractTest, InterruptsQueuedAndRunningOnly) {
+TEST_P(JobStoreContractTest, InterruptsUnclaimedRunningJobsOnly) {
   ASSERT_THAT(store_->CreateJob(MakeJob("q", 1, v1::JOB_STATE_QUEUED)), IsOk());
   ASSERT_THAT(store_->CreateJob(MakeJob("r", 2, v1::JOB_STATE_RUNNING)),
               IsOk());
   ASSERT_THAT(store_->CreateJob(MakeJob("s", 3, v1::JOB_STATE_SUCCEEDED)),
               IsOk());
-  auto count =
-      store_->InterruptUnfinishedJobs(absl::FromUnixMicros(9), "restart");
+  JobRecord claimed = MakeJob("c", 4, v1::JOB_STATE_RUNNING);
+  claimed.attempt = 1;
+  claimed.replica_id = "replica-b";
+  claimed.lease_deadline = absl::FromUnixMicros(100);
+  ASSERT_THAT(store_->CreateJob(claimed), IsOk());
+  auto count = store_->InterruptRunningJobs(absl::FromUnixMicros(9), "restart");
   ASSERT_THAT(count, IsOk());
-  EXPECT_EQ(*count, 2);
-  EXPECT_EQ(store_->GetJob("q")->state, v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(*count, 1);
+  // A queued job loses nothing: it is run again.
+  EXPECT_EQ(store_->GetJob("q")->state, v1::JOB_STATE_QUEUED);
   EXPECT_EQ(store_->GetJob("r")->state, v1::JOB_STATE_INTERRUPTED);
   EXPECT_EQ(store_->GetJob("r")->error, "restart");
   EXPECT_EQ(store_->GetJob("r")->end_time, absl::FromUnixMicros(9));
   EXPECT_EQ(store_->GetJob("s")->state, v1::JOB_STATE_SUCCEEDED);
+  // Another replica's job is its lease's business.
+  EXPECT_EQ(store_->GetJob("c")->state, v1::JOB_STATE_RUNNING);
 }
 
 TEST_P(JobStoreContractTest, CheckpointReplacesThePreviousAndEndsWithTheJob) {

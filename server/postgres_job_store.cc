@@ -317,13 +317,12 @@ absl::Status PostgresJobStore::DeleteJob(absl::string_view id) {
   });
 }
 
-absl::StatusOr<int> PostgresJobStore::InterruptUnfinishedJobs(
+absl::StatusOr<int> PostgresJobStore::InterruptRunningJobs(
     absl::Time now, absl::string_view error) {
   PgParams params;
   params.Int32(v1::JOB_STATE_INTERRUPTED)
       .Time(now)
       .Text(error)
-      .Int32(v1::JOB_STATE_QUEUED)
       .Int32(v1::JOB_STATE_RUNNING);
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kInterrupt, params,

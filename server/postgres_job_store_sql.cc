@@ -94,7 +94,7 @@ const char* const kStatements[] = {
     " ORDER BY create_time DESC, id DESC LIMIT $3",
     "DELETE FROM jobs WHERE id = $1",
     "UPDATE jobs SET state = $1, end_time = $2, error = $3"
-    " WHERE state IN ($4, $5)",
+    " WHERE state = $4 AND replica_id = ''",
     "SELECT attempt, state FROM jobs WHERE id = $1",
     // The job row is share-locked, so that a claim, requeue or other fenced
     // write of the job waits for this one (and this one re-checks after).

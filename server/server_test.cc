@@ -11,7 +11,10 @@
 #include <vector>
 
 #include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "gmock/gmock.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "tests/testing/grpc_matchers.h"
 #include "tests/testing/rpc_requests.h"
@@ -50,6 +53,47 @@ TEST_F(ServerTest, HealthServiceReportsServing) {
   }
   // HealthCheckResponse{status: SERVING (1)}: field 1, varint 1.
   EXPECT_EQ(bytes, std::string("\x08\x01", 2));
+}
+
+// Shutdown tells a watcher NOT_SERVING and ends its stream, so the watch
+// holds the server for none of its grace period.
+TEST_F(ServerTest, ShutdownSendsNotServingToHealthWatchersAndEndsThem) {
+  auto health = grpc::health::v1::Health::NewStub(server_.channel());
+  grpc::ClientContext context;
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service("roboemu.v1.Emulators");
+  auto reader = health->Watch(&context, request);
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(reader->Read(&response));
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  const absl::Time start = absl::Now();
+  std::thread shutdown(
+      [&] { server_.server().Shutdown(start + absl::Seconds(30)); });
+  ASSERT_TRUE(reader->Read(&response));
+  EXPECT_EQ(response.status(),
+            grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  EXPECT_FALSE(reader->Read(&response));
+  EXPECT_THAT(Rpc(reader->Finish()), IsOk());
+  shutdown.join();
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5));
+}
+
+TEST_F(ServerTest, HealthAnswersForTheServerAndEachServiceByName) {
+  auto health = grpc::health::v1::Health::NewStub(server_.channel());
+  for (const char* service : {"", "roboemu.v1.Trainer", "roboemu.v1.Emulators",
+                              "roboemu.v1.Simulator"}) {
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    ROBOEMU_ASSERT_OK_AND_ASSIGN(
+        grpc::health::v1::HealthCheckResponse response,
+        CallRpc(*health, &grpc::health::v1::Health::Stub::Check, request));
+    EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING)
+        << service;
+  }
+  grpc::health::v1::HealthCheckRequest unknown;
+  unknown.set_service("roboemu.v1.Nope");
+  EXPECT_THAT(CallRpc(*health, &grpc::health::v1::Health::Stub::Check, unknown),
+              StatusIs(absl::StatusCode::kNotFound));
 }
 
 TEST_F(ServerTest, ConcurrentClientsOfEveryServiceGetConsistentAnswers) {

@@ -60,8 +60,8 @@ class SqliteJobStore : public JobStore {
       int limit) override ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status DeleteJob(absl::string_view id) override
       ABSL_LOCKS_EXCLUDED(mu_);
-  absl::StatusOr<int> InterruptUnfinishedJobs(absl::Time now,
-                                              absl::string_view error) override
+  absl::StatusOr<int> InterruptRunningJobs(absl::Time now,
+                                           absl::string_view error) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status AppendCurve(absl::string_view job_id,
                            absl::Span<const CycleReport> points,

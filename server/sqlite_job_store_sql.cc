@@ -88,7 +88,8 @@ const char* const SqliteJobStore::kStatements[] = {
     " ORDER BY create_us DESC, id DESC LIMIT ?3",
     "DELETE FROM jobs WHERE id=?",
     "DELETE FROM curves WHERE job_id=?",
-    "UPDATE jobs SET state=?1, end_us=?2, error=?3 WHERE state IN (?4, ?5)",
+    "UPDATE jobs SET state=?1, end_us=?2, error=?3"
+    " WHERE state=?4 AND replica_id=''",
     "SELECT 1 FROM jobs WHERE id=?",
     "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
     " learning_rate_hidden, learning_rate_output, elapsed_seconds,"

@@ -5,6 +5,8 @@
 // checksum). Run it again after a format change:
 //   roboemu_fuzz_make_corpus tests/fuzz/corpus
 // It never deletes: reproducers kept beside the seeds survive.
+#include <google/protobuf/unknown_field_set.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -316,6 +318,42 @@ void CsvSeeds(CorpusWriter& out) {
   csv("empty", 0, "");
 }
 
+// The start_job seeds, and requests whose strings and sizes sit at and just
+// past the limits of what a client may store.
+void ListingSeeds(CorpusWriter& out) {
+  StartJobSeeds(out);
+  auto small = [] {
+    v1::StartJobRequest request;
+    request.set_preset("en1v4");
+    SmallOptions(request.mutable_options());
+    return request;
+  };
+  v1::StartJobRequest request = small();
+  request.set_display_name(std::string(256, 'n'));
+  out.Write("display_name_at_limit", request);
+  request.set_display_name(std::string(257, 'n'));
+  out.Write("bad_display_name_over_limit", request);
+  request.set_display_name("two\nlines");
+  out.Write("bad_display_name_newline", request);
+  request = small();
+  request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+      1000, std::string(60000, 'u'));
+  out.Write("unknown_fields_60k", request);
+  request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+      1001, std::string(10000, 'u'));
+  out.Write("bad_unknown_fields_70k", request);
+  request = small();
+  request.clear_preset();
+  v1::EmulatorSpec* spec = request.mutable_custom_emulator();
+  spec->set_name(std::string(64, 's'));
+  for (int i = 0; i < 64; ++i) {
+    v1::Wall* wall = spec->mutable_environment()->add_walls();
+    wall->mutable_normal()->set_y(1.0);
+    wall->set_offset(0.5 + i);
+  }
+  out.Write("custom_walls_at_limit", request);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -328,14 +366,19 @@ int main(int argc, char** argv) {
   CorpusWriter query(root / "query");
   CorpusWriter emulator_text(root / "emulator_text");
   CorpusWriter csv(root / "csv");
+  CorpusWriter listing(root / "listing");
   StartJobSeeds(start_job);
+  ListingSeeds(listing);
   QuerySeeds(query);
   const bool texts = EmulatorTextSeeds(emulator_text);
   CsvSeeds(csv);
-  std::printf("wrote %d start_job, %d query, %d emulator_text, %d csv seeds\n",
-              start_job.count(), query.count(), emulator_text.count(),
-              csv.count());
-  return texts && start_job.ok() && query.ok() && emulator_text.ok() && csv.ok()
+  std::printf(
+      "wrote %d start_job, %d query, %d emulator_text, %d csv, %d listing "
+      "seeds\n",
+      start_job.count(), query.count(), emulator_text.count(), csv.count(),
+      listing.count());
+  return texts && start_job.ok() && query.ok() && emulator_text.ok() &&
+                 csv.ok() && listing.ok()
              ? 0
              : 1;
 }
