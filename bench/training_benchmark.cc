@@ -5,6 +5,7 @@
 //
 // Names (the runner parses them):
 //   TrainCycle/<float|double>/<I-H-O>/N:<patterns>/threads:<T>
+//   DeepCycle/<float|double>/<I-H-...-H-O>/N:<rows>/mb:<minibatches>/threads:<T>
 //   Forward/<Mlp|EvaluateNetwork>/<float|double>/<I-H-O>/N:<patterns>
 //   GemmPeak/<float|double>/<size>
 #include <algorithm>
@@ -20,9 +21,11 @@
 #include "core/base/random.h"
 #include "core/base/thread_pool.h"
 #include "core/nn/batch_gradient.h"
+#include "core/nn/deep_mlp.h"
 #include "core/nn/mlp.h"
 #include "core/nn/network.h"
 #include "core/nn/pattern_source.h"
+#include "core/training/optimizer.h"
 #include "core/training/trainer.h"
 
 namespace roboemu {
@@ -38,6 +41,30 @@ constexpr Shape kShapes[] = {{3, 40, 34}, {6, 40, 34}, {3, 20, 3}};
 constexpr int kPatternCounts[] = {400, 4000, 40000};
 constexpr int kThreadCounts[] = {1, 2};
 constexpr int kPeakGemmSize = 2048;
+
+// The best recipes' per-sensor networks (core/emulator/presets.cc): rows
+// are vehicle patterns x 34 sensors, Adam over `minibatches` per cycle.
+struct DeepShape {
+  const char* recipe;
+  int inputs;
+  int hidden;
+  int layers;
+  int outputs;
+  int rows;
+  int minibatches;
+};
+
+constexpr DeepShape kDeepShapes[] = {
+    {"best_en1", 5, 64, 2, 1, 24000 * 34, 48},
+    {"best_en3", 17, 96, 2, 1, 16000 * 34, 32},
+};
+
+std::string DeepShapeName(const DeepShape& s) {
+  std::string name = absl::StrCat(s.inputs);
+  for (int l = 0; l < s.layers; ++l) absl::StrAppend(&name, "-", s.hidden);
+  absl::StrAppend(&name, "-", s.outputs);
+  return name;
+}
 
 std::string ShapeName(const Shape& s) {
   return absl::StrCat(s.inputs, "-", s.hidden, "-", s.outputs);
@@ -56,6 +83,28 @@ double CycleFlops(const Shape& s, int n) {
   const double per_pattern = 4 * i * h + 6 * h * o + 5 * h + 3 * o;
   return n * per_pattern +
          2.0 * MlpNumParameters(s.inputs, s.hidden, s.outputs);
+}
+
+// Nominal flops of one deep cycle (bench/README.md): per row, the forward
+// pass (2 in out + out per layer), the error (O), every layer's gradient
+// (2 in out + out), the back-propagation below the output layer (2 in out
+// per layer above the first) and tanh' (3 per hidden unit); then the
+// forward pass again for the cycle's E, and 2 flops per parameter for each
+// minibatch's update.
+double DeepCycleFlops(const DeepShape& s) {
+  double forward = 0.0;
+  double backprop = 0.0;
+  for (int l = 0; l <= s.layers; ++l) {
+    const double in = l == 0 ? s.inputs : s.hidden;
+    const double out = l == s.layers ? s.outputs : s.hidden;
+    forward += 2 * in * out + out;
+    if (l > 0) backprop += 2 * in * out;
+  }
+  const double per_row = forward + s.outputs + forward + backprop +
+                         3.0 * s.hidden * s.layers + forward + s.outputs;
+  const double params = static_cast<double>(
+      DeepNumParameters(s.inputs, s.hidden, s.layers, s.outputs));
+  return s.rows * per_row + 2.0 * params * s.minibatches;
 }
 
 // Forward alone: 2IH + H + 2HO + O per pattern.
@@ -114,6 +163,54 @@ void BM_TrainCycle(benchmark::State& state, Shape shape, int n, int threads) {
     benchmark::ClobberMemory();
   }
   SetCounters(state, n, CycleFlops(shape, n));
+}
+
+// One Adam cycle of the trainer on a deep network (Run::AdamCycle in
+// core/training/trainer.cc): per minibatch, the chunked gradient
+// (BatchGradient::Compute over the pool) and one Adam update of the double
+// weights; then E over the whole set, forward only.
+template <typename Scalar>
+void BM_DeepCycle(benchmark::State& state, DeepShape shape, int threads) {
+  Rng rng(4);
+  const PatternSet patterns = RandomPatterns(
+      Shape{shape.inputs, shape.hidden, shape.outputs}, shape.rows, rng);
+  DeepMlp<Scalar> net(shape.inputs, shape.hidden, shape.layers,
+                      shape.outputs);
+  VectorXd weights =
+      InitialNetworkWeights(shape.inputs, shape.hidden, shape.layers,
+                            shape.outputs, 2.0, 0.05, rng);
+  std::unique_ptr<ThreadPool> pool;
+  if (threads > 1) pool = std::make_unique<ThreadPool>(threads);
+  TrainingOptions options;
+  options.algorithm = Algorithm::kAdam;
+  options.adam_minibatches = shape.minibatches;
+  BatchGradient<DeepMlp<Scalar>> batch(net, patterns, options.chunk_size,
+                                       pool.get());
+  AdamState adam;
+  adam.m = VectorXd::Zero(weights.size());
+  adam.v = VectorXd::Zero(weights.size());
+  VectorXd gradient(weights.size());
+  auto cycle = [&] {
+    const int p = shape.rows;
+    const int m = shape.minibatches;
+    for (int b = 0; b < m; ++b) {
+      const int begin = static_cast<int>(int64_t{p} * b / m);
+      const int end = static_cast<int>(int64_t{p} * (b + 1) / m);
+      net.SetParameters(weights);
+      batch.Compute(net, begin, end, &gradient);
+      gradient /= static_cast<double>(end - begin);
+      AdamUpdate(options, 1e-4, gradient, &adam, weights);
+    }
+    net.SetParameters(weights);
+    return batch.Error(net);
+  };
+  cycle();  // untimed: faults the workspaces in and wakes the pool
+  for (auto _ : state) {
+    const double e = cycle();
+    benchmark::DoNotOptimize(e);
+    benchmark::ClobberMemory();
+  }
+  SetCounters(state, shape.rows, DeepCycleFlops(shape));
 }
 
 // Forward pass of Mlp<Scalar> over all n patterns into one workspace.
@@ -192,9 +289,25 @@ void RegisterPrecision() {
   }
 }
 
+void RegisterDeep() {
+  for (const DeepShape& shape : kDeepShapes) {
+    for (int threads : kThreadCounts) {
+      benchmark::RegisterBenchmark(
+          absl::StrFormat("DeepCycle/float/%s/N:%d/mb:%d/threads:%d",
+                          DeepShapeName(shape), shape.rows, shape.minibatches,
+                          threads)
+              .c_str(),
+          BM_DeepCycle<float>, shape, threads)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+}
+
 void RegisterAll() {
   RegisterPrecision<float>();
   RegisterPrecision<double>();
+  RegisterDeep();
   for (const Shape& shape : kShapes) {
     for (int n : kPatternCounts) {
       benchmark::RegisterBenchmark(
