@@ -31,6 +31,28 @@ def cycle_flops(shape, n):
     return n * per_pattern + 2 * params
 
 
+def deep_cycle_flops(sizes, n, minibatches):
+    """Nominal flops of one deep Adam cycle (training_benchmark.cc's
+    DeepCycleFlops): per row forward, error, every layer's gradient, the
+    back-propagation above the first layer, tanh' (3 per hidden unit) and
+    the forward pass for the cycle's E; 2 per parameter per minibatch."""
+    forward = sum(2 * a * b + b for a, b in zip(sizes, sizes[1:]))
+    backprop = sum(2 * a * b for a, b in zip(sizes[1:], sizes[2:]))
+    hidden = sum(sizes[1:-1])
+    per_row = 3 * forward + 2 * sizes[-1] + backprop + 3 * hidden
+    params = sum((a + 1) * b for a, b in zip(sizes, sizes[1:]))
+    return n * per_row + 2 * params * minibatches
+
+
+def parse_deep(text):
+    """'5-64-64-1:816000:48,...' -> [(shape, rows, minibatches), ...]"""
+    out = []
+    for spec in filter(None, text.split(",")):
+        shape, rows, minibatches = spec.split(":")
+        out.append((shape, int(rows), int(minibatches)))
+    return out
+
+
 def forward_flops(shape, n):
     i, h, o = shape
     return n * (2 * i * h + h + 2 * h * o + o)
@@ -55,8 +77,15 @@ def run_ours(binary, args):
                    (precisions, shapes, patterns, threads))
     filters.append("^Forward/[a-zA-Z]+/(%s)/(%s)/N:(%s)(/|$)" %
                    (precisions, shapes, patterns))
+    deep = parse_deep(args.deep)
+    if deep:
+        filters.append("^DeepCycle/float/(%s)/N:(%s)/mb:(%s)/threads:(%s)"
+                       "(/|$)" % ("|".join(d[0] for d in deep),
+                                  "|".join(str(d[1]) for d in deep),
+                                  "|".join(str(d[2]) for d in deep), threads))
     if not args.no_peak:
-        filters.append("^GemmPeak/(%s)/" % precisions)
+        filters.append("^GemmPeak/(%s)/" % ("|".join(
+            set(args.precisions.split(",")) | ({"float"} if deep else set()))))
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as out:
         out_path = out.name
     cmd = [binary, "--benchmark_format=json",
@@ -84,6 +113,12 @@ def run_ours(binary, args):
             key = ("train", m.group(2), int(m.group(3)), int(m.group(4)),
                    m.group(1))
             results[key] = seconds
+            continue
+        m = re.match(r"DeepCycle/(\w+)/([\d-]+)/N:(\d+)/mb:\d+/threads:(\d+)",
+                     name)
+        if m:
+            results[("deep", m.group(2), int(m.group(3)), int(m.group(4)),
+                     m.group(1))] = seconds
             continue
         m = re.match(r"Forward/(\w+)/(\w+)/([\d-]+)/N:(\d+)", name)
         if m:
@@ -137,6 +172,7 @@ def run_torch(args):
     cmd = ["/usr/bin/python3", os.path.join(BENCH_DIR, "peers", "torch_peer.py"),
            "--shapes", args.shapes, "--patterns", args.patterns,
            "--threads", args.threads, "--precisions", args.precisions,
+           "--deep", args.deep,
            "--min_time", str(args.min_time),
            "--repetitions", str(args.repetitions)]
     log("torch: " + " ".join(cmd))
@@ -149,7 +185,8 @@ def run_torch(args):
         if rec["kind"] == "env":
             env_info = rec
             continue
-        kind = "forward" if rec["variant"] == "forward" else "train"
+        kind = {"forward": "forward", "deep": "deep"}.get(rec["variant"],
+                                                         "train")
         key = (kind, rec["shape"], rec["n"], rec["threads"], rec["precision"])
         value = (rec["seconds_per_cycle"], rec["variant"])
         # The table takes the faster of the two training variants.
@@ -224,6 +261,10 @@ def main():
     parser.add_argument("--patterns", default="400,4000,40000")
     parser.add_argument("--threads", default="1,2")
     parser.add_argument("--precisions", default="float,double")
+    parser.add_argument("--deep",
+                        default="5-64-64-1:816000:48,17-96-96-1:544000:32",
+                        help="deep per-sensor cycles SHAPE:ROWS:MINIBATCHES "
+                        "(best_en1, best_en3; float); empty to skip")
     parser.add_argument("--min_time", type=float, default=0.2,
                         help="seconds timed per configuration and repetition")
     parser.add_argument("--repetitions", type=int, default=3,
@@ -244,6 +285,7 @@ def main():
         args.min_time = 0.01
         args.repetitions = 1
         args.no_peak = True
+        args.deep = ""
 
     started = time.time()
     binary = os.path.join(args.build_dir, "bench", "roboemu_training_benchmark")
@@ -323,6 +365,32 @@ def main():
                "autograd + torch.optim.SGD. FANN 2.2 is single-threaded: it "
                "appears in the 1-thread rows only. % peak = GFLOP/s / "
                "(threads x single-core peak of that precision).\n")
+
+    rows = []
+    for shape, n, minibatches in parse_deep(args.deep):
+        for threads in [int(v) for v in args.threads.split(",")]:
+            key = ("deep", shape, n, threads, "float")
+            t_ours = ours.get(key)
+            t_torch = torch_res.get(key, (None,))[0]
+            gflops = (deep_cycle_flops(parse_shape(shape), n, minibatches) /
+                      t_ours / 1e9 if t_ours else None)
+            peak = peaks.get("float")
+            rows.append([
+                shape, n, minibatches, threads, fmt_ms(t_ours),
+                fmt_ms(t_torch), fmt_ratio(t_torch, t_ours),
+                "%.1f" % gflops if gflops else "-",
+                "%.1f" % (100 * gflops / (peak * threads))
+                if gflops and peak else "-"])
+    if rows:
+        out.append("## Deep per-sensor cycle (best recipes), float\n")
+        out.append(table(["shape", "rows", "minibatches", "thr", "ours ms",
+                          "PyTorch ms", "PyTorch/ours", "ours GFLOP/s",
+                          "ours % peak"], rows))
+        out.append("\nOne Adam cycle of the trainer: per minibatch forward, "
+                   "backward and the update, then E over all rows. PyTorch: "
+                   "nn.Linear/nn.Tanh, autograd, torch.optim.Adam(foreach) "
+                   "on the same row slices. % peak = GFLOP/s / (threads x "
+                   "single-core float peak).\n")
 
     n_max = max(int(v) for v in args.patterns.split(","))
     thread_list = [int(v) for v in args.threads.split(",")]

@@ -10,6 +10,10 @@ Two variants are timed and both reported; the runner takes the faster:
             and in-place ops (no autograd, no allocation in the loop);
   autograd: nn.Linear + tanh, loss.backward(), torch.optim.SGD.
 
+With --deep it also times the best recipes' deep per-sensor cycle: Adam
+over minibatches of a tanh network with several hidden layers, then E over
+the whole set (bench/training_benchmark.cc's DeepCycle).
+
 Run with Debian's interpreter (/usr/bin/python3), which has python3-torch.
 Prints one JSON object per line on stdout, plus a leading "env" object that
 says which BLAS library and OpenBLAS kernel are loaded.
@@ -141,6 +145,40 @@ class AutogradCycle:
         self.opt.step()
 
 
+class DeepAdamCycle:
+    """One trainer cycle of a deep per-sensor recipe: per minibatch,
+    forward, backward of E = 1/2 sum (y - d)^2 over its rows (mean),
+    torch.optim.Adam's step; then E over the whole set, forward only."""
+
+    def __init__(self, sizes, x, t, minibatches):
+        torch.manual_seed(7)
+        layers = []
+        for k in range(len(sizes) - 1):
+            layers.append(torch.nn.Linear(sizes[k], sizes[k + 1]))
+            if k + 2 < len(sizes):
+                layers.append(torch.nn.Tanh())
+        self.model = torch.nn.Sequential(*layers).to(x.dtype)
+        # foreach: one fused update over all parameters (faster here).
+        self.opt = torch.optim.Adam(self.model.parameters(), lr=1e-4,
+                                    foreach=True)
+        n = x.shape[0]
+        # Row slices of row-major tensors: contiguous views, no copies.
+        self.batches = [(x[n * b // minibatches:n * (b + 1) // minibatches],
+                         t[n * b // minibatches:n * (b + 1) // minibatches])
+                        for b in range(minibatches)]
+        self.x, self.t = x, t
+
+    def __call__(self):
+        for xb, tb in self.batches:
+            self.opt.zero_grad(set_to_none=False)
+            loss = (self.model(xb) - tb).square().sum() * (
+                0.5 / xb.shape[0])
+            loss.backward()
+            self.opt.step()
+        with torch.no_grad():
+            return (self.model(self.x) - self.t).square().sum().item()
+
+
 class ForwardOnly:
     """Query throughput: forward pass only, into preallocated outputs."""
 
@@ -224,6 +262,9 @@ def main():
     parser.add_argument("--threads", default="1,2")
     parser.add_argument("--precisions", default="float,double")
     parser.add_argument("--variants", default="manual,autograd,forward")
+    parser.add_argument("--deep", default="",
+                        help="deep cycles SHAPE:ROWS:MINIBATCHES,... e.g. "
+                        "5-64-64-1:816000:48 (float)")
     parser.add_argument("--min_time", type=float, default=0.5,
                         help="seconds timed per configuration")
     parser.add_argument("--warmup", type=int, default=3)
@@ -256,8 +297,20 @@ def main():
         # own pthread pool, sized to all cores unless told otherwise.
         torch.set_num_threads(threads)
         blas.set_threads(threads)
+        for spec in filter(None, args.deep.split(",")):
+            shape, rows, minibatches = spec.split(":")
+            sizes = [int(v) for v in shape.split("-")]
+            x, t = make_data(sizes[0], sizes[-1], int(rows), torch.float32, 1)
+            fn = DeepAdamCycle(sizes, x, t, int(minibatches))
+            seconds, iters = time_it(fn, args.min_time, 1, args.repetitions)
+            print(json.dumps({
+                "kind": "result", "impl": "torch", "variant": "deep",
+                "shape": shape, "n": int(rows),
+                "minibatches": int(minibatches), "threads": threads,
+                "precision": "float", "seconds_per_cycle": seconds,
+                "iterations": iters}), flush=True)
         for precision in args.precisions.split(","):
-            for shape in args.shapes.split(","):
+            for shape in filter(None, args.shapes.split(",")):
                 n_in, n_hid, n_out = (int(v) for v in shape.split("-"))
                 for n in [int(v) for v in args.patterns.split(",")]:
                     x, t = make_data(n_in, n_out, n, dtypes[precision], 1)
