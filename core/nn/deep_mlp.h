@@ -88,17 +88,16 @@ class DeepMlp {
                  Vector::Zero(Eigen::Index{net.padded_hidden_ld()} *
                               max_patterns)),
           output(net.num_outputs(), max_patterns),
-          delta(Vector::Zero(Eigen::Index{net.padded_hidden()} *
-                             max_patterns)),
+          delta(Vector::Zero(Eigen::Index{net.padded_hidden()} * max_patterns)),
           delta_next(delta),
           packed_gradient(Vector::Zero(net.packed_gradient_size())) {}
     int max_patterns() const { return static_cast<int>(output.cols()); }
 
     // Per hidden layer: padded_hidden_ld() x n, [H_l; 1; zeros].
     std::vector<Vector> hidden;
-    Matrix output;      // Y, then the errors Y - D
-    Vector delta;       // padded_hidden() x n: Delta of one layer
-    Vector delta_next;  // and of the layer below it
+    Matrix output;           // Y, then the errors Y - D
+    Vector delta;            // padded_hidden() x n: Delta of one layer
+    Vector delta_next;       // and of the layer below it
     Vector packed_gradient;  // Gradient()'s packed result
   };
 
@@ -222,8 +221,9 @@ class DeepMlp {
     const int top = hidden_layers_;
     const Scalar* err = ws->output.data();
     // [dW_out db_out]^T = [H_L; 1] Err^T, vectorised over the units.
-    mi::Reduce<Scalar>(ws->hidden[top - 1].data(), ldh, err, o, n, ldh / kPacket,
-                       o, packed_gradient + packed_offsets_[top], ldh);
+    mi::Reduce<Scalar>(ws->hidden[top - 1].data(), ldh, err, o, n,
+                       ldh / kPacket, o, packed_gradient + packed_offsets_[top],
+                       ldh);
     // Delta_L = (W_out^T Err) .* (1 - H_L.^2); the bias row of W_out^T
     // meets H's ones row, whose slope is 0.
     BackPropagate(wout_t_pad_.data(), ldh, o, err, o, n,
@@ -231,9 +231,9 @@ class DeepMlp {
     for (int l = top - 1; l >= 0; --l) {
       const Scalar* below = l == 0 ? inputs.data() : ws->hidden[l - 1].data();
       const int ld_below = l == 0 ? InputStride(inputs) : ldh;
-      mi::Reduce<Scalar>(ws->delta.data(), hp, below, ld_below, n,
-                         hp / kPacket, LayerCols(l) + 1,
-                         packed_gradient + packed_offsets_[l], hp);
+      mi::Reduce<Scalar>(ws->delta.data(), hp, below, ld_below, n, hp / kPacket,
+                         LayerCols(l) + 1, packed_gradient + packed_offsets_[l],
+                         hp);
       if (l == 0) break;
       BackPropagate(wt_pad_[l].data(), hp, hidden_units_, ws->delta.data(), hp,
                     n, ws->hidden[l - 1].data(), ws->delta_next.data());
@@ -258,8 +258,7 @@ class DeepMlp {
     }
     MapT(gradient + offsets_[hidden_layers_], num_outputs_, h + 1) =
         ConstStridedMapT(packed + packed_offsets_[hidden_layers_], h + 1,
-                         num_outputs_,
-                         Eigen::OuterStride<>(padded_hidden_ld()))
+                         num_outputs_, Eigen::OuterStride<>(padded_hidden_ld()))
             .transpose();
   }
 
@@ -297,8 +296,8 @@ class DeepMlp {
     }
     StridedMap(wout_t_pad_.data(), h + 1, num_outputs_,
                Eigen::OuterStride<>(padded_hidden_ld())) =
-        ConstMatrixMap(params_.data() + offsets_[hidden_layers_],
-                       num_outputs_, h + 1)
+        ConstMatrixMap(params_.data() + offsets_[hidden_layers_], num_outputs_,
+                       h + 1)
             .transpose();
   }
 
@@ -346,14 +345,12 @@ class DeepMlp {
     const int hp = padded_hidden();
     const int ldh = padded_hidden_ld();
     auto slope = [delta, hidden, hp, ldh](int v, int p, const P& acc) {
-      const P hv =
-          ei::ploadu<P>(hidden + Eigen::Index{p} * ldh + v * kPacket);
+      const P hv = ei::ploadu<P>(hidden + Eigen::Index{p} * ldh + v * kPacket);
       const P d =
           ei::pmul(acc, ei::psub(ei::pset1<P>(Scalar(1)), ei::pmul(hv, hv)));
       ei::pstoreu(delta + Eigen::Index{p} * hp + v * kPacket, d);
     };
-    panel_internal::Panel<Scalar>(a, lda, kdim, b, ldb, n, hp / kPacket,
-                                  slope);
+    panel_internal::Panel<Scalar>(a, lda, kdim, b, ldb, n, hp / kPacket, slope);
   }
 
   // Constant after construction.

@@ -48,10 +48,11 @@ absl::Status ValidateNetworkWeights(const NetworkWeights& network);
 // coefficient is one fixed chain of multiply-adds of the SIMD kernels of
 // core/nn/panel_kernels.h, and every tanh the packet path. With one hidden
 // layer those are exactly the chains of the forward half of the trainer's
-// gradient pass (Mlp<double>::Gradient). The trainer's forward-only passes
-// (Mlp::Forward, DeepMlp) use Eigen's products, whose summation order
-// depends on the batch: EvaluateNetwork equals them only up to rounding
-// (a few ulps).
+// gradient pass (Mlp<double>::Gradient), and with more the hidden layers'
+// chains of DeepMlp<double>. Mlp::Forward (Eigen's products, whose
+// summation order depends on the batch) and DeepMlp's output layer (a dot
+// product per output) sum in other orders: EvaluateNetwork equals them
+// only up to rounding (a few ulps).
 void EvaluateNetwork(const NetworkWeights& network,
                      const Eigen::Ref<const MatrixXd>& scaled_inputs,
                      MatrixXd* scaled_outputs);

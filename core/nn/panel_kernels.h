@@ -80,11 +80,32 @@ inline void PanelColumns(const Scalar* a, int lda, int kdim, const Scalar* b,
   }
 }
 
+// Whether the rows run in blocks of 4 packets (4 x 6 = 24 accumulators)
+// rather than 3 (3 x 8): for 4 or 8 packets, which 3 leaves a remainder of.
+inline bool QuadPackets(int packets) {
+  return packets % 4 == 0 && packets % 3 != 0;
+}
+
 // epi(v, p, (A B)(packet v, p)) for every packet v < packets of the rows and
 // every pattern p < n.
 template <typename Scalar, typename Epilogue>
 void Panel(const Scalar* a, int lda, int kdim, const Scalar* b, int ldb, int n,
            int packets, Epilogue& epi) {
+  if (QuadPackets(packets)) {
+    constexpr int kPb = 6;
+    int p = 0;
+    for (; p + kPb <= n; p += kPb) {
+      for (int v = 0; v < packets; v += 4) {
+        PanelBlock<Scalar, 4, kPb>(a, lda, kdim, b, ldb, p, v, epi);
+      }
+    }
+    for (; p < n; ++p) {
+      for (int v = 0; v < packets; v += 4) {
+        PanelBlock<Scalar, 4, 1>(a, lda, kdim, b, ldb, p, v, epi);
+      }
+    }
+    return;
+  }
   // 8 patterns x 3 packets = 24 accumulators: fits the 32 AVX-512 registers.
   constexpr int kPb = 8;
   int p = 0;
@@ -126,12 +147,13 @@ inline void ReduceBlock(const Scalar* a, int lda, const Scalar* b, int ldb,
   }
 }
 
-template <typename Scalar, int NV>
+// Columns in blocks of CB (NV x CB accumulators), then 4, 2, 1.
+template <typename Scalar, int NV, int CB>
 inline void ReduceRows(const Scalar* a, int lda, const Scalar* b, int ldb,
                        int n, int v0, int cols, Scalar* out, int ldo) {
   int c = 0;
-  for (; c + 8 <= cols; c += 8) {
-    ReduceBlock<Scalar, NV, 8>(a, lda, b, ldb, n, v0, c, out, ldo);
+  for (; c + CB <= cols; c += CB) {
+    ReduceBlock<Scalar, NV, CB>(a, lda, b, ldb, n, v0, c, out, ldo);
   }
   if (cols - c >= 4) {
     ReduceBlock<Scalar, NV, 4>(a, lda, b, ldb, n, v0, c, out, ldo);
@@ -151,14 +173,20 @@ inline void ReduceRows(const Scalar* a, int lda, const Scalar* b, int ldb,
 template <typename Scalar>
 void Reduce(const Scalar* a, int lda, const Scalar* b, int ldb, int n,
             int packets, int cols, Scalar* out, int ldo) {
+  if (QuadPackets(packets)) {
+    for (int v = 0; v < packets; v += 4) {
+      ReduceRows<Scalar, 4, 6>(a, lda, b, ldb, n, v, cols, out, ldo);
+    }
+    return;
+  }
   int v = 0;
   for (; v + 3 <= packets; v += 3) {
-    ReduceRows<Scalar, 3>(a, lda, b, ldb, n, v, cols, out, ldo);
+    ReduceRows<Scalar, 3, 8>(a, lda, b, ldb, n, v, cols, out, ldo);
   }
   if (packets - v == 2) {
-    ReduceRows<Scalar, 2>(a, lda, b, ldb, n, v, cols, out, ldo);
+    ReduceRows<Scalar, 2, 8>(a, lda, b, ldb, n, v, cols, out, ldo);
   } else if (packets - v == 1) {
-    ReduceRows<Scalar, 1>(a, lda, b, ldb, n, v, cols, out, ldo);
+    ReduceRows<Scalar, 1, 8>(a, lda, b, ldb, n, v, cols, out, ldo);
   }
 }
 
