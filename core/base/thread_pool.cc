@@ -1,18 +1,58 @@
 #include "core/base/thread_pool.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <utility>
+
+#include "absl/strings/str_cat.h"
+
+#if defined(__linux__)
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace roboemu {
 
-ThreadPool::ThreadPool(int num_threads) {
+absl::Status SetCurrentThreadBackground() {
+#if defined(__linux__)
+  sched_param param{};
+  param.sched_priority = 0;
+  // pid 0: the calling thread.
+  if (sched_setscheduler(0, SCHED_BATCH, &param) != 0) {
+    return absl::InternalError(absl::StrCat("sched_setscheduler(SCHED_BATCH): ",
+                                            std::strerror(errno)));
+  }
+  // With PRIO_PROCESS a thread id names that thread alone (Linux).
+  const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);
+  if (errno != 0) {
+    return absl::InternalError(
+        absl::StrCat("getpriority: ", std::strerror(errno)));
+  }
+  const int target = std::min(19, nice + kBackgroundNiceIncrement);
+  if (setpriority(PRIO_PROCESS, tid, target) != 0) {
+    return absl::InternalError(
+        absl::StrCat("setpriority(", target, "): ", std::strerror(errno)));
+  }
+  return absl::OkStatus();
+#else
+  return absl::UnimplementedError("SetCurrentThreadBackground: only on Linux");
+#endif
+}
+
+ThreadPool::ThreadPool(int num_threads, ThreadPriority priority) {
   if (num_threads <= 0) {
     num_threads = static_cast<int>(std::thread::hardware_concurrency());
   }
   if (num_threads <= 0) num_threads = 1;
   workers_.reserve(num_threads);
   for (int i = 0; i < num_threads; ++i) {
-    workers_.emplace_back([this] { WorkerLoop(); });
+    workers_.emplace_back([this, priority] { WorkerLoop(priority); });
   }
 }
 
@@ -30,7 +70,11 @@ void ThreadPool::Schedule(std::function<void()> task) {
   queued_.store(static_cast<int>(queue_.size()), std::memory_order_relaxed);
 }
 
-void ThreadPool::WorkerLoop() {
+void ThreadPool::WorkerLoop(ThreadPriority priority) {
+  if (priority == ThreadPriority::kBackground) {
+    // Best effort: a worker left at normal priority computes the same.
+    SetCurrentThreadBackground().IgnoreError();
+  }
   while (true) {
     // Spin first: a task scheduled within microseconds of the last one
     // starts without a futex wake-up.

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
 
 namespace roboemu {
@@ -44,11 +45,34 @@ bool SpinUntil(Done done, std::chrono::nanoseconds limit) {
   }
 }
 
+// How a pool's workers are scheduled.
+enum class ThreadPriority {
+  kNormal,      // as the thread that created the pool
+  kBackground,  // SetCurrentThreadBackground() on every worker
+};
+
+// The nice increment of a background thread: at nice +10 a thread gets
+// about a tenth of the CPU time a nice-0 thread wants on the same core.
+inline constexpr int kBackgroundNiceIncrement = 10;
+
+// Moves the calling thread, and it alone, to background priority so that
+// normal threads (a server's RPC threads) run first when both want a core:
+// the SCHED_BATCH policy (no wake-up preemption of other threads) and its
+// nice value raised by kBackgroundNiceIncrement (capped at 19). Linux
+// applies both per thread. An unprivileged thread cannot lower its nice
+// value again, so call it only on threads that do background work to the
+// end. Returns Internal naming the call that failed; Unimplemented off
+// Linux.
+absl::Status SetCurrentThreadBackground();
+
 class ThreadPool {
  public:
   // Starts `num_threads` workers; 0 means std::thread::hardware_concurrency()
-  // (at least 1). Negative values are treated as 0.
-  explicit ThreadPool(int num_threads);
+  // (at least 1). Negative values are treated as 0. With kBackground every
+  // worker lowers its own priority before it takes its first task (a
+  // failure leaves it at normal priority: slower queries, same results).
+  explicit ThreadPool(int num_threads,
+                      ThreadPriority priority = ThreadPriority::kNormal);
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
   // Runs every queued task, then joins the workers.
@@ -84,7 +108,7 @@ class ThreadPool {
   static constexpr std::chrono::microseconds kIdleSpin{100};
 
  private:
-  void WorkerLoop() ABSL_LOCKS_EXCLUDED(mu_);
+  void WorkerLoop(ThreadPriority priority) ABSL_LOCKS_EXCLUDED(mu_);
 
   // Constant after construction.
   std::vector<std::thread> workers_;

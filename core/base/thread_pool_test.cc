@@ -1,5 +1,6 @@
 #include "core/base/thread_pool.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -11,6 +12,13 @@
 #include "absl/time/time.h"
 #include "core/base/parallel_for.h"
 #include "gtest/gtest.h"
+
+#if defined(__linux__)
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace roboemu {
 namespace {
@@ -50,6 +58,74 @@ TEST(ThreadPoolTest, ScheduleFromManyThreads) {
   counter.Wait();
   EXPECT_EQ(ran.load(), 400);
 }
+
+#if defined(__linux__)
+struct Scheduling {
+  int policy = -1;
+  int nice = 0;
+};
+
+Scheduling CurrentScheduling() {
+  const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
+  return Scheduling{sched_getscheduler(0), getpriority(PRIO_PROCESS, tid)};
+}
+
+// Returns the scheduling of both workers of a 2-thread pool: each task waits
+// until the other has started, so the two run on different workers.
+std::vector<Scheduling> WorkerScheduling(ThreadPriority priority) {
+  ThreadPool pool(2, priority);
+  std::atomic<int> started{0};
+  std::vector<Scheduling> seen(2);
+  absl::BlockingCounter done(2);
+  for (int i = 0; i < 2; ++i) {
+    pool.Schedule([&, i] {
+      seen[i] = CurrentScheduling();
+      ++started;
+      SpinUntil([&] { return started.load() == 2; }, std::chrono::seconds(10));
+      done.DecrementCount();
+    });
+  }
+  done.Wait();
+  EXPECT_EQ(started.load(), 2);
+  return seen;
+}
+
+TEST(ThreadPoolPriorityTest, BackgroundWorkersUseBatchPolicyAndHigherNice) {
+  const Scheduling caller = CurrentScheduling();
+  for (const Scheduling& worker :
+       WorkerScheduling(ThreadPriority::kBackground)) {
+    EXPECT_EQ(worker.policy, SCHED_BATCH);
+    EXPECT_EQ(worker.nice, std::min(19, caller.nice + 10));
+  }
+  // The creating thread keeps its own scheduling.
+  const Scheduling after = CurrentScheduling();
+  EXPECT_EQ(after.policy, caller.policy);
+  EXPECT_EQ(after.nice, caller.nice);
+}
+
+TEST(ThreadPoolPriorityTest, NormalWorkersKeepTheCallersScheduling) {
+  const Scheduling caller = CurrentScheduling();
+  for (const Scheduling& worker : WorkerScheduling(ThreadPriority::kNormal)) {
+    EXPECT_EQ(worker.policy, caller.policy);
+    EXPECT_EQ(worker.nice, caller.nice);
+  }
+}
+
+TEST(ThreadPoolPriorityTest, SetCurrentThreadBackgroundChangesOnlyThatThread) {
+  const Scheduling caller = CurrentScheduling();
+  Scheduling inside;
+  absl::Status status;
+  std::thread([&] {
+    status = SetCurrentThreadBackground();
+    inside = CurrentScheduling();
+  }).join();
+  ASSERT_TRUE(status.ok()) << status;
+  EXPECT_EQ(inside.policy, SCHED_BATCH);
+  EXPECT_EQ(inside.nice, std::min(19, caller.nice + 10));
+  EXPECT_EQ(CurrentScheduling().nice, caller.nice);
+  EXPECT_EQ(CurrentScheduling().policy, caller.policy);
+}
+#endif  // __linux__
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
