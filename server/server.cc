@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "core/base/thread_pool.h"
 #include "server/job_store_factory.h"
 #include "server/rpc_log_interceptor.h"
 
@@ -33,15 +34,26 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   std::unique_ptr<Server> server(new Server());
   server->metrics_ = std::make_unique<ServerMetrics>();
   ASSIGN_OR_RETURN(server->store_, OpenJobStore(options.store_path));
-  server->pool_ = std::make_unique<ThreadPool>(options.pool_threads);
+  server->pool_ = std::make_unique<ThreadPool>(options.pool_threads,
+                                               options.training_background
+                                                   ? ThreadPriority::kBackground
+                                                   : ThreadPriority::kNormal);
   JobManager::Options manager_options = options.manager;
   manager_options.curve_points_written =
       server->metrics_->curve_points_written();
-  ASSIGN_OR_RETURN(
-      server->manager_,
-      JobManager::Create(
-          manager_options, server->store_.get(), server->pool_.get(),
-          options.train ? options.train : DefaultTrainFunction()));
+  TrainFunction train = options.train ? options.train : DefaultTrainFunction();
+  if (options.training_background) {
+    // A runner thread only ever runs jobs, so it may stay in the
+    // background once moved there (best effort, as the pool's workers).
+    train = [train](const ResolvedJob& job, ThreadPool* pool,
+                    const TrainingHooks& hooks) {
+      SetCurrentThreadBackground().IgnoreError();
+      return train(job, pool, hooks);
+    };
+  }
+  ASSIGN_OR_RETURN(server->manager_,
+                   JobManager::Create(manager_options, server->store_.get(),
+                                      server->pool_.get(), std::move(train)));
   server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
                                                       server->store_.get());
   TrainerServiceImpl::Options trainer_options;

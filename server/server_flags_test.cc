@@ -104,5 +104,15 @@ TEST_F(ServerFlagsTest, DefaultsAreTheServersWithThePoolOnEveryThread) {
   EXPECT_THAT(app_.help(), HasSubstr("--max-running-jobs"));
 }
 
+TEST_F(ServerFlagsTest, TrainingRunsInTheBackgroundByDefault) {
+  Parse({});
+  EXPECT_TRUE(flags_.options.training_background);
+}
+
+TEST_F(ServerFlagsTest, TrainingNiceFalseKeepsTrainingAtNormalPriority) {
+  Parse({"--training-nice=false"});
+  EXPECT_FALSE(flags_.options.training_background);
+}
+
 }  // namespace
 }  // namespace roboemu::server
