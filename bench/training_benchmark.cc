@@ -174,11 +174,9 @@ void BM_DeepCycle(benchmark::State& state, DeepShape shape, int threads) {
   Rng rng(4);
   const PatternSet patterns = RandomPatterns(
       Shape{shape.inputs, shape.hidden, shape.outputs}, shape.rows, rng);
-  DeepMlp<Scalar> net(shape.inputs, shape.hidden, shape.layers,
-                      shape.outputs);
-  VectorXd weights =
-      InitialNetworkWeights(shape.inputs, shape.hidden, shape.layers,
-                            shape.outputs, 2.0, 0.05, rng);
+  DeepMlp<Scalar> net(shape.inputs, shape.hidden, shape.layers, shape.outputs);
+  VectorXd weights = InitialNetworkWeights(
+      shape.inputs, shape.hidden, shape.layers, shape.outputs, 2.0, 0.05, rng);
   std::unique_ptr<ThreadPool> pool;
   if (threads > 1) pool = std::make_unique<ThreadPool>(threads);
   TrainingOptions options;
