@@ -44,11 +44,14 @@ bool SameWalls(const Environment& a, const Environment& b) {
 
 EmulatedWorld::EmulatedWorld(std::shared_ptr<const TrainedEmulator> sensors,
                              std::shared_ptr<const TrainedEmulator> dynamics,
-                             bool slide_along_x)
+                             std::optional<AnalyticalWorld> analytical,
+                             int vehicles, bool slide_along_x)
     : sensors_(std::move(sensors)),
       dynamics_(std::move(dynamics)),
+      analytical_(std::move(analytical)),
       slide_along_x_(slide_along_x),
-      vehicles_(1 + sensors_->spec().num_obstacles) {
+      vehicles_(vehicles) {
+  if (sensors_ == nullptr) return;
   const EmulatorSpec& s = sensors_->spec();
   const double mid = 0.5 * (s.x.lo + s.x.hi);
   max_offset_ = 2.0 * std::min({s.x.hi - mid, mid - s.x.lo,
@@ -59,14 +62,23 @@ absl::StatusOr<EmulatedWorld> EmulatedWorld::Create(
     const Task& task, std::shared_ptr<const TrainedEmulator> sensors,
     std::shared_ptr<const TrainedEmulator> dynamics) {
   RETURN_IF_ERROR(ValidateTask(task));
-  if (sensors == nullptr || sensors->spec().kind != EmulatorKind::kSensors) {
-    return Mismatch("sensors", "must be a sensors emulator");
-  }
-  if (dynamics == nullptr || dynamics->spec().kind != EmulatorKind::kDynamics) {
+  if (dynamics != nullptr && dynamics->spec().kind != EmulatorKind::kDynamics) {
     return Mismatch("dynamics", "must be a dynamics emulator");
   }
-  const EmulatorSpec& s = sensors->spec();
   const int vehicles = static_cast<int>(task.vehicles.size());
+  std::optional<AnalyticalWorld> analytical;
+  if (sensors == nullptr || dynamics == nullptr) {
+    ASSIGN_OR_RETURN(analytical,
+                     AnalyticalWorld::Create(task, AnalyticalWorldOptions()));
+  }
+  if (sensors == nullptr) {
+    return EmulatedWorld(nullptr, std::move(dynamics), std::move(analytical),
+                         vehicles, false);
+  }
+  if (sensors->spec().kind != EmulatorKind::kSensors) {
+    return Mismatch("sensors", "must be a sensors emulator");
+  }
+  const EmulatorSpec& s = sensors->spec();
   if (vehicles > 2 || s.num_obstacles != vehicles - 1) {
     return Mismatch("sensors",
                     absl::StrFormat("must have %d obstructing vehicles for a "
@@ -89,12 +101,16 @@ absl::StatusOr<EmulatedWorld> EmulatedWorld::Create(
     return Mismatch("sensors",
                     "obstacle_x must contain the middle of the x range");
   }
-  return EmulatedWorld(std::move(sensors), std::move(dynamics), slide);
+  return EmulatedWorld(std::move(sensors), std::move(dynamics),
+                       std::move(analytical), vehicles, slide);
 }
 
 absl::Status EmulatedWorld::Readings(absl::Span<const Pose> poses, int vehicles,
                                      MatrixXd* readings,
                                      std::vector<MatrixXd>* jacobians) const {
+  if (sensors_ == nullptr) {
+    return analytical_->Readings(poses, vehicles, readings, jacobians);
+  }
   if (vehicles != vehicles_ || poses.size() % vehicles != 0) {
     return Mismatch("vehicles",
                     absl::StrFormat("must be %d and divide %d poses, got %d",
@@ -158,6 +174,9 @@ absl::Status EmulatedWorld::Readings(absl::Span<const Pose> poses, int vehicles,
 absl::Status EmulatedWorld::Movements(absl::Span<const Control> controls,
                                       MatrixXd* movements,
                                       MatrixXd* d_angle) const {
+  if (dynamics_ == nullptr) {
+    return analytical_->Movements(controls, movements, d_angle);
+  }
   const int count = static_cast<int>(controls.size());
   MatrixXd inputs(count, 3);
   for (int j = 0; j < count; ++j) {

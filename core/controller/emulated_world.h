@@ -6,9 +6,11 @@
 #define ROBOEMU_CORE_CONTROLLER_EMULATED_WORLD_H_
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/controller/analytical_world.h"
 #include "core/controller/task.h"
 #include "core/controller/training_world.h"
 #include "core/emulator/trained_emulator.h"
@@ -35,11 +37,16 @@ class EmulatedWorld : public TrainingWorld {
   // Returns InvalidArgument unless `sensors` is a sensors emulator of the
   // task's environment and number of sensors with task.vehicles.size() - 1
   // (0 or 1) obstructing vehicles, and `dynamics` a dynamics emulator.
+  // Either may be null: the analytical model (AnalyticalWorld at its
+  // default options) then stands in for it.
   static absl::StatusOr<EmulatedWorld> Create(
       const Task& task, std::shared_ptr<const TrainedEmulator> sensors,
       std::shared_ptr<const TrainedEmulator> dynamics);
 
-  int num_sensors() const override { return sensors_->num_outputs(); }
+  int num_sensors() const override {
+    return sensors_ != nullptr ? sensors_->num_outputs()
+                               : analytical_->num_sensors();
+  }
   absl::Status Readings(absl::Span<const Pose> poses, int vehicles,
                         MatrixXd* readings,
                         std::vector<MatrixXd>* jacobians) const override;
@@ -49,14 +56,17 @@ class EmulatedWorld : public TrainingWorld {
  private:
   EmulatedWorld(std::shared_ptr<const TrainedEmulator> sensors,
                 std::shared_ptr<const TrainedEmulator> dynamics,
+                std::optional<AnalyticalWorld> analytical, int vehicles,
                 bool slide_along_x);
 
   // Constant after construction.
   std::shared_ptr<const TrainedEmulator> sensors_;
   std::shared_ptr<const TrainedEmulator> dynamics_;
+  // Set when either emulator is null.
+  std::optional<AnalyticalWorld> analytical_;
   bool slide_along_x_;
-  int vehicles_;       // 1 + the sensor emulator's obstacles
-  double max_offset_;  // the clamp of dx
+  int vehicles_;             // 1 + the sensor emulator's obstacles
+  double max_offset_ = 0.0;  // the clamp of dx
 };
 
 }  // namespace roboemu

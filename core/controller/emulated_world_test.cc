@@ -160,5 +160,36 @@ TEST(EmulatedWorldTest, CreateChecksTheEmulatorsFitTheTask) {
               HasSubstr("must be trained in the task's walls"));
 }
 
+TEST(EmulatedWorldTest, AMissingEmulatorIsTheAnalyticalModel) {
+  const Task task = *NamedTask("pass");
+  const AnalyticalWorld analytical =
+      *AnalyticalWorld::Create(task, AnalyticalWorldOptions());
+  const auto dynamics = Dynamics();
+  const EmulatedWorld sensors_analytical =
+      *EmulatedWorld::Create(task, nullptr, dynamics);
+  const EmulatedWorld dynamics_analytical = *EmulatedWorld::Create(
+      task, RandomEmulator("en3", SmoothPerSensor(true), 8, 2, 0.5, 8),
+      nullptr);
+  EXPECT_EQ(sensors_analytical.num_sensors(), analytical.num_sensors());
+  const std::vector<Pose> scene = {{0.0, 2.5, 0.1}, {4.0, 2.6, 3.0}};
+  MatrixXd got, want;
+  std::vector<MatrixXd> got_j, want_j;
+  ASSERT_TRUE(sensors_analytical.Readings(scene, 2, &got, &got_j).ok());
+  ASSERT_TRUE(analytical.Readings(scene, 2, &want, &want_j).ok());
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(got_j[1], want_j[1]);
+  const std::vector<Control> controls = {{1, 1, 0.0}, {1, -1, 0.3}};
+  MatrixXd movements, d_angle, exact, exact_d;
+  ASSERT_TRUE(
+      dynamics_analytical.Movements(controls, &movements, &d_angle).ok());
+  ASSERT_TRUE(analytical.Movements(controls, &exact, &exact_d).ok());
+  EXPECT_EQ(movements, exact);
+  EXPECT_EQ(d_angle, exact_d);
+  // The emulated part stays the emulator's.
+  ASSERT_TRUE(
+      sensors_analytical.Movements(controls, &movements, &d_angle).ok());
+  EXPECT_LT(Gap(movements.col(1), QueryRow(*dynamics, {1, -1, 0.3})), 1e-12);
+}
+
 }  // namespace
 }  // namespace roboemu

@@ -136,6 +136,11 @@ struct CycleReport {
   double elapsed_seconds = 0.0;
   bool noise_applied = false;  // en1v10 added noise this cycle
   bool step_reversed = false;  // en1v7 undid this cycle
+  // A controller run's (core/controller/controller_trainer.h): the batch
+  // cost and the validation set's success and collision rates; 0 here.
+  double cost = 0.0;
+  double success_rate = 0.0;
+  double collision_rate = 0.0;
 };
 
 enum class StopReason {
