@@ -29,7 +29,8 @@ constexpr std::pair<v1::StopReason, const char*> kStopReasons[] = {
 
 constexpr std::pair<v1::EmulatorKind, const char*> kEmulatorKinds[] = {
     {v1::EMULATOR_KIND_SENSORS, "sensors"},
-    {v1::EMULATOR_KIND_DYNAMICS, "dynamics"}};
+    {v1::EMULATOR_KIND_DYNAMICS, "dynamics"},
+    {v1::EMULATOR_KIND_CONTROLLER, "controller"}};
 
 constexpr std::pair<v1::Algorithm, const char*> kAlgorithms[] = {
     {v1::ALGORITHM_ONLINE_FRESH, "online_fresh"},

@@ -181,6 +181,9 @@ void CurvePointToProto(const CycleReport& point, v1::CurvePoint* proto) {
   proto->set_elapsed_seconds(point.elapsed_seconds);
   proto->set_noise_applied(point.noise_applied);
   proto->set_step_reversed(point.step_reversed);
+  proto->set_cost(point.cost);
+  proto->set_success_rate(point.success_rate);
+  proto->set_collision_rate(point.collision_rate);
 }
 
 }  // namespace roboemu::api

@@ -32,6 +32,8 @@ add_custom_command(
 
 add_library(roboemu_server_lib
   auth.cc
+  controller_queries.cc
+  controller_training.cc
   curve_follower.cc
   curve_writer.cc
   default_train.cc
@@ -84,6 +86,7 @@ target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 foreach(name auth curve_writer emulators_service job_manager job_store_contract
     job_store_factory log metrics model_record_builder page_tokens
     postgres_job_store record_views resolved_job roles server server_flags
+    controller_job
     simulator_service sqlite_job_store trainer_service)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     roboemu_add_test(server_${name}_test SOURCES ${name}_test.cc

@@ -12,6 +12,7 @@
 #include "api/query_conversions.h"
 #include "api/time_conversions.h"
 #include "core/base/status_macros.h"
+#include "server/controller_queries.h"
 #include "server/page_tokens.h"
 
 namespace roboemu::server {
@@ -134,6 +135,13 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
       return absl::InvalidArgumentError(absl::StrCat(
           "inputs: at most ", max_query_rows_,
           " rows (the server's max_query_rows), got ", request->inputs_size()));
+    }
+    ASSIGN_OR_RETURN(const bool controller,
+                     registry_->IsController(request->model_id()));
+    if (controller) {
+      ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> model,
+                       registry_->GetController(request->model_id()));
+      return QueryController(*model, *request, response);
     }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      registry_->Get(request->model_id()));

@@ -37,8 +37,9 @@ namespace roboemu::server {
 using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
     const ResolvedJob& job, ThreadPool* pool, const TrainingHooks& hooks)>;
 
-// Returns TrainEmulator for the job (default_train.cc).
-TrainFunction DefaultTrainFunction();
+// Returns TrainEmulator for an emulator job, TrainControllerJob through the
+// models of `models` for a controller job (default_train.cc).
+TrainFunction DefaultTrainFunction(EmulatorLookup models);
 
 // Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->
 // STOPPED; QUEUED -> INTERRUPTED at shutdown; QUEUED | RUNNING ->

@@ -174,6 +174,21 @@ TEST_P(JobStoreContractTest, CurveAppendsAndReadsFromCursor) {
   EXPECT_THAT(*empty, SizeIs(0));
 }
 
+TEST_P(JobStoreContractTest, CurveKeepsAControllerRunsCostAndRates) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-k", 1)), IsOk());
+  CycleReport point = Point(7);
+  point.cost = 0.8125;
+  point.success_rate = 0.75;
+  point.collision_rate = 0.0625;
+  ASSERT_THAT(store_->AppendCurve("job-k", {point}), IsOk());
+  auto points = store_->ReadCurve("job-k", 0, 10);
+  ASSERT_THAT(points, IsOk());
+  ASSERT_THAT(*points, SizeIs(1));
+  EXPECT_EQ((*points)[0].cost, 0.8125);
+  EXPECT_EQ((*points)[0].success_rate, 0.75);
+  EXPECT_EQ((*points)[0].collision_rate, 0.0625);
+}
+
 TEST_P(JobStoreContractTest, FinishJobWritesJobAndModelTogether) {
   JobRecord job = MakeJob("job-f", 1, v1::JOB_STATE_RUNNING);
   ASSERT_THAT(store_->CreateJob(job), IsOk());

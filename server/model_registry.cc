@@ -13,7 +13,7 @@ namespace roboemu::server {
 ModelRegistry::ModelRegistry(const Options& options, JobStore* store)
     : options_(options), store_(store) {}
 
-absl::StatusOr<std::shared_ptr<const TrainedEmulator>> ModelRegistry::Get(
+absl::StatusOr<ModelRegistry::Loaded> ModelRegistry::Load(
     absl::string_view id) {
   {
     absl::MutexLock lock(&mu_);
@@ -22,17 +22,57 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> ModelRegistry::Get(
   }
   // Load and parse outside the lock; two racing loaders parse the same text.
   ASSIGN_OR_RETURN(ModelRecord record, store_->GetModel(id));
-  absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
-      TrainedEmulator::Parse(record.emulator);
-  if (!emulator.ok()) {
-    return absl::DataLossError(absl::StrCat(
-        "model ", id, ": stored emulator: ", emulator.status().message()));
+  Loaded loaded;
+  absl::Status parsed;
+  if (ControllerModel::IsControllerText(record.emulator)) {
+    absl::StatusOr<std::shared_ptr<const ControllerModel>> controller =
+        ControllerModel::Parse(record.emulator);
+    parsed = controller.status();
+    if (controller.ok()) loaded.controller = *std::move(controller);
+  } else {
+    absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
+        TrainedEmulator::Parse(record.emulator);
+    parsed = emulator.status();
+    if (emulator.ok()) loaded.emulator = *std::move(emulator);
+  }
+  if (!parsed.ok()) {
+    return absl::DataLossError(
+        absl::StrCat("model ", id, ": stored model: ", parsed.message()));
   }
   absl::MutexLock lock(&mu_);
+  CacheLocked(std::string(id), loaded);
+  return loaded;
+}
+
+void ModelRegistry::CacheLocked(std::string id, Loaded loaded) {
   if (static_cast<int>(cache_.size()) >= options_.max_cached_models)
     cache_.clear();
-  auto [it, inserted] = cache_.emplace(std::string(id), *std::move(emulator));
-  return it->second;
+  cache_[std::move(id)] = std::move(loaded);
+}
+
+absl::StatusOr<std::shared_ptr<const TrainedEmulator>> ModelRegistry::Get(
+    absl::string_view id) {
+  ASSIGN_OR_RETURN(Loaded loaded, Load(id));
+  if (loaded.emulator == nullptr) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("model ", id, " is a controller, not an emulator"));
+  }
+  return loaded.emulator;
+}
+
+absl::StatusOr<std::shared_ptr<const ControllerModel>>
+ModelRegistry::GetController(absl::string_view id) {
+  ASSIGN_OR_RETURN(Loaded loaded, Load(id));
+  if (loaded.controller == nullptr) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("model ", id, " is an emulator, not a controller"));
+  }
+  return loaded.controller;
+}
+
+absl::StatusOr<bool> ModelRegistry::IsController(absl::string_view id) {
+  ASSIGN_OR_RETURN(Loaded loaded, Load(id));
+  return loaded.controller != nullptr;
 }
 
 absl::StatusOr<v1::Model> ModelRegistry::GetMetadata(absl::string_view id) {
@@ -71,9 +111,7 @@ absl::StatusOr<v1::Model> ModelRegistry::Import(
   RETURN_IF_ERROR(store_->PutModel(record));
   {
     absl::MutexLock lock(&mu_);
-    if (static_cast<int>(cache_.size()) >= options_.max_cached_models)
-      cache_.clear();
-    cache_[record.id] = std::move(emulator);
+    CacheLocked(record.id, Loaded{std::move(emulator), nullptr});
   }
   return ModelToProto(record);
 }

@@ -11,6 +11,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "core/controller/controller_model.h"
 #include "core/emulator/trained_emulator.h"
 #include "roboemu/v1/emulators.pb.h"
 #include "server/id_generator.h"
@@ -32,9 +33,17 @@ class ModelRegistry {
   ModelRegistry(const Options& options, JobStore* store);
 
   // Returns the emulator of a model. NotFound if unknown, DataLoss if its
-  // stored text is corrupt.
+  // stored text is corrupt, InvalidArgument for a controller.
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> Get(
       absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  // Returns the controller of a model (kind controller). NotFound if
+  // unknown, DataLoss if corrupt, InvalidArgument for an emulator.
+  absl::StatusOr<std::shared_ptr<const ControllerModel>> GetController(
+      absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  // Whether the model is a controller. NotFound if unknown, DataLoss if
+  // corrupt.
+  absl::StatusOr<bool> IsController(absl::string_view id)
+      ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<v1::Model> GetMetadata(absl::string_view id);
   absl::StatusOr<std::vector<v1::Model>> List(const ListCursor& after,
                                               int limit);
@@ -47,14 +56,23 @@ class ModelRegistry {
   absl::Status Delete(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
+  // A parsed model: exactly one of the two is set.
+  struct Loaded {
+    std::shared_ptr<const TrainedEmulator> emulator;
+    std::shared_ptr<const ControllerModel> controller;
+  };
+  // The cached or freshly parsed model.
+  absl::StatusOr<Loaded> Load(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  void CacheLocked(std::string id, Loaded loaded)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
   // Constant after construction.
   const Options options_;
   JobStore* const store_;  // Not owned.
   IdGenerator ids_;
 
   absl::Mutex mu_;
-  absl::flat_hash_map<std::string, std::shared_ptr<const TrainedEmulator>>
-      cache_ ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_map<std::string, Loaded> cache_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace roboemu::server

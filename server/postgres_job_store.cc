@@ -336,7 +336,8 @@ absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
                                            int64_t attempt) {
   // One statement for all the points: one round trip, one transaction.
   std::vector<int64_t> cycles;
-  std::vector<double> train, test, rate_hidden, rate_output, elapsed;
+  std::vector<double> train, test, rate_hidden, rate_output, elapsed, cost,
+      success, collision;
   std::vector<bool> noise, reversed;
   for (const CycleReport& point : points) {
     cycles.push_back(point.cycle);
@@ -347,6 +348,9 @@ absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
     elapsed.push_back(point.elapsed_seconds);
     noise.push_back(point.noise_applied);
     reversed.push_back(point.step_reversed);
+    cost.push_back(point.cost);
+    success.push_back(point.success_rate);
+    collision.push_back(point.collision_rate);
   }
   PgParams params;
   params.Text(job_id)
@@ -359,7 +363,10 @@ absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
       .BoolArray(noise)
       .BoolArray(reversed)
       .Int64(attempt)
-      .Int32(v1::JOB_STATE_RUNNING);
+      .Int32(v1::JOB_STATE_RUNNING)
+      .DoubleArray(cost)
+      .DoubleArray(success)
+      .DoubleArray(collision);
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
                    Run(*connection, sql::kAppendCurve, params,
@@ -394,6 +401,9 @@ absl::StatusOr<std::vector<CycleReport>> PostgresJobStore::ReadCurve(
     point.elapsed_seconds = result.Double(row, 5);
     point.noise_applied = result.Bool(row, 6);
     point.step_reversed = result.Bool(row, 7);
+    point.cost = result.Double(row, 8);
+    point.success_rate = result.Double(row, 9);
+    point.collision_rate = result.Double(row, 10);
     points.push_back(point);
   }
   return points;

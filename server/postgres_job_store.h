@@ -22,7 +22,7 @@ namespace roboemu::server {
 class PostgresJobStore : public JobStore {
  public:
   // Version of the schema this code reads and writes (table `meta`).
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   struct Options {
     // libpq connection URI: postgresql://user:password@host:port/database.

@@ -61,6 +61,13 @@ CREATE TABLE checkpoints (
   cycle bigint NOT NULL,
   data bytea NOT NULL);
 )sql",
+    // 2: a controller job's cost and validation rates per curve point.
+    R"sql(
+ALTER TABLE curves
+  ADD COLUMN cost double precision NOT NULL DEFAULT 0,
+  ADD COLUMN success_rate double precision NOT NULL DEFAULT 0,
+  ADD COLUMN collision_rate double precision NOT NULL DEFAULT 0;
+)sql",
 };
 static_assert(std::size(kMigrations) == PostgresJobStore::kSchemaVersion);
 
@@ -100,12 +107,14 @@ const char* const kStatements[] = {
     // write of the job waits for this one (and this one re-checks after).
     "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
     " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
-    " noise_applied, step_reversed)"
-    " SELECT $1, p.* FROM unnest($2, $3, $4, $5, $6, $7, $8, $9) AS p"
+    " noise_applied, step_reversed, cost, success_rate, collision_rate)"
+    " SELECT $1, p.* FROM unnest($2, $3, $4, $5, $6, $7, $8, $9, $12, $13,"
+    " $14) AS p"
     " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 AND "
     ROBOEMU_FENCE("$10", "$11") " FOR SHARE)",
     "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
-    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
+    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed,"
+    " cost, success_rate, collision_rate"
     " FROM curves WHERE job_id = $1 AND cycle >= $2 ORDER BY cycle LIMIT $3",
     "DELETE FROM curves WHERE job_id = $1 AND cycle > $2",
     "DELETE FROM curves WHERE job_id = $1",

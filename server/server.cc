@@ -37,25 +37,29 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   JobManager::Options manager_options = options.manager;
   manager_options.curve_points_written =
       server->metrics_->curve_points_written();
+  server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
+                                                      server->store_.get());
+  ModelRegistry* registry = server->registry_.get();
+  const EmulatorLookup models = [registry](absl::string_view id) {
+    return registry->Get(id);
+  };
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(
           manager_options, server->store_.get(), server->pool_.get(),
-          options.train ? options.train : DefaultTrainFunction()));
-  server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
-                                                      server->store_.get());
+          options.train ? options.train : DefaultTrainFunction(models)));
   TrainerServiceImpl::Options trainer_options;
   trainer_options.watch_poll = options.watch_poll;
   server->status_ = std::make_unique<ServerStatusReporter>(
       ROBOEMU_VERSION, server->pool_.get(), server->manager_.get(),
       server->store_.get());
   server->trainer_service_ = std::make_unique<TrainerServiceImpl>(
-      trainer_options, server->manager_.get(), server->status_.get());
+      trainer_options, server->manager_.get(), server->status_.get(), models);
   server->emulators_service_ = std::make_unique<EmulatorsServiceImpl>(
       server->registry_.get(), options.max_query_rows,
       QueryMetrics{server->metrics_->query_duration(),
                    server->metrics_->query_rows()});
-  server->simulator_service_ = std::make_unique<SimulatorServiceImpl>();
+  server->simulator_service_ = std::make_unique<SimulatorServiceImpl>(registry);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

@@ -10,6 +10,7 @@
 #include "core/world/dynamics.h"
 #include "core/world/sensors.h"
 #include "core/world/vehicle.h"
+#include "server/controller_queries.h"
 
 namespace roboemu::server {
 namespace {
@@ -137,6 +138,12 @@ grpc::Status SimulatorServiceImpl::Rollout(grpc::ServerContext*,
                                            const v1::RolloutRequest* request,
                                            v1::RolloutResponse* response) {
   absl::Status status = [&]() -> absl::Status {
+    if (!request->controller_model_id().empty()) {
+      if (models_ == nullptr) {
+        return absl::UnimplementedError("controller rollouts: no models");
+      }
+      return RolloutController(*models_, *request, response);
+    }
     RETURN_IF_ERROR(CheckBatch(request->controls_size(), "controls"));
     ASSIGN_OR_RETURN(VehicleGeometry vehicle,
                      api::VehicleFromProto(request->vehicle(),

@@ -3,6 +3,7 @@
 #define ROBOEMU_SERVER_SIMULATOR_SERVICE_H_
 
 #include "roboemu/v1/simulator.grpc.pb.h"
+#include "server/model_registry.h"
 
 namespace roboemu::server {
 
@@ -13,6 +14,11 @@ class SimulatorServiceImpl final : public v1::Simulator::Service {
   static constexpr int kMaxBatch = 100000;
   // Obstructing vehicles per scene.
   static constexpr int kMaxObstacles = 64;
+
+  // `models` (not owned, may be null: no controller rollouts) holds the
+  // controllers Rollout's controller_model_id names.
+  explicit SimulatorServiceImpl(ModelRegistry* models = nullptr)
+      : models_(models) {}
 
   grpc::Status DescribeVehicle(grpc::ServerContext* context,
                                const v1::DescribeVehicleRequest* request,
@@ -26,6 +32,9 @@ class SimulatorServiceImpl final : public v1::Simulator::Service {
   grpc::Status Rollout(grpc::ServerContext* context,
                        const v1::RolloutRequest* request,
                        v1::RolloutResponse* response) override;
+
+ private:
+  ModelRegistry* const models_;  // Not owned; may be null.
 };
 
 }  // namespace roboemu::server

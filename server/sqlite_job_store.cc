@@ -397,6 +397,9 @@ absl::Status SqliteJobStore::AppendCurve(absl::string_view job_id,
       sqlite3_bind_int(stmt, 9, point.step_reversed ? 1 : 0);
       sqlite3_bind_int64(stmt, 10, attempt);
       sqlite3_bind_int(stmt, 11, v1::JOB_STATE_RUNNING);
+      BindDouble(stmt, 12, point.cost);
+      BindDouble(stmt, 13, point.success_rate);
+      BindDouble(stmt, 14, point.collision_rate);
       if (sqlite3_step(stmt) != SQLITE_DONE) {
         return Error(absl::StrCat("store: append curve of ", job_id));
       }
@@ -435,6 +438,9 @@ absl::StatusOr<std::vector<CycleReport>> SqliteJobStore::ReadCurve(
     point.elapsed_seconds = ColumnDouble(stmt, 5);
     point.noise_applied = sqlite3_column_int(stmt, 6) != 0;
     point.step_reversed = sqlite3_column_int(stmt, 7) != 0;
+    point.cost = ColumnDouble(stmt, 8);
+    point.success_rate = ColumnDouble(stmt, 9);
+    point.collision_rate = ColumnDouble(stmt, 10);
     points.push_back(point);
   }
   if (rc != SQLITE_DONE) return Error("store: read curve");

@@ -22,7 +22,7 @@ class SqliteJobStore : public JobStore {
  public:
   // Version of the schema this code reads and writes (table `meta`); Open()
   // migrates older ones.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   struct Options {
     // Database file; ":memory:" for a private in-memory database.

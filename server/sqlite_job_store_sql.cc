@@ -52,6 +52,10 @@ const char* const SqliteJobStore::kMigrations[] = {
     "ALTER TABLE jobs ADD COLUMN lease_us INTEGER;"
     "ALTER TABLE jobs ADD COLUMN stop_requested INTEGER NOT NULL DEFAULT 0;"
     "CREATE INDEX jobs_by_state ON jobs (state, create_us, id);",
+    // 3: a controller job's cost and validation rates per curve point.
+    "ALTER TABLE curves ADD COLUMN cost REAL DEFAULT 0;"
+    "ALTER TABLE curves ADD COLUMN success_rate REAL DEFAULT 0;"
+    "ALTER TABLE curves ADD COLUMN collision_rate REAL DEFAULT 0;",
 };
 
 #define ROBOEMU_JOB_COLUMNS                                               \
@@ -92,11 +96,13 @@ const char* const SqliteJobStore::kStatements[] = {
     "SELECT 1 FROM jobs WHERE id=?",
     "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
     " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
-    " noise_applied, step_reversed) SELECT ?1,?2,?3,?4,?5,?6,?7,?8,?9"
+    " noise_applied, step_reversed, cost, success_rate, collision_rate)"
+    " SELECT ?1,?2,?3,?4,?5,?6,?7,?8,?9,?12,?13,?14"
     " WHERE EXISTS (SELECT 1 FROM jobs WHERE id=?1 AND " ROBOEMU_FENCE(
         "?10", "?11") ")",
     "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
-    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
+    " learning_rate_output, elapsed_seconds, noise_applied, step_reversed,"
+    " cost, success_rate, collision_rate"
     " FROM curves WHERE job_id=? AND cycle >= ? ORDER BY cycle LIMIT ?",
     "INSERT INTO models (id, job_id, create_us, metadata, emulator)"
     " VALUES (?,?,?,?,?)",

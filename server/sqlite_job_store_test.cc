@@ -77,8 +77,12 @@ TEST(SqliteJobStoreTest, MigratesAVersion1Database) {
     ASSERT_THAT(store, IsOk());
     ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
   }
-  // Back to version 1: the jobs table without the queue columns.
+  // Back to version 1: the jobs table without the queue columns, the
+  // curves without a controller's cost and rates.
   ExecSql(options.path,
+          "ALTER TABLE curves DROP COLUMN cost;"
+          "ALTER TABLE curves DROP COLUMN success_rate;"
+          "ALTER TABLE curves DROP COLUMN collision_rate;"
           "DROP INDEX jobs_by_state;"
           "ALTER TABLE jobs DROP COLUMN attempt;"
           "ALTER TABLE jobs DROP COLUMN replica_id;"
@@ -99,6 +103,35 @@ TEST(SqliteJobStoreTest, MigratesAVersion1Database) {
   ASSERT_THAT(claimed, IsOk());
   ASSERT_TRUE(claimed->has_value());
   EXPECT_EQ((*claimed)->attempt, 1);
+}
+
+TEST(SqliteJobStoreTest, MigratesAVersion2CurveToZeroControllerFields) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("v2.db");
+  {
+    auto store = SqliteJobStore::Open(options);
+    ASSERT_THAT(store, IsOk());
+    ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
+  }
+  ExecSql(options.path,
+          "ALTER TABLE curves DROP COLUMN cost;"
+          "ALTER TABLE curves DROP COLUMN success_rate;"
+          "ALTER TABLE curves DROP COLUMN collision_rate;"
+          "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
+          " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
+          " noise_applied, step_reversed)"
+          " VALUES ('job-old', 1, 2.5, 3.5, 0.1, 0.1, 1.0, 0, 0);"
+          "UPDATE meta SET value='2' WHERE key='schema_version'");
+  auto store = SqliteJobStore::Open(options);
+  ASSERT_THAT(store, IsOk());
+  auto points = (*store)->ReadCurve("job-old", 0, 10);
+  ASSERT_THAT(points, IsOk());
+  ASSERT_EQ(points->size(), 1u);
+  EXPECT_EQ((*points)[0].train_rms_pct, 2.5);
+  EXPECT_EQ((*points)[0].cost, 0.0);
+  EXPECT_EQ((*points)[0].success_rate, 0.0);
+  EXPECT_EQ((*points)[0].collision_rate, 0.0);
 }
 
 TEST(SqliteJobStoreTest, RejectsAFileThatIsNotADatabase) {

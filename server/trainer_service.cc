@@ -35,6 +35,7 @@ grpc::Status TrainerServiceImpl::StartJob(grpc::ServerContext*,
                                           const v1::StartJobRequest* request,
                                           v1::StartJobResponse* response) {
   absl::Status status = [&]() -> absl::Status {
+    if (models_) RETURN_IF_ERROR(CheckControllerModels(*request, models_));
     ASSIGN_OR_RETURN(JobRecord record, manager_->Submit(*request));
     response->set_job_id(record.id);
     ASSIGN_OR_RETURN(*response->mutable_job(), JobToProto(record));

@@ -22,10 +22,15 @@ class TrainerServiceImpl final : public v1::Trainer::Service {
   };
 
   // `manager` and `status` are not owned; without `status` ServerStatus is
-  // UNIMPLEMENTED.
+  // UNIMPLEMENTED. StartJob checks a controller job's models against
+  // `models` (without it, the run fails on a bad model instead).
   TrainerServiceImpl(const Options& options, JobManager* manager,
-                     ServerStatusReporter* status = nullptr)
-      : options_(options), manager_(manager), status_(status) {}
+                     ServerStatusReporter* status = nullptr,
+                     EmulatorLookup models = nullptr)
+      : options_(options),
+        manager_(manager),
+        status_(status),
+        models_(std::move(models)) {}
 
   grpc::Status StartJob(grpc::ServerContext* context,
                         const v1::StartJobRequest* request,
@@ -56,6 +61,7 @@ class TrainerServiceImpl final : public v1::Trainer::Service {
   const Options options_;
   JobManager* const manager_;           // Not owned.
   ServerStatusReporter* const status_;  // Not owned; may be null.
+  const EmulatorLookup models_;         // May be empty.
 };
 
 }  // namespace roboemu::server

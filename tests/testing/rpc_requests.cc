@@ -15,6 +15,35 @@ v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed) {
   return request;
 }
 
+v1::StartJobRequest SmallDynamicsJob(int64_t cycles) {
+  v1::StartJobRequest request = SmallJob(cycles);
+  request.set_preset("dyn1v1");
+  request.set_display_name("small dynamics");
+  return request;
+}
+
+v1::StartJobRequest SmallControllerJob(int steps, const std::string& sensors,
+                                       const std::string& dynamics,
+                                       const std::string& task) {
+  v1::StartJobRequest request;
+  v1::ControllerJob* job = request.mutable_controller();
+  job->set_task(task);
+  job->set_task_steps(30);
+  job->set_sensors(sensors);
+  job->set_dynamics(dynamics);
+  job->set_hidden_units(4);
+  job->set_hidden_layers(1);
+  v1::ControllerStage* stage = job->add_stages();
+  stage->set_adam_steps(steps);
+  stage->set_rollout_steps(10);
+  job->set_scenes_per_batch(2);
+  job->set_validation_scenes(4);
+  job->set_report_every(1);
+  job->set_seed(1);
+  request.set_display_name("small controller");
+  return request;
+}
+
 v1::QueryRequest QueryRows(const std::string& model_id, int rows, int width) {
   v1::QueryRequest request;
   request.set_model_id(model_id);
