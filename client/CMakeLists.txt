@@ -35,6 +35,11 @@ add_library(roboemu_client_lib
   stubs.cc
   terminal_chart.cc
   train_command.cc
+  train_controller_command.cc
+  evaluate_command.cc
+  rollout_command.cc
+  rollout_svg.cc
+  controller_fetch.cc
   watch_command.cc
   # reproduce and sweep: batches of jobs and their reports.
   embedded_server.cc
@@ -42,6 +47,7 @@ add_library(roboemu_client_lib
   local_evaluation.cc
   report_charts.cc
   reproduce_command.cc
+  reproduce_controllers.cc
   reproduce_report.cc
   server_process.cc
   sweep_command.cc)

@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "client/command_error.h"
 #include "client/delete_command.h"
+#include "client/evaluate_command.h"
 #include "client/export_command.h"
 #include "client/health_command.h"
 #include "client/import_command.h"
@@ -22,11 +23,13 @@
 #include "client/render_command.h"
 #include "client/reproduce_command.h"
 #include "client/resume_command.h"
+#include "client/rollout_command.h"
 #include "client/simulate_command.h"
 #include "client/status_command.h"
 #include "client/stop_command.h"
 #include "client/sweep_command.h"
 #include "client/train_command.h"
+#include "client/train_controller_command.h"
 #include "client/watch_command.h"
 
 int main(int argc, char** argv) {
@@ -54,6 +57,9 @@ int main(int argc, char** argv) {
   client::HealthOptions health;
   client::ReproduceOptions reproduce;
   client::SweepOptions sweep;
+  client::TrainControllerOptions train_controller;
+  client::EvaluateOptions evaluate;
+  client::RolloutOptions rollout;
   client::AddSimulateCommand(&app, &simulate);
   client::AddRenderCommand(&app, &render);
   client::AddTrainCommand(&app, &train);
@@ -73,6 +79,9 @@ int main(int argc, char** argv) {
   client::AddHealthCommand(&app, &health);
   client::AddReproduceCommand(&app, &reproduce);
   client::AddSweepCommand(&app, &sweep);
+  client::AddTrainControllerCommand(&app, &train_controller);
+  client::AddEvaluateCommand(&app, &evaluate);
+  client::AddRolloutCommand(&app, &rollout);
 
   try {
     app.parse(argc, argv);
@@ -113,6 +122,10 @@ int main(int argc, char** argv) {
       {reproduce.command,
        [&] { return client::RunReproduceCommand(reproduce); }},
       {sweep.command, [&] { return client::RunSweepCommand(sweep); }},
+      {train_controller.command,
+       [&] { return client::RunTrainControllerCommand(train_controller); }},
+      {evaluate.command, [&] { return client::RunEvaluateCommand(evaluate); }},
+      {rollout.command, [&] { return client::RunRolloutCommand(rollout); }},
   };
   for (const auto& [command, run] : commands) {
     if (command->parsed()) return run();

@@ -13,6 +13,14 @@ std::string Pct(double value, absl::string_view unit) {
 }
 
 std::string ProgressLine(const v1::CurvePoint& p) {
+  // A controller job's point: its cost and validation rates.
+  if (p.cost() != 0) {
+    return absl::StrFormat(
+        "step %6d  cost %.4g  success %5.1f%%  collisions %5.1f%%  lr %.3g  "
+        "%.1fs",
+        p.cycle(), p.cost(), 100 * p.success_rate(), 100 * p.collision_rate(),
+        p.learning_rate_hidden(), p.elapsed_seconds());
+  }
   std::string line = absl::StrFormat(
       "cycle %6d  train %8s%%  test %8s%%  lr %.3g/%.3g  %.1fs", p.cycle(),
       Pct(p.train_rms_pct()), Pct(p.test_rms_pct()), p.learning_rate_hidden(),

@@ -444,6 +444,87 @@ TEST_F(RemoteCliTest, TrainWatchIntoAPipePrintsAtMostALineASecond) {
   EXPECT_THAT(r.out, HasSubstr("cycle   1000 "));
 }
 
+TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
+  const std::string tiny =
+      "train-controller --task follow_wall --hidden 4 --layers 1 "
+      "--stages 3:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
+      "--report-every 1 --seed 3";
+  CliResult r = Run(tiny + " --wait --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::Job job;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())
+      << r.out;
+  EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(job.cycles(), 3);
+  EXPECT_EQ(job.request().controller().sensors(), "analytical");
+  EXPECT_EQ(job.request().controller().stages(0).rollout_steps(), 10);
+  EXPECT_THAT(job.model_id(), Not(::testing::IsEmpty()));
+
+  CliResult watched = Run(tiny + " --watch");
+  ASSERT_EQ(watched.exit_code, 0) << watched.err;
+  EXPECT_THAT(watched.out, HasSubstr("step      3  cost "));
+  EXPECT_THAT(watched.out, HasSubstr("success "));
+
+  CliResult bad_stages = Run(tiny + " --stages 3");
+  EXPECT_EQ(bad_stages.exit_code, 2);
+  EXPECT_THAT(bad_stages.err, HasSubstr("--stages: must be STEPS:K"));
+  CliResult unknown = Run(tiny + " --sensors model-nope");
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_THAT(unknown.err, HasSubstr("controller.sensors: no model"));
+}
+
+TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
+  CliResult trained =
+      Run("train-controller --task follow_wall --hidden 4 --layers 1 "
+          "--stages 2:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
+          "--wait --json");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  v1::Job job;
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(trained.out, &job).ok());
+  const std::string& id = job.model_id();
+
+  CliResult table = Run(absl::StrCat("evaluate ", id, " --analytical ", id,
+                                     " --scenes 20 --seed 4"));
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_THAT(table.out, HasSubstr("task follow_wall, 20 fresh scenes"));
+  EXPECT_THAT(table.out, HasSubstr(absl::StrCat(id, " (analytical)")));
+  EXPECT_THAT(table.out, HasSubstr("rule baseline"));
+  // The rule succeeds on most scenes (the core tests bound it on more);
+  // its row is the same whatever the controller.
+  CliResult json = Run(absl::StrCat("evaluate ", id,
+                                    " --scenes 20 --seed 4 "
+                                    "--json"));
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_THAT(json.out, HasSubstr("\"name\":\"rule baseline\""));
+  EXPECT_THAT(json.out, HasSubstr("\"scenes\":20"));
+
+  const std::string svg = dir_.File("runs.svg");
+  CliResult drawn = Run(absl::StrCat("rollout ", id, " --scenes 3 -o ", svg));
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
+  EXPECT_THAT(drawn.out, HasSubstr("scene  2"));
+  CliResult check = roboemu::testing::RunProcess(
+      {"python3", "-c",
+       "import sys,xml.etree.ElementTree as E; "
+       "r=E.parse(sys.argv[1]).getroot();"
+       "ns='{http://www.w3.org/2000/svg}';"
+       "p=[e for e in r.iter(ns+'polyline') if e.get('class')=='path'];"
+       "g=[e for e in r.iter(ns+'g') if e.get('class')=='scene'];"
+       "print(len(p), len(g))",
+       svg});
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_EQ(check.out, "3 3\n");
+  const std::string animated = dir_.File("one.svg");
+  ASSERT_EQ(
+      Run(absl::StrCat("rollout ", id, " --animate -o ", animated)).exit_code,
+      0);
+  CliResult text = roboemu::testing::RunProcess({"cat", animated});
+  EXPECT_THAT(text.out, HasSubstr("<animate attributeName=\"points\""));
+
+  CliResult not_controller = Run("evaluate model-nope");
+  EXPECT_EQ(not_controller.exit_code, 1);
+}
+
 TEST_F(RemoteCliTest, DeleteJobAndModel) {
   const v1::Job job = TrainTiny();
   CliResult r = Run(absl::StrCat("delete model ", job.model_id()));

@@ -311,6 +311,30 @@ void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
                              "circle point en1 h8 per_sensor+cos_sin: "));
 }
 
+// The smallest controller comparison: both tasks, every row, the table.
+TEST_F(ReproduceCliTest, TinyControllerComparisonWritesItsTable) {
+  const std::string out = dir_.File("controllers");
+  const CliResult run = Run(absl::StrCat(
+      "reproduce --controllers --best-seconds 0.3 --controller-seconds 0.5 "
+      "--controller-scenes 8 --out ",
+      out));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_THAT(run.out,
+              HasSubstr(absl::StrCat("report: ", out, "/controllers.md\n")));
+  std::ifstream in(out + "/controllers.md");
+  const std::string table((std::istreambuf_iterator<char>(in)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_THAT(table, HasSubstr("same 8 fresh start scenes"));
+  for (const char* row :
+       {"| follow_wall | best_en1 + best_dyn1 |",
+        "| follow_wall | en1v10 + best_dyn1 (weaker) |",
+        "| follow_wall | analytical | - |", "| follow_wall | rule baseline |",
+        "| pass | best_en3 + best_dyn1 |", "| pass | analytical |",
+        "| pass | rule baseline | - | - |"}) {
+    EXPECT_THAT(table, HasSubstr(row));
+  }
+}
+
 TEST_F(ReproduceCliTest, TinySweepAgainstARunningServer) {
   const std::string out = dir_.File("sweep");
   CheckSweep(dir_, out,

@@ -1,6 +1,7 @@
 #include "client/reproduce_command.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -9,8 +10,10 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "client/command_error.h"
+#include "client/file_io.h"
 #include "client/job_runner.h"
 #include "client/local_evaluation.h"
+#include "client/reproduce_controllers.h"
 #include "client/reproduce_report.h"
 #include "core/emulator/presets.h"
 
@@ -124,6 +127,30 @@ absl::StatusOr<std::vector<EvaluatedModel>> Evaluate(
   return models;
 }
 
+// `reproduce --controllers`: the comparison to <out>/controllers.md.
+int ReportControllers(const ReproduceOptions& o, JobRunner& runner,
+                      std::ostream& progress) {
+  ControllerReproduceOptions options;
+  options.emulator_seconds = o.best_seconds;
+  options.controller_seconds = o.controller_seconds;
+  options.scenes = o.controller_scenes;
+  options.seed = o.seed;
+  absl::StatusOr<std::vector<ControllerRow>> rows =
+      ReproduceControllers(runner, options, progress);
+  if (!rows.ok()) return FailServer(o.flags.json, rows.status());
+  const std::string path = o.out + "/controllers.md";
+  std::error_code error;
+  std::filesystem::create_directories(o.out, error);
+  absl::Status written = WriteOutput(path, ControllerReport(options, *rows));
+  if (!written.ok()) return FailServer(o.flags.json, written);
+  if (o.flags.json) {
+    std::cout << "{\"report\": \"" << path << "\"}\n";
+  } else {
+    std::cout << "report: " << path << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 void AddReproduceCommand(CLI::App* app, ReproduceOptions* o) {
@@ -168,6 +195,18 @@ void AddReproduceCommand(CLI::App* app, ReproduceOptions* o) {
                   "10-pattern test draws (default 1000, quick 200)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", o->seed, "first job seed")->capture_default_str();
+  cmd->add_flag("--controllers", o->controllers,
+                "only the controllers' comparison (docs/model.md §10): "
+                "through the best emulators, a weaker one, the analytical "
+                "models, and the rule baseline");
+  cmd->add_option("--controller-seconds", o->controller_seconds,
+                  "time budget per controller job (default 600, quick 10); "
+                  "the emulator jobs take --best-seconds")
+      ->check(CLI::Range(0.1, 86400.0));
+  cmd->add_option("--controller-scenes", o->controller_scenes,
+                  "fresh evaluation scenes per task (default 1000, quick "
+                  "200)")
+      ->check(CLI::Range(1, 100000));
 }
 
 void ResolveReproduceDefaults(ReproduceOptions* o) {
@@ -180,6 +219,8 @@ void ResolveReproduceDefaults(ReproduceOptions* o) {
   set(&o->best_seconds, 540.0, 8.0, o->quick);
   set(&o->test_patterns, 5000, 1000, o->quick);
   set(&o->draws, 1000, 200, o->quick);
+  set(&o->controller_seconds, 600.0, 10.0, o->quick);
+  set(&o->controller_scenes, 1000, 200, o->quick);
 }
 
 int RunReproduceCommand(ReproduceOptions o) {
@@ -191,6 +232,8 @@ int RunReproduceCommand(ReproduceOptions o) {
       o.flags, o.server_option != nullptr && o.server_option->count() > 0,
       o.server_binary, o.server_threads, progress);
   if (!runner.ok()) return FailServer(o.flags.json, runner.status());
+
+  if (o.controllers) return ReportControllers(o, *runner, progress);
 
   ReproduceReport report;
   report.quick = o.quick;

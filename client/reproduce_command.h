@@ -31,6 +31,10 @@ struct ReproduceOptions {
   int test_patterns = 0;      // 5,000, quick 1,000
   int draws = 0;              // 10-pattern draws: 1,000, quick 200
   uint64_t seed = 1;          // first job seed
+  // --controllers: only the controller comparison (controllers.md).
+  bool controllers = false;
+  double controller_seconds = 0;  // per controller job: 600, quick 10
+  int controller_scenes = 0;      // evaluation scenes: 1,000, quick 200
 
   CLI::App* command = nullptr;
   CLI::Option* server_option = nullptr;

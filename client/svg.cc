@@ -107,6 +107,20 @@ void SvgWriter::Polyline(const std::vector<Vec2>& points, const SvgStyle& style,
   Close("polyline", title);
 }
 
+void SvgWriter::AnimatedPolygon(const std::vector<std::vector<Vec2>>& frames,
+                                double seconds_per_frame,
+                                const SvgStyle& style) {
+  std::string values;
+  for (const std::vector<Vec2>& frame : frames) {
+    absl::StrAppend(&values, values.empty() ? "" : ";", Points(frame));
+  }
+  absl::StrAppend(&body_, "<polygon points=\"", Points(frames.front()), "\"",
+                  Attributes(style), "><animate attributeName=\"points\" ",
+                  "values=\"", values, "\" dur=\"",
+                  Num(seconds_per_frame * frames.size()),
+                  "s\" repeatCount=\"indefinite\"/></polygon>\n");
+}
+
 void SvgWriter::Circle(Vec2 centre, double radius, const SvgStyle& style,
                        absl::string_view title) {
   absl::StrAppend(&body_, "<circle cx=\"", Num(centre.x), "\" cy=\"",

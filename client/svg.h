@@ -53,6 +53,11 @@ class SvgWriter {
                 absl::string_view title = "");
   void Circle(Vec2 centre, double radius, const SvgStyle& style,
               absl::string_view title = "");
+  // A polygon animated (SVG's SMIL <animate> of its points) through
+  // `frames`, `seconds_per_frame` each, repeating; drawn as frames[0] where
+  // animation is off. `frames` must not be empty.
+  void AnimatedPolygon(const std::vector<std::vector<Vec2>>& frames,
+                       double seconds_per_frame, const SvgStyle& style);
   // Text whose baseline is anchored at `at` (its left end unless
   // style.anchor says otherwise), `size` in world units.
   void Text(Vec2 at, absl::string_view text, double size,

@@ -178,28 +178,31 @@ int RunTrainCommand(const TrainOptions& options) {
     spec.set_base(base);
     *request.mutable_custom_emulator() = spec;
   }
-  auto stubs = OpenStubs(options.flags);
-  if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
+  return StartAndFollowJob(options.flags, request, options.watch, options.wait);
+}
+
+int StartAndFollowJob(const RemoteFlags& flags,
+                      const v1::StartJobRequest& request, bool watch,
+                      bool wait) {
+  auto stubs = OpenStubs(flags);
+  if (!stubs.ok()) return FailServer(flags.json, stubs.status());
   v1::StartJobResponse started;
-  absl::Status status = Call(options.flags, stubs->trainer.get(),
+  absl::Status status = Call(flags, stubs->trainer.get(),
                              &v1::Trainer::Stub::StartJob, request, &started);
-  if (!status.ok()) return FailServer(options.flags.json, status);
-  if (!options.watch && !options.wait) {
-    std::cout << (options.flags.json ? ToJson(started.job()) : started.job_id())
+  if (!status.ok()) return FailServer(flags.json, status);
+  if (!watch && !wait) {
+    std::cout << (flags.json ? ToJson(started.job()) : started.job_id())
               << "\n";
     return 0;
   }
   // --watch --json: the points and then the job, one JSON object a line;
   // --wait: only the job at the end.
-  WatchPrinter printer(
-      WatchPrinter::ToStdout(options.watch ? InteractiveMode(options.flags.json)
-                                           : WatchMode::kSilent));
-  if (!options.flags.json) std::cout << "job " << started.job_id() << "\n";
+  WatchPrinter printer(WatchPrinter::ToStdout(
+      watch ? InteractiveMode(flags.json) : WatchMode::kSilent));
+  if (!flags.json) std::cout << "job " << started.job_id() << "\n";
   absl::StatusOr<v1::Job> job = FollowJob(*stubs, started.job_id(), &printer);
-  if (!job.ok()) return FailServer(options.flags.json, job.status());
-  if (!options.watch) {
-    PrintReply(options.flags.json, *job, JobSummary(*job));
-  }
+  if (!job.ok()) return FailServer(flags.json, job.status());
+  if (!watch) PrintReply(flags.json, *job, JobSummary(*job));
   if (job->state() == v1::JOB_STATE_FAILED ||
       job->state() == v1::JOB_STATE_INTERRUPTED) {
     std::cerr << "roboemu: job " << job->id() << " "

@@ -38,6 +38,12 @@ void AddTrainCommand(CLI::App* app, TrainOptions* options);
 // an error of the server, or a job that ends FAILED or INTERRUPTED.
 int RunTrainCommand(const TrainOptions& options);
 
+// Starts `request` and, with `watch` or `wait`, follows it as
+// RunTrainCommand does (its output and exit codes).
+int StartAndFollowJob(const RemoteFlags& flags,
+                      const v1::StartJobRequest& request, bool watch,
+                      bool wait);
+
 }  // namespace roboemu::client
 
 #endif  // ROBOEMU_CLIENT_TRAIN_COMMAND_H_

@@ -241,11 +241,11 @@ TEST_F(ControllerJobTest, InvalidControllerJobsNameTheirField) {
   EXPECT_THAT(Rejection(with([](Job* j) { j->set_task("circle"); })),
               StartsWith("controller.task: must be follow_wall or pass"));
   EXPECT_THAT(
-      Rejection(with([](Job* j) { j->mutable_stages(0)->set_rollout_steps(0); })),
+      Rejection(
+          with([](Job* j) { j->mutable_stages(0)->set_rollout_steps(0); })),
       StartsWith("controller.stages[0].rollout_steps: must be in [1, 1000]"));
-  EXPECT_THAT(Rejection(with([](Job* j) {
-                j->mutable_stages(0)->set_rollout_steps(-3);
-              })),
+  EXPECT_THAT(Rejection(with(
+                  [](Job* j) { j->mutable_stages(0)->set_rollout_steps(-3); })),
               StartsWith("controller.stages[0].rollout_steps"));
   EXPECT_THAT(Rejection(with([](Job* j) {
                 j->mutable_stages(0)->set_rollout_steps(1001);

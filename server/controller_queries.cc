@@ -9,36 +9,17 @@
 #include "api/query_conversions.h"
 #include "api/world_conversions.h"
 #include "core/base/status_macros.h"
-#include "core/controller/collision.h"
 #include "core/controller/evaluation.h"
 #include "core/controller/task.h"
 
 namespace roboemu::server {
-namespace {
-
-// The first update after which a vehicle collides, or -1.
-int FirstCollision(const Task& task, const Trajectory& trajectory) {
-  for (size_t k = 1; k < trajectory.poses.size(); ++k) {
-    const Scene& scene = trajectory.poses[k];
-    for (size_t i = 0; i < scene.size(); ++i) {
-      if (VehicleCollides(task.vehicle, task.environment, scene,
-                          static_cast<int>(i))) {
-        return static_cast<int>(k);
-      }
-    }
-  }
-  return -1;
-}
-
-}  // namespace
-
 absl::Status QueryController(const ControllerModel& model,
                              const v1::QueryRequest& request,
                              v1::QueryResponse* response) {
   const Controller& controller = model.controller();
-  ASSIGN_OR_RETURN(const MatrixXd rows,
-                   api::MatrixFromRows(request.inputs(),
-                                       controller.num_inputs(), "inputs"));
+  ASSIGN_OR_RETURN(
+      const MatrixXd rows,
+      api::MatrixFromRows(request.inputs(), controller.num_inputs(), "inputs"));
   // The controller reads one column per vehicle.
   const MatrixXd inputs = rows.transpose();
   const Eigen::Index count = inputs.cols();
@@ -65,16 +46,16 @@ absl::Status RolloutController(ModelRegistry& models,
   absl::StatusOr<std::shared_ptr<const ControllerModel>> model =
       models.GetController(request.controller_model_id());
   if (!model.ok()) {
-    return absl::Status(model.status().code(),
-                        absl::StrCat("controller_model_id: ",
-                                     model.status().message()));
+    return absl::Status(
+        model.status().code(),
+        absl::StrCat("controller_model_id: ", model.status().message()));
   }
   const std::string name =
       request.task().empty() ? (*model)->task() : request.task();
   absl::StatusOr<Task> task = NamedTask(name);
   if (!task.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "task: must be follow_wall or pass, got \"", name, "\""));
+    return absl::InvalidArgumentError(
+        absl::StrCat("task: must be follow_wall or pass, got \"", name, "\""));
   }
   if (request.task_steps() < 0 || request.task_steps() > 100000) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -96,9 +77,9 @@ absl::Status RolloutController(ModelRegistry& models,
   }
   const std::vector<Scene> starts = SampleStartScenes(
       *task, scenes, request.seed() == 0 ? 1 : request.seed());
-  ASSIGN_OR_RETURN(const std::vector<Trajectory> trajectories,
-                   RolloutOnModel(*task, controller, starts,
-                                  EvaluationOptions(), nullptr));
+  ASSIGN_OR_RETURN(
+      const std::vector<Trajectory> trajectories,
+      RolloutOnModel(*task, controller, starts, EvaluationOptions(), nullptr));
   int successes = 0, collisions = 0;
   for (const Trajectory& trajectory : trajectories) {
     const TaskOutcome outcome = ScoreTrajectory(*task, trajectory);
@@ -110,7 +91,7 @@ absl::Status RolloutController(ModelRegistry& models,
       }
     }
     out->set_collided(outcome.collided);
-    out->set_first_collision_step(FirstCollision(*task, trajectory));
+    out->set_first_collision_step(FirstCollisionStep(*task, trajectory));
     out->set_success(outcome.success);
     out->set_error(outcome.error);
     successes += outcome.success;

@@ -34,9 +34,9 @@ absl::StatusOr<TrainingResult> TrainControllerJob(
   controller_hooks.stop = hooks.stop;
   controller_hooks.checkpoint = hooks.checkpoint;
   controller_hooks.resume_from = hooks.resume_from;
-  ASSIGN_OR_RETURN(ControllerTrainingResult trained,
-                   TrainController(job.task, *world, job.training, pool,
-                                   controller_hooks));
+  ASSIGN_OR_RETURN(
+      ControllerTrainingResult trained,
+      TrainController(job.task, *world, job.training, pool, controller_hooks));
   TrainingResult result;
   result.network = std::move(trained.best_network);
   result.cycles = trained.steps;

@@ -181,6 +181,14 @@ grpc::Status EmulatorsServiceImpl::ExportModel(
     RETURN_IF_ERROR(RequireId(request->model_id()));
     ASSIGN_OR_RETURN(*response->mutable_model(),
                      ModelView(registry_, request->model_id()));
+    // A controller's text is exported as stored (it has no metadata block).
+    ASSIGN_OR_RETURN(const bool controller,
+                     registry_->IsController(request->model_id()));
+    if (controller) {
+      ASSIGN_OR_RETURN(*response->mutable_serialized(),
+                       registry_->Export(request->model_id()));
+      return absl::OkStatus();
+    }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      registry_->Get(request->model_id()));
     ASSIGN_OR_RETURN(const std::string metadata,

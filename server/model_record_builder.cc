@@ -3,9 +3,9 @@
 #include <memory>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "api/model_conversions.h"
 #include "api/training_conversions.h"
-#include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
 #include "core/controller/controller_model.h"
 #include "core/emulator/trained_emulator.h"
@@ -16,8 +16,7 @@ namespace roboemu::server {
 namespace {
 
 // The metadata of a trained controller: docs/model.md §10's columns.
-v1::Model DescribeController(const ControllerModel& model,
-                             const Task& task) {
+v1::Model DescribeController(const ControllerModel& model, const Task& task) {
   const ControllerOptions& o = model.controller().options();
   v1::Model metadata;
   metadata.set_kind(v1::EMULATOR_KIND_CONTROLLER);

@@ -17,7 +17,9 @@ namespace roboemu::server {
 // network, and metadata describing it (DescribeEmulator) with the job's
 // display name, algorithm, preset and the result's figures. Its job id and
 // creation time are `record`'s id and end time. The error of
-// TrainedEmulator::Create if the network does not fit the emulator.
+// TrainedEmulator::Create if the network does not fit the emulator. A
+// controller job's model is its ControllerModel text instead, with kind
+// controller and docs/model.md §10's columns.
 absl::StatusOr<ModelRecord> BuildModelRecord(const ResolvedJob& job,
                                              const JobRecord& record,
                                              const TrainingResult& result,

@@ -42,9 +42,9 @@ absl::StatusOr<ResolvedControllerJob> ResolveController(
   ResolvedControllerJob job;
   absl::StatusOr<Task> task = NamedTask(request.task());
   if (!task.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "controller.task: must be follow_wall or pass, got \"",
-        request.task(), "\""));
+    return absl::InvalidArgumentError(
+        absl::StrCat("controller.task: must be follow_wall or pass, got \"",
+                     request.task(), "\""));
   }
   job.task = *std::move(task);
   RETURN_IF_ERROR(CheckCount("task_steps", request.task_steps(), 1,
@@ -73,13 +73,12 @@ absl::StatusOr<ResolvedControllerJob> ResolveController(
   for (int i = 0; i < request.stages_size(); ++i) {
     const v1::ControllerStage& stage = request.stages(i);
     const std::string name = absl::StrCat("stages[", i, "].");
-    RETURN_IF_ERROR(CheckCount(name + "adam_steps", stage.adam_steps(), 1,
-                               1000000, false));
-    RETURN_IF_ERROR(CheckCount(name + "rollout_steps", stage.rollout_steps(),
-                               1, kMaxControllerSteps, false));
+    RETURN_IF_ERROR(
+        CheckCount(name + "adam_steps", stage.adam_steps(), 1, 1000000, false));
+    RETURN_IF_ERROR(CheckCount(name + "rollout_steps", stage.rollout_steps(), 1,
+                               kMaxControllerSteps, false));
     if (stage.temperature() < 0) {
-      return Invalid(name + "temperature", "must be >= 0",
-                     stage.temperature());
+      return Invalid(name + "temperature", "must be >= 0", stage.temperature());
     }
     t.stages.push_back(
         {stage.adam_steps(), stage.rollout_steps(), stage.temperature()});
@@ -107,8 +106,8 @@ absl::StatusOr<ResolvedControllerJob> ResolveController(
   }
   t.max_seconds = request.max_seconds();
   if (request.seed() != 0) t.seed = request.seed();
-  RETURN_IF_ERROR(CheckCount("report_every", request.report_every(), 1,
-                             1000000, true));
+  RETURN_IF_ERROR(
+      CheckCount("report_every", request.report_every(), 1, 1000000, true));
   if (request.report_every() > 0) t.report_every = request.report_every();
   RETURN_IF_ERROR(CheckCount("validation_scenes", request.validation_scenes(),
                              1, kMaxControllerScenes, true));
@@ -120,9 +119,9 @@ absl::StatusOr<ResolvedControllerJob> ResolveController(
                    static_cast<double>(request.checkpoint_every()));
   }
   t.checkpoint_every = request.checkpoint_every();
-  RETURN_IF_ERROR(api::RenameField(
-      ValidateControllerTrainingOptions(job.task, t), "controller_training",
-      "controller"));
+  RETURN_IF_ERROR(
+      api::RenameField(ValidateControllerTrainingOptions(job.task, t),
+                       "controller_training", "controller"));
   for (const auto& [field, id, model] :
        {std::tuple<const char*, const std::string&, std::string*>{
             "sensors", request.sensors(), &job.sensors_model},
@@ -154,7 +153,8 @@ absl::StatusOr<ResolvedJob> ResolveControllerJob(
   o.hidden_units = t.controller.hidden_units;
   o.hidden_layers = t.controller.hidden_layers;
   o.max_cycles = 0;
-  for (const ControllerStage& stage : t.stages) o.max_cycles += stage.adam_steps;
+  for (const ControllerStage& stage : t.stages)
+    o.max_cycles += stage.adam_steps;
   o.report_every = t.report_every;
   o.checkpoint_every = t.checkpoint_every;
   o.max_seconds = t.max_seconds;
@@ -167,12 +167,11 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> LookUp(
     const EmulatorLookup& lookup, absl::string_view field,
     const std::string& id) {
   if (id.empty()) return nullptr;
-  absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator =
-      lookup(id);
+  absl::StatusOr<std::shared_ptr<const TrainedEmulator>> emulator = lookup(id);
   if (absl::IsNotFound(emulator.status())) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "controller.", field, ": no model \"", id, "\" (a model id or \"",
-        kAnalyticalModel, "\")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("controller.", field, ": no model \"", id,
+                     "\" (a model id or \"", kAnalyticalModel, "\")"));
   }
   if (!emulator.ok()) {
     return absl::Status(
@@ -187,8 +186,9 @@ absl::StatusOr<std::shared_ptr<const TrainedEmulator>> LookUp(
 absl::StatusOr<std::unique_ptr<const TrainingWorld>> ResolveControllerWorld(
     const ResolvedControllerJob& job, const EmulatorLookup& lookup) {
   if (job.sensors_model.empty() && job.dynamics_model.empty()) {
-    ASSIGN_OR_RETURN(AnalyticalWorld world,
-                     AnalyticalWorld::Create(job.task, AnalyticalWorldOptions()));
+    ASSIGN_OR_RETURN(
+        AnalyticalWorld world,
+        AnalyticalWorld::Create(job.task, AnalyticalWorldOptions()));
     return std::make_unique<const AnalyticalWorld>(std::move(world));
   }
   ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> sensors,

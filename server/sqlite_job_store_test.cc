@@ -65,7 +65,7 @@ TEST(SqliteJobStoreTest, RejectsANewerSchemaVersion) {
   EXPECT_THAT(SqliteJobStore::Open(options),
               StatusIs(absl::StatusCode::kFailedPrecondition,
                        HasSubstr("store schema version 99 is newer than this "
-                                 "server's 2: upgrade roboemu-server")));
+                                 "server's 3: upgrade roboemu-server")));
 }
 
 TEST(SqliteJobStoreTest, MigratesAVersion1Database) {

@@ -123,4 +123,17 @@ absl::StatusOr<EvaluationResult> EvaluatePolicy(
   return result;
 }
 
+int FirstCollisionStep(const Task& task, const Trajectory& trajectory) {
+  for (size_t k = 1; k < trajectory.poses.size(); ++k) {
+    const Scene& scene = trajectory.poses[k];
+    for (size_t i = 0; i < scene.size(); ++i) {
+      if (VehicleCollides(task.vehicle, task.environment, scene,
+                          static_cast<int>(i))) {
+        return static_cast<int>(k);
+      }
+    }
+  }
+  return -1;
+}
+
 }  // namespace roboemu

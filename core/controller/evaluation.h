@@ -41,6 +41,10 @@ absl::StatusOr<std::vector<Trajectory>> RolloutOnModel(
     absl::Span<const Scene> starts, const EvaluationOptions& options,
     ThreadPool* pool);
 
+// Returns the first update k (>= 1) after which a vehicle of `trajectory`
+// collides (docs/model.md §10's test), or -1 if none does.
+int FirstCollisionStep(const Task& task, const Trajectory& trajectory);
+
 // Rolls the scenes out (RolloutOnModel) and scores them. `pool` (not owned)
 // may be null. Results do not depend on the number of threads. Returns
 // InvalidArgument for an invalid task, an empty scene list or a scene with

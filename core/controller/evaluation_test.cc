@@ -102,6 +102,20 @@ TEST(EvaluationTest, SameResultsOnOneTwoAndEightThreads) {
   }
 }
 
+TEST(EvaluationTest, FirstCollisionStepIsTheFirstPoseInAWall) {
+  const Task task = *NamedTask("follow_wall");
+  // The wall's face is y = WT = 0.5 and the body W/2 = 0.5 m to either
+  // side of the axle: an axle 3 m up is clear, one at y = 0.5 in the wall.
+  Trajectory t;
+  t.poses = {{{0, 3, 0}}, {{1, 3, 0}}, {{2, 0.5, 0}}, {{3, 3, 0}}};
+  EXPECT_EQ(FirstCollisionStep(task, t), 2);
+  t.poses[2] = {{2, 3, 0}};
+  EXPECT_EQ(FirstCollisionStep(task, t), -1);
+  // The start pose is not an update.
+  t.poses[0] = {{0, 0.5, 0}};
+  EXPECT_EQ(FirstCollisionStep(task, t), -1);
+}
+
 TEST(EvaluationTest, RejectsScenesOfTheWrongShape) {
   const Task task = *NamedTask("pass");
   const std::vector<Scene> one_vehicle = {{{0.0, 2.0, 0.0}}};

@@ -30,6 +30,7 @@
 #include "server/sqlite_job_store.h"
 #include "tests/testing/cli_runner.h"
 #include "tests/testing/grpc_matchers.h"
+#include "tests/testing/rpc_requests.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
@@ -300,6 +301,60 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
     if (curve[i].cycle() != i + 1 ||
         curve[i].train_rms_pct() != reference_curve[i].train_rms_pct() ||
         curve[i].test_rms_pct() != reference_curve[i].test_rms_pct()) {
+      if (++mismatches <= 3) {
+        ADD_FAILURE() << "curve point " << i << ": "
+                      << curve[i].ShortDebugString() << " vs "
+                      << reference_curve[i].ShortDebugString();
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+// A controller job killed with the server after a checkpoint and resumed
+// ends with the controller, and the curve, of a run never interrupted.
+TEST_F(OperationsTest, ResumedControllerJobGivesTheUninterruptedController) {
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--threads=2", "--max_running_jobs=2"}));
+  constexpr int kSteps = 400;
+  constexpr int kEvery = 40;
+  v1::StartJobRequest request = SmallControllerJob(kSteps);
+  v1::ControllerJob* job = request.mutable_controller();
+  job->set_hidden_units(8);
+  job->set_scenes_per_batch(4);
+  job->mutable_stages(0)->set_rollout_steps(20);
+  job->set_checkpoint_every(kEvery);
+  const std::string id = Start(request);
+  const v1::Job before = WaitUntil(id, [](const v1::Job& j) {
+    return j.cycles() > kEvery || Finished(j.state());
+  });
+  ASSERT_EQ(before.state(), v1::JOB_STATE_RUNNING)
+      << "the job must still be training at the kill: make it longer";
+  ASSERT_NO_FATAL_FAILURE(KillAndRestart());
+  ASSERT_EQ(Get(id).state(), v1::JOB_STATE_INTERRUPTED);
+  const CliResult resume = Cli({"resume", id, "--json"});
+  ASSERT_TRUE(resume.exited && resume.exit_code == 0) << resume.Describe();
+
+  const std::string reference_id = Start(request);
+  const v1::Job resumed = WaitFinished(id);
+  const v1::Job reference = WaitFinished(reference_id);
+  ASSERT_EQ(resumed.state(), v1::JOB_STATE_SUCCEEDED) << resumed.error();
+  ASSERT_EQ(reference.state(), v1::JOB_STATE_SUCCEEDED) << reference.error();
+  EXPECT_EQ(resumed.cycles(), kSteps);
+  // The controller text holds every weight as a hex float.
+  const std::string text = Export(resumed.model_id());
+  EXPECT_THAT(text, ::testing::StartsWith("roboemu-controller 1\n"));
+  EXPECT_EQ(text, Export(reference.model_id()));
+
+  const std::vector<v1::CurvePoint> curve = Curve(id);
+  const std::vector<v1::CurvePoint> reference_curve = Curve(reference_id);
+  ASSERT_THAT(curve, SizeIs(kSteps));
+  ASSERT_THAT(reference_curve, SizeIs(kSteps));
+  int mismatches = 0;
+  for (int i = 0; i < kSteps; ++i) {
+    if (curve[i].cycle() != i + 1 ||
+        curve[i].cost() != reference_curve[i].cost() ||
+        curve[i].success_rate() != reference_curve[i].success_rate() ||
+        curve[i].collision_rate() != reference_curve[i].collision_rate()) {
       if (++mismatches <= 3) {
         ADD_FAILURE() << "curve point " << i << ": "
                       << curve[i].ShortDebugString() << " vs "

@@ -25,10 +25,10 @@ v1::StartJobRequest SmallDynamicsJob(int64_t cycles);
 // one-layer controller, `steps` Adam steps of rollouts of K = 10 on 2
 // scenes, a task of 30 steps, 4 validation scenes, a point every step,
 // seed 1.
-v1::StartJobRequest SmallControllerJob(int steps,
-                                       const std::string& sensors = "analytical",
-                                       const std::string& dynamics = "analytical",
-                                       const std::string& task = "follow_wall");
+v1::StartJobRequest SmallControllerJob(
+    int steps, const std::string& sensors = "analytical",
+    const std::string& dynamics = "analytical",
+    const std::string& task = "follow_wall");
 
 // A Query of `model_id` with `rows` rows of `width` inputs, the value of
 // row r, column c being 0.5 + 0.25 r + 0.1 c.

@@ -1,0 +1,172 @@
+#include "client/reproduce_controllers.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/evaluate_command.h"
+#include "core/base/status_macros.h"
+#include "core/controller/controller_model.h"
+#include "core/controller/rule_controller.h"
+#include "core/emulator/presets.h"
+
+namespace roboemu::client {
+namespace {
+
+// The evaluation scenes' seed differs from every job's.
+constexpr uint64_t kSceneSeedOffset = 0x5eedc0de;
+
+v1::StartJobRequest EmulatorJob(const std::string& preset, double seconds,
+                                uint64_t seed) {
+  v1::StartJobRequest request;
+  request.set_preset(preset);
+  request.set_display_name(absl::StrCat("reproduce controllers ", preset));
+  v1::TrainingOptions* o = request.mutable_options();
+  o->set_seed(seed);
+  o->set_max_seconds(seconds);
+  absl::StatusOr<Preset> p = FindPreset(preset);
+  const int64_t cycles = p.ok() ? p->options.max_cycles : 10000;
+  o->set_report_every(static_cast<int32_t>(std::max<int64_t>(1, cycles / 100)));
+  return request;
+}
+
+// A controller job through `sensors` and `dynamics` (model ids or
+// "analytical"), the task's recommended recipe within `seconds`.
+v1::StartJobRequest ControllerJob(const std::string& task,
+                                  const std::string& sensors,
+                                  const std::string& dynamics, double seconds,
+                                  uint64_t seed) {
+  v1::StartJobRequest request;
+  v1::ControllerJob* job = request.mutable_controller();
+  job->set_task(task);
+  job->set_sensors(sensors);
+  job->set_dynamics(dynamics);
+  job->set_max_seconds(seconds);
+  job->set_seed(seed);
+  request.set_display_name(absl::StrCat("reproduce controller ", task));
+  return request;
+}
+
+// What a controller job was trained through.
+struct Through {
+  std::string label;
+  std::string sensors_preset;   // empty: analytical
+  std::string dynamics_preset;  // empty: analytical
+};
+
+}  // namespace
+
+absl::StatusOr<std::vector<ControllerRow>> ReproduceControllers(
+    JobRunner& runner, const ControllerReproduceOptions& o,
+    std::ostream& progress) {
+  progress << "== Emulators for the controllers\n";
+  const std::vector<std::string> presets = {"best_en1", "best_en3", "best_dyn1",
+                                            "en1v10"};
+  std::vector<JobSpec> emulator_jobs;
+  for (const std::string& preset : presets) {
+    emulator_jobs.push_back(
+        {preset, EmulatorJob(preset, o.emulator_seconds, o.seed)});
+  }
+  ASSIGN_OR_RETURN(
+      std::vector<JobOutcome> emulators,
+      runner.Run(emulator_jobs, /*export_models=*/false, progress));
+  std::map<std::string, JobOutcome> by_preset;
+  for (size_t i = 0; i < presets.size(); ++i) {
+    by_preset[presets[i]] = emulators[i];
+  }
+
+  const std::vector<std::pair<std::string, std::vector<Through>>> tasks = {
+      {"follow_wall",
+       {{"best_en1 + best_dyn1", "best_en1", "best_dyn1"},
+        {"en1v10 + best_dyn1 (weaker)", "en1v10", "best_dyn1"},
+        {"analytical", "", ""}}},
+      {"pass",
+       {{"best_en3 + best_dyn1", "best_en3", "best_dyn1"},
+        {"analytical", "", ""}}}};
+  std::vector<ControllerRow> rows;
+  for (const auto& [task_name, throughs] : tasks) {
+    progress << "== Controllers for " << task_name << "\n";
+    std::vector<JobSpec> jobs;
+    for (const Through& t : throughs) {
+      auto id = [&](const std::string& preset) {
+        return preset.empty() ? std::string("analytical")
+                              : by_preset[preset].job.model_id();
+      };
+      jobs.push_back(
+          {absl::StrCat(task_name, " through ", t.label),
+           ControllerJob(task_name, id(t.sensors_preset), id(t.dynamics_preset),
+                         o.controller_seconds, o.seed)});
+    }
+    ASSIGN_OR_RETURN(std::vector<JobOutcome> trained,
+                     runner.Run(jobs, /*export_models=*/true, progress));
+    ASSIGN_OR_RETURN(const Task task, NamedTask(task_name));
+    std::vector<std::shared_ptr<const ControllerModel>> models;
+    std::vector<std::pair<std::string, const SteeringPolicy*>> policies;
+    for (size_t i = 0; i < trained.size(); ++i) {
+      ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> model,
+                       ControllerModel::Parse(trained[i].serialized));
+      models.push_back(model);
+      policies.push_back({throughs[i].label, &models.back()->controller()});
+    }
+    ASSIGN_OR_RETURN(
+        const RuleController rule,
+        RuleController::Create(task.vehicle, task.dynamics.max_steer,
+                               RuleControllerOptions()));
+    policies.push_back({"rule baseline", &rule});
+    progress << "evaluating on " << o.scenes << " fresh scenes\n";
+    ASSIGN_OR_RETURN(const std::vector<EvaluatedPolicy> evaluated,
+                     EvaluatePolicies(task, policies, o.scenes,
+                                      o.seed + kSceneSeedOffset, o.threads));
+    for (size_t i = 0; i < evaluated.size(); ++i) {
+      ControllerRow row;
+      row.task = task_name;
+      row.controller = evaluated[i].name;
+      row.sensor_test_rms_pct = std::numeric_limits<double>::quiet_NaN();
+      if (i < trained.size()) {
+        row.train_seconds = trained[i].job.elapsed_seconds();
+        if (!throughs[i].sensors_preset.empty()) {
+          row.sensor_test_rms_pct =
+              by_preset[throughs[i].sensors_preset].job.test_rms_pct();
+        }
+      }
+      row.success_rate = evaluated[i].result.success_rate;
+      row.collision_rate = evaluated[i].result.collision_rate;
+      row.mean_error = evaluated[i].result.mean_error;
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+std::string ControllerReport(const ControllerReproduceOptions& o,
+                             const std::vector<ControllerRow>& rows) {
+  std::string out = absl::StrFormat(
+      "# Controllers trained through the emulators\n\n"
+      "docs/model.md §10. Each controller is rolled out on the analytical "
+      "models from the same %d fresh start scenes per task (seed %d) with "
+      "the exact steering mapping. Emulator jobs had %g s each, controller "
+      "jobs %g s each.\n\n"
+      "| task | trained through | sensor test rms_pct | train s | success | "
+      "collisions | task error |\n|---|---|---|---|---|---|---|\n",
+      o.scenes, o.seed + kSceneSeedOffset, o.emulator_seconds,
+      o.controller_seconds);
+  for (const ControllerRow& r : rows) {
+    absl::StrAppend(
+        &out, absl::StrFormat(
+                  "| %s | %s | %s | %s | %.1f %% | %.1f %% | %.4g |\n", r.task,
+                  r.controller,
+                  std::isnan(r.sensor_test_rms_pct)
+                      ? std::string("-")
+                      : absl::StrFormat("%.3g %%", r.sensor_test_rms_pct),
+                  r.train_seconds > 0 ? absl::StrFormat("%.0f", r.train_seconds)
+                                      : std::string("-"),
+                  100 * r.success_rate, 100 * r.collision_rate, r.mean_error));
+  }
+  return out;
+}
+
+}  // namespace roboemu::client
