@@ -13,6 +13,7 @@
 #include "api/text_fields.h"
 #include "core/base/status_macros.h"
 #include "core/emulator/emulator_spec.h"
+#include "server/controller_queries.h"
 #include "server/page_tokens.h"
 
 namespace roboemu::server {
@@ -145,6 +146,13 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
           "inputs: at most ", max_query_rows_,
           " rows (the server's max_query_rows), got ", request->inputs_size()));
     }
+    ASSIGN_OR_RETURN(const bool controller,
+                     registry_->IsController(request->model_id()));
+    if (controller) {
+      ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> model,
+                       registry_->GetController(request->model_id()));
+      return QueryController(*model, *request, response);
+    }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      registry_->Get(request->model_id()));
     ASSIGN_OR_RETURN(MatrixXd inputs,
@@ -183,6 +191,14 @@ grpc::Status EmulatorsServiceImpl::ExportModel(
     RETURN_IF_ERROR(RequireId(request->model_id()));
     ASSIGN_OR_RETURN(*response->mutable_model(),
                      ModelView(registry_, request->model_id()));
+    // A controller's text is exported as stored (it has no metadata block).
+    ASSIGN_OR_RETURN(const bool controller,
+                     registry_->IsController(request->model_id()));
+    if (controller) {
+      ASSIGN_OR_RETURN(*response->mutable_serialized(),
+                       registry_->Export(request->model_id()));
+      return absl::OkStatus();
+    }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      registry_->Get(request->model_id()));
     ASSIGN_OR_RETURN(const std::string metadata,

@@ -41,8 +41,9 @@ inline constexpr size_t kMaxStartJobRequestBytes = 64 << 10;
 using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
     const ResolvedJob& job, ThreadPool* pool, const TrainingHooks& hooks)>;
 
-// Returns TrainEmulator for the job (default_train.cc).
-TrainFunction DefaultTrainFunction();
+// Returns TrainEmulator for an emulator job, TrainControllerJob through the
+// models of `models` for a controller job (default_train.cc).
+TrainFunction DefaultTrainFunction(EmulatorLookup models);
 
 // Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->
 // STOPPED; RUNNING -> INTERRUPTED at Shutdown, and when found RUNNING in the
