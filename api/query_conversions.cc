@@ -41,14 +41,45 @@ void MatrixToRows(const MatrixXd& matrix,
   }
 }
 
+absl::StatusOr<MatrixXd> MatrixFromPacked(
+    const google::protobuf::RepeatedField<double>& values, int64_t rows,
+    int width, absl::string_view path) {
+  if (rows < 0 || values.size() != rows * width) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": must hold row_count x ", width, " = ",
+                     rows * width, " values, got ", values.size()));
+  }
+  MatrixXd matrix(rows, width);
+  for (int i = 0; i < values.size(); ++i) {
+    const double v = values.Get(i);
+    if (!std::isfinite(v)) {
+      return NonFiniteError(absl::StrCat(path, "[", i, "]"), v);
+    }
+    matrix(i / width, i % width) = v;
+  }
+  return matrix;
+}
+
+void MatrixToPacked(const MatrixXd& matrix, Eigen::Index first,
+                    Eigen::Index count,
+                    google::protobuf::RepeatedField<double>* values) {
+  values->Reserve(values->size() + static_cast<int>(count * matrix.cols()));
+  for (Eigen::Index r = first; r < first + count; ++r) {
+    for (Eigen::Index c = 0; c < matrix.cols(); ++c) values->Add(matrix(r, c));
+  }
+}
+
+void MatricesToPacked(const std::vector<MatrixXd>& matrices, size_t first,
+                      size_t count,
+                      google::protobuf::RepeatedField<double>* values) {
+  for (size_t i = first; i < first + count; ++i) {
+    MatrixToPacked(matrices[i], 0, matrices[i].rows(), values);
+  }
+}
+
 void MatrixToFlatRow(const MatrixXd& matrix,
                      google::protobuf::RepeatedPtrField<v1::Row>* rows) {
-  v1::Row* row = rows->Add();
-  row->mutable_values()->Reserve(static_cast<int>(matrix.size()));
-  for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
-    for (Eigen::Index c = 0; c < matrix.cols(); ++c)
-      row->add_values(matrix(r, c));
-  }
+  MatrixToPacked(matrix, 0, matrix.rows(), rows->Add()->mutable_values());
 }
 
 }  // namespace roboemu::api

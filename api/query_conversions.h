@@ -1,8 +1,12 @@
-// Rows of numbers (v1::Row) <-> Eigen matrices, for Emulators.Query.
+// Numbers of Emulators.Query <-> Eigen matrices: the packed layout (one
+// flat repeated double, row after row) and the nested one (v1::Row).
 #ifndef ROBOEMU_API_QUERY_CONVERSIONS_H_
 #define ROBOEMU_API_QUERY_CONVERSIONS_H_
 
 #include <google/protobuf/repeated_field.h>
+
+#include <cstdint>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
@@ -23,6 +27,22 @@ void MatrixToRows(const MatrixXd& matrix,
 // d output / d input, outputs major).
 void MatrixToFlatRow(const MatrixXd& matrix,
                      google::protobuf::RepeatedPtrField<v1::Row>* rows);
+
+// Returns `values` as a rows x `width` matrix; InvalidArgument naming
+// `path` for a count other than rows * width or a non-finite value
+// ("packed[7]").
+absl::StatusOr<MatrixXd> MatrixFromPacked(
+    const google::protobuf::RepeatedField<double>& values, int64_t rows,
+    int width, absl::string_view path);
+// Appends `count` rows of `matrix` from `first`, row after row.
+void MatrixToPacked(const MatrixXd& matrix, Eigen::Index first,
+                    Eigen::Index count,
+                    google::protobuf::RepeatedField<double>* values);
+// Appends `count` matrices of `matrices` from `first`, each flattened row
+// by row (a Jacobian's d output / d input, outputs major).
+void MatricesToPacked(const std::vector<MatrixXd>& matrices, size_t first,
+                      size_t count,
+                      google::protobuf::RepeatedField<double>* values);
 
 }  // namespace roboemu::api
 

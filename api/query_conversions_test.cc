@@ -52,5 +52,38 @@ TEST(MatrixToRowsTest, OneRowPerMatrixRowOrOneFlatRowOutputsMajor) {
   EXPECT_THAT(rows.Get(2).values(), ElementsAre(1, 2, 3, 4, 5, 6));
 }
 
+TEST(MatrixFromPackedTest, ReadsRowAfterRowAndNamesTheBadValue) {
+  google::protobuf::RepeatedField<double> values;
+  for (int i = 0; i < 6; ++i) values.Add(i);
+  auto matrix = MatrixFromPacked(values, 2, 3, "packed");
+  ASSERT_THAT(matrix, IsOk());
+  MatrixXd expected(2, 3);
+  expected << 0, 1, 2, 3, 4, 5;
+  EXPECT_EQ(*matrix, expected);
+  EXPECT_THAT(MatrixFromPacked(values, 3, 3, "packed"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "packed: must hold row_count x 3 = 9 values, got 6"));
+  values.Set(4, kInf);
+  EXPECT_THAT(MatrixFromPacked(values, 2, 3, "packed"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("packed[4]: must be finite")));
+}
+
+TEST(MatrixToPackedTest, RowsAndMatricesRowMajorFromAnOffset) {
+  MatrixXd matrix(3, 2);
+  matrix << 1, 2, 3, 4, 5, 6;
+  google::protobuf::RepeatedField<double> values;
+  MatrixToPacked(matrix, 1, 2, &values);
+  EXPECT_THAT(values, ElementsAre(3, 4, 5, 6));
+  MatrixXd other(1, 2);
+  other << 7, 8;
+  values.Clear();
+  MatricesToPacked({other, matrix}, 1, 1, &values);
+  EXPECT_THAT(values, ElementsAre(1, 2, 3, 4, 5, 6));
+  values.Clear();
+  MatricesToPacked({other, matrix}, 0, 2, &values);
+  EXPECT_THAT(values, ElementsAre(7, 8, 1, 2, 3, 4, 5, 6));
+}
+
 }  // namespace
 }  // namespace roboemu::api

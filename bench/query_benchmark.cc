@@ -1,6 +1,7 @@
 // Query latency and throughput of roboemu-server, measured from a separate
 // client process over loopback: p50/p99 of one-row Query calls
-// and rows per second of batched calls. It trains a tiny model through the
+// and rows per second of batched calls, in the nested (Row) and the packed
+// layout. It trains a tiny model through the
 // server first. Without --server it starts the roboemu-server binary itself
 // on a free port with a temporary store and stops it (SIGTERM) at the end.
 //
@@ -67,7 +68,7 @@ class OwnServer {
     dir_ = tmpl;
     const std::string port_file = dir_ + "/port";
     std::vector<std::string> args = {binary, "--listen=127.0.0.1:0",
-                                     "--port_file=" + port_file,
+                                     "--port-file=" + port_file,
                                      "--db=" + dir_ + "/store.db"};
     pid_ = fork();
     if (pid_ == 0) {
@@ -176,7 +177,11 @@ int Run(const Options& options) {
     context.set_deadline(std::chrono::system_clock::now() +
                          std::chrono::seconds(30));
     const grpc::Status s = emulators->Query(&context, request, &response);
-    if (!s.ok() || response.outputs_size() != request.inputs_size()) {
+    // 34 outputs a row (en1).
+    const int answered = request.inputs_size() > 0
+                             ? response.outputs_size()
+                             : response.packed_outputs_size() / 34;
+    if (!s.ok() || answered != request.inputs_size() + request.row_count()) {
       std::cerr << "Query: " << s.error_message() << "\n";
       std::exit(1);
     }
@@ -201,24 +206,39 @@ int Run(const Options& options) {
   const double single_seconds =
       std::chrono::duration<double>(Clock::now() - single_start).count();
 
-  // Batch throughput.
+  // Batch throughput, nested and packed: the same rows.
   std::vector<v1::QueryRequest> batches(options.batches + 2);
-  for (v1::QueryRequest& r : batches) {
-    r.set_model_id(model_id);
-    for (int k = 0; k < options.batch_rows; ++k) AddRandomPose(rng, &r);
+  std::vector<v1::QueryRequest> packed(batches.size());
+  for (size_t i = 0; i < batches.size(); ++i) {
+    batches[i].set_model_id(model_id);
+    for (int k = 0; k < options.batch_rows; ++k) {
+      AddRandomPose(rng, &batches[i]);
+    }
+    packed[i].set_model_id(model_id);
+    packed[i].set_row_count(options.batch_rows);
+    for (const v1::Row& row : batches[i].inputs()) {
+      for (double v : row.values()) packed[i].add_packed(v);
+    }
   }
-  query(batches[0]);  // warm-up
-  query(batches[1]);
-  std::vector<double> batch_ms;
-  const Clock::time_point batch_start = Clock::now();
-  for (int i = 2; i < options.batches + 2; ++i) {
-    const Clock::time_point t0 = Clock::now();
-    query(batches[i]);
-    batch_ms.push_back(
-        std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  const double batch_seconds =
-      std::chrono::duration<double>(Clock::now() - batch_start).count();
+  // Milliseconds of each timed call, after two warm-up calls.
+  auto time_batches = [&](const std::vector<v1::QueryRequest>& requests,
+                          double* seconds) {
+    query(requests[0]);
+    query(requests[1]);
+    std::vector<double> ms;
+    const Clock::time_point start = Clock::now();
+    for (size_t i = 2; i < requests.size(); ++i) {
+      const Clock::time_point t0 = Clock::now();
+      query(requests[i]);
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    *seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return ms;
+  };
+  double batch_seconds = 0.0, packed_seconds = 0.0;
+  const std::vector<double> batch_ms = time_batches(batches, &batch_seconds);
+  const std::vector<double> packed_ms = time_batches(packed, &packed_seconds);
 
   std::printf(
       "roboemu query benchmark: server %s, model %s (3-%d-34), "
@@ -231,14 +251,19 @@ int Run(const Options& options) {
               Percentile(micros, 0.50), Percentile(micros, 0.99),
               single_seconds * 1e6 / options.calls,
               options.calls / single_seconds);
-  std::printf(
-      "%-28s %8.2fms %8.2fms %8.2fms %10.0f rows/s\n",
-      absl::StrFormat("Query %d rows x %d", options.batch_rows, options.batches)
-          .c_str(),
-      Percentile(batch_ms, 0.50), Percentile(batch_ms, 0.99),
-      batch_seconds * 1e3 / options.batches,
-      static_cast<double>(options.batch_rows) * options.batches /
-          batch_seconds);
+  auto print_batches = [&](const char* layout, const std::vector<double>& ms,
+                           double seconds) {
+    std::printf(
+        "%-28s %8.2fms %8.2fms %8.2fms %10.0f rows/s\n",
+        absl::StrFormat("Query %d rows x %d %s", options.batch_rows,
+                        options.batches, layout)
+            .c_str(),
+        Percentile(ms, 0.50), Percentile(ms, 0.99),
+        seconds * 1e3 / options.batches,
+        static_cast<double>(options.batch_rows) * options.batches / seconds);
+  };
+  print_batches("rows", batch_ms, batch_seconds);
+  print_batches("packed", packed_ms, packed_seconds);
   return 0;
 }
 

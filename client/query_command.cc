@@ -21,8 +21,31 @@ namespace {
 using RowMatrixXd =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Rows per Query request: keeps each message well under the size limits.
-constexpr int kQueryBatchRows = 4096;
+// Input bytes per request, within the server's default receive limit
+// (4 MB), and rows per request, within its default max_query_rows.
+constexpr size_t kRequestBytes = 2 << 20;
+constexpr Eigen::Index kMaxRequestRows = 65536;
+// Answers up to this size come from one unary Query, larger ones from
+// QueryStream (a unary answer must fit a default client's 4 MB).
+constexpr size_t kUnaryAnswerBytes = 2 << 20;
+
+// Copies `count` rows of `width` values, packed in `values`, into rows
+// `first`.. of *matrix; Internal if the server sent another number.
+absl::Status CopyPacked(const google::protobuf::RepeatedField<double>& values,
+                        Eigen::Index first, Eigen::Index count, int width,
+                        const char* what, MatrixXd* matrix) {
+  if (values.size() != count * width) {
+    return absl::InternalError(
+        absl::StrFormat("server returned %d %s values for %d rows of %d",
+                        values.size(), what, count, width));
+  }
+  for (Eigen::Index r = 0; r < count; ++r) {
+    for (int c = 0; c < width; ++c) {
+      (*matrix)(first + r, c) = values.Get(r * width + c);
+    }
+  }
+  return absl::OkStatus();
+}
 
 absl::StatusOr<std::vector<double>> ParseNumbers(absl::string_view text,
                                                  absl::string_view flag,
@@ -70,41 +93,67 @@ absl::Status QueryRows(const RemoteFlags& flags, const Stubs& stubs,
   const int n_in = model.num_inputs(), n_out = model.num_outputs();
   outputs->resize(inputs.rows(), n_out);
   if (jacobian) jac->resize(inputs.rows(), n_out * n_in);
-  for (Eigen::Index start = 0; start < inputs.rows();
-       start += kQueryBatchRows) {
-    const Eigen::Index end =
-        std::min<Eigen::Index>(inputs.rows(), start + kQueryBatchRows);
+  const size_t answer_per_row = 8 * (n_out + (jacobian ? n_out * n_in : 0));
+  const Eigen::Index batch = std::clamp<Eigen::Index>(
+      kRequestBytes / (8 * std::max(n_in, 1)), 1, kMaxRequestRows);
+  // The answer's rows copied into *outputs and *jac from row `first`.
+  auto copy = [&](const google::protobuf::RepeatedField<double>& out,
+                  const google::protobuf::RepeatedField<double>& jacobians,
+                  Eigen::Index first, Eigen::Index count) -> absl::Status {
+    absl::Status status =
+        CopyPacked(out, first, count, n_out, "output", outputs);
+    if (status.ok() && jacobian) {
+      status =
+          CopyPacked(jacobians, first, count, n_out * n_in, "Jacobian", jac);
+    }
+    return status;
+  };
+  for (Eigen::Index start = 0; start < inputs.rows(); start += batch) {
+    const Eigen::Index count = std::min(batch, inputs.rows() - start);
     v1::QueryRequest request;
     request.set_model_id(model.id());
     request.set_want_jacobian(jacobian);
-    for (Eigen::Index r = start; r < end; ++r) {
-      v1::Row* row = request.add_inputs();
-      for (int c = 0; c < n_in; ++c) row->add_values(inputs(r, c));
+    request.set_row_count(static_cast<int32_t>(count));
+    request.mutable_packed()->Reserve(static_cast<int>(count * n_in));
+    for (Eigen::Index r = start; r < start + count; ++r) {
+      for (int c = 0; c < n_in; ++c) request.add_packed(inputs(r, c));
     }
-    v1::QueryResponse response;
-    const absl::Status status =
-        Call(flags, stubs.emulators.get(), &v1::Emulators::Stub::Query, request,
-             &response);
-    if (!status.ok()) return status;
-    if (response.outputs_size() != end - start ||
-        (jacobian && response.jacobians_size() != end - start)) {
-      return absl::InternalError(
-          absl::StrFormat("server returned %d rows for %d inputs",
-                          response.outputs_size(), end - start));
+    if (count * answer_per_row <= kUnaryAnswerBytes) {
+      v1::QueryResponse response;
+      absl::Status status =
+          Call(flags, stubs.emulators.get(), &v1::Emulators::Stub::Query,
+               request, &response);
+      if (status.ok()) {
+        status = copy(response.packed_outputs(), response.packed_jacobians(),
+                      start, count);
+      }
+      if (!status.ok()) return status;
+      continue;
     }
-    for (Eigen::Index r = start; r < end; ++r) {
-      const v1::Row& row = response.outputs(r - start);
-      if (row.values_size() != n_out) {
-        return absl::InternalError("server returned a row of the wrong width");
+    grpc::ClientContext context;
+    SetDeadline(flags, &context);
+    auto reader = stubs.emulators->QueryStream(&context, request);
+    v1::QueryChunk chunk;
+    Eigen::Index next = 0;
+    absl::Status copied;
+    while (copied.ok() && reader->Read(&chunk)) {
+      if (chunk.first_row() != next || chunk.row_count() > count - next) {
+        copied = absl::InternalError(
+            absl::StrFormat("server streamed rows %d.. after %d of %d",
+                            chunk.first_row(), next, count));
+        context.TryCancel();
+        break;
       }
-      for (int c = 0; c < n_out; ++c) (*outputs)(r, c) = row.values(c);
-      if (jacobian) {
-        const v1::Row& j = response.jacobians(r - start);
-        if (j.values_size() != n_out * n_in) {
-          return absl::InternalError("server returned a bad Jacobian");
-        }
-        for (int c = 0; c < n_out * n_in; ++c) (*jac)(r, c) = j.values(c);
-      }
+      copied = copy(chunk.packed_outputs(), chunk.packed_jacobians(),
+                    start + next, chunk.row_count());
+      next += chunk.row_count();
+    }
+    const absl::Status finished = api::FromGrpcStatus(reader->Finish());
+    if (!copied.ok()) return copied;
+    if (!finished.ok()) return finished;
+    if (next != count) {
+      return absl::InternalError(absl::StrFormat(
+          "server streamed %d rows for %d inputs", next, count));
     }
   }
   return absl::OkStatus();

@@ -35,7 +35,10 @@ void AddQueryCommand(CLI::App* app, QueryOptions* options);
 // server or the connection.
 int RunQueryCommand(const QueryOptions& options);
 
-// Queries `inputs` (rows x model.num_inputs()) in batches; fills `outputs`
+// Queries `inputs` (rows x model.num_inputs()) in batches of the packed
+// layout, each by one unary Query if its answer is small, else by
+// QueryStream (so any number of rows works with the default 4 MB
+// limits); fills `outputs`
 // (rows x num_outputs) and, with `jacobian`, `jac` (rows x num_outputs *
 // num_inputs, row-major per input row). Errors: the server's, or Internal
 // for a response of the wrong shape.

@@ -304,6 +304,41 @@ TEST_F(RemoteCliTest, QueryCsvHasSimulateShapeAndServerValues) {
   EXPECT_EQ(Slurp(out), q.out);
 }
 
+// 30,000 rows answer 8 MB, beyond a unary call's 4 MB: the CLI streams
+// them (QueryStream) and prints every row.
+TEST_F(RemoteCliTest, QueryOfA30000RowCsvAnswersEveryRow) {
+  const v1::Job job = TrainTiny();
+  const std::string in = dir_.File("big.csv");
+  std::string csv = "x,y,theta\n";
+  auto row = [](int r) {
+    return std::vector<double>{0.5 + (r % 300) * 0.01, 1.0 + (r % 7) * 0.25,
+                               -3.0 + (r % 600) * 0.01};
+  };
+  for (int r = 0; r < 30000; ++r) {
+    const std::vector<double> v = row(r);
+    absl::StrAppend(&csv, v[0], ",", v[1], ",", v[2], "\n");
+  }
+  Write(in, csv);
+  const std::string out = dir_.File("big_out.csv");
+  CliResult q =
+      Run(absl::StrCat("query ", job.model_id(), " -i ", in, " -o ", out));
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  auto table = ParseNumericCsv(Slurp(out), SensorNames(kEn1Sensors));
+  ASSERT_TRUE(table.ok()) << table.status();
+  ASSERT_EQ(table->rows.rows(), 30000);
+  const std::vector<int> sample = {0, 12345, 29999};
+  std::vector<std::vector<double>> inputs;
+  for (int r : sample) inputs.push_back(row(r));
+  const auto expected = ServerQuery(job.model_id(), inputs);
+  ASSERT_EQ(expected.size(), sample.size());
+  for (size_t k = 0; k < sample.size(); ++k) {
+    for (int i = 0; i < kEn1Sensors; ++i) {
+      EXPECT_DOUBLE_EQ(table->rows(sample[k], i), expected[k][i])
+          << sample[k] << "," << i;
+    }
+  }
+}
+
 TEST_F(RemoteCliTest, QueryJacobianAddsColumns) {
   const v1::Job job = TrainTiny();
   CliResult r =

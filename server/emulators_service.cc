@@ -2,6 +2,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -134,34 +136,133 @@ grpc::Status EmulatorsServiceImpl::GetModel(grpc::ServerContext*,
   return api::ToGrpcStatus(status);
 }
 
+absl::StatusOr<EmulatorsServiceImpl::PreparedQuery>
+EmulatorsServiceImpl::PrepareQuery(const v1::QueryRequest& request) const {
+  RETURN_IF_ERROR(RequireId(request.model_id()));
+  const bool nested = request.inputs_size() > 0;
+  if (nested && (request.packed_size() > 0 || request.row_count() != 0)) {
+    return absl::InvalidArgumentError(
+        "inputs: set either packed and row_count or (deprecated) inputs, "
+        "not both");
+  }
+  if (request.row_count() < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("row_count: must be >= 0, got ", request.row_count()));
+  }
+  const int64_t rows = nested ? request.inputs_size() : request.row_count();
+  if (rows > max_query_rows_) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        nested ? "inputs" : "row_count", ": at most ", max_query_rows_,
+        " rows (the server's max_query_rows), got ", rows));
+  }
+  PreparedQuery query;
+  query.nested = nested;
+  ASSIGN_OR_RETURN(query.emulator, registry_->Get(request.model_id()));
+  const int width = query.emulator->num_inputs();
+  if (nested) {
+    ASSIGN_OR_RETURN(query.inputs,
+                     api::MatrixFromRows(request.inputs(), width, "inputs"));
+  } else {
+    ASSIGN_OR_RETURN(query.inputs, api::MatrixFromPacked(request.packed(), rows,
+                                                         width, "packed"));
+  }
+  return query;
+}
+
+absl::Status EmulatorsServiceImpl::Evaluate(const PreparedQuery& query,
+                                            bool want_jacobian,
+                                            MatrixXd* outputs,
+                                            std::vector<MatrixXd>* jacobians) {
+  const absl::Time start = absl::Now();
+  RETURN_IF_ERROR(query.emulator->Query(query.inputs, outputs,
+                                        want_jacobian ? jacobians : nullptr));
+  if (metrics_.rows != nullptr) metrics_.rows->Increment(query.inputs.rows());
+  if (metrics_.duration_seconds != nullptr) {
+    metrics_.duration_seconds->Observe(
+        absl::ToDoubleSeconds(absl::Now() - start));
+  }
+  return absl::OkStatus();
+}
+
+size_t EmulatorsServiceImpl::AnswerBytesPerRow(const TrainedEmulator& emulator,
+                                               bool want_jacobian) {
+  const size_t outputs = emulator.num_outputs();
+  const size_t values =
+      outputs + (want_jacobian ? outputs * emulator.num_inputs() : 0);
+  // 8 bytes a double, and for the nested layout each Row's tags and
+  // lengths (at most 8 bytes, twice with Jacobians).
+  return 8 * values + 16;
+}
+
 grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          const v1::QueryRequest* request,
                                          v1::QueryResponse* response) {
-  const absl::Time start = absl::Now();
   absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(RequireId(request->model_id()));
-    if (request->inputs_size() > max_query_rows_) {
+    ASSIGN_OR_RETURN(const PreparedQuery query, PrepareQuery(*request));
+    const int64_t rows = query.inputs.rows();
+    const size_t per_row =
+        AnswerBytesPerRow(*query.emulator, request->want_jacobian());
+    if (rows * per_row > kMaxAnswerBytes) {
       return absl::InvalidArgumentError(absl::StrCat(
-          "inputs: at most ", max_query_rows_,
-          " rows (the server's max_query_rows), got ", request->inputs_size()));
+          query.nested ? "inputs" : "row_count", ": the answer to ", rows,
+          " rows would exceed 4 MB, gRPC's default receive limit (at most ",
+          kMaxAnswerBytes / per_row, " rows a call",
+          request->want_jacobian() ? " with Jacobians" : "",
+          " for this model): use QueryStream"));
     }
-    ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
-                     registry_->Get(request->model_id()));
-    ASSIGN_OR_RETURN(MatrixXd inputs,
-                     api::MatrixFromRows(request->inputs(),
-                                         emulator->num_inputs(), "inputs"));
     MatrixXd outputs;
     std::vector<MatrixXd> jacobians;
-    RETURN_IF_ERROR(emulator->Query(
-        inputs, &outputs, request->want_jacobian() ? &jacobians : nullptr));
-    api::MatrixToRows(outputs, response->mutable_outputs());
-    for (const MatrixXd& jacobian : jacobians) {
-      api::MatrixToFlatRow(jacobian, response->mutable_jacobians());
+    RETURN_IF_ERROR(
+        Evaluate(query, request->want_jacobian(), &outputs, &jacobians));
+    if (query.nested) {
+      api::MatrixToRows(outputs, response->mutable_outputs());
+      for (const MatrixXd& jacobian : jacobians) {
+        api::MatrixToFlatRow(jacobian, response->mutable_jacobians());
+      }
+    } else {
+      api::MatrixToPacked(outputs, 0, rows, response->mutable_packed_outputs());
+      api::MatricesToPacked(jacobians, 0, jacobians.size(),
+                            response->mutable_packed_jacobians());
     }
-    if (metrics_.rows != nullptr) metrics_.rows->Increment(inputs.rows());
-    if (metrics_.duration_seconds != nullptr) {
-      metrics_.duration_seconds->Observe(
-          absl::ToDoubleSeconds(absl::Now() - start));
+    return absl::OkStatus();
+  }();
+  return api::ToGrpcStatus(status);
+}
+
+grpc::Status EmulatorsServiceImpl::QueryStream(
+    grpc::ServerContext* context, const v1::QueryRequest* request,
+    grpc::ServerWriter<v1::QueryChunk>* writer) {
+  absl::Status status = [&]() -> absl::Status {
+    if (request->inputs_size() > 0) {
+      return absl::InvalidArgumentError(
+          "inputs: QueryStream takes packed rows only (packed and "
+          "row_count)");
+    }
+    ASSIGN_OR_RETURN(const PreparedQuery query, PrepareQuery(*request));
+    // One evaluation of every row, as Query's, so both answer the same
+    // bits; only the answer is cut into chunks.
+    MatrixXd outputs;
+    std::vector<MatrixXd> jacobians;
+    RETURN_IF_ERROR(
+        Evaluate(query, request->want_jacobian(), &outputs, &jacobians));
+    const int64_t rows = outputs.rows();
+    const int64_t per_chunk = std::max<int64_t>(
+        1, kChunkBytes /
+               AnswerBytesPerRow(*query.emulator, request->want_jacobian()));
+    for (int64_t first = 0; first < rows; first += per_chunk) {
+      const int64_t count = std::min(per_chunk, rows - first);
+      v1::QueryChunk chunk;
+      chunk.set_first_row(static_cast<int32_t>(first));
+      chunk.set_row_count(static_cast<int32_t>(count));
+      api::MatrixToPacked(outputs, first, count,
+                          chunk.mutable_packed_outputs());
+      if (!jacobians.empty()) {
+        api::MatricesToPacked(jacobians, first, count,
+                              chunk.mutable_packed_jacobians());
+      }
+      if (context->IsCancelled() || !writer->Write(chunk)) {
+        return absl::CancelledError("the client went away");
+      }
     }
     return absl::OkStatus();
   }();

@@ -3,7 +3,12 @@
 #define ROBOEMU_SERVER_EMULATORS_SERVICE_H_
 
 #include <cstddef>
+#include <memory>
+#include <vector>
 
+#include "absl/status/statusor.h"
+#include "core/base/eigen.h"
+#include "core/emulator/trained_emulator.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
@@ -22,6 +27,11 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
  public:
   // Rows per Query request, by default.
   static constexpr int kMaxQueryRows = 100000;
+  // Largest unary Query answer: gRPC's default receive limit (4 MiB) less
+  // room for the message framing.
+  static constexpr size_t kMaxAnswerBytes = (4 << 20) - (64 << 10);
+  // Answer bytes per QueryStream chunk, about.
+  static constexpr size_t kChunkBytes = 1 << 20;
   // Largest model text ImportModel takes: its ExportModel answer, the text
   // and the metadata, then fits gRPC's default 4 MiB receive limit.
   static constexpr size_t kMaxModelTextBytes = (4 << 20) - (128 << 10);
@@ -44,6 +54,9 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
   grpc::Status Query(grpc::ServerContext* context,
                      const v1::QueryRequest* request,
                      v1::QueryResponse* response) override;
+  grpc::Status QueryStream(grpc::ServerContext* context,
+                           const v1::QueryRequest* request,
+                           grpc::ServerWriter<v1::QueryChunk>* writer) override;
   grpc::Status DeleteModel(grpc::ServerContext* context,
                            const v1::DeleteModelRequest* request,
                            v1::DeleteModelResponse* response) override;
@@ -55,6 +68,22 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
                            v1::Model* response) override;
 
  private:
+  // A checked Query request: its emulator and inputs, and whether they came
+  // as (deprecated) rows.
+  struct PreparedQuery {
+    std::shared_ptr<const TrainedEmulator> emulator;
+    MatrixXd inputs;
+    bool nested = false;
+  };
+  absl::StatusOr<PreparedQuery> PrepareQuery(
+      const v1::QueryRequest& request) const;
+  // Queries the emulator on every row at once and counts it in metrics_.
+  absl::Status Evaluate(const PreparedQuery& query, bool want_jacobian,
+                        MatrixXd* outputs, std::vector<MatrixXd>* jacobians);
+  // An upper bound of the answer's bytes per row, in either layout.
+  static size_t AnswerBytesPerRow(const TrainedEmulator& emulator,
+                                  bool want_jacobian);
+
   ModelRegistry* const registry_;  // Not owned.
   const int max_query_rows_;
   const QueryMetrics metrics_;

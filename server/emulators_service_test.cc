@@ -3,8 +3,12 @@
 #include "server/emulators_service.h"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
+#include "absl/base/casts.h"
+#include "absl/strings/str_cat.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
 #include "core/emulator/trained_emulator.h"
@@ -22,6 +26,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::ElementsAreArray;
+using ::testing::IsEmpty;
 using ::testing::SizeIs;
 using ::testing::StartsWith;
 using Stub = v1::Emulators::Stub;
@@ -147,6 +152,146 @@ TEST_F(EmulatorsServiceTest, QueryWithANaNIsInvalidArgument) {
 TEST_F(EmulatorsServiceTest, QueryOfUnknownModelIsNotFound) {
   EXPECT_THAT(Query(QueryRows("model-nope", 1, 3)),
               StatusIs(absl::StatusCode::kNotFound));
+}
+
+// The doubles of `values`, as bits: "the same answer" means bit for bit.
+template <typename Values>
+std::vector<uint64_t> Bits(const Values& values) {
+  std::vector<uint64_t> bits;
+  for (double v : values) bits.push_back(absl::bit_cast<uint64_t>(v));
+  return bits;
+}
+
+// The values of every row, one after another.
+std::vector<double> Flatten(
+    const google::protobuf::RepeatedPtrField<v1::Row>& rows) {
+  std::vector<double> values;
+  for (const v1::Row& row : rows) {
+    values.insert(values.end(), row.values().begin(), row.values().end());
+  }
+  return values;
+}
+
+TEST_F(EmulatorsServiceTest, PackedQueryAnswersTheNestedQuerysBits) {
+  v1::QueryRequest nested = QueryRows(model_id(), 7, 3);
+  nested.set_want_jacobian(true);
+  v1::QueryRequest packed = PackedQuery(model_id(), 7, 3);
+  packed.set_want_jacobian(true);
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::QueryResponse rows, Query(nested));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::QueryResponse flat, Query(packed));
+  // Each answer in the layout of its request.
+  EXPECT_THAT(rows.packed_outputs(), IsEmpty());
+  EXPECT_THAT(flat.outputs(), IsEmpty());
+  EXPECT_THAT(flat.jacobians(), IsEmpty());
+  ASSERT_THAT(flat.packed_outputs(), SizeIs(7 * 34));
+  ASSERT_THAT(flat.packed_jacobians(), SizeIs(7 * 34 * 3));
+  EXPECT_EQ(Bits(flat.packed_outputs()), Bits(Flatten(rows.outputs())));
+  EXPECT_EQ(Bits(flat.packed_jacobians()), Bits(Flatten(rows.jacobians())));
+}
+
+// 3000 rows with Jacobians (1104 bytes a row at most): chunks of 949 rows,
+// in order, each under 4 MB, together the unary answer's bits.
+TEST_F(EmulatorsServiceTest, QueryStreamAnswersTheUnaryBitsInChunks) {
+  v1::QueryRequest request = PackedQuery(model_id(), 3000, 3);
+  request.set_want_jacobian(true);
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::QueryResponse unary, Query(request));
+  grpc::ClientContext context;
+  auto reader = emulators_->QueryStream(&context, request);
+  v1::QueryChunk chunk;
+  std::vector<double> outputs, jacobians;
+  std::vector<int> sizes;
+  while (reader->Read(&chunk)) {
+    EXPECT_EQ(chunk.first_row(), static_cast<int>(outputs.size() / 34));
+    EXPECT_LT(chunk.ByteSizeLong(), 4u << 20);
+    EXPECT_EQ(chunk.packed_outputs_size(), chunk.row_count() * 34);
+    EXPECT_EQ(chunk.packed_jacobians_size(), chunk.row_count() * 34 * 3);
+    sizes.push_back(chunk.row_count());
+    outputs.insert(outputs.end(), chunk.packed_outputs().begin(),
+                   chunk.packed_outputs().end());
+    jacobians.insert(jacobians.end(), chunk.packed_jacobians().begin(),
+                     chunk.packed_jacobians().end());
+  }
+  EXPECT_THAT(Rpc(reader->Finish()), IsOk());
+  EXPECT_THAT(sizes, ElementsAre(949, 949, 949, 153));
+  EXPECT_EQ(Bits(outputs), Bits(unary.packed_outputs()));
+  EXPECT_EQ(Bits(jacobians), Bits(unary.packed_jacobians()));
+}
+
+// A unary answer must fit a default client's 4 MB receive limit: with
+// Jacobians (34 + 102 doubles and at most 16 bytes of framing a row) that
+// is (4 MiB - 64 KiB) / 1104 = 3739 rows, in either layout.
+TEST_F(EmulatorsServiceTest, QueryRefusesAnAnswerBeyondTheReceiveLimit) {
+  v1::QueryRequest request = PackedQuery(model_id(), 3740, 3);
+  request.set_want_jacobian(true);
+  EXPECT_THAT(Query(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "row_count: the answer to 3740 rows would exceed 4 MB, "
+                       "gRPC's default receive limit (at most 3739 rows a "
+                       "call with Jacobians for this model): use "
+                       "QueryStream"));
+  for (v1::QueryRequest at_limit :
+       {PackedQuery(model_id(), 3739, 3), QueryRows(model_id(), 3739, 3)}) {
+    at_limit.set_want_jacobian(true);
+    ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::QueryResponse answer, Query(at_limit));
+    EXPECT_LT(answer.ByteSizeLong(), 4u << 20);
+  }
+  // Without Jacobians 3740 rows are 0.3 of that.
+  request.set_want_jacobian(false);
+  EXPECT_THAT(Query(request), IsOk());
+}
+
+TEST_F(EmulatorsServiceTest, PackedQueryErrorsNameTheField) {
+  v1::QueryRequest request = PackedQuery(model_id(), 2, 3);
+  request.mutable_packed()->RemoveLast();
+  EXPECT_THAT(Query(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "packed: must hold row_count x 3 = 6 values, got 5"));
+  request = PackedQuery(model_id(), 2, 3);
+  request.set_packed(4, std::nan(""));
+  EXPECT_THAT(Query(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("packed[4]: must be finite")));
+  request = PackedQuery(model_id(), 0, 3);
+  request.set_row_count(-1);
+  EXPECT_THAT(Query(request), StatusIs(absl::StatusCode::kInvalidArgument,
+                                       "row_count: must be >= 0, got -1"));
+  request = PackedQuery(model_id(), 1, 3);
+  *request.add_inputs() = QueryRows(model_id(), 1, 3).inputs(0);
+  EXPECT_THAT(Query(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "inputs: set either packed and row_count or "
+                       "(deprecated) inputs, not both"));
+  grpc::ClientContext context;
+  auto reader = emulators_->QueryStream(&context, QueryRows(model_id(), 1, 3));
+  v1::QueryChunk chunk;
+  EXPECT_FALSE(reader->Read(&chunk));
+  EXPECT_THAT(Rpc(reader->Finish()),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "inputs: QueryStream takes packed rows only (packed "
+                       "and row_count)"));
+}
+
+TEST(EmulatorsServiceLimitsTest, MaxQueryRowsBoundsEveryLayout) {
+  server::Server::Options options = TestServer::DefaultOptions();
+  options.max_query_rows = 4;
+  TestServer server(options);
+  const std::string id = TrainModel(server.trainer().get(), SmallJob(3));
+  auto emulators = server.emulators();
+  const char* message = ": at most 4 rows (the server's max_query_rows), got 5";
+  EXPECT_THAT(CallRpc(*emulators, &Stub::Query, QueryRows(id, 5, 3)),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       absl::StrCat("inputs", message)));
+  EXPECT_THAT(CallRpc(*emulators, &Stub::Query, PackedQuery(id, 5, 3)),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       absl::StrCat("row_count", message)));
+  grpc::ClientContext context;
+  auto reader = emulators->QueryStream(&context, PackedQuery(id, 5, 3));
+  v1::QueryChunk chunk;
+  EXPECT_FALSE(reader->Read(&chunk));
+  EXPECT_THAT(Rpc(reader->Finish()),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       absl::StrCat("row_count", message)));
+  EXPECT_THAT(CallRpc(*emulators, &Stub::Query, PackedQuery(id, 4, 3)), IsOk());
 }
 
 TEST_F(EmulatorsServiceTest, GetModelOfUnknownIdIsNotFound) {

@@ -15,12 +15,30 @@ v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed) {
   return request;
 }
 
+namespace {
+
+double QueryValue(int row, int column) {
+  return 0.5 + 0.25 * row + 0.1 * column;
+}
+
+}  // namespace
+
 v1::QueryRequest QueryRows(const std::string& model_id, int rows, int width) {
   v1::QueryRequest request;
   request.set_model_id(model_id);
   for (int r = 0; r < rows; ++r) {
     v1::Row* row = request.add_inputs();
-    for (int c = 0; c < width; ++c) row->add_values(0.5 + 0.25 * r + 0.1 * c);
+    for (int c = 0; c < width; ++c) row->add_values(QueryValue(r, c));
+  }
+  return request;
+}
+
+v1::QueryRequest PackedQuery(const std::string& model_id, int rows, int width) {
+  v1::QueryRequest request;
+  request.set_model_id(model_id);
+  request.set_row_count(rows);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < width; ++c) request.add_packed(QueryValue(r, c));
   }
   return request;
 }

@@ -19,6 +19,8 @@ v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed = 1);
 // A Query of `model_id` with `rows` rows of `width` inputs, the value of
 // row r, column c being 0.5 + 0.25 r + 0.1 c.
 v1::QueryRequest QueryRows(const std::string& model_id, int rows, int width);
+// The same query in the packed layout (packed and row_count).
+v1::QueryRequest PackedQuery(const std::string& model_id, int rows, int width);
 
 // A request whose job_id (or model_id) is `id`: GetJobRequest,
 // StopJobRequest, DeleteModelRequest, ...
