@@ -47,7 +47,10 @@ absl::Status NonFiniteError(absl::string_view path, double value) {
       absl::StrCat(path, ": must be finite, got ", value));
 }
 
-absl::Status CheckFinite(const Message& message, absl::string_view path) {
+absl::Status VisitFields(
+    const Message& message, absl::string_view path,
+    const std::function<absl::Status(const Message&, const FieldDescriptor&,
+                                     int, const std::string&)>& visit) {
   const Reflection* reflection = message.GetReflection();
   std::vector<const FieldDescriptor*> fields;
   reflection->ListFields(message, &fields);
@@ -59,17 +62,26 @@ absl::Status CheckFinite(const Message& message, absl::string_view path) {
       const std::string item =
           repeated ? absl::StrCat(name, "[", i, "]") : name;
       if (field->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
-        RETURN_IF_ERROR(CheckFinite(
+        RETURN_IF_ERROR(VisitFields(
             repeated ? reflection->GetRepeatedMessage(message, field, i)
                      : reflection->GetMessage(message, field),
-            item));
+            item, visit));
         continue;
       }
-      const double v = NumberOf(message, field, i);
-      if (!std::isfinite(v)) return NonFiniteError(item, v);
+      RETURN_IF_ERROR(visit(message, *field, i, item));
     }
   }
   return absl::OkStatus();
+}
+
+absl::Status CheckFinite(const Message& message, absl::string_view path) {
+  return VisitFields(message, path,
+                     [](const Message& m, const FieldDescriptor& field,
+                        int index, const std::string& item) {
+                       const double v = NumberOf(m, &field, index);
+                       return std::isfinite(v) ? absl::OkStatus()
+                                               : NonFiniteError(item, v);
+                     });
 }
 
 absl::Status RenameField(const absl::Status& status, absl::string_view from,

@@ -4,8 +4,10 @@
 #ifndef ROBOEMU_API_FIELD_CHECKS_H_
 #define ROBOEMU_API_FIELD_CHECKS_H_
 
+#include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
+#include <functional>
 #include <string>
 
 #include "absl/status/status.h"
@@ -15,6 +17,17 @@ namespace roboemu::api {
 
 // Returns "path.field", or "field" when `path` is empty.
 std::string FieldPath(absl::string_view path, absl::string_view field);
+
+// Calls `visit` for every element of every set field of `message` that is
+// not a message, nested messages included, with the element's path
+// (`path`.field[index]); `index` is 0 for a field that is not repeated.
+// Returns the first error `visit` returns.
+absl::Status VisitFields(const google::protobuf::Message& message,
+                         absl::string_view path,
+                         const std::function<absl::Status(
+                             const google::protobuf::Message& message,
+                             const google::protobuf::FieldDescriptor& field,
+                             int index, const std::string& path)>& visit);
 
 // Returns InvalidArgument "<path>: must be finite, got <value>".
 absl::Status NonFiniteError(absl::string_view path, double value);

@@ -4,12 +4,10 @@
 
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "api/field_checks.h"
-#include "core/base/status_macros.h"
 
 namespace roboemu::api {
 namespace {
@@ -93,38 +91,23 @@ absl::Status CheckId(absl::string_view id, absl::string_view path) {
 }
 
 absl::Status CheckTextFields(const Message& message, absl::string_view path) {
-  const Reflection* reflection = message.GetReflection();
-  std::vector<const FieldDescriptor*> fields;
-  reflection->ListFields(message, &fields);
-  for (const FieldDescriptor* field : fields) {
-    const FieldDescriptor::CppType type = field->cpp_type();
-    if (type != FieldDescriptor::CPPTYPE_STRING &&
-        type != FieldDescriptor::CPPTYPE_MESSAGE) {
-      continue;
-    }
-    if (field->name() == "serialized") continue;
-    const std::string name = FieldPath(path, field->name());
-    const bool repeated = field->is_repeated();
-    const int size = repeated ? reflection->FieldSize(message, field) : 1;
-    for (int i = 0; i < size; ++i) {
-      const std::string item =
-          repeated ? absl::StrCat(name, "[", i, "]") : name;
-      if (type == FieldDescriptor::CPPTYPE_MESSAGE) {
-        RETURN_IF_ERROR(CheckTextFields(
-            repeated ? reflection->GetRepeatedMessage(message, field, i)
-                     : reflection->GetMessage(message, field),
-            item));
-        continue;
-      }
-      std::string scratch;
-      const std::string& text =
-          repeated ? reflection->GetRepeatedStringReference(message, field, i,
-                                                            &scratch)
-                   : reflection->GetStringReference(message, field, &scratch);
-      RETURN_IF_ERROR(CheckText(text, item, LimitOf(*field)));
-    }
-  }
-  return absl::OkStatus();
+  return VisitFields(
+      message, path,
+      [](const Message& m, const FieldDescriptor& field, int index,
+         const std::string& item) {
+        if (field.cpp_type() != FieldDescriptor::CPPTYPE_STRING ||
+            field.name() == "serialized") {
+          return absl::OkStatus();
+        }
+        const Reflection* reflection = m.GetReflection();
+        std::string scratch;
+        const std::string& text =
+            field.is_repeated()
+                ? reflection->GetRepeatedStringReference(m, &field, index,
+                                                         &scratch)
+                : reflection->GetStringReference(m, &field, &scratch);
+        return CheckText(text, item, LimitOf(field));
+      });
 }
 
 absl::string_view ClampText(absl::string_view text, size_t max_bytes) {

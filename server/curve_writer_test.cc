@@ -6,6 +6,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/in_memory_job_store.h"
+#include "tests/testing/job_records.h"
 #include "tests/testing/status_matchers.h"
 
 namespace roboemu::server {
@@ -13,6 +14,7 @@ namespace {
 
 using ::roboemu::testing::IsOk;
 using ::roboemu::testing::StatusIs;
+using ::roboemu::testing::StoredCycles;
 using ::testing::ElementsAre;
 using ::testing::IsEmpty;
 
@@ -23,16 +25,6 @@ CycleReport Point(int64_t cycle) {
   point.test_rms_pct = 200.0 / cycle;
   point.elapsed_seconds = 0.5 * cycle;
   return point;
-}
-
-std::vector<int64_t> StoredCycles(JobStore* store, const std::string& id) {
-  std::vector<int64_t> cycles;
-  auto curve = store->ReadCurve(id, 0, 1000);
-  EXPECT_THAT(curve, IsOk());
-  if (curve.ok()) {
-    for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
-  }
-  return cycles;
 }
 
 class CurveWriterTest : public ::testing::Test {

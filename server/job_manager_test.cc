@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "gtest/gtest.h"
 #include "server/in_memory_job_store.h"
 #include "tests/testing/fake_training.h"
+#include "tests/testing/job_records.h"
 #include "tests/testing/status_matchers.h"
 
 namespace roboemu::server {
@@ -20,6 +22,7 @@ namespace {
 using ::roboemu::testing::FakeTraining;
 using ::roboemu::testing::IsOk;
 using ::roboemu::testing::StatusIs;
+using ::roboemu::testing::StoredCycles;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -33,16 +36,6 @@ v1::StartJobRequest Request(uint64_t seed, int64_t cycles = 5) {
   request.mutable_options()->set_seed(seed);
   request.set_display_name("job with seed " + std::to_string(seed));
   return request;
-}
-
-std::vector<int64_t> CurveCycles(JobStore* store, const std::string& id) {
-  std::vector<int64_t> cycles;
-  auto curve = store->ReadCurve(id, 0, 100000);
-  EXPECT_THAT(curve, IsOk());
-  if (curve.ok()) {
-    for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
-  }
-  return cycles;
 }
 
 class JobManagerTest : public ::testing::Test {
@@ -95,6 +88,23 @@ class JobManagerTest : public ::testing::Test {
     }
     ASSERT_THAT(job, IsOk());
     EXPECT_GE(job->cycles, cycles) << id;
+  }
+
+  // Submits a job of a million cycles of 1 ms each (a curve point every
+  // 1000, within the fixture's limit), checkpointed every
+  // `checkpoint_every`; returns it once it has run `cycles` cycles.
+  std::optional<JobRecord> StartPacedJob(uint64_t seed,
+                                         int64_t checkpoint_every,
+                                         int64_t cycles) {
+    fake_.Pace(absl::Milliseconds(1));
+    v1::StartJobRequest request = Request(seed, 1000000);
+    request.mutable_options()->set_report_every(1000);
+    request.mutable_options()->set_checkpoint_every(checkpoint_every);
+    absl::StatusOr<JobRecord> job = manager_->Submit(request);
+    EXPECT_THAT(job, IsOk());
+    if (!job.ok()) return std::nullopt;
+    WaitUntilCycle(job->id, cycles);
+    return *job;
   }
 
   InMemoryJobStore store_;
@@ -309,7 +319,7 @@ TEST_F(JobManagerTest, ShutdownInterruptsRunningKeepsQueuedRefusesNew) {
   ASSERT_THAT(manager_->Resume(running), IsOk());
   const JobRecord done = WaitFor(running, v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(done.cycles, 1000);
-  const std::vector<int64_t> cycles = CurveCycles(&store_, running);
+  const std::vector<int64_t> cycles = StoredCycles(&store_, running);
   ASSERT_EQ(cycles.size(), 1000u);
   EXPECT_EQ(cycles.front(), 1);
   EXPECT_EQ(cycles.back(), 1000);
@@ -317,15 +327,9 @@ TEST_F(JobManagerTest, ShutdownInterruptsRunningKeepsQueuedRefusesNew) {
 
 TEST_F(JobManagerTest, ShutdownLetsARunningJobReachADueCheckpoint) {
   StartManager();
-  fake_.Pace(absl::Milliseconds(1));
-  v1::StartJobRequest request = Request(41, 1000000);
-  // Within the fixture's 1000 curve points.
-  request.mutable_options()->set_report_every(1000);
-  request.mutable_options()->set_checkpoint_every(20);
-  auto job = manager_->Submit(request);
-  ASSERT_THAT(job, IsOk());
   // At ~1000 cycles/s the next checkpoint is due within 20 ms.
-  WaitUntilCycle(job->id, 30);
+  const std::optional<JobRecord> job = StartPacedJob(41, 20, 30);
+  ASSERT_TRUE(job.has_value());
   const int64_t at_shutdown = manager_->Get(job->id)->cycles;
   manager_->Shutdown(absl::Now() + absl::Seconds(20));
   const JobRecord interrupted = *manager_->Get(job->id);
@@ -354,14 +358,8 @@ TEST_F(JobManagerTest, ShutdownLetsARunningJobReachADueCheckpoint) {
 
 TEST_F(JobManagerTest, ShutdownStopsAtOnceWhenNoCheckpointIsDueInTime) {
   StartManager();
-  fake_.Pace(absl::Milliseconds(1));
-  v1::StartJobRequest request = Request(42, 1000000);
-  // Within the fixture's 1000 curve points.
-  request.mutable_options()->set_report_every(1000);
-  request.mutable_options()->set_checkpoint_every(900000);
-  auto job = manager_->Submit(request);
-  ASSERT_THAT(job, IsOk());
-  WaitUntilCycle(job->id, 10);
+  const std::optional<JobRecord> job = StartPacedJob(42, 900000, 10);
+  ASSERT_TRUE(job.has_value());
   const absl::Time start = absl::Now();
   manager_->Shutdown(start + absl::Seconds(20));
   // One cycle to stop, not the 15 minutes to the checkpoint.
@@ -414,7 +412,7 @@ TEST_F(JobManagerTest, CheckpointsReplaceThePreviousAndGoWhenTheJobEnds) {
   EXPECT_EQ(checkpoint->cycle, 4);
   EXPECT_EQ(checkpoint->data, "ckpt:4");
   // Every point up to the checkpoint is stored before it.
-  const std::vector<int64_t> cycles = CurveCycles(&store_, job->id);
+  const std::vector<int64_t> cycles = StoredCycles(&store_, job->id);
   ASSERT_GE(cycles.size(), 4u);
   EXPECT_EQ(cycles[3], 4);
   ASSERT_THAT(manager_->Stop(job->id), IsOk());
@@ -460,7 +458,7 @@ TEST_F(JobManagerTest, ResumeContinuesAnInterruptedJobFromItsCheckpoint) {
   EXPECT_FALSE(done.model_id.empty());
   EXPECT_THAT(fake_.resumed_from(), ElementsAre("ckpt:4"));
   // Points 5 and 6 of the first run were dropped and recomputed once.
-  EXPECT_THAT(CurveCycles(&store_, "job-crashed"),
+  EXPECT_THAT(StoredCycles(&store_, "job-crashed"),
               ElementsAre(1, 2, 3, 4, 5, 6, 7, 8, 9, 10));
   EXPECT_THAT(store_.GetCheckpoint("job-crashed"),
               StatusIs(absl::StatusCode::kNotFound));
@@ -490,7 +488,7 @@ TEST_F(JobManagerTest, ResumeWithoutACheckpointStartsOverFromCycleZero) {
   EXPECT_EQ(done.cycles, 10);
   EXPECT_THAT(fake_.resumed_from(), ElementsAre(""));
   // The first run's points 1..6 were dropped; the new run wrote each once.
-  EXPECT_THAT(CurveCycles(&store_, "job-bare"),
+  EXPECT_THAT(StoredCycles(&store_, "job-bare"),
               ElementsAre(1, 2, 3, 4, 5, 6, 7, 8, 9, 10));
 }
 

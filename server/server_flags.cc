@@ -77,7 +77,8 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app->add_option("--max-query-rows", options.max_query_rows,
-                  "most input rows per Query call")
+                  "most input rows per Query or QueryStream call (a unary "
+                  "answer is also held under 4 MB)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app->add_option("--http-listen", options.http_listen_address,

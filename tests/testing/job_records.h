@@ -1,11 +1,14 @@
-// Job and curve records with known contents, for the JobStore tests.
+// Job and curve records with known contents, and the cycles of a stored
+// curve, for the JobStore and JobManager tests.
 #ifndef ROBOEMU_TESTS_TESTING_JOB_RECORDS_H_
 #define ROBOEMU_TESTS_TESTING_JOB_RECORDS_H_
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "absl/time/time.h"
+#include "gtest/gtest.h"
 #include "server/job_store.h"
 
 namespace roboemu::testing {
@@ -37,6 +40,19 @@ inline CycleReport Point(int64_t cycle) {
   p.noise_applied = cycle % 2 == 0;
   p.step_reversed = cycle % 3 == 0;
   return p;
+}
+
+// The cycles of job `id`'s stored curve, in order (a failed read fails the
+// test and gives none).
+inline std::vector<int64_t> StoredCycles(server::JobStore* store,
+                                         const std::string& id) {
+  std::vector<int64_t> cycles;
+  auto curve = store->ReadCurve(id, 0, 100000);
+  EXPECT_TRUE(curve.ok()) << curve.status();
+  if (curve.ok()) {
+    for (const CycleReport& p : *curve) cycles.push_back(p.cycle);
+  }
+  return cycles;
 }
 
 }  // namespace roboemu::testing
