@@ -14,12 +14,20 @@
 
 namespace roboemu::server {
 absl::Status QueryController(const ControllerModel& model,
-                             const v1::QueryRequest& request,
+                             const v1::QueryRequest& request, int64_t row_count,
                              v1::QueryResponse* response) {
   const Controller& controller = model.controller();
-  ASSIGN_OR_RETURN(
-      const MatrixXd rows,
-      api::MatrixFromRows(request.inputs(), controller.num_inputs(), "inputs"));
+  const bool nested = request.inputs_size() > 0;
+  MatrixXd rows;
+  if (nested) {
+    ASSIGN_OR_RETURN(
+        rows, api::MatrixFromRows(request.inputs(), controller.num_inputs(),
+                                  "inputs"));
+  } else {
+    ASSIGN_OR_RETURN(rows,
+                     api::MatrixFromPacked(request.packed(), row_count,
+                                           controller.num_inputs(), "packed"));
+  }
   // The controller reads one column per vehicle.
   const MatrixXd inputs = rows.transpose();
   const Eigen::Index count = inputs.cols();
@@ -34,9 +42,19 @@ absl::Status QueryController(const ControllerModel& model,
     // Each column's steer depends on that column alone, so one backward
     // pass with unit seeds gives every row's gradient.
     controller.Backward(tape, VectorXd::Ones(count), d_weights, &d_inputs);
-    api::MatrixToRows(d_inputs.transpose(), response->mutable_jacobians());
+    // A row's Jacobian is 1 x inputs: the row of d_inputs^T.
+    if (nested) {
+      api::MatrixToRows(d_inputs.transpose(), response->mutable_jacobians());
+    } else {
+      api::MatrixToPacked(d_inputs.transpose(), 0, count,
+                          response->mutable_packed_jacobians());
+    }
   }
-  api::MatrixToRows(steer, response->mutable_outputs());
+  if (nested) {
+    api::MatrixToRows(steer, response->mutable_outputs());
+  } else {
+    api::MatrixToPacked(steer, 0, count, response->mutable_packed_outputs());
+  }
   return absl::OkStatus();
 }
 

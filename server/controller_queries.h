@@ -4,6 +4,8 @@
 #ifndef ROBOEMU_SERVER_CONTROLLER_QUERIES_H_
 #define ROBOEMU_SERVER_CONTROLLER_QUERIES_H_
 
+#include <cstdint>
+
 #include "absl/status/status.h"
 #include "core/controller/controller_model.h"
 #include "roboemu/v1/emulators.pb.h"
@@ -15,11 +17,12 @@ namespace roboemu::server {
 // Most start scenes one Rollout may ask for.
 inline constexpr int kMaxRolloutScenes = 10000;
 
-// Answers a Query of `model`: rows of r0..r33, lane_cos, lane_sin (physical
-// units) -> steer, with d steer / d input rows when asked. InvalidArgument
-// naming inputs[row] for a wrong width or a non-finite value.
+// Answers a Query of `model` in the request's layout (packed with
+// `row_count` rows, or nested): rows of r0..r33, lane_cos, lane_sin
+// (physical units) -> steer, with d steer / d input rows when asked.
+// InvalidArgument naming the field for a wrong width or a non-finite value.
 absl::Status QueryController(const ControllerModel& model,
-                             const v1::QueryRequest& request,
+                             const v1::QueryRequest& request, int64_t row_count,
                              v1::QueryResponse* response);
 
 // Rolls request.controller_model_id's controller out from request.scenes
