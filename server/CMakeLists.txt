@@ -40,6 +40,7 @@ add_library(roboemu_server_lib
   http_server.cc
   in_memory_job_store.cc
   job_manager.cc
+  job_manager_options.cc
   job_store.cc
   job_store_factory.cc
   log.cc
@@ -50,6 +51,7 @@ add_library(roboemu_server_lib
   postgres_connection.cc
   postgres_job_store.cc
   postgres_job_store_sql.cc
+  postgres_listener.cc
   record_views.cc
   resolved_job.cc
   roles.cc

@@ -43,7 +43,8 @@ absl::Status CurveWriter::Flush() {
   }
   absl::Status status = pending_.empty()
                             ? absl::OkStatus()
-                            : store_->AppendCurve(record_->id, pending_);
+                            : store_->AppendCurve(record_->id, pending_,
+                                                  record_->attempt);
   if (status.ok() && options_.points_written != nullptr) {
     options_.points_written->Increment(pending_.size());
   }
@@ -52,7 +53,7 @@ absl::Status CurveWriter::Flush() {
   record_->train_rms_pct = last.train_rms_pct;
   record_->test_rms_pct = last.test_rms_pct;
   record_->elapsed_seconds = last.elapsed_seconds;
-  if (status.ok()) status = store_->UpdateJob(*record_);
+  if (status.ok()) status = store_->UpdateJob(*record_, record_->attempt);
   pending_.clear();
   last_flush_ = absl::Now();
   if (on_flush_) on_flush_();

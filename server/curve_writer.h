@@ -20,7 +20,9 @@ namespace roboemu::server {
 // Flush(). Each flush also copies the last point's figures (cycles, train
 // and test rms_pct, elapsed seconds) into the job record and stores it.
 // Points beyond max_points for the job are dropped (one "curve_capped" log
-// line); the record's figures still follow them.
+// line); the record's figures still follow them. Every write is fenced by
+// the record's attempt (job_store.h), so a run that lost its claim writes
+// nothing.
 //
 // Not thread-safe: the job's runner thread owns it.
 class CurveWriter {

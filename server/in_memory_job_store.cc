@@ -1,10 +1,12 @@
 #include "server/in_memory_job_store.h"
 
 #include <algorithm>
+#include <iterator>
 #include <limits>
 #include <tuple>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "core/base/status_macros.h"
 
 namespace roboemu::server {
@@ -41,6 +43,40 @@ void InMemoryJobStore::TrimCurve(absl::string_view id, int64_t after_cycle) {
                points.end());
 }
 
+void InMemoryJobStore::AddEvent(absl::string_view job_id, JobEvent event) {
+  events_[std::string(job_id)].push_back(std::move(event));
+}
+
+absl::StatusOr<std::vector<JobEvent>> InMemoryJobStore::ListJobEvents(
+    absl::string_view job_id) {
+  absl::MutexLock lock(&mu_);
+  if (jobs_.find(job_id) == jobs_.end()) {
+    return absl::NotFoundError(absl::StrCat("job ", job_id));
+  }
+  auto it = events_.find(job_id);
+  if (it == events_.end()) return std::vector<JobEvent>();
+  return it->second;
+}
+
+absl::Status InMemoryJobStore::Heartbeat(absl::string_view replica_id,
+                                         absl::Time now,
+                                         absl::Time forget_before) {
+  RETURN_IF_ERROR(CheckReplicaId(replica_id));
+  absl::MutexLock lock(&mu_);
+  replicas_[std::string(replica_id)] = now;
+  for (auto it = replicas_.begin(); it != replicas_.end();) {
+    it = it->second < forget_before ? replicas_.erase(it) : std::next(it);
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<ReplicaRecord>> InMemoryJobStore::ListReplicas() {
+  absl::MutexLock lock(&mu_);
+  std::vector<ReplicaRecord> replicas;
+  for (const auto& [id, time] : replicas_) replicas.push_back({id, time});
+  return replicas;
+}
+
 absl::Status InMemoryJobStore::CreateJob(const JobRecord& job) {
   absl::MutexLock lock(&mu_);
   if (!jobs_.emplace(job.id, job).second) {
@@ -67,6 +103,10 @@ absl::Status InMemoryJobStore::FinishJob(const JobRecord& job,
         absl::StrCat("model ", model->id, " exists"));
   }
   ReplaceKeepingQueueState(job, stored);
+  if (attempt != kNoAttempt) {
+    AddEvent(job.id, {absl::Now(), attempt, "", kJobFinished,
+                      v1::JobState_Name(job.state)});
+  }
   if (auto checkpoint = checkpoints_.find(job.id);
       checkpoint != checkpoints_.end()) {
     checkpoints_.erase(checkpoint);
@@ -108,6 +148,8 @@ absl::Status InMemoryJobStore::DeleteJob(absl::string_view id) {
   if (curve != curves_.end()) curves_.erase(curve);
   auto checkpoint = checkpoints_.find(id);
   if (checkpoint != checkpoints_.end()) checkpoints_.erase(checkpoint);
+  auto events = events_.find(id);
+  if (events != events_.end()) events_.erase(events);
   return absl::OkStatus();
 }
 
@@ -204,6 +246,8 @@ absl::StatusOr<std::optional<JobRecord>> InMemoryJobStore::ClaimNextQueuedJob(
   oldest->replica_id = std::string(replica_id);
   oldest->lease_deadline = lease_deadline;
   oldest->start_time = now;
+  AddEvent(oldest->id,
+           {now, oldest->attempt, std::string(replica_id), kJobClaimed, ""});
   return *oldest;
 }
 
@@ -233,6 +277,10 @@ absl::StatusOr<int> InMemoryJobStore::RequeueExpiredLeases(absl::Time now) {
     job.cycles = resumable ? checkpoint->second.cycle : 0;
     TrimCurve(id, resumable ? checkpoint->second.cycle
                             : std::numeric_limits<int64_t>::min());
+    AddEvent(id, {now, job.attempt, "", kJobRequeued,
+                  RequeueDetail(resumable ? std::optional<int64_t>(
+                                                checkpoint->second.cycle)
+                                          : std::nullopt)});
     ++count;
   }
   return count;
@@ -255,6 +303,8 @@ absl::StatusOr<StoreStats> InMemoryJobStore::Stats() {
   stats.jobs = static_cast<int64_t>(jobs_.size());
   stats.models = static_cast<int64_t>(models_.size());
   for (const auto& [id, job] : jobs_) {
+    stats.queued_jobs += job.state == v1::JOB_STATE_QUEUED;
+    stats.running_jobs += job.state == v1::JOB_STATE_RUNNING;
     stats.bytes += job.id.size() + job.display_name.size() +
                    job.request.size() + job.error.size() + sizeof(JobRecord);
   }

@@ -60,6 +60,13 @@ class InMemoryJobStore : public JobStore {
   absl::Status RequestStop(absl::string_view job_id) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<StoreStats> Stats() override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<JobEvent>> ListJobEvents(
+      absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status Heartbeat(absl::string_view replica_id, absl::Time now,
+                         absl::Time forget_before) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<ReplicaRecord>> ListReplicas() override
+      ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status PutModel(const ModelRecord& model) override
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<ModelRecord> GetModel(absl::string_view id) override
@@ -78,7 +85,14 @@ class InMemoryJobStore : public JobStore {
   void TrimCurve(absl::string_view id, int64_t after_cycle)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
+  void AddEvent(absl::string_view job_id, JobEvent event)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
   absl::Mutex mu_;
+  std::map<std::string, std::vector<JobEvent>, std::less<>> events_
+      ABSL_GUARDED_BY(mu_);
+  std::map<std::string, absl::Time, std::less<>> replicas_
+      ABSL_GUARDED_BY(mu_);
   std::map<std::string, JobRecord, std::less<>> jobs_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, std::vector<CycleReport>, std::less<>> curves_
       ABSL_GUARDED_BY(mu_);

@@ -11,6 +11,7 @@
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/curve_writer.h"
+#include "server/job_manager_options.h"
 #include "server/log.h"
 #include "server/model_record_builder.h"
 
@@ -51,15 +52,6 @@ void LogStoreError(absl::string_view job_id, const absl::Status& status) {
       .Emit();
 }
 
-// ceil(a / b) for a >= 0, b > 0; no overflow even when a is near INT64_MAX.
-int64_t CeilDiv(int64_t a, int64_t b) { return a / b + (a % b != 0); }
-
-// Curve points a run of `options` reports: every report_every cycles and
-// after the last.
-int64_t CurvePoints(const TrainingOptions& options) {
-  return CeilDiv(options.max_cycles, std::max(options.report_every, 1));
-}
-
 // Sets the record's figures (the best network's), stop reason and final
 // state (STOPPED when stopped, else SUCCEEDED) from a finished run.
 void RecordResult(const TrainingResult& result, JobRecord* record) {
@@ -83,43 +75,32 @@ absl::Time NowMicros() {
 absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
     const Options& options, JobStore* store, ThreadPool* pool,
     TrainFunction train) {
-  if (options.max_running_jobs < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_running_jobs: must be >= 1, got ", options.max_running_jobs));
-  }
-  if (options.max_queued_jobs < 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_queued_jobs: must be >= 0, got ", options.max_queued_jobs));
-  }
-  if (options.max_stored_jobs < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_stored_jobs: must be >= 1, got ", options.max_stored_jobs));
-  }
-  if (options.max_curve_points_per_job < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_curve_points_per_job: must be >= 1, got ",
-                     options.max_curve_points_per_job));
-  }
-  if (options.curve_flush_points < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "curve_flush_points: must be >= 1, got ", options.curve_flush_points));
-  }
+  RETURN_IF_ERROR(CheckJobManagerOptions(options));
   if (store == nullptr || !train) {
     return absl::InvalidArgumentError(
         "JobManager: store and train are required");
   }
-  ASSIGN_OR_RETURN(
-      const int interrupted,
-      store->InterruptUnfinishedJobs(
-          NowMicros(), "the server stopped while the job was unfinished"));
-  if (interrupted > 0) {
-    LogLine("recovery").Add("interrupted_jobs", interrupted).Emit();
+  if (!options.shared_store) {
+    // Alone on the store: whatever is unfinished was a previous process's.
+    ASSIGN_OR_RETURN(
+        const int interrupted,
+        store->InterruptUnfinishedJobs(
+            NowMicros(), "the server stopped while the job was unfinished"));
+    if (interrupted > 0) {
+      LogLine("recovery").Add("interrupted_jobs", interrupted).Emit();
+    }
   }
   std::unique_ptr<JobManager> manager(
       new JobManager(options, store, pool, std::move(train)));
+  LogLine("replica")
+      .Add("replica", manager->replica_id_)
+      .Add("shared_store", options.shared_store ? "true" : "false")
+      .Emit();
+  manager->Beat();
   for (int i = 0; i < options.max_running_jobs; ++i) {
     manager->runners_.emplace_back([m = manager.get()] { m->RunnerLoop(); });
   }
+  manager->heartbeat_ = std::thread([m = manager.get()] { m->HeartbeatLoop(); });
   return manager;
 }
 
@@ -131,7 +112,9 @@ JobManager::JobManager(const Options& options, JobStore* store,
                      options.curve_points_written},
       store_(store),
       pool_(pool),
-      train_(std::move(train)) {}
+      train_(std::move(train)),
+      replica_id_(options.replica_id.empty() ? ids_.Next("replica")
+                                             : options.replica_id) {}
 
 JobManager::~JobManager() { Shutdown(); }
 
@@ -144,35 +127,7 @@ absl::Time JobManager::NextCreateTime() {
 }
 
 absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
-  if (options.hidden_units > options_.max_hidden_units) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "options.hidden_units: must be <= ", options_.max_hidden_units,
-        " (the server's max_hidden_units), got ", options.hidden_units));
-  }
-  for (const auto& [name, value] :
-       {std::pair<const char*, int>{"training_patterns",
-                                    options.training_patterns},
-        std::pair<const char*, int>{"test_patterns", options.test_patterns}}) {
-    if (value > options_.max_patterns_per_set) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "options.", name, ": must be <= ", options_.max_patterns_per_set,
-          " (the server's max_patterns_per_set), got ", value));
-    }
-  }
-  // Bounds the store's curve table: a client can't ask for a billion points.
-  if (CurvePoints(options) > options_.max_curve_points_per_job) {
-    const int64_t needed =
-        CeilDiv(options.max_cycles, options_.max_curve_points_per_job);
-    return absl::InvalidArgumentError(absl::StrCat(
-        "options.report_every: max_cycles ", options.max_cycles,
-        " / report_every ", options.report_every, " gives ",
-        CurvePoints(options),
-        " curve points, more than the server's "
-        "max_curve_points_per_job (",
-        options_.max_curve_points_per_job, "); use report_every >= ", needed,
-        " or fewer max_cycles"));
-  }
-  return absl::OkStatus();
+  return CheckJobLimits(options_, options);
 }
 
 absl::StatusOr<JobRecord> JobManager::Submit(
@@ -186,12 +141,13 @@ absl::StatusOr<JobRecord> JobManager::Submit(
     absl::MutexLock lock(&mu_);
     if (shutting_down_)
       return absl::UnavailableError("the server is shutting down");
-    if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) {
+    // Every job is created under mu_, so the count can't be overtaken here
+    // (other replicas may overtake it by a few).
+    ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
+    if (stats.queued_jobs >= options_.max_queued_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
           "job queue is full (", options_.max_queued_jobs, " jobs waiting)"));
     }
-    // Every job is created under mu_, so the count can't be overtaken.
-    ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
     if (stats.jobs >= options_.max_stored_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
           "the store holds ", stats.jobs,
@@ -214,105 +170,174 @@ absl::StatusOr<JobRecord> JobManager::Submit(
         .Add("preset", job->resolved.preset)
         .Add("max_cycles", job->resolved.options.max_cycles)
         .Emit();
-    EnqueueLocked(std::move(job));
+    WakeRunnerLocked();
   }
   return queued;
 }
 
-void JobManager::EnqueueLocked(std::shared_ptr<ActiveJob> job) {
-  const std::string id = job->record.id;
-  active_[id] = job;
-  queue_.push_back(std::move(job));
+void JobManager::WakeRunnerLocked() {
+  ++wakeups_;
   work_cv_.Signal();
   BumpLocked();
 }
 
-absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
+absl::StatusOr<std::shared_ptr<JobManager::ActiveJob>> JobManager::LoadJob(
+    const JobRecord& record) const {
   auto job = std::make_shared<ActiveJob>();
+  v1::StartJobRequest request;
+  if (!request.ParseFromString(record.request)) {
+    return absl::DataLossError(
+        absl::StrCat("store: job ", record.id, " has an unreadable request"));
+  }
+  ASSIGN_OR_RETURN(job->resolved, ResolveStartJobRequest(request));
+  RETURN_IF_ERROR(CheckLimits(job->resolved.options));
+  absl::StatusOr<CheckpointRecord> checkpoint =
+      store_->GetCheckpoint(record.id);
+  if (checkpoint.ok()) {
+    job->resume_from = std::move(checkpoint->data);
+    job->resume_cycle = checkpoint->cycle;
+  } else if (!absl::IsNotFound(checkpoint.status())) {
+    return checkpoint.status();
+  }
+  job->record = record;
+  return job;
+}
+
+absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
   JobRecord queued;
   {
     absl::MutexLock lock(&mu_);
     if (shutting_down_)
       return absl::UnavailableError("the server is shutting down");
-    if (auto it = active_.find(id); it != active_.end()) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("job ", id, " is ",
-                       StateWord(it->second->running ? v1::JOB_STATE_RUNNING
-                                                     : v1::JOB_STATE_QUEUED),
-                       "; only an INTERRUPTED job can be resumed"));
-    }
     ASSIGN_OR_RETURN(JobRecord record, store_->GetJob(id));
     if (record.state != v1::JOB_STATE_INTERRUPTED) {
       return absl::FailedPreconditionError(
           absl::StrCat("job ", id, " is ", StateWord(record.state),
                        "; only an INTERRUPTED job can be resumed"));
     }
-    absl::StatusOr<CheckpointRecord> checkpoint = store_->GetCheckpoint(id);
-    if (absl::IsNotFound(checkpoint.status())) {
+    ASSIGN_OR_RETURN(std::shared_ptr<ActiveJob> job, LoadJob(record));
+    if (job->resume_from.empty()) {
       return absl::FailedPreconditionError(absl::StrCat(
           "job ", id,
           " has no checkpoint (it ran without "
           "options.checkpoint_every or stopped before its first one)"));
     }
-    RETURN_IF_ERROR(checkpoint.status());
-    if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) {
+    ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
+    if (stats.queued_jobs >= options_.max_queued_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
           "job queue is full (", options_.max_queued_jobs, " jobs waiting)"));
     }
-    v1::StartJobRequest request;
-    if (!request.ParseFromString(record.request)) {
-      return absl::DataLossError(
-          absl::StrCat("store: job ", id, " has an unreadable request"));
-    }
-    ASSIGN_OR_RETURN(job->resolved, ResolveStartJobRequest(request));
-    RETURN_IF_ERROR(CheckLimits(job->resolved.options));
-    job->resume_from = std::move(checkpoint->data);
-    job->resume_cycle = checkpoint->cycle;
     record.state = v1::JOB_STATE_QUEUED;
     record.end_time = absl::InfinitePast();
     record.error.clear();
-    record.cycles = checkpoint->cycle;
+    record.cycles = job->resume_cycle;
     record.stop_reason = v1::STOP_REASON_UNSPECIFIED;
-    RETURN_IF_ERROR(store_->ResumeJob(record, checkpoint->cycle));
-    job->record = record;
+    RETURN_IF_ERROR(store_->ResumeJob(record, job->resume_cycle));
     queued = record;
     LogLine("job_resumed")
         .Add("job", queued.id)
         .Add("from_cycle", job->resume_cycle)
         .Emit();
-    EnqueueLocked(std::move(job));
+    WakeRunnerLocked();
   }
   return queued;
 }
 
 void JobManager::RunnerLoop() {
   while (true) {
-    std::shared_ptr<ActiveJob> job;
-    JobRecord started;
+    uint64_t wakeups = 0;
     {
       absl::MutexLock lock(&mu_);
-      // A CondVar rather than Await: the condition then runs only on the
-      // waiting thread, never inside another thread's Unlock.
-      while (!shutting_down_ && queue_.empty()) work_cv_.Wait(&mu_);
       if (shutting_down_) return;
-      job = queue_.front();
-      queue_.pop_front();
-      job->running = true;
-      job->run_start = absl::Now();
-      job->progress_cycle.store(job->resume_cycle);
-      job->record.state = v1::JOB_STATE_RUNNING;
-      job->record.start_time = NowMicros();
-      absl::Status status = store_->UpdateJob(job->record);
-      if (!status.ok()) LogStoreError(job->record.id, status);
-      BumpLocked();
-      started = job->record;
+      wakeups = wakeups_;
     }
-    LogLine line("job_started");
-    line.Add("job", started.id);
-    if (!job->resume_from.empty()) line.Add("from_cycle", job->resume_cycle);
-    line.Emit();
-    Run(job, started);
+    if (ClaimAndRun()) continue;
+    absl::MutexLock lock(&mu_);
+    // A CondVar rather than Await: the condition then runs only on the
+    // waiting thread, never inside another thread's Unlock.
+    const absl::Time deadline = absl::Now() + options_.queue_poll;
+    while (!shutting_down_ && wakeups_ == wakeups) {
+      if (work_cv_.WaitWithDeadline(&mu_, deadline)) break;
+    }
   }
+}
+
+bool JobManager::ClaimAndRun() {
+  const absl::Time now = NowMicros();
+  absl::StatusOr<std::optional<JobRecord>> claimed =
+      store_->ClaimNextQueuedJob(replica_id_, now + options_.lease, now);
+  if (!claimed.ok()) {
+    LogStoreError("", claimed.status());
+    return false;
+  }
+  if (!claimed->has_value()) return false;
+  JobRecord& record = **claimed;
+  absl::StatusOr<std::shared_ptr<ActiveJob>> loaded = LoadJob(record);
+  if (!loaded.ok()) {
+    auto job = std::make_shared<ActiveJob>();
+    job->record = record;
+    EndUnstarted(job, v1::JOB_STATE_FAILED, loaded.status().ToString());
+    return true;
+  }
+  std::shared_ptr<ActiveJob> job = *std::move(loaded);
+  bool shutting_down = false;
+  {
+    absl::MutexLock lock(&mu_);
+    shutting_down = shutting_down_;
+    job->run_start = absl::Now();
+    job->progress_cycle.store(job->resume_cycle);
+    active_[record.id] = job;
+    BumpLocked();
+  }
+  if (shutting_down) {
+    // Claimed as Shutdown began: not this replica's to run any more.
+    if (options_.shared_store) {
+      Release(record);
+      absl::MutexLock lock(&mu_);
+      active_.erase(record.id);
+    } else {
+      EndUnstarted(job, v1::JOB_STATE_INTERRUPTED,
+                   "the server shut down before the job started");
+    }
+    return true;
+  }
+  if (record.stop_requested) {
+    EndUnstarted(job, v1::JOB_STATE_STOPPED, "stopped before it started");
+    return true;
+  }
+  LogLine line("job_started");
+  line.Add("job", record.id)
+      .Add("attempt", record.attempt)
+      .Add("replica", replica_id_);
+  if (!job->resume_from.empty()) line.Add("from_cycle", job->resume_cycle);
+  line.Emit();
+  Run(job, record);
+  return true;
+}
+
+void JobManager::EndUnstarted(const std::shared_ptr<ActiveJob>& job,
+                              v1::JobState state, absl::string_view error) {
+  JobRecord record = job->record;
+  record.state = state;
+  record.end_time = NowMicros();
+  record.error = std::string(error);
+  Finish(job, std::move(record), nullptr);
+}
+
+void JobManager::Release(const JobRecord& record) {
+  // An expired lease is what RequeueExpiredLeases takes back.
+  absl::Status status =
+      store_->RenewLease(record.id, record.attempt, absl::InfinitePast())
+          .status();
+  if (status.ok()) status = store_->RequeueExpiredLeases(NowMicros()).status();
+  if (!status.ok()) {
+    LogStoreError(record.id, status);
+    return;
+  }
+  LogLine("job_released")
+      .Add("job", record.id)
+      .Add("attempt", record.attempt)
+      .Emit();
 }
 
 void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
@@ -320,6 +345,11 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
   absl::Status store_status;
   auto note = [&](const absl::Status& status) {
     if (!status.ok() && store_status.ok()) store_status = status;
+    if (absl::IsFailedPrecondition(status)) {
+      // Fenced out: the job was requeued under another attempt.
+      job->lost.store(true);
+      job->stop.store(true);
+    }
   };
   // Points kept so far: those before a resumed run's checkpoint.
   const int64_t kept_points = CeilDiv(
@@ -337,10 +367,27 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     // The curve up to `cycle` must be stored before the checkpoint that a
     // resume would continue after it.
     note(curve.Flush());
-    note(SaveCheckpoint(record.id, cycle, data));
+    note(SaveCheckpoint(record.id, record.attempt, cycle, data));
   };
   absl::StatusOr<TrainingResult> result = train_(job->resolved, pool_, hooks);
-  note(curve.Flush());
+  if (!job->lost.load()) note(curve.Flush());
+  bool released = false;
+  {
+    absl::MutexLock lock(&mu_);
+    released = job->stopped_by_shutdown && options_.shared_store;
+  }
+  if (job->lost.load() || released) {
+    // Another replica has (or will have) the job: leave it to that one.
+    if (released) Release(record);
+    LogLine(released ? "job_handed_back" : "job_lease_lost")
+        .Add("job", record.id)
+        .Add("attempt", record.attempt)
+        .Emit();
+    absl::MutexLock lock(&mu_);
+    active_.erase(record.id);
+    BumpLocked();
+    return;
+  }
 
   record.end_time = NowMicros();
   if (result.ok() && !store_status.ok()) result = store_status;
@@ -369,13 +416,14 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
   Finish(job, std::move(record), &*model);
 }
 
-absl::Status JobManager::SaveCheckpoint(absl::string_view job_id, int64_t cycle,
+absl::Status JobManager::SaveCheckpoint(absl::string_view job_id,
+                                        int64_t attempt, int64_t cycle,
                                         const std::string& data) {
   CheckpointRecord checkpoint;
   checkpoint.job_id = std::string(job_id);
   checkpoint.cycle = cycle;
   checkpoint.data = data;
-  absl::Status status = store_->PutCheckpoint(checkpoint);
+  absl::Status status = store_->PutCheckpoint(checkpoint, attempt);
   if (!status.ok()) {
     LogStoreError(job_id, status);
     return status;
@@ -394,13 +442,24 @@ void JobManager::Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
     // Under mu_, so no caller sees the final state in the store while the
     // job is still active here (DeleteJob right after it would fail).
     absl::MutexLock lock(&mu_);
-    absl::Status status = store_->FinishJob(record, model);
+    // An interrupted job keeps its checkpoint for Resume.
+    absl::Status status =
+        record.state == v1::JOB_STATE_INTERRUPTED
+            ? store_->UpdateJob(record, record.attempt)
+            : store_->FinishJob(record, model, record.attempt);
+    if (absl::IsFailedPrecondition(status) || absl::IsNotFound(status)) {
+      // The claim is gone: the job is another replica's now (or deleted).
+      LogStoreError(record.id, status);
+      active_.erase(record.id);
+      BumpLocked();
+      return;
+    }
     if (!status.ok()) {
       // The record must still leave RUNNING: retry without the model.
       record.state = v1::JOB_STATE_FAILED;
       record.error = absl::StrCat("store: ", status.ToString());
       record.model_id.clear();
-      absl::Status retry = store_->UpdateJob(record);
+      absl::Status retry = store_->FinishJob(record, nullptr, record.attempt);
       if (!retry.ok()) LogStoreError(record.id, retry);
     }
     job->record = record;
@@ -411,32 +470,34 @@ void JobManager::Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
 }
 
 absl::StatusOr<JobRecord> JobManager::Stop(absl::string_view id) {
-  JobRecord stopped;
+  JobRecord record;
   {
     absl::MutexLock lock(&mu_);
-    auto it = active_.find(id);
-    if (it == active_.end()) return store_->GetJob(id);
-    std::shared_ptr<ActiveJob> job = it->second;
-    if (job->running) {
-      job->stop.store(true);
+    if (auto it = active_.find(id); it != active_.end()) {
+      it->second->stop.store(true);
       return store_->GetJob(id);
     }
-    for (auto q = queue_.begin(); q != queue_.end(); ++q) {
-      if (*q == job) {
-        queue_.erase(q);
-        break;
-      }
+    ASSIGN_OR_RETURN(record, store_->GetJob(id));
+    if (record.state != v1::JOB_STATE_QUEUED &&
+        record.state != v1::JOB_STATE_RUNNING) {
+      return record;
     }
-    job->record.state = v1::JOB_STATE_STOPPED;
-    job->record.end_time = NowMicros();
-    job->record.error = "stopped before it started";
-    RETURN_IF_ERROR(store_->UpdateJob(job->record));
-    active_.erase(it);
+    // Seen by the replica running it at its next heartbeat, or by the one
+    // that claims it next.
+    absl::Status requested = store_->RequestStop(id);
+    if (absl::IsFailedPrecondition(requested)) return store_->GetJob(id);
+    RETURN_IF_ERROR(requested);
+    if (record.state == v1::JOB_STATE_RUNNING) return store_->GetJob(id);
+    // Still queued: stopped now. Should a replica claim it meanwhile, this
+    // write ends its claim (its writes are fenced by state RUNNING).
+    record.state = v1::JOB_STATE_STOPPED;
+    record.end_time = NowMicros();
+    record.error = "stopped before it started";
+    RETURN_IF_ERROR(store_->UpdateJob(record));
     BumpLocked();
-    stopped = job->record;
   }
-  LogFinished(stopped);
-  return stopped;
+  LogFinished(record);
+  return record;
 }
 
 absl::StatusOr<JobRecord> JobManager::Get(absl::string_view id) {
@@ -445,13 +506,13 @@ absl::StatusOr<JobRecord> JobManager::Get(absl::string_view id) {
 
 absl::Status JobManager::Delete(absl::string_view id) {
   absl::MutexLock lock(&mu_);
-  auto it = active_.find(id);
-  if (it != active_.end()) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("job ", id, " is ",
-                     StateWord(it->second->running ? v1::JOB_STATE_RUNNING
-                                                   : v1::JOB_STATE_QUEUED),
-                     "; stop it first"));
+  ASSIGN_OR_RETURN(const JobRecord record, store_->GetJob(id));
+  if (active_.contains(id) || record.state == v1::JOB_STATE_QUEUED ||
+      record.state == v1::JOB_STATE_RUNNING) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "job ", id, " is ",
+        StateWord(active_.contains(id) ? v1::JOB_STATE_RUNNING : record.state),
+        "; stop it first"));
   }
   RETURN_IF_ERROR(store_->DeleteJob(id));
   BumpLocked();
@@ -471,10 +532,10 @@ absl::StatusOr<std::vector<CycleReport>> JobManager::ReadCurve(
 JobManager::Activity JobManager::CurrentActivity() {
   const absl::Time now = absl::Now();
   Activity activity;
+  absl::StatusOr<StoreStats> stats = store_->Stats();
+  if (stats.ok()) activity.queued_jobs = static_cast<int>(stats->queued_jobs);
   absl::MutexLock lock(&mu_);
-  activity.queued_jobs = static_cast<int>(queue_.size());
   for (const auto& [id, job] : active_) {
-    if (!job->running) continue;
     ++activity.running_jobs;
     const double seconds = absl::ToDoubleSeconds(now - job->run_start);
     const int64_t cycles =
@@ -510,35 +571,90 @@ uint64_t JobManager::WaitForUpdate(uint64_t seen, absl::Duration timeout) {
   return generation_;
 }
 
+std::unique_ptr<JobStore::Subscription> JobManager::FollowOtherReplicas(
+    absl::string_view job_id) {
+  return store_->Subscribe(job_id, [this] { Bump(); });
+}
+
+void JobManager::HeartbeatLoop() {
+  while (true) {
+    {
+      absl::MutexLock lock(&mu_);
+      const absl::Time deadline = absl::Now() + options_.heartbeat;
+      while (!shutting_down_) {
+        if (shutdown_cv_.WaitWithDeadline(&mu_, deadline)) break;
+      }
+      if (shutting_down_) return;
+    }
+    Beat();
+  }
+}
+
+void JobManager::Beat() {
+  std::vector<std::shared_ptr<ActiveJob>> running;
+  {
+    absl::MutexLock lock(&mu_);
+    for (const auto& [id, job] : active_) running.push_back(job);
+  }
+  const absl::Time now = NowMicros();
+  for (const std::shared_ptr<ActiveJob>& job : running) {
+    absl::StatusOr<bool> renewed = store_->RenewLease(
+        job->record.id, job->record.attempt, now + options_.lease);
+    if (renewed.ok()) {
+      if (*renewed) job->stop.store(true);  // StopJob on some replica
+    } else if (absl::IsFailedPrecondition(renewed.status()) ||
+               absl::IsNotFound(renewed.status())) {
+      job->lost.store(true);
+      job->stop.store(true);
+    } else {
+      LogStoreError(job->record.id, renewed.status());
+    }
+  }
+  absl::Status alive =
+      store_->Heartbeat(replica_id_, now, now - 10 * options_.lease);
+  if (!alive.ok() && !absl::IsUnimplemented(alive)) {
+    LogStoreError("", alive);
+  }
+  absl::StatusOr<int> requeued = store_->RequeueExpiredLeases(now);
+  if (!requeued.ok()) {
+    LogStoreError("", requeued.status());
+  } else if (*requeued > 0) {
+    LogLine("requeued_expired_leases").Add("jobs", *requeued).Emit();
+    absl::MutexLock lock(&mu_);
+    ++wakeups_;
+    work_cv_.SignalAll();
+    BumpLocked();
+  }
+}
+
 void JobManager::Shutdown() {
-  std::vector<JobRecord> interrupted;
   {
     absl::MutexLock lock(&mu_);
     if (joined_) return;
     shutting_down_ = true;
     for (auto& [id, job] : active_) {
-      if (job->running) {
-        job->stopped_by_shutdown = true;
-        job->stop.store(true);
-      }
+      job->stopped_by_shutdown = true;
+      job->stop.store(true);
     }
-    for (const std::shared_ptr<ActiveJob>& job : queue_) {
-      job->record.state = v1::JOB_STATE_INTERRUPTED;
-      job->record.end_time = NowMicros();
-      job->record.error = "the server shut down before the job started";
-      absl::Status status = store_->UpdateJob(job->record);
-      if (!status.ok()) LogStoreError(job->record.id, status);
-      interrupted.push_back(job->record);
-      active_.erase(job->record.id);
-    }
-    queue_.clear();
     work_cv_.SignalAll();
+    shutdown_cv_.SignalAll();
     BumpLocked();
   }
-  for (const JobRecord& record : interrupted) LogFinished(record);
   for (std::thread& runner : runners_) runner.join();
+  if (heartbeat_.joinable()) heartbeat_.join();
+  if (!options_.shared_store) {
+    // No runner is left, so only queued jobs are unfinished.
+    absl::StatusOr<int> interrupted = store_->InterruptUnfinishedJobs(
+        NowMicros(), "the server shut down before the job started");
+    if (!interrupted.ok()) {
+      LogStoreError("", interrupted.status());
+    } else if (*interrupted > 0) {
+      LogLine("shutdown").Add("interrupted_jobs", *interrupted).Emit();
+    }
+  }
   absl::MutexLock lock(&mu_);
   joined_ = true;
+  BumpLocked();
 }
 
 }  // namespace roboemu::server

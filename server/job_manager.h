@@ -1,11 +1,11 @@
-// Runs training jobs: a bounded number at once, the rest in a bounded FIFO
-// queue, every state change persisted to the JobStore.
+// Runs training jobs from the JobStore's queue: a bounded number at once
+// per replica, every state change persisted to the store and fenced by the
+// job's attempt, so replicas sharing a store run each job once.
 #ifndef ROBOEMU_SERVER_JOB_MANAGER_H_
 #define ROBOEMU_SERVER_JOB_MANAGER_H_
 
 #include <atomic>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -50,10 +50,29 @@ TrainFunction DefaultTrainFunction();
 // Every job event (queued, started, checkpoint, resumed, finished, failed)
 // is one structured stderr line (server/log.h).
 //
-// Runner threads (max_running_jobs of them) are the manager's own; the
-// compute pool is shared and not owned. Watchers never receive pushed data:
-// they read the curve from the store by cursor and wait for the generation
-// counter to change, so a slow watcher costs the trainer nothing.
+// The queue is the store's: Submit stores a QUEUED job and each of the
+// max_running_jobs runner threads claims the oldest queued job
+// (JobStore::ClaimNextQueuedJob), whichever replica queued it. A heartbeat
+// thread renews the lease of every job this replica runs, sees stop
+// requests made on other replicas, records the replica as alive, and
+// requeues the jobs whose lease expired (their replica died): they continue
+// from their checkpoint, or from cycle 0 with their curve reset. A run whose
+// lease was lost (its job requeued meanwhile) stops without writing; its
+// writes are fenced anyway.
+//
+// With `shared_store` false (one process owns the store) the rules above
+// for start-up and shutdown apply: unfinished jobs found at Create are
+// INTERRUPTED, and Shutdown stops running jobs and interrupts queued ones.
+// With `shared_store` true other replicas may be running those jobs: Create
+// leaves the store as it is (only expired leases are taken over), and
+// Shutdown leaves queued jobs QUEUED and releases its running jobs back to
+// the queue (lease dropped), so another replica continues them.
+//
+// Runner threads are the manager's own; the compute pool is shared and not
+// owned. Watchers never receive pushed data: they read the curve from the
+// store by cursor and wait for the generation counter to change (a store
+// subscription bumps it for writes by other replicas), so a slow watcher
+// costs the trainer nothing.
 //
 // Thread-safe.
 class JobManager {
@@ -81,6 +100,18 @@ class JobManager {
     int64_t max_curve_points_per_job = 100000;
     // Counts the curve points stored; not owned, may be null.
     Counter* curve_points_written = nullptr;
+    // This replica's name in the store (claims, heartbeats); empty picks
+    // "replica-<random hex>".
+    std::string replica_id;
+    // Other processes share the store (see the class comment).
+    bool shared_store = false;
+    // A claimed job's lease, renewed every `heartbeat`; a replica silent for
+    // `lease` loses its jobs to the others.
+    absl::Duration lease = absl::Seconds(10);
+    absl::Duration heartbeat = absl::Seconds(2);
+    // How often idle runners look for jobs other replicas queued (jobs
+    // queued here wake them at once).
+    absl::Duration queue_poll = absl::Milliseconds(500);
   };
 
   // What is running now, for ServerStatus.
@@ -94,7 +125,8 @@ class JobManager {
     std::vector<std::pair<std::string, double>> job_cycles_per_second;
   };
 
-  // Marks the store's unfinished jobs INTERRUPTED and starts the runners.
+  // Without shared_store, marks the store's unfinished jobs INTERRUPTED;
+  // then starts the runners and the heartbeat.
   // `store` and `pool` are not owned and must outlive the manager.
   static absl::StatusOr<std::unique_ptr<JobManager>> Create(
       const Options& options, JobStore* store, ThreadPool* pool,
@@ -112,7 +144,8 @@ class JobManager {
       ABSL_LOCKS_EXCLUDED(mu_);
   // Stops a job (see the state machine); returns its record after the
   // request: STOPPED if it was queued, still RUNNING if it was running (it
-  // stops at its next cycle), unchanged if finished. NotFound if unknown.
+  // stops at its next cycle, or after the next heartbeat of the replica
+  // running it), unchanged if finished. NotFound if unknown.
   absl::StatusOr<JobRecord> Stop(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
   // Requeues an INTERRUPTED job that has a checkpoint, under the same id: it
   // continues from the checkpoint's cycle, whose later curve points are
@@ -134,8 +167,16 @@ class JobManager {
                                                      int64_t from_cycle,
                                                      int limit);
 
+  // Running jobs are this replica's; queued jobs are the store's.
   Activity CurrentActivity() ABSL_LOCKS_EXCLUDED(mu_);
   const Options& options() const { return options_; }
+  const std::string& replica_id() const { return replica_id_; }
+
+  // Bumps generation() whenever another replica writes the job's curve or
+  // finishes it, until the returned subscription is destroyed; null if the
+  // store has no other writers.
+  std::unique_ptr<JobStore::Subscription> FollowOtherReplicas(
+      absl::string_view job_id);
 
   // Returns a counter that grows whenever a curve batch or a job state is
   // persisted.
@@ -145,9 +186,9 @@ class JobManager {
   uint64_t WaitForUpdate(uint64_t seen, absl::Duration timeout)
       ABSL_LOCKS_EXCLUDED(mu_);
 
-  // Refuses new jobs, stops running ones at their next cycle (they end
-  // STOPPED with their model), marks queued ones INTERRUPTED, persists and
-  // joins the runners. Idempotent.
+  // Refuses new jobs and joins the runners. Without shared_store, running
+  // jobs stop at their next cycle (STOPPED with their model) and queued ones
+  // become INTERRUPTED; with it, see the class comment. Idempotent.
   void Shutdown() ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
@@ -161,17 +202,32 @@ class JobManager {
     std::string resume_from;
     int64_t resume_cycle = 0;
     std::atomic<bool> stop{false};
+    // The heartbeat found the claim gone: the run must write nothing more.
+    std::atomic<bool> lost{false};
     // The last reported cycle (written by the runner, read by
     // CurrentActivity without the runner taking mu_ every cycle).
     std::atomic<int64_t> progress_cycle{0};
-    bool running = false;
     bool stopped_by_shutdown = false;
     absl::Time run_start = absl::InfinitePast();  // when Run began
   };
 
-  // Queues `job` (its record already QUEUED in the store) for a runner.
-  void EnqueueLocked(std::shared_ptr<ActiveJob> job)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Wakes a runner: a job was queued.
+  void WakeRunnerLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The job a claim returned, with its resolved request and checkpoint.
+  absl::StatusOr<std::shared_ptr<ActiveJob>> LoadJob(
+      const JobRecord& record) const;
+  // Claims and runs one job; false if there was none to claim.
+  bool ClaimAndRun() ABSL_LOCKS_EXCLUDED(mu_);
+  // Ends a claimed job that never started training, with `state` and
+  // `error`.
+  void EndUnstarted(const std::shared_ptr<ActiveJob>& job, v1::JobState state,
+                    absl::string_view error) ABSL_LOCKS_EXCLUDED(mu_);
+  // Hands a claimed job back to the queue: its lease dropped and requeued.
+  void Release(const JobRecord& record);
+  void HeartbeatLoop() ABSL_LOCKS_EXCLUDED(mu_);
+  // One heartbeat: renews the leases, records the replica, requeues
+  // expired leases.
+  void Beat() ABSL_LOCKS_EXCLUDED(mu_);
 
   JobManager(const Options& options, JobStore* store, ThreadPool* pool,
              TrainFunction train);
@@ -181,8 +237,8 @@ class JobManager {
       ABSL_LOCKS_EXCLUDED(mu_);
   // Stores `data` as the job's checkpoint of `cycle` and logs it; the
   // store's error (logged) if that fails.
-  absl::Status SaveCheckpoint(absl::string_view job_id, int64_t cycle,
-                              const std::string& data);
+  absl::Status SaveCheckpoint(absl::string_view job_id, int64_t attempt,
+                              int64_t cycle, const std::string& data);
   // Persists the job's final record (and model) and retires it.
   void Finish(const std::shared_ptr<ActiveJob>& job, JobRecord record,
               const ModelRecord* model) ABSL_LOCKS_EXCLUDED(mu_);
@@ -198,18 +254,23 @@ class JobManager {
   ThreadPool* const pool_;  // Not owned.
   const TrainFunction train_;
   IdGenerator ids_;
+  const std::string replica_id_;
   std::vector<std::thread> runners_;
+  std::thread heartbeat_;
 
   // State below is protected by mu_.
   absl::Mutex mu_;
-  absl::CondVar work_cv_;    // queue_ grew or shutting_down_ was set
+  absl::CondVar work_cv_;    // wakeups_ grew or shutting_down_ was set
   absl::CondVar update_cv_;  // generation_ grew
+  absl::CondVar shutdown_cv_;  // shutting_down_ was set
   bool shutting_down_ ABSL_GUARDED_BY(mu_) = false;
   bool joined_ ABSL_GUARDED_BY(mu_) = false;
   uint64_t generation_ ABSL_GUARDED_BY(mu_) = 0;
   absl::Time last_create_time_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
-  std::deque<std::shared_ptr<ActiveJob>> queue_ ABSL_GUARDED_BY(mu_);
-  // Every queued or running job.
+  // Jobs queued here since start: a runner that claimed nothing waits for
+  // it to change (or for queue_poll).
+  uint64_t wakeups_ ABSL_GUARDED_BY(mu_) = 0;
+  // The jobs this replica runs.
   absl::flat_hash_map<std::string, std::shared_ptr<ActiveJob>> active_
       ABSL_GUARDED_BY(mu_);
 };

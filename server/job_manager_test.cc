@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "api/names.h"
@@ -116,6 +117,15 @@ class FakeTraining {
     absl::MutexLock lock(&mu_);
     return started_;
   }
+  // Waits (10 s at most) until `count` jobs are inside the training
+  // function: a claimed job is RUNNING in the store a moment before.
+  void WaitUntilTraining(int count) {
+    absl::MutexLock lock(&mu_);
+    auto training = [this, count]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+      return running_ >= count;
+    };
+    mu_.AwaitWithTimeout(absl::Condition(&training), absl::Seconds(10));
+  }
   int peak_running() {
     absl::MutexLock lock(&mu_);
     return peak_running_;
@@ -158,9 +168,14 @@ v1::StartJobRequest Request(uint64_t seed, int64_t cycles = 5) {
 
 class JobManagerTest : public ::testing::Test {
  protected:
+  // `shared`: as a replica sharing the store, with fast heartbeats.
   void StartManager(int max_running = 2, int max_queued = 8,
-                    int64_t max_stored = 10000) {
+                    int64_t max_stored = 10000, bool shared = false) {
     JobManager::Options options;
+    options.replica_id = "replica-me";
+    options.shared_store = shared;
+    options.heartbeat = absl::Milliseconds(20);
+    options.lease = absl::Milliseconds(500);
     options.max_running_jobs = max_running;
     options.max_queued_jobs = max_queued;
     options.max_stored_jobs = max_stored;
@@ -285,6 +300,7 @@ TEST_F(JobManagerTest, RunsUpToMaxRunningAtOnce) {
   WaitFor(a, v1::JOB_STATE_RUNNING);
   WaitFor(b, v1::JOB_STATE_RUNNING);
   EXPECT_EQ(manager_->Get(c)->state, v1::JOB_STATE_QUEUED);
+  fake_.WaitUntilTraining(2);
   fake_.Release();
   for (const std::string& id : {a, b, c}) WaitFor(id, v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(fake_.peak_running(), 2);
@@ -560,6 +576,106 @@ TEST(JobManagerCreateTest, RejectsBadOptions) {
   EXPECT_THAT(JobManager::Create(options, &store, nullptr, fake.Function()),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("max_running_jobs")));
+}
+
+// The kinds of a job's history, in order.
+std::vector<std::string> EventKinds(JobStore* store, const std::string& id) {
+  std::vector<std::string> kinds;
+  for (const JobEvent& event : *store->ListJobEvents(id)) {
+    kinds.push_back(absl::StrCat(event.kind, " ", event.attempt, " ",
+                                 event.replica_id));
+  }
+  return kinds;
+}
+
+TEST_F(JobManagerTest, TakesOverAnExpiredLeaseFromItsCheckpoint) {
+  ASSERT_NO_FATAL_FAILURE(StoreCrashedJob(&store_, "job-orphan", true));
+  // StoreCrashedJob's job is RUNNING unclaimed: queue it and let a replica
+  // that then dies claim it (its lease ends at once).
+  JobRecord queued = *store_.GetJob("job-orphan");
+  queued.state = v1::JOB_STATE_QUEUED;
+  ASSERT_THAT(store_.UpdateJob(queued), IsOk());
+  ASSERT_THAT(store_.ClaimNextQueuedJob("replica-dead", absl::Now(),
+                                        absl::Now()),
+              IsOk());
+  StartManager(2, 8, 10000, /*shared=*/true);
+  const JobRecord done = WaitFor("job-orphan", v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(done.cycles, 10);
+  EXPECT_EQ(done.attempt, 2);
+  EXPECT_THAT(fake_.resumed_from(), ElementsAre("ckpt:4"));
+  EXPECT_THAT(CurveCycles(&store_, "job-orphan"),
+              ElementsAre(1, 2, 3, 4, 5, 6, 7, 8, 9, 10));
+  EXPECT_THAT(EventKinds(&store_, "job-orphan"),
+              ElementsAre("claimed 1 replica-dead", "requeued 1 ",
+                          "claimed 2 replica-me", "finished 2 "));
+}
+
+TEST_F(JobManagerTest, SharedStartLeavesOtherReplicasJobsAndShutdownHandsBack) {
+  JobRecord theirs;
+  theirs.id = "job-theirs";
+  theirs.request = Request(7).SerializeAsString();
+  ASSERT_THAT(store_.CreateJob(theirs), IsOk());
+  ASSERT_THAT(store_.ClaimNextQueuedJob("replica-alive",
+                                        absl::Now() + absl::Hours(1),
+                                        absl::Now()),
+              IsOk());
+  StartManager(1, 8, 10000, /*shared=*/true);
+  fake_.Hold(1);
+  const std::string mine = Submit(1, 1000);
+  WaitFor(mine, v1::JOB_STATE_RUNNING);
+  const std::string waiting = Submit(2);
+  manager_->Shutdown();
+  // Nothing interrupted: the other replica keeps its job, this one's go
+  // back to the queue for the next replica.
+  EXPECT_EQ(manager_->Get("job-theirs")->state, v1::JOB_STATE_RUNNING);
+  const JobRecord released = *manager_->Get(mine);
+  EXPECT_EQ(released.state, v1::JOB_STATE_QUEUED);
+  EXPECT_TRUE(released.model_id.empty());
+  EXPECT_EQ(manager_->Get(waiting)->state, v1::JOB_STATE_QUEUED);
+}
+
+TEST_F(JobManagerTest, ALostLeaseStopsTheRunWithoutWriting) {
+  StartManager(1, 8, 10000, /*shared=*/true);
+  fake_.HoldAfter(3);
+  fake_.Hold(1);
+  const std::string id = Submit(1, 1000);
+  WaitFor(id, v1::JOB_STATE_RUNNING);
+  // Another replica takes the job over (as if this one had stalled); this
+  // one's heartbeat may renew the lease in between: expire it till it goes.
+  for (int i = 0; i < 100 && manager_->Get(id)->state != v1::JOB_STATE_QUEUED;
+       ++i) {
+    store_.RenewLease(id, 1, absl::InfinitePast()).IgnoreError();
+    store_.RequeueExpiredLeases(absl::Now()).IgnoreError();
+  }
+  auto taken = store_.ClaimNextQueuedJob(
+      "replica-other", absl::Now() + absl::Hours(1), absl::Now());
+  ASSERT_THAT(taken, IsOk());
+  ASSERT_TRUE(taken->has_value());
+  // The heartbeat finds the claim gone: the run ends, nothing written.
+  const absl::Time deadline = absl::Now() + absl::Seconds(10);
+  while (manager_->CurrentActivity().running_jobs > 0 &&
+         absl::Now() < deadline) {
+    absl::SleepFor(absl::Milliseconds(5));
+  }
+  EXPECT_EQ(manager_->CurrentActivity().running_jobs, 0);
+  const JobRecord job = *manager_->Get(id);
+  EXPECT_EQ(job.state, v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(job.replica_id, "replica-other");
+  EXPECT_EQ(job.attempt, 2);
+  EXPECT_TRUE(job.model_id.empty());
+  EXPECT_THAT(CurveCycles(&store_, id), ::testing::IsEmpty());
+}
+
+TEST_F(JobManagerTest, AStopRequestInTheStoreReachesTheRunAtItsHeartbeat) {
+  StartManager(1, 8, 10000, /*shared=*/true);
+  fake_.Hold(1);
+  const std::string id = Submit(1, 1000);
+  WaitFor(id, v1::JOB_STATE_RUNNING);
+  // Another replica's StopJob.
+  ASSERT_THAT(store_.RequestStop(id), IsOk());
+  const JobRecord stopped = WaitFor(id, v1::JOB_STATE_STOPPED);
+  EXPECT_EQ(stopped.error, "stopped on request");
+  EXPECT_FALSE(stopped.model_id.empty());
 }
 
 }  // namespace

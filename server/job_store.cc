@@ -54,4 +54,31 @@ absl::Status NotStoppableError(absl::string_view job_id, v1::JobState state) {
                    "; only a QUEUED or RUNNING job can be stopped"));
 }
 
+absl::StatusOr<std::vector<JobEvent>> JobStore::ListJobEvents(
+    absl::string_view) {
+  return absl::UnimplementedError("this store keeps no job history");
+}
+
+absl::Status JobStore::Heartbeat(absl::string_view, absl::Time, absl::Time) {
+  return absl::UnimplementedError("this store keeps no replicas");
+}
+
+absl::StatusOr<std::vector<ReplicaRecord>> JobStore::ListReplicas() {
+  return absl::UnimplementedError("this store keeps no replicas");
+}
+
+std::unique_ptr<JobStore::Subscription> JobStore::Subscribe(
+    absl::string_view, std::function<void()>) {
+  return nullptr;
+}
+
+std::string RequeueDetail(std::optional<int64_t> checkpoint_cycle) {
+  if (!checkpoint_cycle) {
+    return "lease expired: no checkpoint, restarts from cycle 0 with its "
+           "curve reset";
+  }
+  return absl::StrCat("lease expired: resumes from checkpoint cycle ",
+                      *checkpoint_cycle);
+}
+
 }  // namespace roboemu::server

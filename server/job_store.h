@@ -6,6 +6,8 @@
 #define ROBOEMU_SERVER_JOB_STORE_H_
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,10 +77,36 @@ struct CheckpointRecord {
   std::string data;
 };
 
+// One entry of a job's history, written by the store in the transaction of
+// the change it records, so it shows which replica ran which attempt.
+struct JobEvent {
+  absl::Time time = absl::InfinitePast();
+  int64_t attempt = 0;
+  // The claimer, for kClaimed; empty otherwise.
+  std::string replica_id;
+  // kClaimed, kRequeued or kFinished.
+  std::string kind;
+  // kClaimed: empty; kRequeued: RequeueDetail(); kFinished: the final
+  // state's name ("JOB_STATE_SUCCEEDED").
+  std::string detail;
+};
+inline constexpr char kJobClaimed[] = "claimed";
+inline constexpr char kJobRequeued[] = "requeued";
+inline constexpr char kJobFinished[] = "finished";
+
+// A server process sharing the store, as its last Heartbeat left it.
+struct ReplicaRecord {
+  std::string id;
+  absl::Time heartbeat_time = absl::InfinitePast();
+};
+
 // Sizes of a store, for ServerStatus and the stored-jobs limit.
 struct StoreStats {
   int64_t jobs = 0;
   int64_t models = 0;
+  // Of `jobs`, those QUEUED and those RUNNING (every replica's).
+  int64_t queued_jobs = 0;
+  int64_t running_jobs = 0;
   // Bytes the store occupies: the database file and its WAL on disk (pages
   // in use for an in-memory database); the records' sizes in memory.
   int64_t bytes = 0;
@@ -122,6 +150,10 @@ absl::Status CheckReplicaId(absl::string_view replica_id);
 absl::Status CheckClaimedAttempt(int64_t attempt);
 // The FailedPrecondition of RequestStop for a job in `state`.
 absl::Status NotStoppableError(absl::string_view job_id, v1::JobState state);
+// The detail of a kRequeued event: "lease expired: resumes from checkpoint
+// cycle 40", or without a checkpoint "lease expired: no checkpoint,
+// restarts from cycle 0 with its curve reset".
+std::string RequeueDetail(std::optional<int64_t> checkpoint_cycle);
 
 // Storage of jobs, curves and models. Implementations are safe for
 // concurrent use from any number of threads. Errors: NotFound for an
@@ -227,6 +259,33 @@ class JobStore {
 
   // Counts jobs and models and measures the storage.
   virtual absl::StatusOr<StoreStats> Stats() = 0;
+
+  // The job's history, oldest first: ClaimNextQueuedJob,
+  // RequeueExpiredLeases and FinishJob from a claimed attempt each add one
+  // event in their transaction. Empty for a job never claimed; NotFound
+  // for an unknown job. Unimplemented for a store that keeps none.
+  virtual absl::StatusOr<std::vector<JobEvent>> ListJobEvents(
+      absl::string_view job_id);
+  // Records that replica `replica_id` is alive at `now`, and drops the
+  // records of replicas silent since `forget_before`. Unimplemented for a
+  // store only one process uses.
+  virtual absl::Status Heartbeat(absl::string_view replica_id, absl::Time now,
+                                 absl::Time forget_before);
+  // Every replica recorded, by id. Unimplemented as Heartbeat.
+  virtual absl::StatusOr<std::vector<ReplicaRecord>> ListReplicas();
+
+  // A subscription to the writes of other processes; unsubscribes when
+  // destroyed.
+  class Subscription {
+   public:
+    virtual ~Subscription() = default;
+  };
+  // Calls `on_change` (on a thread of the store's, briefly) after another
+  // process sharing the store appended to job `job_id`'s curve or finished
+  // it. Null for a store no other process writes: its writers are this
+  // process's own, which tell their watchers themselves.
+  virtual std::unique_ptr<Subscription> Subscribe(
+      absl::string_view job_id, std::function<void()> on_change);
 
   virtual absl::Status PutModel(const ModelRecord& model) = 0;
   virtual absl::StatusOr<ModelRecord> GetModel(absl::string_view id) = 0;

@@ -572,6 +572,107 @@ TEST_P(JobStoreContractTest, RenewLeaseReportsAStopRequest) {
   EXPECT_EQ(resumed->attempt, 1);
 }
 
+// SQLite is a single process's store: it keeps neither history nor
+// replicas, and says so.
+bool KeepsHistoryAndReplicas(const std::string& kind) {
+  return kind == "memory" || kind == "postgres";
+}
+
+TEST_P(JobStoreContractTest, HistoryRecordsEachClaimRequeueAndTheFinish) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-h", 1)), IsOk());
+  if (!KeepsHistoryAndReplicas(GetParam())) {
+    EXPECT_THAT(store_->ListJobEvents("job-h"),
+                StatusIs(absl::StatusCode::kUnimplemented));
+    return;
+  }
+  EXPECT_THAT(*store_->ListJobEvents("job-h"), SizeIs(0));
+  EXPECT_THAT(store_->ListJobEvents("nope"),
+              StatusIs(absl::StatusCode::kNotFound));
+  // Attempt 1 dies without a checkpoint, attempt 2 after one at cycle 5,
+  // attempt 3 finishes.
+  ASSERT_THAT(store_->ClaimNextQueuedJob("replica-1", At(10), At(1)), IsOk());
+  EXPECT_EQ(*store_->RequeueExpiredLeases(At(11)), 1);
+  ASSERT_THAT(store_->ClaimNextQueuedJob("replica-2", At(20), At(12)), IsOk());
+  ASSERT_THAT(store_->PutCheckpoint({"job-h", 5, "five"}, 2), IsOk());
+  EXPECT_EQ(*store_->RequeueExpiredLeases(At(21)), 1);
+  auto third = store_->ClaimNextQueuedJob("replica-3", At(30), At(22));
+  ASSERT_THAT(third, IsOk());
+  ASSERT_TRUE(third->has_value());
+  JobRecord done = **third;
+  done.state = v1::JOB_STATE_SUCCEEDED;
+  ASSERT_THAT(store_->FinishJob(done, nullptr, 3), IsOk());
+
+  auto events = store_->ListJobEvents("job-h");
+  ASSERT_THAT(events, IsOk());
+  ASSERT_THAT(*events, SizeIs(6));
+  const std::vector<std::vector<std::string>> expected = {
+      {"1", "replica-1", kJobClaimed, ""},
+      {"1", "", kJobRequeued,
+       "lease expired: no checkpoint, restarts from cycle 0 with its curve "
+       "reset"},
+      {"2", "replica-2", kJobClaimed, ""},
+      {"2", "", kJobRequeued, "lease expired: resumes from checkpoint cycle 5"},
+      {"3", "replica-3", kJobClaimed, ""},
+      {"3", "", kJobFinished, "JOB_STATE_SUCCEEDED"}};
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const JobEvent& event = (*events)[i];
+    EXPECT_EQ(std::vector<std::string>({absl::StrCat(event.attempt),
+                                        event.replica_id, event.kind,
+                                        event.detail}),
+              expected[i])
+        << "event " << i;
+  }
+  EXPECT_EQ((*events)[0].time, At(1));
+  EXPECT_EQ((*events)[1].time, At(11));
+  // An unfenced finish (an operator's) is no attempt's: no event.
+  ASSERT_THAT(store_->FinishJob(done, nullptr), IsOk());
+  EXPECT_THAT(*store_->ListJobEvents("job-h"), SizeIs(6));
+  ASSERT_THAT(store_->DeleteJob("job-h"), IsOk());
+  EXPECT_THAT(store_->ListJobEvents("job-h"),
+              StatusIs(absl::StatusCode::kNotFound));
+}
+
+TEST_P(JobStoreContractTest, HeartbeatsListReplicasAndForgetSilentOnes) {
+  if (!KeepsHistoryAndReplicas(GetParam())) {
+    EXPECT_THAT(store_->Heartbeat("replica-1", At(1), At(0)),
+                StatusIs(absl::StatusCode::kUnimplemented));
+    EXPECT_THAT(store_->ListReplicas(),
+                StatusIs(absl::StatusCode::kUnimplemented));
+    return;
+  }
+  ASSERT_THAT(store_->Heartbeat("replica-b", At(1), At(0)), IsOk());
+  ASSERT_THAT(store_->Heartbeat("replica-a", At(2), At(0)), IsOk());
+  ASSERT_THAT(store_->Heartbeat("replica-b", At(3), At(0)), IsOk());
+  auto replicas = store_->ListReplicas();
+  ASSERT_THAT(replicas, IsOk());
+  ASSERT_THAT(*replicas, SizeIs(2));
+  EXPECT_EQ((*replicas)[0].id, "replica-a");
+  EXPECT_EQ((*replicas)[0].heartbeat_time, At(2));
+  EXPECT_EQ((*replicas)[1].id, "replica-b");
+  EXPECT_EQ((*replicas)[1].heartbeat_time, At(3));
+  // replica-a is silent since 2, before 3: forgotten.
+  ASSERT_THAT(store_->Heartbeat("replica-b", At(9), At(3)), IsOk());
+  replicas = store_->ListReplicas();
+  ASSERT_THAT(replicas, IsOk());
+  ASSERT_THAT(*replicas, SizeIs(1));
+  EXPECT_EQ((*replicas)[0].id, "replica-b");
+  EXPECT_THAT(store_->Heartbeat("", At(9), At(0)),
+              StatusIs(absl::StatusCode::kInvalidArgument));
+}
+
+TEST_P(JobStoreContractTest, StatsCountQueuedAndRunningJobs) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-1", 1)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-2", 2)), IsOk());
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-3", 3, v1::JOB_STATE_FAILED)),
+              IsOk());
+  ASSERT_THAT(store_->ClaimNextQueuedJob("replica-1", At(10), At(0)), IsOk());
+  auto stats = store_->Stats();
+  ASSERT_THAT(stats, IsOk());
+  EXPECT_EQ(stats->jobs, 3);
+  EXPECT_EQ(stats->queued_jobs, 1);
+  EXPECT_EQ(stats->running_jobs, 1);
+}
+
 INSTANTIATE_TEST_SUITE_P(Stores, JobStoreContractTest,
                          ::testing::Values("memory", "sqlite_memory",
                                            "sqlite_file", "postgres"),

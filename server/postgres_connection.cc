@@ -370,4 +370,41 @@ absl::Status PgConnection::Exec(const char* sql, absl::string_view what) {
   return absl::OkStatus();
 }
 
+absl::Status PgConnection::Listen(absl::string_view channel, bool listen) {
+  // LISTEN takes no parameters: the channel is quoted by libpq instead.
+  const std::string name(channel);
+  char* quoted = PQescapeIdentifier(conn_, name.data(), name.size());
+  if (quoted == nullptr) {
+    return Error(absl::StatusCode::kInvalidArgument,
+                 absl::StrCat("channel \"", channel, "\": ",
+                              FirstLine(PQerrorMessage(conn_))));
+  }
+  const std::string command =
+      absl::StrCat(listen ? "LISTEN " : "UNLISTEN ", quoted);
+  PQfreemem(quoted);
+  return Exec(command.c_str(), listen ? "listening" : "unlistening");
+}
+
+int PgConnection::Socket() const { return PQsocket(conn_); }
+
+absl::StatusOr<std::vector<std::string>> PgConnection::ReadNotifications() {
+  if (PQconsumeInput(conn_) == 0) {
+    return Error(absl::StatusCode::kUnavailable,
+                 absl::StrCat("reading notifications: ",
+                              FirstLine(PQerrorMessage(conn_))));
+  }
+  std::vector<std::string> channels;
+  while (PGnotify* notify = PQnotifies(conn_)) {
+    channels.emplace_back(notify->relname);
+    PQfreemem(notify);
+  }
+  return channels;
+}
+
+bool PgConnection::Reconnect() {
+  PQreset(conn_);
+  prepared_.assign(prepared_.size(), false);
+  return PQstatus(conn_) == CONNECTION_OK;
+}
+
 }  // namespace roboemu::server

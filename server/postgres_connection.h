@@ -119,6 +119,16 @@ class PgConnection {
   template <typename Fn>
   absl::Status Transaction(Fn body);
 
+  // LISTEN (or UNLISTEN) on `channel`, which libpq quotes.
+  absl::Status Listen(absl::string_view channel, bool listen);
+  // The session's socket, for poll(); -1 if none.
+  int Socket() const;
+  // Reads what the server sent and returns the channels notified since the
+  // last call, in order; Unavailable if the connection broke.
+  absl::StatusOr<std::vector<std::string>> ReadNotifications();
+  // Opens the session anew (LISTENs are lost); true if it is up.
+  bool Reconnect();
+
   // Returns an error naming the store: "store <name>: <message>".
   absl::Status Error(absl::StatusCode code, absl::string_view message) const;
 

@@ -7,6 +7,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "core/base/status_macros.h"
 #include "server/postgres_job_store_sql.h"
 
@@ -136,6 +137,18 @@ absl::Status InsertModel(PgConnection& connection, const ModelRecord& model) {
 
 // Runs a statement that deletes the row of `id`; NotFound (naming `what`
 // and `id`) if there was none.
+// Adds one history event of `kind` per job of `ids` (with its `details`),
+// at the job's current attempt.
+absl::Status InsertEvents(PgConnection& connection,
+                          absl::Span<const std::string> ids,
+                          absl::Span<const std::string> details,
+                          absl::Time now, absl::string_view kind) {
+  PgParams params;
+  params.TextArray(ids).Time(now).Text(kind).TextArray(details);
+  return Run(connection, sql::kInsertEvents, params, "writing job history")
+      .status();
+}
+
 absl::Status DeleteRow(PgConnection& connection, sql::Stmt which,
                        absl::string_view what, absl::string_view id) {
   ASSIGN_OR_RETURN(PgResult result,
@@ -185,13 +198,18 @@ absl::StatusOr<std::unique_ptr<PostgresJobStore>> PostgresJobStore::Open(
     if (i == 0) RETURN_IF_ERROR(Migrate(*connection));
     connections.push_back(std::move(connection));
   }
-  return std::unique_ptr<PostgresJobStore>(
-      new PostgresJobStore(std::move(connections)));
+  ASSIGN_OR_RETURN(std::unique_ptr<PgConnection> listening,
+                   PgConnection::Connect(options.url, name,
+                                         options.connect_timeout_seconds));
+  return std::unique_ptr<PostgresJobStore>(new PostgresJobStore(
+      std::move(connections),
+      std::make_unique<PgListener>(std::move(listening))));
 }
 
 PostgresJobStore::PostgresJobStore(
-    std::vector<std::unique_ptr<PgConnection>> connections)
-    : connections_(std::move(connections)) {
+    std::vector<std::unique_ptr<PgConnection>> connections,
+    std::unique_ptr<PgListener> listener)
+    : connections_(std::move(connections)), listener_(std::move(listener)) {
   absl::MutexLock lock(&mu_);
   for (const auto& connection : connections_) idle_.push_back(connection.get());
 }
@@ -280,7 +298,15 @@ absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
                         "deleting a checkpoint")
                         .status());
     if (model != nullptr) RETURN_IF_ERROR(InsertModel(c, *model));
-    return absl::OkStatus();
+    if (attempt != kNoAttempt) {
+      const std::vector<std::string> ids = {job.id};
+      const std::vector<std::string> details = {
+          v1::JobState_Name(job.state)};
+      RETURN_IF_ERROR(InsertEvents(c, ids, details, absl::Now(), kJobFinished));
+    }
+    return Run(c, sql::kNotify, PgParams().Text(sql::JobChannel(job.id)),
+               "notifying watchers")
+        .status();
   });
 }
 
@@ -359,12 +385,13 @@ absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
       .BoolArray(noise)
       .BoolArray(reversed)
       .Int64(attempt)
-      .Int32(v1::JOB_STATE_RUNNING);
+      .Int32(v1::JOB_STATE_RUNNING)
+      .Text(sql::JobChannel(job_id));
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
                    Run(*connection, sql::kAppendCurve, params,
                        absl::StrCat("appending to the curve of ", job_id)));
-  if (result.affected() > 0) return absl::OkStatus();
+  if (result.Int64(0, 0) > 0) return absl::OkStatus();
   absl::Status rejected = RejectedWrite(*connection, job_id, attempt);
   // No points inserts nothing, and is no rejection.
   if (points.empty() && absl::IsAborted(rejected)) return absl::OkStatus();
@@ -455,7 +482,8 @@ absl::StatusOr<std::optional<JobRecord>> PostgresJobStore::ClaimNextQueuedJob(
       .Text(replica_id)
       .Time(lease_deadline)
       .Time(now)
-      .Int32(v1::JOB_STATE_QUEUED);
+      .Int32(v1::JOB_STATE_QUEUED)
+      .Text(kJobClaimed);
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
                    Run(*connection, sql::kClaim, params, "claiming a job"));
@@ -491,12 +519,17 @@ absl::StatusOr<int> PostgresJobStore::RequeueExpiredLeases(absl::Time now) {
                      Run(c, sql::kLockExpired,
                          PgParams().Int32(v1::JOB_STATE_RUNNING).Time(now),
                          "finding expired leases"));
-    std::vector<std::string> ids;
+    std::vector<std::string> ids, details;
     for (int row = 0; row < expired.rows(); ++row) {
       ids.push_back(expired.Bytes(row, 0));
+      details.push_back(RequeueDetail(
+          expired.IsNull(row, 1)
+              ? std::nullopt
+              : std::optional<int64_t>(expired.Int64(row, 1))));
     }
     count = static_cast<int>(ids.size());
     if (ids.empty()) return absl::OkStatus();
+    RETURN_IF_ERROR(InsertEvents(c, ids, details, now, kJobRequeued));
     RETURN_IF_ERROR(Run(c, sql::kTrimExpiredCurves, PgParams().TextArray(ids),
                         "trimming curves")
                         .status());
@@ -523,13 +556,72 @@ absl::Status PostgresJobStore::RequestStop(absl::string_view job_id) {
 
 absl::StatusOr<StoreStats> PostgresJobStore::Stats() {
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kStats, PgParams(),
-                                        "measuring the store"));
+  ASSIGN_OR_RETURN(
+      PgResult result,
+      Run(*connection, sql::kStats,
+          PgParams().Int32(v1::JOB_STATE_QUEUED).Int32(v1::JOB_STATE_RUNNING),
+          "measuring the store"));
   StoreStats stats;
   stats.jobs = result.Int64(0, 0);
   stats.models = result.Int64(0, 1);
   stats.bytes = result.Int64(0, 2);
+  stats.queued_jobs = result.Int64(0, 3);
+  stats.running_jobs = result.Int64(0, 4);
   return stats;
+}
+
+absl::StatusOr<std::vector<JobEvent>> PostgresJobStore::ListJobEvents(
+    absl::string_view job_id) {
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result,
+                   Run(*connection, sql::kListEvents, PgParams().Text(job_id),
+                       "reading a job's history"));
+  if (result.rows() == 0) {
+    ASSIGN_OR_RETURN(std::optional<JobRecord> job,
+                     ReadAttempt(*connection, job_id));
+    if (!job) return absl::NotFoundError(absl::StrCat("job ", job_id));
+  }
+  std::vector<JobEvent> events;
+  for (int row = 0; row < result.rows(); ++row) {
+    JobEvent event;
+    event.time = result.Time(row, 0);
+    event.attempt = result.Int64(row, 1);
+    event.replica_id = result.Bytes(row, 2);
+    event.kind = result.Bytes(row, 3);
+    event.detail = result.Bytes(row, 4);
+    events.push_back(std::move(event));
+  }
+  return events;
+}
+
+absl::Status PostgresJobStore::Heartbeat(absl::string_view replica_id,
+                                         absl::Time now,
+                                         absl::Time forget_before) {
+  RETURN_IF_ERROR(CheckReplicaId(replica_id));
+  Borrowed connection(this);
+  RETURN_IF_ERROR(Run(*connection, sql::kHeartbeat,
+                      PgParams().Text(replica_id).Time(now),
+                      "recording a heartbeat")
+                      .status());
+  return Run(*connection, sql::kForgetReplicas,
+             PgParams().Time(forget_before), "forgetting silent replicas")
+      .status();
+}
+
+absl::StatusOr<std::vector<ReplicaRecord>> PostgresJobStore::ListReplicas() {
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kListReplicas,
+                                        PgParams(), "listing replicas"));
+  std::vector<ReplicaRecord> replicas;
+  for (int row = 0; row < result.rows(); ++row) {
+    replicas.push_back({result.Bytes(row, 0), result.Time(row, 1)});
+  }
+  return replicas;
+}
+
+std::unique_ptr<JobStore::Subscription> PostgresJobStore::Subscribe(
+    absl::string_view job_id, std::function<void()> on_change) {
+  return listener_->Subscribe(sql::JobChannel(job_id), std::move(on_change));
 }
 
 absl::Status PostgresJobStore::PutModel(const ModelRecord& model) {

@@ -11,6 +11,7 @@
 #include "absl/synchronization/mutex.h"
 #include "server/job_store.h"
 #include "server/postgres_connection.h"
+#include "server/postgres_listener.h"
 
 namespace roboemu::server {
 
@@ -22,7 +23,7 @@ namespace roboemu::server {
 class PostgresJobStore : public JobStore {
  public:
   // Version of the schema this code reads and writes (table `meta`).
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   struct Options {
     // libpq connection URI: postgresql://user:password@host:port/database.
@@ -105,12 +106,23 @@ class PostgresJobStore : public JobStore {
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status DeleteModel(absl::string_view id) override
       ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<JobEvent>> ListJobEvents(
+      absl::string_view job_id) override ABSL_LOCKS_EXCLUDED(mu_);
+  absl::Status Heartbeat(absl::string_view replica_id, absl::Time now,
+                         absl::Time forget_before) override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  absl::StatusOr<std::vector<ReplicaRecord>> ListReplicas() override
+      ABSL_LOCKS_EXCLUDED(mu_);
+  // LISTEN on the job's channel: AppendCurve and FinishJob NOTIFY it in
+  // their transaction.
+  std::unique_ptr<Subscription> Subscribe(
+      absl::string_view job_id, std::function<void()> on_change) override;
 
  private:
   class Borrowed;
 
-  explicit PostgresJobStore(
-      std::vector<std::unique_ptr<PgConnection>> connections);
+  PostgresJobStore(std::vector<std::unique_ptr<PgConnection>> connections,
+                   std::unique_ptr<PgListener> listener);
   // Creates or migrates the schema on `connection`.
   static absl::Status Migrate(PgConnection& connection);
 
@@ -120,6 +132,7 @@ class PostgresJobStore : public JobStore {
 
   // Constant after construction: every connection, idle or lent.
   const std::vector<std::unique_ptr<PgConnection>> connections_;
+  const std::unique_ptr<PgListener> listener_;
 
   absl::Mutex mu_;
   // Not owned (connections_ owns them). A lent connection is used by its

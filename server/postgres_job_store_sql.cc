@@ -2,6 +2,8 @@
 
 #include <iterator>
 
+#include "absl/strings/str_cat.h"
+
 #include "server/postgres_job_store.h"
 
 namespace roboemu::server::postgres_sql {
@@ -61,6 +63,21 @@ CREATE TABLE checkpoints (
   cycle bigint NOT NULL,
   data bytea NOT NULL);
 )sql",
+    // Version 2: the job history and the replicas' heartbeats.
+    R"sql(
+CREATE TABLE job_events (
+  seq bigserial PRIMARY KEY,
+  job_id text COLLATE "C" NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  time timestamptz NOT NULL,
+  attempt bigint NOT NULL,
+  replica_id text NOT NULL,
+  kind text NOT NULL,
+  detail text NOT NULL);
+CREATE INDEX job_events_by_job ON job_events (job_id, seq);
+CREATE TABLE replicas (
+  id text COLLATE "C" PRIMARY KEY,
+  heartbeat_time timestamptz NOT NULL);
+)sql",
 };
 static_assert(std::size(kMigrations) == PostgresJobStore::kSchemaVersion);
 
@@ -98,12 +115,14 @@ const char* const kStatements[] = {
     "SELECT attempt, state FROM jobs WHERE id = $1",
     // The job row is share-locked, so that a claim, requeue or other fenced
     // write of the job waits for this one (and this one re-checks after).
-    "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
-    " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
-    " noise_applied, step_reversed)"
+    // The NOTIFY on channel $12 is delivered at the insert's COMMIT.
+    "WITH inserted AS (INSERT INTO curves (job_id, cycle, train_rms_pct,"
+    " test_rms_pct, learning_rate_hidden, learning_rate_output,"
+    " elapsed_seconds, noise_applied, step_reversed)"
     " SELECT $1, p.* FROM unnest($2, $3, $4, $5, $6, $7, $8, $9) AS p"
     " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 AND "
-    ROBOEMU_FENCE("$10", "$11") " FOR SHARE)",
+    ROBOEMU_FENCE("$10", "$11") " FOR SHARE) RETURNING 1)"
+    " SELECT (SELECT count(*) FROM inserted), pg_notify($12, '')",
     "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
     " learning_rate_output, elapsed_seconds, noise_applied, step_reversed"
     " FROM curves WHERE job_id = $1 AND cycle >= $2 ORDER BY cycle LIMIT $3",
@@ -128,21 +147,30 @@ const char* const kStatements[] = {
     "SELECT (SELECT count(*) FROM jobs), (SELECT count(*) FROM models),"
     " pg_total_relation_size('jobs') + pg_total_relation_size('curves') +"
     " pg_total_relation_size('models') +"
-    " pg_total_relation_size('checkpoints') + pg_total_relation_size('meta')",
+    " pg_total_relation_size('checkpoints') + pg_total_relation_size('meta')"
+    " + pg_total_relation_size('job_events') +"
+    " pg_total_relation_size('replicas'),"
+    " (SELECT count(*) FROM jobs WHERE state = $1),"
+    " (SELECT count(*) FROM jobs WHERE state = $2)",
     "UPDATE jobs SET replica_id = '', lease_deadline = '-infinity',"
     " stop_requested = false WHERE id = $1",
     // SKIP LOCKED: concurrent claimers each take a different job instead
     // of queueing behind the first one's row lock.
-    "UPDATE jobs SET state = $1, attempt = attempt + 1, replica_id = $2,"
-    " lease_deadline = $3, start_time = $4"
+    // The claim and its history event in one statement.
+    "WITH claimed AS (UPDATE jobs SET state = $1, attempt = attempt + 1,"
+    " replica_id = $2, lease_deadline = $3, start_time = $4"
     " WHERE id = (SELECT id FROM jobs WHERE state = $5"
     " ORDER BY create_time, id LIMIT 1 FOR UPDATE SKIP LOCKED)"
-    " RETURNING " ROBOEMU_JOB_COLUMNS,
+    " RETURNING " ROBOEMU_JOB_COLUMNS "), event AS (INSERT INTO job_events"
+    " (job_id, time, attempt, replica_id, kind, detail)"
+    " SELECT id, $4, attempt, $2, $6, '' FROM claimed)"
+    " SELECT " ROBOEMU_JOB_COLUMNS " FROM claimed",
     "UPDATE jobs SET lease_deadline = $3"
     " WHERE id = $1 AND attempt = $2 AND state = $4 RETURNING stop_requested",
     // Jobs being written are skipped: the next sweep takes them.
-    "SELECT id FROM jobs WHERE state = $1 AND replica_id <> ''"
-    " AND lease_deadline < $2 FOR UPDATE SKIP LOCKED",
+    "SELECT j.id, k.cycle FROM jobs j LEFT JOIN checkpoints k"
+    " ON k.job_id = j.id WHERE j.state = $1 AND j.replica_id <> ''"
+    " AND j.lease_deadline < $2 FOR UPDATE OF j SKIP LOCKED",
     // Points after the checkpoint's cycle (all without one).
     "DELETE FROM curves c WHERE c.job_id = ANY($1) AND NOT EXISTS"
     " (SELECT 1 FROM checkpoints k"
@@ -152,10 +180,25 @@ const char* const kStatements[] = {
     " FROM checkpoints k WHERE k.job_id = j.id), 0) WHERE j.id = ANY($1)",
     "UPDATE jobs SET stop_requested = true"
     " WHERE id = $1 AND state IN ($2, $3)",
+    "INSERT INTO job_events (job_id, time, attempt, replica_id, kind, detail)"
+    " SELECT j.id, $2, j.attempt, '', $3, d.detail"
+    " FROM unnest($1::text[], $4::text[]) AS d (id, detail)"
+    " JOIN jobs j ON j.id = d.id",
+    "SELECT time, attempt, replica_id, kind, detail FROM job_events"
+    " WHERE job_id = $1 ORDER BY seq",
+    "INSERT INTO replicas (id, heartbeat_time) VALUES ($1, $2)"
+    " ON CONFLICT (id) DO UPDATE SET heartbeat_time = EXCLUDED.heartbeat_time",
+    "DELETE FROM replicas WHERE heartbeat_time < $1",
+    "SELECT id, heartbeat_time FROM replicas ORDER BY id",
+    "SELECT pg_notify($1, '')",
 };
 static_assert(std::size(kStatements) == kNumStmts);
 
 #undef ROBOEMU_FENCE
 #undef ROBOEMU_JOB_COLUMNS
+
+std::string JobChannel(absl::string_view job_id) {
+  return absl::StrCat("roboemu_job_", job_id);
+}
 
 }  // namespace roboemu::server::postgres_sql

@@ -4,6 +4,9 @@
 #define ROBOEMU_SERVER_POSTGRES_JOB_STORE_SQL_H_
 
 #include <cstdint>
+#include <string>
+
+#include "absl/strings/string_view.h"
 
 namespace roboemu::server::postgres_sql {
 
@@ -47,9 +50,18 @@ enum Stmt {
   kTrimExpiredCurves,
   kRequeueExpired,
   kRequestStop,
+  kInsertEvents,
+  kListEvents,
+  kHeartbeat,
+  kForgetReplicas,
+  kListReplicas,
+  kNotify,
   kNumStmts
 };
 extern const char* const kStatements[kNumStmts];
+
+// The NOTIFY channel of a job's curve and state: "roboemu_job_" + id.
+std::string JobChannel(absl::string_view job_id);
 
 }  // namespace roboemu::server::postgres_sql
 

@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
 #include "server/job_store_factory.h"
+#include "server/postgres_connection.h"
 #include "server/rpc_log_interceptor.h"
 
 namespace roboemu::server {
@@ -37,6 +38,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   JobManager::Options manager_options = options.manager;
   manager_options.curve_points_written =
       server->metrics_->curve_points_written();
+  // Other replicas may share a PostgreSQL store, never an SQLite file.
+  manager_options.shared_store = IsPostgresUrl(options.store_path);
   ASSIGN_OR_RETURN(
       server->manager_,
       JobManager::Create(

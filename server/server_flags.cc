@@ -84,6 +84,30 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
                   "(off by default; the TLS and token rules of --listen)");
   app->add_flag("--insecure", options.security.insecure,
                 "allow a non-loopback --listen without TLS and a token");
+  AddQueueFlags(app, &manager);
+}
+
+void AddQueueFlags(CLI::App* app, JobManager::Options* manager) {
+  app->add_option("--replica-id", manager->replica_id,
+                  "this replica's name in a shared store (default: "
+                  "replica-<random hex>)");
+  // Durations as seconds, fractions allowed.
+  auto seconds = [app](const char* name, absl::Duration* target,
+                       const char* help) {
+    app->add_option_function<double>(
+           name, [target](double value) { *target = absl::Seconds(value); },
+           help)
+        ->default_str(absl::StrCat(absl::ToDoubleSeconds(*target)))
+        ->check(CLI::PositiveNumber);
+  };
+  seconds("--lease-seconds", &manager->lease,
+          "a claimed job's lease: a replica silent this long loses its jobs "
+          "to the others");
+  seconds("--heartbeat-seconds", &manager->heartbeat,
+          "how often a replica renews its leases and requeues expired ones "
+          "(less than --lease-seconds)");
+  seconds("--queue-poll-seconds", &manager->queue_poll,
+          "how often idle runners look for jobs other replicas queued");
 }
 
 std::vector<std::string> RenameDeprecatedFlags(

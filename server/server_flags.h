@@ -33,6 +33,10 @@ struct ServerFlags {
 
 // Registers every flag of roboemu-server on `app`, writing into `flags`
 // (not owned; must outlive the parse).
+// The queue's flags (--replica-id, --lease-seconds, --heartbeat-seconds,
+// --queue-poll-seconds) into `manager`; AddServerFlags adds them.
+void AddQueueFlags(CLI::App* app, JobManager::Options* manager);
+
 void AddServerFlags(CLI::App* app, ServerFlags* flags);
 
 // Returns `args` (argv, the program name first) with every flag of `app`

@@ -104,5 +104,23 @@ TEST_F(ServerFlagsTest, DefaultsAreTheServersWithThePoolOnEveryThread) {
   EXPECT_THAT(app_.help(), HasSubstr("--max-running-jobs"));
 }
 
+TEST_F(ServerFlagsTest, QueueFlagsSetTheReplicaAndItsTimingsInSeconds) {
+  Parse({"--replica-id=pod-7", "--lease-seconds=4.5",
+         "--heartbeat-seconds=0.5", "--queue-poll-seconds=0.25"});
+  const JobManager::Options& manager = flags_.options.manager;
+  EXPECT_EQ(manager.replica_id, "pod-7");
+  EXPECT_EQ(manager.lease, absl::Milliseconds(4500));
+  EXPECT_EQ(manager.heartbeat, absl::Milliseconds(500));
+  EXPECT_EQ(manager.queue_poll, absl::Milliseconds(250));
+  // Unset, they keep the manager's defaults.
+  CLI::App app{"defaults"};
+  ServerFlags defaults;
+  AddServerFlags(&app, &defaults);
+  EXPECT_EQ(ParseServerFlags(&app, {"roboemu-server"}, log_), std::nullopt);
+  EXPECT_EQ(defaults.options.manager.lease, JobManager::Options().lease);
+  EXPECT_EQ(defaults.options.manager.replica_id, "");
+  EXPECT_THAT(app.help(), HasSubstr("--lease-seconds"));
+}
+
 }  // namespace
 }  // namespace roboemu::server

@@ -585,6 +585,8 @@ absl::StatusOr<StoreStats> SqliteJobStore::Stats() {
   StoreStats stats;
   ASSIGN_OR_RETURN(stats.jobs, QueryInt(kCountJobs, "store: count jobs"));
   ASSIGN_OR_RETURN(stats.models, QueryInt(kCountModels, "store: count models"));
+  ASSIGN_OR_RETURN(stats.queued_jobs, QueryInt(kCountQueued, "store: count"));
+  ASSIGN_OR_RETURN(stats.running_jobs, QueryInt(kCountRunning, "store: count"));
   const bool on_disk =
       !path_.empty() && path_ != ":memory:" && path_.rfind("file:", 0) != 0;
   if (!on_disk) {

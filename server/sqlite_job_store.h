@@ -137,6 +137,8 @@ class SqliteJobStore : public JobStore {
     kTrimExpiredCurves,
     kRequeueExpired,
     kRequestStop,
+    kCountQueued,
+    kCountRunning,
     kNumStmts
   };
 

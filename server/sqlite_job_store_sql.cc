@@ -133,6 +133,9 @@ const char* const SqliteJobStore::kStatements[] = {
     " cycles=COALESCE((SELECT cycle FROM checkpoints k"
     " WHERE k.job_id = jobs.id), 0) WHERE " ROBOEMU_EXPIRED,
     "UPDATE jobs SET stop_requested=1 WHERE id=?1 AND state IN (?2, ?3)",
+    // State numbers as in roboemu.v1.JobState (QUEUED, RUNNING).
+    "SELECT COUNT(*) FROM jobs WHERE state=1",
+    "SELECT COUNT(*) FROM jobs WHERE state=2",
 };
 #undef ROBOEMU_EXPIRED
 #undef ROBOEMU_FENCE
