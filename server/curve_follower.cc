@@ -13,6 +13,7 @@ CurveFollower::CurveFollower(JobManager* manager, std::string job_id,
       job_id_(std::move(job_id)),
       batch_(batch),
       poll_(poll),
+      subscription_(manager->FollowOtherReplicas(job_id_)),
       cursor_(from_cycle),
       seen_generation_(manager->generation()) {}
 

@@ -1,11 +1,15 @@
 // Follows one job's stored curve by cursor, the way WatchJob does: recorded
 // points first, then new ones as the runner persists them, then the job in
 // its final state. Reads the store only, so a slow reader never slows the
-// trainer.
+// trainer; whichever replica trains the job, its writes wake the follower
+// (JobManager::FollowOtherReplicas), and the cursor is the cycle, so every
+// point comes once and in order, even across a requeued attempt that
+// recomputes the cycles after its checkpoint.
 #ifndef ROBOEMU_SERVER_CURVE_FOLLOWER_H_
 #define ROBOEMU_SERVER_CURVE_FOLLOWER_H_
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +47,8 @@ class CurveFollower {
   const std::string job_id_;
   const int batch_;
   const absl::Duration poll_;
+  // Bumps the manager's generation on other replicas' writes; may be null.
+  const std::unique_ptr<JobStore::Subscription> subscription_;
   int64_t cursor_;
   uint64_t seen_generation_;
   // The job was terminal before the last read; an empty read then ends it.

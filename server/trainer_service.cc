@@ -4,9 +4,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "api/grpc_status.h"
-#include "api/job_states.h"
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
+#include "server/curve_follower.h"
 #include "server/page_tokens.h"
 #include "server/record_views.h"
 
@@ -134,42 +134,26 @@ grpc::Status TrainerServiceImpl::WatchJob(
           "from_cycle: must be >= 0, got ", request->from_cycle()));
     }
     RETURN_IF_ERROR(manager_->Get(request->job_id()).status());
-    int64_t cursor = request->from_cycle();
-    uint64_t seen = manager_->generation();
-    bool final_check = false;
+    CurveFollower follower(manager_, request->job_id(), request->from_cycle(),
+                           options_.watch_batch, options_.watch_poll);
     while (true) {
       if (context->IsCancelled())
         return absl::CancelledError("watch cancelled");
-      ASSIGN_OR_RETURN(
-          std::vector<CycleReport> points,
-          manager_->ReadCurve(request->job_id(), cursor, options_.watch_batch));
-      if (!points.empty()) {
-        for (const CycleReport& point : points) {
-          v1::WatchJobResponse message;
-          api::CurvePointToProto(point, message.mutable_point());
-          if (!writer->Write(message)) {
-            return absl::CancelledError("watcher went away");
-          }
-        }
-        cursor = points.back().cycle + 1;
-        continue;
-      }
-      if (final_check) {
-        // The state was terminal before the read that found nothing more.
-        ASSIGN_OR_RETURN(JobRecord record, manager_->Get(request->job_id()));
+      ASSIGN_OR_RETURN(CurveFollower::Batch batch, follower.Next());
+      for (const CycleReport& point : batch.points) {
         v1::WatchJobResponse message;
-        ASSIGN_OR_RETURN(*message.mutable_final_job(), JobToProto(record));
+        api::CurvePointToProto(point, message.mutable_point());
+        if (!writer->Write(message)) {
+          return absl::CancelledError("watcher went away");
+        }
+      }
+      if (batch.final_job) {
+        v1::WatchJobResponse message;
+        ASSIGN_OR_RETURN(*message.mutable_final_job(),
+                         JobToProto(*batch.final_job));
         writer->Write(message);
         return absl::OkStatus();
       }
-      ASSIGN_OR_RETURN(JobRecord record, manager_->Get(request->job_id()));
-      if (api::IsTerminal(record.state)) {
-        // Points are persisted before the final state, so one more read
-        // after seeing it finds every remaining point.
-        final_check = true;
-        continue;
-      }
-      seen = manager_->WaitForUpdate(seen, options_.watch_poll);
     }
   }();
   return api::ToGrpcStatus(status);
