@@ -25,6 +25,17 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
   add_dependencies(integration_server_test roboemu-server)
 endif()
 
+# Replicas sharing a throwaway PostgreSQL: the queue, takeover after a
+# SIGKILL, cross-replica WatchJob and StopJob, the schema-version check.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_test.cc)
+  roboemu_add_test(integration_scale_test
+    SOURCES integration/scale_test.cc
+    LIBS roboemu_testing)
+  target_compile_definitions(integration_scale_test PRIVATE
+    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
+  add_dependencies(integration_scale_test roboemu-server)
+endif()
+
 # TLS, bearer token and the listen-address rule (deploy/ relies on them).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.cc)
   roboemu_add_test(integration_security_test
