@@ -2,7 +2,8 @@
 """Checks deploy/ against the binaries it runs (no Docker engine needed).
 
 Parses deploy/Dockerfile (instructions, stages), deploy/compose.yaml,
-deploy/systemd/roboemu-server.service and every manifest in deploy/k8s, and
+deploy/compose.scale.yaml, deploy/systemd/roboemu-server.service and every
+manifest in deploy/k8s and deploy/k8s-scale, and
 checks that every flag they pass exists in `roboemu-server --help` /
 `roboemu health --help`, that the ports agree (50051), that the store volume
 is the directory of --db, that a non-loopback --listen comes with TLS and a
@@ -129,7 +130,8 @@ class Binaries:
 class DeployChecks(unittest.TestCase):
     """Checks shared by every deployment form (a base, run once itself)."""
 
-    def check_server_args(self, args, where, require_tls_or_insecure=True):
+    def check_server_args(self, args, where, require_tls_or_insecure=True,
+                          shared_store=False):
         flags = split_flags(args)
         unknown = set(flags) - Binaries.server()
         self.assertFalse(unknown, f"{where}: roboemu-server has no {unknown}")
@@ -152,7 +154,13 @@ class DeployChecks(unittest.TestCase):
                                   f"value")
         db = flags.get("--db")
         self.assertIsNotNone(db, f"{where}: no --db")
-        self.assertEqual(posixpath.dirname(db), STORE_DIR, f"{where}: --db")
+        if shared_store:
+            # Replicas share a PostgreSQL database, never an SQLite file.
+            self.assertRegex(db, r"^(postgresql://|\$\(\w+\)$)",
+                             f"{where}: --db")
+        else:
+            self.assertEqual(posixpath.dirname(db), STORE_DIR,
+                             f"{where}: --db")
         return flags
 
     def check_health_args(self, argv, where, server_flags):
@@ -491,6 +499,117 @@ class KubernetesTest(DeployChecks):
         allowed = [p["port"] for rule in policy["spec"]["ingress"]
                    for p in rule["ports"]]
         self.assertEqual(allowed, [PORT])
+
+
+def lease_flags(test, flags, where):
+    """The queue's timing flags: a lease outlasting its heartbeat."""
+    lease = float(flags["--lease-seconds"])
+    heartbeat = float(flags["--heartbeat-seconds"])
+    test.assertGreater(lease, 2 * heartbeat, f"{where}: lease vs heartbeat")
+
+
+class ComposeScaleTest(DeployChecks):
+    """compose.scale.yaml: PostgreSQL and three replicas sharing it."""
+
+    def setUp(self):
+        with open(os.path.join(ARGS.deploy_dir, "compose.scale.yaml")) as f:
+            self.compose = yaml.safe_load(f)
+        self.replicas = {name: service for name, service in
+                         self.compose["services"].items()
+                         if name.startswith("roboemu")}
+
+    def test_replicas_share_postgres(self):
+        self.assertGreaterEqual(len(self.replicas), 3)
+        postgres = self.compose["services"]["postgres"]
+        self.assertTrue(postgres["image"].startswith("postgres:15"))
+        data = {v.split(":")[1]: v.split(":")[0] for v in postgres["volumes"]}
+        self.assertIn(data.get("/var/lib/postgresql/data"),
+                      self.compose["volumes"])
+        host_ports = set()
+        for name, service in self.replicas.items():
+            flags = self.check_server_args(service["command"], name,
+                                           shared_store=True)
+            lease_flags(self, flags, name)
+            self.assertRegex(flags["--db"], r"@postgres:5432/", name)
+            self.assertNotIn("--replica-id", flags,
+                             f"{name}: replicas need distinct ids")
+            self.assertEqual(
+                service["depends_on"]["postgres"]["condition"],
+                "service_healthy", name)
+            (port,) = service["ports"]
+            host, _, container = port.partition(":")
+            self.assertEqual(container, str(PORT), name)
+            host_ports.add(host)
+            self.assertNotIn(service["user"].split(":")[0], ("0", "root"))
+            test = service["healthcheck"]["test"]
+            self.check_health_args(test[1:], f"{name} healthcheck", flags)
+        self.assertEqual(len(host_ports), len(self.replicas))
+
+
+class KubernetesScaleTest(DeployChecks):
+    """deploy/k8s-scale: N replicas, PostgreSQL as a StatefulSet."""
+
+    def setUp(self):
+        self.directory = os.path.join(ARGS.deploy_dir, "k8s-scale")
+        self.objects = []
+        for path in sorted(glob.glob(os.path.join(self.directory, "*.yaml"))):
+            with open(path) as f:
+                self.objects.extend(d for d in yaml.safe_load_all(f) if d)
+
+    def of_kind(self, kind):
+        return [o for o in self.objects if o["kind"] == kind]
+
+    def test_kustomization_lists_every_manifest(self):
+        (kustomization,) = self.of_kind("Kustomization")
+        files = {os.path.basename(p) for p in
+                 glob.glob(os.path.join(self.directory, "*.yaml"))}
+        self.assertEqual(set(kustomization["resources"]),
+                         files - {"kustomization.yaml"})
+
+    def test_deployment_runs_replicas_on_the_secret_url(self):
+        (deployment,) = self.of_kind("Deployment")
+        self.assertGreaterEqual(deployment["spec"]["replicas"], 2)
+        spec = deployment["spec"]["template"]["spec"]
+        self.assertTrue(spec["securityContext"]["runAsNonRoot"])
+        (container,) = spec["containers"]
+        self.assertNotIn("command", container)
+        flags = self.check_server_args(container["args"], "k8s-scale args",
+                                       shared_store=True)
+        lease_flags(self, flags, "k8s-scale")
+        self.assertLess(float(flags["--shutdown-seconds"]),
+                        spec["terminationGracePeriodSeconds"])
+        for probe in ("readinessProbe", "livenessProbe"):
+            self.assertEqual(container[probe]["grpc"]["port"], PORT, probe)
+        self.assertIn("--insecure", flags)
+        # $(VAR) in args is the container's env: the URL from the Secret,
+        # the replica id from the pod's name.
+        env = {e["name"]: e.get("valueFrom", {}) for e in container["env"]}
+        db_var = re.fullmatch(r"\$\((\w+)\)", flags["--db"]).group(1)
+        secret_ref = env[db_var]["secretKeyRef"]
+        secrets = {o["metadata"]["name"]: o for o in self.of_kind("Secret")}
+        self.assertIn(secret_ref["key"],
+                      secrets[secret_ref["name"]]["stringData"])
+        id_var = re.fullmatch(r"\$\((\w+)\)", flags["--replica-id"]).group(1)
+        self.assertEqual(env[id_var]["fieldRef"]["fieldPath"],
+                         "metadata.name")
+
+    def test_postgres_statefulset_has_a_volume_and_service(self):
+        (statefulset,) = self.of_kind("StatefulSet")
+        spec = statefulset["spec"]
+        (container,) = spec["template"]["spec"]["containers"]
+        self.assertTrue(container["image"].startswith("postgres:15"))
+        claims = {c["metadata"]["name"] for c in spec["volumeClaimTemplates"]}
+        mounts = {m["name"] for m in container["volumeMounts"]}
+        self.assertTrue(mounts & claims)
+        services = {o["metadata"]["name"]: o for o in self.of_kind("Service")}
+        self.assertIn(spec["serviceName"], services)
+        # The Secret's URL names that Service.
+        (secret,) = self.of_kind("Secret")
+        self.assertIn(f"@{spec['serviceName']}:5432/",
+                      secret["stringData"]["url"])
+        roboemu = services["roboemu"]["spec"]
+        (port,) = roboemu["ports"]
+        self.assertEqual(port["port"], PORT)
 
 
 class RuntimePackagesTest(unittest.TestCase):
