@@ -10,17 +10,16 @@
 #include "absl/time/clock.h"
 #include "api/grpc_status.h"
 #include "api/query_conversions.h"
-#include "api/time_conversions.h"
+#include "api/text_fields.h"
 #include "core/base/status_macros.h"
+#include "core/emulator/emulator_spec.h"
 #include "server/page_tokens.h"
 
 namespace roboemu::server {
 namespace {
 
 absl::Status RequireId(absl::string_view id) {
-  if (id.empty())
-    return absl::InvalidArgumentError("model_id: must not be empty");
-  return absl::OkStatus();
+  return api::CheckId(id, "model_id");
 }
 
 // The metadata block of an exported text (TrainedEmulator::metadata()):
@@ -54,6 +53,22 @@ absl::StatusOr<v1::Model> MetadataFromJson(absl::string_view json) {
                      status.message().ToString()));
   }
   return model;
+}
+
+// InvalidArgument unless the metadata block of an imported text keeps the
+// limits of what a client stores (api/text_fields.h): it is shown in every
+// view of the model.
+absl::Status CheckExportedMetadata(const v1::Model& exported,
+                                   const TrainedEmulator& emulator) {
+  RETURN_IF_ERROR(api::CheckTextFields(exported, "serialized.metadata"));
+  const size_t outputs = OutputNames(emulator.spec()).size();
+  if (static_cast<size_t>(exported.test_rms_pct_per_output_size()) > outputs) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("serialized.metadata.test_rms_pct_per_output: at most ",
+                     outputs, " values (one per output), got ",
+                     exported.test_rms_pct_per_output_size()));
+  }
+  return absl::OkStatus();
 }
 
 // Copies into *model what training alone knows of a model (the rest follows
@@ -98,16 +113,11 @@ grpc::Status EmulatorsServiceImpl::ListModels(
                      PageSize(request->page_size(), "page_size"));
     ASSIGN_OR_RETURN(ListCursor cursor,
                      CursorFromPageToken(request->page_token(), "page_token"));
+    // One extra row tells whether another page follows.
     ASSIGN_OR_RETURN(std::vector<v1::Model> models,
                      registry_->List(cursor, limit + 1));
-    const bool more = static_cast<int>(models.size()) > limit;
-    if (more) models.resize(limit);
-    for (v1::Model& model : models) *response->add_models() = std::move(model);
-    if (more) {
-      const v1::Model& last = response->models(limit - 1);
-      response->set_next_page_token(
-          CursorToPageToken(api::TimeFromProto(last.create_time()), last.id()));
-    }
+    response->set_next_page_token(
+        FillPage(std::move(models), limit, response->mutable_models()));
     return absl::OkStatus();
   }();
   return api::ToGrpcStatus(status);
@@ -191,11 +201,19 @@ grpc::Status EmulatorsServiceImpl::ImportModel(
     if (request->serialized().empty()) {
       return absl::InvalidArgumentError("serialized: must not be empty");
     }
+    if (request->serialized().size() > kMaxModelTextBytes) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("serialized: must be at most ", kMaxModelTextBytes,
+                       " bytes, got ", request->serialized().size()));
+    }
+    RETURN_IF_ERROR(api::CheckText(request->display_name(), "display_name",
+                                   api::kMaxDisplayNameBytes));
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      TrainedEmulator::Parse(request->serialized()));
     v1::Model exported;
     if (!emulator->metadata().empty()) {
       ASSIGN_OR_RETURN(exported, MetadataFromJson(emulator->metadata()));
+      RETURN_IF_ERROR(CheckExportedMetadata(exported, *emulator));
     }
     ASSIGN_OR_RETURN(*response, registry_->Import(request->serialized(),
                                                   request->display_name()));

@@ -4,53 +4,20 @@
 #include <cstdio>
 #include <utility>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "api/names.h"
+#include "api/text_fields.h"
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/curve_writer.h"
+#include "server/job_log_lines.h"
 #include "server/job_manager_options.h"
 #include "server/log.h"
 #include "server/model_record_builder.h"
 
 namespace roboemu::server {
 namespace {
-
-// The state as log lines and error messages spell it ("RUNNING").
-std::string StateWord(v1::JobState state) {
-  return absl::AsciiStrToUpper(api::JobStateName(state));
-}
-
-// One "job_finished" line (or "job_failed" for FAILED) with the figures.
-void LogFinished(const JobRecord& job) {
-  if (job.state == v1::JOB_STATE_FAILED) {
-    LogLine("job_failed")
-        .Add("job", job.id)
-        .Add("cycles", job.cycles)
-        .Add("error", job.error)
-        .Emit();
-    return;
-  }
-  LogLine line("job_finished");
-  line.Add("job", job.id)
-      .Add("state", StateWord(job.state))
-      .Add("cycles", job.cycles)
-      .Add("rms_pct", job.train_rms_pct)
-      .Add("test_rms_pct", job.test_rms_pct)
-      .Add("seconds", job.elapsed_seconds);
-  if (!job.model_id.empty()) line.Add("model", job.model_id);
-  if (!job.error.empty()) line.Add("reason", job.error);
-  line.Emit();
-}
-
-void LogStoreError(absl::string_view job_id, const absl::Status& status) {
-  LogLine("store_error")
-      .Add("job", job_id)
-      .Add("error", status.ToString())
-      .Emit();
-}
 
 // Sets the record's figures (the best network's), stop reason and final
 // state (STOPPED when stopped, else SUCCEEDED) from a finished run.
@@ -80,18 +47,10 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
     return absl::InvalidArgumentError(
         "JobManager: store and train are required");
   }
-  if (!options.shared_store) {
-    // Alone on the store: whatever is unfinished was a previous process's.
-    ASSIGN_OR_RETURN(
-        const int interrupted,
-        store->InterruptUnfinishedJobs(
-            NowMicros(), "the server stopped while the job was unfinished"));
-    if (interrupted > 0) {
-      LogLine("recovery").Add("interrupted_jobs", interrupted).Emit();
-    }
-  }
   std::unique_ptr<JobManager> manager(
       new JobManager(options, store, pool, std::move(train)));
+  // Alone on the store: whatever runs was a previous process's.
+  if (!options.shared_store) RETURN_IF_ERROR(manager->InterruptStoredRunningJobs());
   LogLine("replica")
       .Add("replica", manager->replica_id_)
       .Add("shared_store", options.shared_store ? "true" : "false")
@@ -116,7 +75,30 @@ JobManager::JobManager(const Options& options, JobStore* store,
       replica_id_(options.replica_id.empty() ? ids_.Next("replica")
                                              : options.replica_id) {}
 
-JobManager::~JobManager() { Shutdown(); }
+JobManager::~JobManager() { Shutdown(absl::Now()); }
+
+absl::Status JobManager::InterruptStoredRunningJobs() {
+  const absl::Time now = NowMicros();
+  const std::string error =
+      "the server stopped while the job ran; ResumeJob continues it";
+  // Unclaimed ones (a server of before the queue) in one statement, then
+  // the claimed ones, whose lease needs no waiting for.
+  ASSIGN_OR_RETURN(int interrupted, store_->InterruptRunningJobs(now, error));
+  ASSIGN_OR_RETURN(
+      std::vector<JobRecord> running,
+      store_->ListJobs(v1::JOB_STATE_RUNNING, ListCursor(), 1 << 30));
+  for (JobRecord& record : running) {
+    record.state = v1::JOB_STATE_INTERRUPTED;
+    record.end_time = now;
+    record.error = error;
+    RETURN_IF_ERROR(store_->UpdateJob(record));
+    ++interrupted;
+  }
+  if (interrupted > 0) {
+    LogLine("recovery").Add("interrupted_jobs", interrupted).Emit();
+  }
+  return absl::OkStatus();
+}
 
 absl::Time JobManager::NextCreateTime() {
   // Strictly increasing, so "newest first" is the submission order.
@@ -132,6 +114,15 @@ absl::Status JobManager::CheckLimits(const TrainingOptions& options) const {
 
 absl::StatusOr<JobRecord> JobManager::Submit(
     const v1::StartJobRequest& request) {
+  // What is stored is echoed by every view of the job: bound it first,
+  // naming the field when one string is the cause.
+  RETURN_IF_ERROR(api::CheckTextFields(request, ""));
+  const size_t request_bytes = request.ByteSizeLong();
+  if (request_bytes > kMaxStartJobRequestBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("request: must be at most ", kMaxStartJobRequestBytes,
+                     " bytes serialized, got ", request_bytes));
+  }
   ASSIGN_OR_RETURN(ResolvedJob resolved, ResolveStartJobRequest(request));
   RETURN_IF_ERROR(CheckLimits(resolved.options));
   auto job = std::make_shared<ActiveJob>();
@@ -216,12 +207,6 @@ absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
                        "; only an INTERRUPTED job can be resumed"));
     }
     ASSIGN_OR_RETURN(std::shared_ptr<ActiveJob> job, LoadJob(record));
-    if (job->resume_from.empty()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id,
-          " has no checkpoint (it ran without "
-          "options.checkpoint_every or stopped before its first one)"));
-    }
     ASSIGN_OR_RETURN(const StoreStats stats, store_->Stats());
     if (stats.queued_jobs >= options_.max_queued_jobs) {
       return absl::ResourceExhaustedError(absl::StrCat(
@@ -232,6 +217,12 @@ absl::StatusOr<JobRecord> JobManager::Resume(absl::string_view id) {
     record.error.clear();
     record.cycles = job->resume_cycle;
     record.stop_reason = v1::STOP_REASON_UNSPECIFIED;
+    if (job->resume_from.empty()) {
+      // Without a checkpoint the run starts over: so do its figures.
+      record.train_rms_pct = 0.0;
+      record.test_rms_pct = 0.0;
+      record.elapsed_seconds = 0.0;
+    }
     RETURN_IF_ERROR(store_->ResumeJob(record, job->resume_cycle));
     queued = record;
     LogLine("job_resumed")
@@ -290,15 +281,11 @@ bool JobManager::ClaimAndRun() {
     BumpLocked();
   }
   if (shutting_down) {
-    // Claimed as Shutdown began: not this replica's to run any more.
-    if (options_.shared_store) {
-      Release(record);
-      absl::MutexLock lock(&mu_);
-      active_.erase(record.id);
-    } else {
-      EndUnstarted(job, v1::JOB_STATE_INTERRUPTED,
-                   "the server shut down before the job started");
-    }
+    // Claimed as Shutdown began: back to the queue, as if never claimed.
+    Release(record);
+    absl::MutexLock lock(&mu_);
+    active_.erase(record.id);
+    BumpLocked();
     return true;
   }
   if (record.stop_requested) {
@@ -367,15 +354,20 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     // The curve up to `cycle` must be stored before the checkpoint that a
     // resume would continue after it.
     note(curve.Flush());
-    note(SaveCheckpoint(record.id, record.attempt, cycle, data));
+    const absl::Status saved =
+        SaveCheckpoint(record.id, record.attempt, cycle, data);
+    note(saved);
+    if (saved.ok() && job->stop_after_checkpoint.load()) job->stop.store(true);
   };
   absl::StatusOr<TrainingResult> result = train_(job->resolved, pool_, hooks);
   if (!job->lost.load()) note(curve.Flush());
-  bool released = false;
+  bool interrupted = false;
   {
     absl::MutexLock lock(&mu_);
-    released = job->stopped_by_shutdown && options_.shared_store;
+    interrupted = job->interrupted_by_shutdown && result.ok() &&
+                  result->stop_reason == StopReason::kStopRequested;
   }
+  const bool released = interrupted && options_.shared_store;
   if (job->lost.load() || released) {
     // Another replica has (or will have) the job: leave it to that one.
     if (released) Release(record);
@@ -391,6 +383,18 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
 
   record.end_time = NowMicros();
   if (result.ok() && !store_status.ok()) result = store_status;
+  if (interrupted && result.ok()) {
+    // Resumable: no model, and the checkpoint (if any) stays.
+    absl::StatusOr<CheckpointRecord> checkpoint =
+        store_->GetCheckpoint(record.id);
+    record.state = v1::JOB_STATE_INTERRUPTED;
+    record.error = absl::StrCat(
+        "the server shut down while the job ran; ResumeJob continues it "
+        "from cycle ",
+        checkpoint.ok() ? checkpoint->cycle : 0);
+    Finish(job, std::move(record), nullptr);
+    return;
+  }
   if (!result.ok()) {
     record.state = v1::JOB_STATE_FAILED;
     record.error = result.status().ToString();
@@ -407,11 +411,8 @@ void JobManager::Run(const std::shared_ptr<ActiveJob>& job, JobRecord record) {
     return;
   }
   RecordResult(*result, &record);
-  if (record.state == v1::JOB_STATE_STOPPED) {
-    absl::MutexLock lock(&mu_);
-    record.error = job->stopped_by_shutdown ? "stopped by server shutdown"
-                                            : "stopped on request";
-  }
+  if (record.state == v1::JOB_STATE_STOPPED)
+    record.error = "stopped on request";
   record.model_id = model->id;
   Finish(job, std::move(record), &*model);
 }
@@ -565,7 +566,7 @@ uint64_t JobManager::generation() {
 uint64_t JobManager::WaitForUpdate(uint64_t seen, absl::Duration timeout) {
   const absl::Time deadline = absl::Now() + timeout;
   absl::MutexLock lock(&mu_);
-  while (generation_ == seen && !shutting_down_) {
+  while (generation_ == seen && !joined_) {
     if (update_cv_.WaitWithDeadline(&mu_, deadline)) break;
   }
   return generation_;
@@ -627,34 +628,62 @@ void JobManager::Beat() {
   }
 }
 
-void JobManager::Shutdown() {
+bool JobManager::shutting_down() {
+  absl::MutexLock lock(&mu_);
+  return shutting_down_;
+}
+
+void JobManager::StopForShutdownLocked(ActiveJob& job, absl::Time now,
+                                       absl::Duration budget) {
+  if (job.stop.load()) return;  // Stop() was first: it ends STOPPED
+  job.interrupted_by_shutdown = true;
+  const int64_t every = job.resolved.options.checkpoint_every;
+  const int64_t done = job.progress_cycle.load() - job.resume_cycle;
+  const double seconds = absl::ToDoubleSeconds(now - job.run_start);
+  if (every > 0 && done > 0 && seconds > 0) {
+    const int64_t cycle = job.progress_cycle.load();
+    const int64_t to_next = every - cycle % every;
+    if (absl::Seconds(to_next * seconds / done) <= budget) {
+      job.stop_after_checkpoint.store(true);
+      LogLine("job_checkpoint_at_shutdown")
+          .Add("job", job.record.id)
+          .Add("cycle", cycle + to_next)
+          .Emit();
+      return;
+    }
+  }
+  job.stop.store(true);
+}
+
+void JobManager::Shutdown(absl::Time deadline) {
   {
     absl::MutexLock lock(&mu_);
     if (joined_) return;
-    shutting_down_ = true;
-    for (auto& [id, job] : active_) {
-      job->stopped_by_shutdown = true;
-      job->stop.store(true);
+    if (!shutting_down_) {
+      shutting_down_ = true;
+      const absl::Time now = absl::Now();
+      for (auto& [id, job] : active_) {
+        StopForShutdownLocked(*job, now, (deadline - now) / 2);
+      }
+      work_cv_.SignalAll();
+      shutdown_cv_.SignalAll();
+      BumpLocked();
     }
-    work_cv_.SignalAll();
-    shutdown_cv_.SignalAll();
-    BumpLocked();
+  }
+  {
+    // Jobs running on to a checkpoint get until the deadline; queued jobs
+    // stay QUEUED in the store.
+    absl::MutexLock lock(&mu_);
+    while (!active_.empty()) {
+      if (update_cv_.WaitWithDeadline(&mu_, deadline)) break;
+    }
+    for (auto& [id, job] : active_) job->stop.store(true);
   }
   for (std::thread& runner : runners_) runner.join();
   if (heartbeat_.joinable()) heartbeat_.join();
-  if (!options_.shared_store) {
-    // No runner is left, so only queued jobs are unfinished.
-    absl::StatusOr<int> interrupted = store_->InterruptUnfinishedJobs(
-        NowMicros(), "the server shut down before the job started");
-    if (!interrupted.ok()) {
-      LogStoreError("", interrupted.status());
-    } else if (*interrupted > 0) {
-      LogLine("shutdown").Add("interrupted_jobs", *interrupted).Emit();
-    }
-  }
   absl::MutexLock lock(&mu_);
   joined_ = true;
-  BumpLocked();
+  update_cv_.SignalAll();
 }
 
 }  // namespace roboemu::server

@@ -30,6 +30,10 @@
 
 namespace roboemu::server {
 
+// Largest StartJobRequest accepted, serialized: the stored request is part
+// of every view of its job, so this bounds a Job message.
+inline constexpr size_t kMaxStartJobRequestBytes = 64 << 10;
+
 // The training function a job runs: TrainEmulator on the job's spec,
 // encoding and options in production (DefaultTrainFunction()), a fake in
 // tests. `hooks` carries the progress and checkpoint callbacks, the stop flag
@@ -41,11 +45,14 @@ using TrainFunction = std::function<absl::StatusOr<TrainingResult>(
 TrainFunction DefaultTrainFunction();
 
 // Job states: QUEUED -> RUNNING -> SUCCEEDED | STOPPED | FAILED; QUEUED ->
-// STOPPED; QUEUED -> INTERRUPTED at shutdown; QUEUED | RUNNING ->
-// INTERRUPTED when found in the store at Create (a previous process died);
-// INTERRUPTED -> QUEUED by Resume when the job has a checkpoint. Jobs that
+// STOPPED; RUNNING -> INTERRUPTED at Shutdown, and when found RUNNING in the
+// store at Create (a previous process died); INTERRUPTED -> QUEUED by
+// Resume, from the job's checkpoint or, without one, from cycle 0 with its
+// curve reset. Queued jobs lose nothing to a shutdown: they stay QUEUED in
+// the store and the next process runs them (in submission order). Jobs that
 // end SUCCEEDED or STOPPED after running publish their best weights as a
-// model in the same store transaction, which also drops the checkpoint.
+// model in the same store transaction, which also drops the checkpoint; an
+// INTERRUPTED job keeps its checkpoint and publishes none.
 //
 // Every job event (queued, started, checkpoint, resumed, finished, failed)
 // is one structured stderr line (server/log.h).
@@ -61,12 +68,12 @@ TrainFunction DefaultTrainFunction();
 // writes are fenced anyway.
 //
 // With `shared_store` false (one process owns the store) the rules above
-// for start-up and shutdown apply: unfinished jobs found at Create are
-// INTERRUPTED, and Shutdown stops running jobs and interrupts queued ones.
-// With `shared_store` true other replicas may be running those jobs: Create
+// for start-up and shutdown apply: RUNNING jobs found at Create are
+// INTERRUPTED, and Shutdown interrupts the running ones. With
+// `shared_store` true other replicas may be running those jobs: Create
 // leaves the store as it is (only expired leases are taken over), and
-// Shutdown leaves queued jobs QUEUED and releases its running jobs back to
-// the queue (lease dropped), so another replica continues them.
+// Shutdown hands its running jobs back to the queue (lease dropped), so
+// another replica continues them. Either way queued jobs stay QUEUED.
 //
 // Runner threads are the manager's own; the compute pool is shared and not
 // owned. Watchers never receive pushed data: they read the curve from the
@@ -125,21 +132,23 @@ class JobManager {
     std::vector<std::pair<std::string, double>> job_cycles_per_second;
   };
 
-  // Without shared_store, marks the store's unfinished jobs INTERRUPTED;
-  // then starts the runners and the heartbeat.
+  // Without shared_store, marks the store's RUNNING jobs INTERRUPTED; then
+  // starts the runners (which run the QUEUED ones, a FAILED record for one
+  // whose request no longer resolves) and the heartbeat.
   // `store` and `pool` are not owned and must outlive the manager.
   static absl::StatusOr<std::unique_ptr<JobManager>> Create(
       const Options& options, JobStore* store, ThreadPool* pool,
       TrainFunction train);
 
-  // Calls Shutdown().
+  // Calls Shutdown(absl::Now()).
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
 
   // Validates and queues a job; returns it QUEUED. InvalidArgument naming
-  // the field, ResourceExhausted when the queue is full, Unavailable after
-  // Shutdown.
+  // the field (strings by api/text_fields.h; "request" beyond
+  // kMaxStartJobRequestBytes), ResourceExhausted when the queue is full,
+  // Unavailable after Shutdown.
   absl::StatusOr<JobRecord> Submit(const v1::StartJobRequest& request)
       ABSL_LOCKS_EXCLUDED(mu_);
   // Stops a job (see the state machine); returns its record after the
@@ -147,11 +156,12 @@ class JobManager {
   // stops at its next cycle, or after the next heartbeat of the replica
   // running it), unchanged if finished. NotFound if unknown.
   absl::StatusOr<JobRecord> Stop(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
-  // Requeues an INTERRUPTED job that has a checkpoint, under the same id: it
-  // continues from the checkpoint's cycle, whose later curve points are
-  // dropped. Returns it QUEUED. FailedPrecondition if the job is not
-  // INTERRUPTED or has no checkpoint, NotFound if unknown,
-  // ResourceExhausted when the queue is full, Unavailable after Shutdown.
+  // Requeues an INTERRUPTED job under the same id: it continues from its
+  // checkpoint's cycle, whose later curve points are dropped, or without a
+  // checkpoint starts again from cycle 0 with its curve and figures reset.
+  // Returns it QUEUED. FailedPrecondition if the job is not INTERRUPTED,
+  // NotFound if unknown, ResourceExhausted when the queue is full,
+  // Unavailable after Shutdown.
   absl::StatusOr<JobRecord> Resume(absl::string_view id)
       ABSL_LOCKS_EXCLUDED(mu_);
   // Returns the stored job. NotFound if unknown.
@@ -181,15 +191,23 @@ class JobManager {
   // Returns a counter that grows whenever a curve batch or a job state is
   // persisted.
   uint64_t generation() ABSL_LOCKS_EXCLUDED(mu_);
-  // Blocks until generation() != seen, Shutdown() or `timeout`; returns
-  // generation().
+  // Blocks until generation() != seen, the end of Shutdown() or `timeout`;
+  // returns generation().
   uint64_t WaitForUpdate(uint64_t seen, absl::Duration timeout)
       ABSL_LOCKS_EXCLUDED(mu_);
 
-  // Refuses new jobs and joins the runners. Without shared_store, running
-  // jobs stop at their next cycle (STOPPED with their model) and queued ones
-  // become INTERRUPTED; with it, see the class comment. Idempotent.
-  void Shutdown() ABSL_LOCKS_EXCLUDED(mu_);
+  // Returns true once Shutdown() has begun.
+  bool shutting_down() ABSL_LOCKS_EXCLUDED(mu_);
+
+  // Refuses new jobs and leaves the queued ones QUEUED in the store. A
+  // running job with checkpoints (options.checkpoint_every) whose next
+  // checkpoint is due within half the time to `deadline`, at the speed it
+  // has run so far, runs on to that checkpoint; every other running job
+  // stops at its next cycle, as do all at `deadline`. Jobs stopped so end
+  // INTERRUPTED, resumable from their latest checkpoint (or cycle 0), or
+  // with shared_store go back to the queue; a job already asked to stop
+  // (Stop) ends STOPPED as usual. Joins the runners. Idempotent.
+  void Shutdown(absl::Time deadline) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
   // InvalidArgument if `options` exceed options_.max_*.
@@ -207,7 +225,12 @@ class JobManager {
     // The last reported cycle (written by the runner, read by
     // CurrentActivity without the runner taking mu_ every cycle).
     std::atomic<int64_t> progress_cycle{0};
-    bool stopped_by_shutdown = false;
+    // Set at Shutdown: the checkpoint hook sets `stop` after saving the
+    // next checkpoint.
+    std::atomic<bool> stop_after_checkpoint{false};
+    // Stopped by Shutdown (not by Stop): the run ends INTERRUPTED, or goes
+    // back to the queue with shared_store.
+    bool interrupted_by_shutdown = false;
     absl::Time run_start = absl::InfinitePast();  // when Run began
   };
 
@@ -222,6 +245,13 @@ class JobManager {
   // `error`.
   void EndUnstarted(const std::shared_ptr<ActiveJob>& job, v1::JobState state,
                     absl::string_view error) ABSL_LOCKS_EXCLUDED(mu_);
+  // At Shutdown: asks `job`, running, to stop now or after its next
+  // checkpoint if that is due before `budget` has passed.
+  void StopForShutdownLocked(ActiveJob& job, absl::Time now,
+                             absl::Duration budget)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Marks the store's RUNNING jobs INTERRUPTED (a previous process's).
+  absl::Status InterruptStoredRunningJobs();
   // Hands a claimed job back to the queue: its lease dropped and requeued.
   void Release(const JobRecord& record);
   void HeartbeatLoop() ABSL_LOCKS_EXCLUDED(mu_);

@@ -360,7 +360,7 @@ absl::Status SqliteJobStore::DeleteJob(absl::string_view id) {
   });
 }
 
-absl::StatusOr<int> SqliteJobStore::InterruptUnfinishedJobs(
+absl::StatusOr<int> SqliteJobStore::InterruptRunningJobs(
     absl::Time now, absl::string_view error) {
   absl::MutexLock lock(&mu_);
   sqlite3_stmt* stmt = stmts_[kInterrupt];
@@ -368,8 +368,7 @@ absl::StatusOr<int> SqliteJobStore::InterruptUnfinishedJobs(
   sqlite3_bind_int(stmt, 1, v1::JOB_STATE_INTERRUPTED);
   sqlite3_bind_int64(stmt, 2, ToMicros(now));
   BindText(stmt, 3, error);
-  sqlite3_bind_int(stmt, 4, v1::JOB_STATE_QUEUED);
-  sqlite3_bind_int(stmt, 5, v1::JOB_STATE_RUNNING);
+  sqlite3_bind_int(stmt, 4, v1::JOB_STATE_RUNNING);
   if (sqlite3_step(stmt) != SQLITE_DONE) return Error("store: interrupt jobs");
   return sqlite3_changes(db_);
 }

@@ -1,8 +1,9 @@
-# roboemu_testing: matchers, the in-process TestServer, temp dirs, a
-# throwaway PostgreSQL cluster and the helpers that run the real
-# roboemu-server and roboemu binaries.
+# roboemu_testing: matchers, the in-process TestServer, a fake training
+# function, temp dirs, a throwaway PostgreSQL cluster and the helpers that
+# run the real roboemu-server and roboemu binaries.
 add_library(roboemu_testing
   testing/cli_runner.cc
+  testing/fake_training.cc
   testing/postgres_cluster.cc
   testing/rpc_requests.cc
   testing/server_process.cc

@@ -15,13 +15,8 @@
 
 namespace {
 
-<<<<<<< HEAD
-// FNV-1a 64, the checksum of the text format
-// (core/emulator/trained_emulator.h).
-=======
 // FNV-1a 64, the checksum of the text format (docs/model-format.md): the
 // published offset basis from version 4, another one before.
->>>>>>> core-nn
 uint64_t Fnv1a(absl::string_view text) {
   uint64_t h = absl::StartsWith(text, "roboemu-emulator 4\n")
                    ? 14695981039346656037ULL

@@ -290,7 +290,13 @@ TEST_F(ScaleTest, WatchAndStopReachTheReplicaThatTrains) {
   ASSERT_GT(points.size(), 10u);
   ASSERT_EQ(points.size(), stored->size());
   for (size_t i = 0; i < points.size(); ++i) {
-    EXPECT_EQ(points[i].cycle(), static_cast<int64_t>(i + 1) * kReportEvery);
+    // Every report_every cycles, and the cycle it stopped at last.
+    if (i + 1 < points.size()) {
+      EXPECT_EQ(points[i].cycle(), static_cast<int64_t>(i + 1) * kReportEvery);
+    } else {
+      EXPECT_GT(points[i].cycle(), static_cast<int64_t>(i) * kReportEvery);
+      EXPECT_LE(points[i].cycle(), static_cast<int64_t>(i + 1) * kReportEvery);
+    }
     EXPECT_EQ(points[i].cycle(), (*stored)[i].cycle);
   }
 }
