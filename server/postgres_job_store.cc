@@ -104,6 +104,14 @@ absl::StatusOr<std::optional<JobRecord>> ReadAttempt(PgConnection& connection,
   return job;
 }
 
+// NotFound unless job `id` exists: tells an empty listing of a job's rows
+// from an unknown job.
+absl::Status RequireJob(PgConnection& connection, absl::string_view id) {
+  ASSIGN_OR_RETURN(std::optional<JobRecord> job, ReadAttempt(connection, id));
+  if (!job) return absl::NotFoundError(absl::StrCat("job ", id));
+  return absl::OkStatus();
+}
+
 // The status of a fenced write from `attempt` to job `id` that changed
 // nothing (RejectedWriteError).
 absl::Status RejectedWrite(PgConnection& connection, absl::string_view id,
@@ -404,11 +412,7 @@ absl::StatusOr<std::vector<CycleReport>> PostgresJobStore::ReadCurve(
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kReadCurve, params,
                                         "reading a curve"));
-  if (result.rows() == 0) {
-    ASSIGN_OR_RETURN(std::optional<JobRecord> job,
-                     ReadAttempt(*connection, job_id));
-    if (!job) return absl::NotFoundError(absl::StrCat("job ", job_id));
-  }
+  if (result.rows() == 0) RETURN_IF_ERROR(RequireJob(*connection, job_id));
   std::vector<CycleReport> points;
   for (int row = 0; row < result.rows(); ++row) {
     CycleReport point;
@@ -575,11 +579,7 @@ absl::StatusOr<std::vector<JobEvent>> PostgresJobStore::ListJobEvents(
   ASSIGN_OR_RETURN(PgResult result,
                    Run(*connection, sql::kListEvents, PgParams().Text(job_id),
                        "reading a job's history"));
-  if (result.rows() == 0) {
-    ASSIGN_OR_RETURN(std::optional<JobRecord> job,
-                     ReadAttempt(*connection, job_id));
-    if (!job) return absl::NotFoundError(absl::StrCat("job ", job_id));
-  }
+  if (result.rows() == 0) RETURN_IF_ERROR(RequireJob(*connection, job_id));
   std::vector<JobEvent> events;
   for (int row = 0; row < result.rows(); ++row) {
     JobEvent event;
