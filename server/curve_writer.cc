@@ -41,10 +41,10 @@ absl::Status CurveWriter::Flush() {
           .Emit();
     }
   }
-  absl::Status status = pending_.empty()
-                            ? absl::OkStatus()
-                            : store_->AppendCurve(record_->id, pending_,
-                                                  record_->attempt);
+  absl::Status status =
+      pending_.empty()
+          ? absl::OkStatus()
+          : store_->AppendCurve(record_->id, pending_, record_->attempt);
   if (status.ok() && options_.points_written != nullptr) {
     options_.points_written->Increment(pending_.size());
   }

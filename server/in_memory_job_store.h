@@ -91,8 +91,7 @@ class InMemoryJobStore : public JobStore {
   absl::Mutex mu_;
   std::map<std::string, std::vector<JobEvent>, std::less<>> events_
       ABSL_GUARDED_BY(mu_);
-  std::map<std::string, absl::Time, std::less<>> replicas_
-      ABSL_GUARDED_BY(mu_);
+  std::map<std::string, absl::Time, std::less<>> replicas_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, JobRecord, std::less<>> jobs_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, std::vector<CycleReport>, std::less<>> curves_
       ABSL_GUARDED_BY(mu_);

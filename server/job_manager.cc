@@ -50,7 +50,8 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
   std::unique_ptr<JobManager> manager(
       new JobManager(options, store, pool, std::move(train)));
   // Alone on the store: whatever runs was a previous process's.
-  if (!options.shared_store) RETURN_IF_ERROR(manager->InterruptStoredRunningJobs());
+  if (!options.shared_store)
+    RETURN_IF_ERROR(manager->InterruptStoredRunningJobs());
   LogLine("replica")
       .Add("replica", manager->replica_id_)
       .Add("shared_store", options.shared_store ? "true" : "false")
@@ -59,7 +60,8 @@ absl::StatusOr<std::unique_ptr<JobManager>> JobManager::Create(
   for (int i = 0; i < options.max_running_jobs; ++i) {
     manager->runners_.emplace_back([m = manager.get()] { m->RunnerLoop(); });
   }
-  manager->heartbeat_ = std::thread([m = manager.get()] { m->HeartbeatLoop(); });
+  manager->heartbeat_ =
+      std::thread([m = manager.get()] { m->HeartbeatLoop(); });
   return manager;
 }
 

@@ -290,8 +290,8 @@ class JobManager {
 
   // State below is protected by mu_.
   absl::Mutex mu_;
-  absl::CondVar work_cv_;    // wakeups_ grew or shutting_down_ was set
-  absl::CondVar update_cv_;  // generation_ grew
+  absl::CondVar work_cv_;      // wakeups_ grew or shutting_down_ was set
+  absl::CondVar update_cv_;    // generation_ grew
   absl::CondVar shutdown_cv_;  // shutting_down_ was set
   bool shutting_down_ ABSL_GUARDED_BY(mu_) = false;
   bool joined_ ABSL_GUARDED_BY(mu_) = false;

@@ -589,8 +589,8 @@ TEST(JobManagerCreateTest, RejectsBadOptions) {
 std::vector<std::string> EventKinds(JobStore* store, const std::string& id) {
   std::vector<std::string> kinds;
   for (const JobEvent& event : *store->ListJobEvents(id)) {
-    kinds.push_back(absl::StrCat(event.kind, " ", event.attempt, " ",
-                                 event.replica_id));
+    kinds.push_back(
+        absl::StrCat(event.kind, " ", event.attempt, " ", event.replica_id));
   }
   return kinds;
 }
@@ -602,9 +602,9 @@ TEST_F(JobManagerTest, TakesOverAnExpiredLeaseFromItsCheckpoint) {
   JobRecord queued = *store_.GetJob("job-orphan");
   queued.state = v1::JOB_STATE_QUEUED;
   ASSERT_THAT(store_.UpdateJob(queued), IsOk());
-  ASSERT_THAT(store_.ClaimNextQueuedJob("replica-dead", absl::Now(),
-                                        absl::Now()),
-              IsOk());
+  ASSERT_THAT(
+      store_.ClaimNextQueuedJob("replica-dead", absl::Now(), absl::Now()),
+      IsOk());
   StartManager(2, 8, 10000, /*shared=*/true);
   const JobRecord done = WaitFor("job-orphan", v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(done.cycles, 10);
@@ -622,9 +622,8 @@ TEST_F(JobManagerTest, SharedStartLeavesOtherReplicasJobsAndShutdownHandsBack) {
   theirs.id = "job-theirs";
   theirs.request = Request(7).SerializeAsString();
   ASSERT_THAT(store_.CreateJob(theirs), IsOk());
-  ASSERT_THAT(store_.ClaimNextQueuedJob("replica-alive",
-                                        absl::Now() + absl::Hours(1),
-                                        absl::Now()),
+  ASSERT_THAT(store_.ClaimNextQueuedJob(
+                  "replica-alive", absl::Now() + absl::Hours(1), absl::Now()),
               IsOk());
   StartManager(1, 8, 10000, /*shared=*/true);
   fake_.Hold(1);

@@ -623,10 +623,10 @@ TEST_P(JobStoreContractTest, HistoryRecordsEachClaimRequeueAndTheFinish) {
       {"3", "", kJobFinished, "JOB_STATE_SUCCEEDED"}};
   for (size_t i = 0; i < expected.size(); ++i) {
     const JobEvent& event = (*events)[i];
-    EXPECT_EQ(std::vector<std::string>({absl::StrCat(event.attempt),
-                                        event.replica_id, event.kind,
-                                        event.detail}),
-              expected[i])
+    EXPECT_EQ(
+        std::vector<std::string>({absl::StrCat(event.attempt), event.replica_id,
+                                  event.kind, event.detail}),
+        expected[i])
         << "event " << i;
   }
   EXPECT_EQ((*events)[0].time, At(1));

@@ -376,8 +376,8 @@ absl::Status PgConnection::Listen(absl::string_view channel, bool listen) {
   char* quoted = PQescapeIdentifier(conn_, name.data(), name.size());
   if (quoted == nullptr) {
     return Error(absl::StatusCode::kInvalidArgument,
-                 absl::StrCat("channel \"", channel, "\": ",
-                              FirstLine(PQerrorMessage(conn_))));
+                 absl::StrCat("channel \"", channel,
+                              "\": ", FirstLine(PQerrorMessage(conn_))));
   }
   const std::string command =
       absl::StrCat(listen ? "LISTEN " : "UNLISTEN ", quoted);

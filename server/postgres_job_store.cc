@@ -149,8 +149,8 @@ absl::Status InsertModel(PgConnection& connection, const ModelRecord& model) {
 // at the job's current attempt.
 absl::Status InsertEvents(PgConnection& connection,
                           absl::Span<const std::string> ids,
-                          absl::Span<const std::string> details,
-                          absl::Time now, absl::string_view kind) {
+                          absl::Span<const std::string> details, absl::Time now,
+                          absl::string_view kind) {
   PgParams params;
   params.TextArray(ids).Time(now).Text(kind).TextArray(details);
   return Run(connection, sql::kInsertEvents, params, "writing job history")
@@ -209,9 +209,9 @@ absl::StatusOr<std::unique_ptr<PostgresJobStore>> PostgresJobStore::Open(
   ASSIGN_OR_RETURN(std::unique_ptr<PgConnection> listening,
                    PgConnection::Connect(options.url, name,
                                          options.connect_timeout_seconds));
-  return std::unique_ptr<PostgresJobStore>(new PostgresJobStore(
-      std::move(connections),
-      std::make_unique<PgListener>(std::move(listening))));
+  return std::unique_ptr<PostgresJobStore>(
+      new PostgresJobStore(std::move(connections),
+                           std::make_unique<PgListener>(std::move(listening))));
 }
 
 PostgresJobStore::PostgresJobStore(
@@ -308,8 +308,7 @@ absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
     if (model != nullptr) RETURN_IF_ERROR(InsertModel(c, *model));
     if (attempt != kNoAttempt) {
       const std::vector<std::string> ids = {job.id};
-      const std::vector<std::string> details = {
-          v1::JobState_Name(job.state)};
+      const std::vector<std::string> details = {v1::JobState_Name(job.state)};
       RETURN_IF_ERROR(InsertEvents(c, ids, details, absl::Now(), kJobFinished));
     }
     return Run(c, sql::kNotify, PgParams().Text(sql::JobChannel(job.id)),
@@ -525,10 +524,10 @@ absl::StatusOr<int> PostgresJobStore::RequeueExpiredLeases(absl::Time now) {
     std::vector<std::string> ids, details;
     for (int row = 0; row < expired.rows(); ++row) {
       ids.push_back(expired.Bytes(row, 0));
-      details.push_back(RequeueDetail(
-          expired.IsNull(row, 1)
-              ? std::nullopt
-              : std::optional<int64_t>(expired.Int64(row, 1))));
+      details.push_back(
+          RequeueDetail(expired.IsNull(row, 1)
+                            ? std::nullopt
+                            : std::optional<int64_t>(expired.Int64(row, 1))));
     }
     count = static_cast<int>(ids.size());
     if (ids.empty()) return absl::OkStatus();
@@ -602,8 +601,8 @@ absl::Status PostgresJobStore::Heartbeat(absl::string_view replica_id,
                       PgParams().Text(replica_id).Time(now),
                       "recording a heartbeat")
                       .status());
-  return Run(*connection, sql::kForgetReplicas,
-             PgParams().Time(forget_before), "forgetting silent replicas")
+  return Run(*connection, sql::kForgetReplicas, PgParams().Time(forget_before),
+             "forgetting silent replicas")
       .status();
 }
 

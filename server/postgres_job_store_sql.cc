@@ -3,7 +3,6 @@
 #include <iterator>
 
 #include "absl/strings/str_cat.h"
-
 #include "server/postgres_job_store.h"
 
 namespace roboemu::server::postgres_sql {

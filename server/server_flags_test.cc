@@ -105,8 +105,8 @@ TEST_F(ServerFlagsTest, DefaultsAreTheServersWithThePoolOnEveryThread) {
 }
 
 TEST_F(ServerFlagsTest, QueueFlagsSetTheReplicaAndItsTimingsInSeconds) {
-  Parse({"--replica-id=pod-7", "--lease-seconds=4.5",
-         "--heartbeat-seconds=0.5", "--queue-poll-seconds=0.25"});
+  Parse({"--replica-id=pod-7", "--lease-seconds=4.5", "--heartbeat-seconds=0.5",
+         "--queue-poll-seconds=0.25"});
   const JobManager::Options& manager = flags_.options.manager;
   EXPECT_EQ(manager.replica_id, "pod-7");
   EXPECT_EQ(manager.lease, absl::Milliseconds(4500));

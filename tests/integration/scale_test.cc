@@ -100,10 +100,9 @@ class ScaleTest : public ::testing::Test {
       auto jobs = store_->ListJobs(std::nullopt, server::ListCursor(), 1000);
       EXPECT_THAT(jobs, IsOk());
       if (!jobs.ok()) return {};
-      const bool done =
-          std::all_of(jobs->begin(), jobs->end(), [](const JobRecord& job) {
-            return api::IsTerminal(job.state);
-          });
+      const bool done = std::all_of(
+          jobs->begin(), jobs->end(),
+          [](const JobRecord& job) { return api::IsTerminal(job.state); });
       if (done || absl::Now() > deadline) {
         EXPECT_TRUE(done) << "jobs still unfinished";
         return *jobs;
@@ -116,8 +115,8 @@ class ScaleTest : public ::testing::Test {
   std::string RunningOn(const std::string& replica, absl::Duration timeout) {
     const absl::Time deadline = absl::Now() + timeout;
     while (absl::Now() < deadline) {
-      auto running = store_->ListJobs(v1::JOB_STATE_RUNNING,
-                                      server::ListCursor(), 1000);
+      auto running =
+          store_->ListJobs(v1::JOB_STATE_RUNNING, server::ListCursor(), 1000);
       if (running.ok()) {
         for (const JobRecord& job : *running) {
           if (job.replica_id == replica) return job.id;
@@ -182,9 +181,8 @@ TEST_F(ScaleTest, KilledReplicaLosesNoJobAndNoPoint) {
     // Every other job checkpoints: a takeover resumes those and restarts
     // the rest from cycle 0.
     const int64_t every = i % 2 == 0 ? 100 : 0;
-    const std::string id =
-        StartJob(trainers_[rng() % trainers_.size()].get(),
-                 SmallJob(kCycles, i + 1, every));
+    const std::string id = StartJob(trainers_[rng() % trainers_.size()].get(),
+                                    SmallJob(kCycles, i + 1, every));
     ASSERT_FALSE(id.empty());
     checkpointed[id] = every;
   }
@@ -239,8 +237,7 @@ TEST_F(ScaleTest, KilledReplicaLosesNoJobAndNoPoint) {
     for (size_t r = 1; r < emulators_.size(); ++r) {
       v1::QueryResponse response;
       grpc::ClientContext context;
-      ASSERT_THAT(Rpc(emulators_[r]->Query(&context, query, &response)),
-                  IsOk())
+      ASSERT_THAT(Rpc(emulators_[r]->Query(&context, query, &response)), IsOk())
           << model << " on " << ids_[r];
       ASSERT_EQ(response.outputs_size(), query.inputs_size());
       if (r == 1) {
@@ -256,8 +253,7 @@ TEST_F(ScaleTest, WatchAndStopReachTheReplicaThatTrains) {
   ASSERT_NO_FATAL_FAILURE(StartReplicas(2));
   // Long enough to stop it by hand (and within the server's 100000 curve
   // points per job).
-  const std::string id =
-      StartJob(trainers_[0].get(), SmallJob(900000, 3, 0));
+  const std::string id = StartJob(trainers_[0].get(), SmallJob(900000, 3, 0));
   ASSERT_FALSE(id.empty());
   std::string owner;
   for (int attempt = 0; attempt < 500 && owner.empty(); ++attempt) {
@@ -272,8 +268,8 @@ TEST_F(ScaleTest, WatchAndStopReachTheReplicaThatTrains) {
   v1::Job final_job;
   std::vector<v1::CurvePoint> points;
   std::thread watcher([&] {
-    points = Watch(trainers_[other].get(), id, 0, &final_job,
-                   absl::Seconds(60));
+    points =
+        Watch(trainers_[other].get(), id, 0, &final_job, absl::Seconds(60));
   });
   // Let some points through the watcher first.
   absl::SleepFor(absl::Seconds(2));
@@ -307,13 +303,13 @@ TEST_F(ScaleTest, ReplicaRefusesADatabaseOfANewerSchema) {
     ASSERT_THAT(connection, IsOk());
     server::PgParams params;
     params.Text(absl::StrCat(PostgresJobStore::kSchemaVersion + 1));
-    ASSERT_THAT(
-        (*connection)
-            ->Execute(0, "UPDATE meta SET value = $1 WHERE key = "
-                         "'schema_version'",
-                      params, "test")
-            .status(),
-        IsOk());
+    ASSERT_THAT((*connection)
+                    ->Execute(0,
+                              "UPDATE meta SET value = $1 WHERE key = "
+                              "'schema_version'",
+                              params, "test")
+                    .status(),
+                IsOk());
   }
   const std::string log = dir_.File("refused.log");
   const std::string command =
@@ -324,11 +320,12 @@ TEST_F(ScaleTest, ReplicaRefusesADatabaseOfANewerSchema) {
   std::ifstream in(log);
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_THAT(text.str(),
-              HasSubstr(absl::StrCat(
-                  "store schema version ", PostgresJobStore::kSchemaVersion + 1,
-                  " is newer than this server's ",
-                  PostgresJobStore::kSchemaVersion, ": upgrade roboemu-server")));
+  EXPECT_THAT(
+      text.str(),
+      HasSubstr(absl::StrCat(
+          "store schema version ", PostgresJobStore::kSchemaVersion + 1,
+          " is newer than this server's ", PostgresJobStore::kSchemaVersion,
+          ": upgrade roboemu-server")));
   // The message names the store without its password.
   EXPECT_THAT(text.str(), ::testing::Not(HasSubstr(cluster_->password())));
 }
