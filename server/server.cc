@@ -15,6 +15,7 @@
 #include "core/base/thread_pool.h"
 #include "server/job_store_factory.h"
 #include "server/log.h"
+#include "server/postgres_connection.h"
 #include "server/rpc_log_interceptor.h"
 
 namespace roboemu::server {
@@ -43,6 +44,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   JobManager::Options manager_options = options.manager;
   manager_options.curve_points_written =
       server->metrics_->curve_points_written();
+  // Other replicas may share a PostgreSQL store, never an SQLite file.
+  manager_options.shared_store = IsPostgresUrl(options.store_path);
   server->registry_ = std::make_unique<ModelRegistry>(ModelRegistry::Options(),
                                                       server->store_.get());
   ModelRegistry* registry = server->registry_.get();

@@ -107,6 +107,14 @@ std::vector<uint64_t> FakeTraining::started() {
   return started_;
 }
 
+void FakeTraining::WaitUntilTraining(int count) {
+  absl::MutexLock lock(&mu_);
+  auto training = [this, count]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return running_ >= count;
+  };
+  mu_.AwaitWithTimeout(absl::Condition(&training), absl::Seconds(10));
+}
+
 int FakeTraining::peak_running() {
   absl::MutexLock lock(&mu_);
   return peak_running_;

@@ -35,6 +35,9 @@ class FakeTraining {
   // The resume_from of each run, in start order.
   std::vector<std::string> resumed_from() ABSL_LOCKS_EXCLUDED(mu_);
   std::vector<uint64_t> started() ABSL_LOCKS_EXCLUDED(mu_);
+  // Waits (10 s at most) until `count` jobs are inside the training
+  // function: a claimed job is RUNNING in the store a moment before.
+  void WaitUntilTraining(int count) ABSL_LOCKS_EXCLUDED(mu_);
   int peak_running() ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
