@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/time.h"
 #include "client/command_error.h"
 #include "client/human_units.h"
@@ -29,6 +30,11 @@ std::string FormatServerStatus(const v1::ServerStatusResponse& s) {
   absl::StrAppendFormat(&out, "%-8s %d jobs (max %d), %d models, %s\n", "store",
                         s.stored_jobs(), s.max_stored_jobs(), s.stored_models(),
                         HumanBytes(s.store_bytes()));
+  absl::StrAppendFormat(&out, "%-8s %s\n", "replica", s.replica_id());
+  absl::StrAppendFormat(&out, "%-8s %d alive (%s), %d running, %d queued\n",
+                        "cluster", s.alive_replicas_size(),
+                        absl::StrJoin(s.alive_replicas(), ", "),
+                        s.cluster_running_jobs(), s.cluster_queued_jobs());
   return out;
 }
 

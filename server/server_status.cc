@@ -54,6 +54,27 @@ absl::Status ServerStatusReporter::Fill(v1::ServerStatusResponse* response) {
   response->set_stored_models(stats.models);
   response->set_store_bytes(stats.bytes);
   response->set_max_stored_jobs(manager_->options().max_stored_jobs);
+  response->set_replica_id(manager_->replica_id());
+  response->set_cluster_queued_jobs(stats.queued_jobs);
+  response->set_cluster_running_jobs(stats.running_jobs);
+  return FillAliveReplicas(now, response);
+}
+
+absl::Status ServerStatusReporter::FillAliveReplicas(
+    absl::Time now, v1::ServerStatusResponse* response) {
+  absl::StatusOr<std::vector<ReplicaRecord>> replicas = store_->ListReplicas();
+  if (absl::IsUnimplemented(replicas.status())) {
+    // A store of one process: this replica is the cluster.
+    response->add_alive_replicas(manager_->replica_id());
+    return absl::OkStatus();
+  }
+  RETURN_IF_ERROR(replicas.status());
+  const absl::Time oldest = now - manager_->options().lease;
+  for (const ReplicaRecord& replica : *replicas) {
+    if (replica.heartbeat_time >= oldest) {
+      response->add_alive_replicas(replica.id);
+    }
+  }
   return absl::OkStatus();
 }
 

@@ -1,5 +1,6 @@
 // The figures of the ServerStatus RPC: version, uptime, pool utilisation,
-// running and queued jobs, training speed and store size.
+// running and queued jobs, training speed and store size, and the cluster
+// of replicas that share the store.
 #ifndef ROBOEMU_SERVER_SERVER_STATUS_H_
 #define ROBOEMU_SERVER_SERVER_STATUS_H_
 
@@ -30,6 +31,10 @@ class ServerStatusReporter {
       ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
+  // The replicas whose heartbeat is younger than the lease at `now`.
+  absl::Status FillAliveReplicas(absl::Time now,
+                                 v1::ServerStatusResponse* response);
+
   const std::string version_;
   ThreadPool* const pool_;     // Not owned.
   JobManager* const manager_;  // Not owned.

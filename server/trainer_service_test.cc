@@ -399,6 +399,11 @@ TEST_F(TrainerServiceLimitsTest, ServerStatusReportsPoolJobsAndStore) {
   EXPECT_EQ(idle.stored_jobs(), 0);
   EXPECT_EQ(idle.cycles_per_second(), 0.0);
   EXPECT_GT(idle.store_bytes(), 0);  // the schema's pages
+  // An SQLite store has one process: this replica is the whole cluster.
+  EXPECT_FALSE(idle.replica_id().empty());
+  EXPECT_THAT(idle.alive_replicas(), ::testing::ElementsAre(idle.replica_id()));
+  EXPECT_EQ(idle.cluster_queued_jobs(), 0);
+  EXPECT_EQ(idle.cluster_running_jobs(), 0);
 
   const std::string running = StartJob(trainer_.get(), SmallJob(100000000, 1));
   const std::string queued = StartJob(trainer_.get(), SmallJob(100000000, 2));
@@ -412,6 +417,8 @@ TEST_F(TrainerServiceLimitsTest, ServerStatusReportsPoolJobsAndStore) {
   EXPECT_EQ(busy.running_jobs(), 1);
   EXPECT_EQ(busy.queued_jobs(), 1);
   EXPECT_EQ(busy.stored_jobs(), 2);
+  EXPECT_EQ(busy.cluster_running_jobs(), 1);
+  EXPECT_EQ(busy.cluster_queued_jobs(), 1);
   EXPECT_GT(busy.cycles_per_second(), 0.0);
   EXPECT_GE(busy.pool_utilization(), 0.0);
   EXPECT_LE(busy.pool_utilization(), 1.0);

@@ -599,6 +599,11 @@ TEST_F(OperationsTest, StatusReportsVersionPoolJobsAndStore) {
   EXPECT_GT(std::stod(pool[1]), 0.0);
   EXPECT_LE(std::stod(pool[1]), 100.0);
   EXPECT_EQ(Field(busy.out, "jobs"), "1 running (max 1), 1 queued (max 4)");
+  // One process on an SQLite file: its replica is the whole cluster.
+  const std::string replica = Field(busy.out, "replica");
+  EXPECT_FALSE(replica.empty()) << busy.out;
+  EXPECT_EQ(Field(busy.out, "cluster"),
+            absl::StrCat("1 alive (", replica, "), 1 running, 1 queued"));
   std::smatch speed;
   const std::string speed_line = Field(busy.out, "speed");
   ASSERT_TRUE(

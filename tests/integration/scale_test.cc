@@ -223,6 +223,26 @@ TEST_F(ScaleTest, KilledReplicaLosesNoJobAndNoPoint) {
   // The kill interrupted at least the job it was running.
   EXPECT_GE(requeued, 1);
 
+  // A survivor sees the cluster: once the killed replica's heartbeat is
+  // older than the lease, only the two survivors, and nothing left to run.
+  for (size_t r = 1; r < trainers_.size(); ++r) {
+    v1::ServerStatusResponse status;
+    const absl::Time deadline = absl::Now() + absl::Seconds(10);
+    do {
+      grpc::ClientContext context;
+      ASSERT_THAT(Rpc(trainers_[r]->ServerStatus(
+                      &context, v1::ServerStatusRequest(), &status)),
+                  IsOk());
+      if (status.alive_replicas_size() == 2) break;
+      absl::SleepFor(absl::Milliseconds(100));
+    } while (absl::Now() < deadline);
+    EXPECT_EQ(status.replica_id(), ids_[r]);
+    EXPECT_THAT(status.alive_replicas(),
+                ::testing::UnorderedElementsAre(ids_[1], ids_[2]));
+    EXPECT_EQ(status.cluster_queued_jobs(), 0);
+    EXPECT_EQ(status.cluster_running_jobs(), 0);
+  }
+
   // Every model answers the same on every surviving replica.
   v1::QueryRequest query;
   for (int i = 0; i < 5; ++i) {
