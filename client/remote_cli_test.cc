@@ -465,7 +465,8 @@ TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
   EXPECT_THAT(watched.out, HasSubstr("step      3  cost "));
   EXPECT_THAT(watched.out, HasSubstr("success "));
 
-  CliResult bad_stages = Run(tiny + " --stages 3");
+  CliResult bad_stages =
+      Run("train-controller --task follow_wall --stages 3 --wait");
   EXPECT_EQ(bad_stages.exit_code, 2);
   EXPECT_THAT(bad_stages.err, HasSubstr("--stages: must be STEPS:K"));
   CliResult unknown = Run(tiny + " --sensors model-nope");
@@ -503,23 +504,24 @@ TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
   CliResult drawn = Run(absl::StrCat("rollout ", id, " --scenes 3 -o ", svg));
   ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
   EXPECT_THAT(drawn.out, HasSubstr("scene  2"));
-  CliResult check = roboemu::testing::RunProcess(
-      {"python3", "-c",
-       "import sys,xml.etree.ElementTree as E; "
-       "r=E.parse(sys.argv[1]).getroot();"
-       "ns='{http://www.w3.org/2000/svg}';"
-       "p=[e for e in r.iter(ns+'polyline') if e.get('class')=='path'];"
-       "g=[e for e in r.iter(ns+'g') if e.get('class')=='scene'];"
-       "print(len(p), len(g))",
-       svg});
-  ASSERT_EQ(check.exit_code, 0) << check.err;
-  EXPECT_EQ(check.out, "3 3\n");
+  // Three scenes of one vehicle: three scene groups, three paths.
+  const std::string check = absl::StrCat(
+      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
+      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
+      svg,
+      "').getroot(); "
+      "p=[e for e in r.iter(ns+'polyline') if e.get('class')=='path']; "
+      "g=[e for e in r.iter(ns+'g') if e.get('class')=='scene']; "
+      "assert (len(p), len(g))==(3, 3), (len(p), len(g))\"");
+  EXPECT_EQ(std::system(check.c_str()), 0);
   const std::string animated = dir_.File("one.svg");
   ASSERT_EQ(
       Run(absl::StrCat("rollout ", id, " --animate -o ", animated)).exit_code,
       0);
-  CliResult text = roboemu::testing::RunProcess({"cat", animated});
-  EXPECT_THAT(text.out, HasSubstr("<animate attributeName=\"points\""));
+  std::ifstream in(animated);
+  const std::string text((std::istreambuf_iterator<char>(in)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_THAT(text, HasSubstr("<animate attributeName=\"points\""));
 
   CliResult not_controller = Run("evaluate model-nope");
   EXPECT_EQ(not_controller.exit_code, 1);
