@@ -68,21 +68,30 @@ TEST(SqliteJobStoreTest, RejectsANewerSchemaVersion) {
                                  "server's 3: upgrade roboemu-server")));
 }
 
-TEST(SqliteJobStoreTest, MigratesAVersion1Database) {
-  ::roboemu::testing::TempDir dir;
+// Writes a store at `path` holding one job, "job-old", as schema version 2
+// had it: the curves without a controller's cost and rates (the version
+// row is left for the caller to set).
+void MakeVersion2Store(const std::string& path) {
   SqliteJobStore::Options options;
-  options.path = dir.File("v1.db");
+  options.path = path;
   {
     auto store = SqliteJobStore::Open(options);
     ASSERT_THAT(store, IsOk());
     ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
   }
-  // Back to version 1: the jobs table without the queue columns, the
-  // curves without a controller's cost and rates.
-  ExecSql(options.path,
+  ExecSql(path,
           "ALTER TABLE curves DROP COLUMN cost;"
           "ALTER TABLE curves DROP COLUMN success_rate;"
-          "ALTER TABLE curves DROP COLUMN collision_rate;"
+          "ALTER TABLE curves DROP COLUMN collision_rate;");
+}
+
+TEST(SqliteJobStoreTest, MigratesAVersion1Database) {
+  ::roboemu::testing::TempDir dir;
+  SqliteJobStore::Options options;
+  options.path = dir.File("v1.db");
+  ASSERT_NO_FATAL_FAILURE(MakeVersion2Store(options.path));
+  // Back to version 1: the jobs table without the queue columns.
+  ExecSql(options.path,
           "DROP INDEX jobs_by_state;"
           "ALTER TABLE jobs DROP COLUMN attempt;"
           "ALTER TABLE jobs DROP COLUMN replica_id;"
@@ -109,15 +118,8 @@ TEST(SqliteJobStoreTest, MigratesAVersion2CurveToZeroControllerFields) {
   ::roboemu::testing::TempDir dir;
   SqliteJobStore::Options options;
   options.path = dir.File("v2.db");
-  {
-    auto store = SqliteJobStore::Open(options);
-    ASSERT_THAT(store, IsOk());
-    ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
-  }
+  ASSERT_NO_FATAL_FAILURE(MakeVersion2Store(options.path));
   ExecSql(options.path,
-          "ALTER TABLE curves DROP COLUMN cost;"
-          "ALTER TABLE curves DROP COLUMN success_rate;"
-          "ALTER TABLE curves DROP COLUMN collision_rate;"
           "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
           " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
           " noise_applied, step_reversed)"

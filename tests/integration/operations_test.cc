@@ -224,6 +224,30 @@ void ExpectSameBits(const v1::QueryResponse& a, const v1::QueryResponse& b) {
   EXPECT_EQ(differing, 0) << "values differing in their bits";
 }
 
+// One curve point per cycle, no gap or repeat at a resume, and the same
+// figures (rms_pct, and a controller's cost and rates) as the reference's.
+void ExpectSameCurves(const std::vector<v1::CurvePoint>& curve,
+                      const std::vector<v1::CurvePoint>& reference,
+                      int64_t points) {
+  ASSERT_THAT(curve, SizeIs(points));
+  ASSERT_THAT(reference, SizeIs(points));
+  int mismatches = 0;
+  for (int64_t i = 0; i < points; ++i) {
+    const v1::CurvePoint& a = curve[i];
+    const v1::CurvePoint& b = reference[i];
+    if (a.cycle() != i + 1 || a.train_rms_pct() != b.train_rms_pct() ||
+        a.test_rms_pct() != b.test_rms_pct() || a.cost() != b.cost() ||
+        a.success_rate() != b.success_rate() ||
+        a.collision_rate() != b.collision_rate()) {
+      if (++mismatches <= 3) {
+        ADD_FAILURE() << "curve point " << i << ": " << a.ShortDebugString()
+                      << " vs " << b.ShortDebugString();
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
 // A job killed with the server after a checkpoint, resumed with
 // `roboemu resume`, ends with the weights of a run never interrupted.
 TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
@@ -294,21 +318,7 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   // same errors as the uninterrupted run's.
   const std::vector<v1::CurvePoint> curve = Curve(id);
   const std::vector<v1::CurvePoint> reference_curve = Curve(reference_id);
-  ASSERT_THAT(curve, SizeIs(kCycles));
-  ASSERT_THAT(reference_curve, SizeIs(kCycles));
-  int mismatches = 0;
-  for (int64_t i = 0; i < kCycles; ++i) {
-    if (curve[i].cycle() != i + 1 ||
-        curve[i].train_rms_pct() != reference_curve[i].train_rms_pct() ||
-        curve[i].test_rms_pct() != reference_curve[i].test_rms_pct()) {
-      if (++mismatches <= 3) {
-        ADD_FAILURE() << "curve point " << i << ": "
-                      << curve[i].ShortDebugString() << " vs "
-                      << reference_curve[i].ShortDebugString();
-      }
-    }
-  }
-  EXPECT_EQ(mismatches, 0);
+  ExpectSameCurves(curve, reference_curve, kCycles);
 }
 
 // A controller job killed with the server after a checkpoint and resumed
@@ -347,22 +357,7 @@ TEST_F(OperationsTest, ResumedControllerJobGivesTheUninterruptedController) {
 
   const std::vector<v1::CurvePoint> curve = Curve(id);
   const std::vector<v1::CurvePoint> reference_curve = Curve(reference_id);
-  ASSERT_THAT(curve, SizeIs(kSteps));
-  ASSERT_THAT(reference_curve, SizeIs(kSteps));
-  int mismatches = 0;
-  for (int i = 0; i < kSteps; ++i) {
-    if (curve[i].cycle() != i + 1 ||
-        curve[i].cost() != reference_curve[i].cost() ||
-        curve[i].success_rate() != reference_curve[i].success_rate() ||
-        curve[i].collision_rate() != reference_curve[i].collision_rate()) {
-      if (++mismatches <= 3) {
-        ADD_FAILURE() << "curve point " << i << ": "
-                      << curve[i].ShortDebugString() << " vs "
-                      << reference_curve[i].ShortDebugString();
-      }
-    }
-  }
-  EXPECT_EQ(mismatches, 0);
+  ExpectSameCurves(curve, reference_curve, kSteps);
 }
 
 // Kill -9 at several moments while short jobs finish (curve,
