@@ -310,12 +310,12 @@ TEST_F(RemoteCliTest, QueryOfA30000RowCsvAnswersEveryRow) {
     const std::vector<double> v = row(r);
     absl::StrAppend(&csv, v[0], ",", v[1], ",", v[2], "\n");
   }
-  Write(in, csv);
+  WriteFile(in, csv);
   const std::string out = dir_.File("big_out.csv");
   CliResult q =
       Run(absl::StrCat("query ", job.model_id(), " -i ", in, " -o ", out));
   ASSERT_EQ(q.exit_code, 0) << q.err;
-  auto table = ParseNumericCsv(Slurp(out), SensorNames(kEn1Sensors));
+  auto table = ParseNumericCsv(ReadFile(out), SensorNames(kEn1Sensors));
   ASSERT_TRUE(table.ok()) << table.status();
   ASSERT_EQ(table->rows.rows(), 30000);
   const std::vector<int> sample = {0, 12345, 29999};

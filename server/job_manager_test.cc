@@ -608,7 +608,7 @@ TEST_F(JobManagerTest, TakesOverAnExpiredLeaseFromItsCheckpoint) {
   EXPECT_EQ(done.cycles, 10);
   EXPECT_EQ(done.attempt, 2);
   EXPECT_THAT(fake_.resumed_from(), ElementsAre("ckpt:4"));
-  EXPECT_THAT(CurveCycles(&store_, "job-orphan"),
+  EXPECT_THAT(StoredCycles(&store_, "job-orphan"),
               ElementsAre(1, 2, 3, 4, 5, 6, 7, 8, 9, 10));
   EXPECT_THAT(EventKinds(&store_, "job-orphan"),
               ElementsAre("claimed 1 replica-dead", "requeued 1 ",
@@ -667,7 +667,7 @@ TEST_F(JobManagerTest, ALostLeaseStopsTheRunWithoutWriting) {
   EXPECT_EQ(job.replica_id, "replica-other");
   EXPECT_EQ(job.attempt, 2);
   EXPECT_TRUE(job.model_id.empty());
-  EXPECT_THAT(CurveCycles(&store_, id), ::testing::IsEmpty());
+  EXPECT_THAT(StoredCycles(&store_, id), ::testing::IsEmpty());
 }
 
 TEST_F(JobManagerTest, AStopRequestInTheStoreReachesTheRunAtItsHeartbeat) {
