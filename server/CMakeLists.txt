@@ -89,7 +89,8 @@ add_executable(roboemu-server main.cc)
 target_link_libraries(roboemu-server PRIVATE roboemu_server_lib)
 
 foreach(name auth controller_job curve_writer emulators_service health_service
-    job_manager job_store_contract job_store_factory log metrics
+    job_manager job_store_contract job_store_factory job_store_queue_contract
+    log metrics
     model_record_builder page_tokens postgres_job_store record_views
     resolved_job roles server server_flags simulator_service sqlite_job_store
     trainer_service)

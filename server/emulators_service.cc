@@ -207,13 +207,14 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          v1::QueryResponse* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(RequireId(request->model_id()));
+    // The request's own limits come before any lookup of its model.
+    ASSIGN_OR_RETURN(const int64_t checked_rows, CheckedRowCount(*request));
     ASSIGN_OR_RETURN(const bool controller,
                      registry_->IsController(request->model_id()));
     if (controller) {
-      ASSIGN_OR_RETURN(const int64_t rows, CheckedRowCount(*request));
       ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> model,
                        registry_->GetController(request->model_id()));
-      return QueryController(*model, *request, rows, response);
+      return QueryController(*model, *request, checked_rows, response);
     }
     ASSIGN_OR_RETURN(const PreparedQuery query, PrepareQuery(*request));
     const int64_t rows = query.inputs.rows();

@@ -45,6 +45,7 @@ TEST(RolesTest, EveryMethodHasItsRole) {
       {"roboemu.v1.Emulators/ListModels", Role::kViewer},
       {"roboemu.v1.Emulators/GetModel", Role::kViewer},
       {"roboemu.v1.Emulators/Query", Role::kViewer},
+      {"roboemu.v1.Emulators/QueryStream", Role::kViewer},
       {"roboemu.v1.Emulators/DeleteModel", Role::kAdmin},
       {"roboemu.v1.Emulators/ExportModel", Role::kViewer},
       {"roboemu.v1.Emulators/ImportModel", Role::kTrainer},
