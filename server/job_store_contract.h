@@ -51,13 +51,12 @@ class JobStoreContractTest : public ::testing::TestWithParam<std::string> {
   std::unique_ptr<JobStore> store_;
 };
 
-
 // The stores every contract suite runs against.
-#define ROBOEMU_INSTANTIATE_JOB_STORE_CONTRACT(suite)                    \
-  INSTANTIATE_TEST_SUITE_P(Stores, suite,                                \
-                           ::testing::Values("memory", "sqlite_memory",  \
-                                             "sqlite_file", "postgres"), \
-                           [](const auto& info) { return info.param; })
+#define ROBOEMU_INSTANTIATE_JOB_STORE_CONTRACT(suite)                          \
+  INSTANTIATE_TEST_SUITE_P(                                                    \
+      Stores, suite,                                                           \
+      ::testing::Values("memory", "sqlite_memory", "sqlite_file", "postgres"), \
+      [](const auto& info) { return info.param; })
 
 }  // namespace roboemu::server
 
