@@ -161,11 +161,18 @@ absl::StatusOr<int64_t> EmulatorsServiceImpl::CheckedRowCount(
 absl::StatusOr<EmulatorsServiceImpl::PreparedQuery>
 EmulatorsServiceImpl::PrepareQuery(const v1::QueryRequest& request) const {
   RETURN_IF_ERROR(RequireId(request.model_id()));
+  // The request's own limits come before any lookup of its model.
   ASSIGN_OR_RETURN(const int64_t rows, CheckedRowCount(request));
   const bool nested = request.inputs_size() > 0;
   PreparedQuery query;
   query.nested = nested;
-  ASSIGN_OR_RETURN(query.emulator, registry_->Get(request.model_id()));
+  query.rows = rows;
+  ASSIGN_OR_RETURN(ModelRegistry::Loaded model,
+                   registry_->Load(request.model_id()));
+  // A controller reads its own inputs (QueryController).
+  query.controller = std::move(model.controller);
+  if (query.controller != nullptr) return query;
+  query.emulator = std::move(model.emulator);
   const int width = query.emulator->num_inputs();
   if (nested) {
     ASSIGN_OR_RETURN(query.inputs,
@@ -206,18 +213,11 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
                                          const v1::QueryRequest* request,
                                          v1::QueryResponse* response) {
   absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(RequireId(request->model_id()));
-    // The request's own limits come before any lookup of its model.
-    ASSIGN_OR_RETURN(const int64_t checked_rows, CheckedRowCount(*request));
-    ASSIGN_OR_RETURN(const bool controller,
-                     registry_->IsController(request->model_id()));
-    if (controller) {
-      ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> model,
-                       registry_->GetController(request->model_id()));
-      return QueryController(*model, *request, checked_rows, response);
-    }
     ASSIGN_OR_RETURN(const PreparedQuery query, PrepareQuery(*request));
-    const int64_t rows = query.inputs.rows();
+    const int64_t rows = query.rows;
+    if (query.controller != nullptr) {
+      return QueryController(*query.controller, *request, rows, response);
+    }
     const size_t per_row =
         AnswerBytesPerRow(*query.emulator, request->want_jacobian());
     if (rows * per_row > kMaxAnswerBytes) {
@@ -257,6 +257,11 @@ grpc::Status EmulatorsServiceImpl::QueryStream(
           "row_count)");
     }
     ASSIGN_OR_RETURN(const PreparedQuery query, PrepareQuery(*request));
+    if (query.controller != nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "model_id: ", request->model_id(),
+          " is a controller; QueryStream answers emulators (use Query)"));
+    }
     // One evaluation of every row, as Query's, so both answer the same
     // bits; only the answer is cut into chunks.
     MatrixXd outputs;

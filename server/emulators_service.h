@@ -68,9 +68,11 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
                            v1::Model* response) override;
 
  private:
-  // A checked Query request: its emulator and inputs, and whether they came
-  // as (deprecated) rows.
+  // A checked Query request: its row count and model; for an emulator its
+  // inputs, and whether they came as (deprecated) rows.
   struct PreparedQuery {
+    int64_t rows = 0;
+    std::shared_ptr<const ControllerModel> controller;
     std::shared_ptr<const TrainedEmulator> emulator;
     MatrixXd inputs;
     bool nested = false;

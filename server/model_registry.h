@@ -40,6 +40,14 @@ class ModelRegistry {
   // unknown, DataLoss if corrupt, InvalidArgument for an emulator.
   absl::StatusOr<std::shared_ptr<const ControllerModel>> GetController(
       absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
+  // A parsed model: exactly one of the two is set.
+  struct Loaded {
+    std::shared_ptr<const TrainedEmulator> emulator;
+    std::shared_ptr<const ControllerModel> controller;
+  };
+  // The model of either kind, from the cache or freshly parsed. NotFound if
+  // unknown, DataLoss if its stored text is corrupt.
+  absl::StatusOr<Loaded> Load(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
   // Whether the model is a controller. NotFound if unknown, DataLoss if
   // corrupt.
   absl::StatusOr<bool> IsController(absl::string_view id)
@@ -58,13 +66,6 @@ class ModelRegistry {
   absl::Status Delete(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
-  // A parsed model: exactly one of the two is set.
-  struct Loaded {
-    std::shared_ptr<const TrainedEmulator> emulator;
-    std::shared_ptr<const ControllerModel> controller;
-  };
-  // The cached or freshly parsed model.
-  absl::StatusOr<Loaded> Load(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
   void CacheLocked(std::string id, Loaded loaded)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
