@@ -10,6 +10,10 @@ const COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
 const ids = param("jobs").split(",").map((s) => s.trim()).filter(Boolean);
 // Per job: the curve so far, as uPlot columns.
 const curves = {};
+// Jobs shown in a final state. Answers arrive out of order (the stop
+// button's reply, taken while the job still ran, can land after the final
+// event), and a finished job must not be shown running again.
+const finished = new Set();
 let chart = null;
 let dirty = false;
 
@@ -90,6 +94,8 @@ function makePanel(id, i) {
 async function showJob(id, job) {
   const section = panel(id);
   const state = stateName(job.state);
+  if (finished.has(id) && !TERMINAL.includes(state)) return true;
+  if (TERMINAL.includes(state)) finished.add(id);
   section.querySelector(".state").textContent = state;
   section.querySelector(".state").className = "state state-" + state;
   section.querySelector(".stop").disabled = TERMINAL.includes(state);
