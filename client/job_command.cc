@@ -1,11 +1,10 @@
-#include "client/job_command.h"
-
 #include <string>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "api/names.h"
 #include "client/command_error.h"
+#include "client/id_commands.h"
 #include "client/json_output.h"
 #include "client/progress_lines.h"
 #include "client/stubs.h"
@@ -29,11 +28,11 @@ std::string JobText(const v1::Job& job) {
 
 }  // namespace
 
-void AddJobCommand(CLI::App* app, JobOptions* options) {
+void AddJobCommand(CLI::App* app, IdCommandOptions* options) {
   AddIdCommand(app, "job", "show a job (server)", "job id", options);
 }
 
-int RunJobCommand(const JobOptions& options) {
+int RunJobCommand(const IdCommandOptions& options) {
   v1::GetJobRequest request;
   request.set_job_id(options.id);
   const absl::StatusOr<v1::Job> job = ConnectAndCall(

@@ -13,24 +13,20 @@
 #include "client/evaluate_command.h"
 #include "client/export_command.h"
 #include "client/health_command.h"
+#include "client/id_commands.h"
 #include "client/import_command.h"
-#include "client/job_command.h"
 #include "client/jobs_command.h"
-#include "client/model_command.h"
 #include "client/models_command.h"
 #include "client/plot_command.h"
 #include "client/query_command.h"
 #include "client/render_command.h"
 #include "client/reproduce_command.h"
-#include "client/resume_command.h"
 #include "client/rollout_command.h"
 #include "client/simulate_command.h"
 #include "client/status_command.h"
-#include "client/stop_command.h"
 #include "client/sweep_command.h"
 #include "client/train_command.h"
 #include "client/train_controller_command.h"
-#include "client/watch_command.h"
 
 int main(int argc, char** argv) {
   namespace client = roboemu::client;
@@ -42,13 +38,13 @@ int main(int argc, char** argv) {
   client::RenderCommandOptions render;
   client::TrainOptions train;
   client::JobsOptions jobs;
-  client::JobOptions job;
-  client::WatchOptions watch;
-  client::StopOptions stop;
-  client::ResumeOptions resume;
+  client::IdCommandOptions job;
+  client::IdCommandOptions watch;
+  client::IdCommandOptions stop;
+  client::IdCommandOptions resume;
   client::StatusOptions status;
   client::ModelsOptions models;
-  client::ModelOptions model;
+  client::IdCommandOptions model;
   client::QueryOptions query;
   client::ExportOptions export_model;
   client::ImportOptions import_model;

@@ -1,5 +1,3 @@
-#include "client/model_command.h"
-
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -7,6 +5,7 @@
 #include "absl/strings/str_join.h"
 #include "api/names.h"
 #include "client/command_error.h"
+#include "client/id_commands.h"
 #include "client/json_output.h"
 #include "client/progress_lines.h"
 #include "client/stubs.h"
@@ -37,11 +36,11 @@ std::string ModelText(const v1::Model& m) {
 
 }  // namespace
 
-void AddModelCommand(CLI::App* app, ModelOptions* options) {
+void AddModelCommand(CLI::App* app, IdCommandOptions* options) {
   AddIdCommand(app, "model", "show a model (server)", "model id", options);
 }
 
-int RunModelCommand(const ModelOptions& options) {
+int RunModelCommand(const IdCommandOptions& options) {
   absl::StatusOr<Stubs> stubs = OpenStubs(options.flags);
   if (!stubs.ok()) return FailServer(options.flags.json, stubs.status());
   const absl::StatusOr<v1::Model> model =

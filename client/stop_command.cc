@@ -1,17 +1,16 @@
-#include "client/stop_command.h"
-
 #include "client/command_error.h"
+#include "client/id_commands.h"
 #include "client/json_output.h"
 #include "client/progress_lines.h"
 #include "client/stubs.h"
 
 namespace roboemu::client {
 
-void AddStopCommand(CLI::App* app, StopOptions* options) {
+void AddStopCommand(CLI::App* app, IdCommandOptions* options) {
   AddIdCommand(app, "stop", "stop a job (server)", "job id", options);
 }
 
-int RunStopCommand(const StopOptions& options) {
+int RunStopCommand(const IdCommandOptions& options) {
   v1::StopJobRequest request;
   request.set_job_id(options.id);
   const absl::StatusOr<v1::Job> job = ConnectAndCall(
