@@ -61,10 +61,18 @@ set(ROBOEMU_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test_tmp)
 file(MAKE_DIRECTORY ${ROBOEMU_TEST_TMPDIR})
 
 # roboemu_add_test(NAME SOURCES... LIBS...): one gtest binary registered with CTest.
+# RUNS_BINARIES: the test starts this build's roboemu-server and roboemu,
+# found through ROBOEMU_SERVER_BINARY and ROBOEMU_CLI_PATH.
 function(roboemu_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_BINARIES" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  if(ARG_RUNS_BINARIES)
+    target_compile_definitions(${name} PRIVATE
+      ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>"
+      ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
+    add_dependencies(${name} roboemu-server roboemu)
+  endif()
   # Tests write scratch files under the build tree, not the machine's /tmp.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
     ENVIRONMENT "TEST_TMPDIR=${ROBOEMU_TEST_TMPDIR}")

@@ -82,16 +82,10 @@ roboemu_add_test(client_job_follower_test SOURCES job_follower_test.cc
 roboemu_add_test(client_terminal_chart_test SOURCES terminal_chart_test.cc
   LIBS roboemu_client_lib)
 if(TARGET roboemu-server)
-  roboemu_add_test(client_server_process_test SOURCES server_process_test.cc
+  roboemu_add_test(client_server_process_test SOURCES server_process_test.cc RUNS_BINARIES
     LIBS roboemu_client_lib roboemu_testing)
-  target_compile_definitions(client_server_process_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
-  add_dependencies(client_server_process_test roboemu-server)
-  roboemu_add_test(client_remote_cli_test SOURCES remote_cli_test.cc
+  roboemu_add_test(client_remote_cli_test SOURCES remote_cli_test.cc RUNS_BINARIES
     LIBS roboemu_client_lib roboemu_testing)
-  target_compile_definitions(client_remote_cli_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
-  add_dependencies(client_remote_cli_test roboemu roboemu-server)
 endif()
 
 # reproduce and sweep: their pure functions, then both commands end to end.
@@ -101,9 +95,6 @@ roboemu_add_test(client_reproduce_report_test SOURCES reproduce_report_test.cc
   LIBS roboemu_client_lib roboemu_testing)
 if(TARGET roboemu-server)
   # The real binaries, smallest settings (a few seconds).
-  roboemu_add_test(client_reproduce_cli_test SOURCES reproduce_cli_test.cc
+  roboemu_add_test(client_reproduce_cli_test SOURCES reproduce_cli_test.cc RUNS_BINARIES
     LIBS roboemu_client_lib roboemu_testing)
-  target_compile_definitions(client_reproduce_cli_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
-  add_dependencies(client_reproduce_cli_test roboemu roboemu-server)
 endif()

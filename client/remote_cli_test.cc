@@ -22,7 +22,7 @@
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "tests/testing/cli_runner.h"
-#include "tests/testing/server_process.h"
+#include "tests/testing/real_server_test.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::client {
@@ -87,16 +87,8 @@ std::string ErrorCode(const std::string& line) {
 // en1: 12 + 12 + 5 + 5 sensors (docs/model.md §2 defaults).
 constexpr int kEn1Sensors = 34;
 
-class RemoteCliTest : public ::testing::Test {
+class RemoteCliTest : public roboemu::testing::RealServerTest {
  protected:
-  void SetUp() override {
-    auto server = roboemu::testing::ServerProcess::Start(
-        ROBOEMU_SERVER_BINARY, dir_.File("store.db"), dir_.path(), {});
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = std::move(*server);
-    address_ = absl::StrCat("127.0.0.1:", server_->port());
-  }
-
   // Runs `roboemu args` (with --server appended when `with_server`), stdin
   // `input`.
   CliResult Run(const std::string& args, bool with_server = true,
@@ -142,10 +134,6 @@ class RemoteCliTest : public ::testing::Test {
     }
     return out;
   }
-
-  roboemu::testing::TempDir dir_;
-  std::unique_ptr<roboemu::testing::ServerProcess> server_;
-  std::string address_;
 };
 
 TEST_F(RemoteCliTest, TrainWaitJsonReportsFinishedJobWithModel) {

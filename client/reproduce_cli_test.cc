@@ -19,7 +19,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/cli_runner.h"
-#include "tests/testing/server_process.h"
+#include "tests/testing/real_server_test.h"
 #include "tests/testing/svg_elements.h"
 #include "tests/testing/temp_dir.h"
 
@@ -54,16 +54,8 @@ double Number(const std::string& field) {
   return v;
 }
 
-class ReproduceCliTest : public ::testing::Test {
+class ReproduceCliTest : public roboemu::testing::RealServerTest {
  protected:
-  void SetUp() override {
-    auto server = roboemu::testing::ServerProcess::Start(
-        ROBOEMU_SERVER_BINARY, dir_.File("store.db"), dir_.path(), {});
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = std::move(*server);
-    address_ = absl::StrCat("127.0.0.1:", server_->port());
-  }
-
   // Runs `roboemu args`; the server is the test's unless `embedded`, when
   // the command starts its own from ROBOEMU_SERVER_BINARY.
   CliResult Run(const std::string& args, bool embedded = false) {
@@ -76,10 +68,6 @@ class ReproduceCliTest : public ::testing::Test {
     }
     return roboemu::testing::RunCli(argv);
   }
-
-  roboemu::testing::TempDir dir_;
-  std::unique_ptr<roboemu::testing::ServerProcess> server_;
-  std::string address_;
 };
 
 const char* const kFigurePresets[] = {"en1v4", "en1v5", "en1v6",

@@ -19,34 +19,24 @@ target_compile_definitions(roboemu_testing PRIVATE
   ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
-  roboemu_add_test(integration_server_test
+  roboemu_add_test(integration_server_test RUNS_BINARIES
     SOURCES integration/server_integration_test.cc
     LIBS roboemu_testing)
-  target_compile_definitions(integration_server_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
-  add_dependencies(integration_server_test roboemu-server)
 endif()
 
 # Replicas sharing a throwaway PostgreSQL: the queue, takeover after a
 # SIGKILL, cross-replica WatchJob and StopJob, the schema-version check.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_test.cc)
-  roboemu_add_test(integration_scale_test
+  roboemu_add_test(integration_scale_test RUNS_BINARIES
     SOURCES integration/scale_test.cc
     LIBS roboemu_testing)
-  target_compile_definitions(integration_scale_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
-  add_dependencies(integration_scale_test roboemu-server)
 endif()
 
 # TLS, bearer token and the listen-address rule (deploy/ relies on them).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.cc)
-  roboemu_add_test(integration_security_test
+  roboemu_add_test(integration_security_test RUNS_BINARIES
     SOURCES integration/security_test.cc
     LIBS roboemu_testing)
-  target_compile_definitions(integration_security_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>"
-    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
-  add_dependencies(integration_security_test roboemu-server roboemu)
 endif()
 
 # deploy/: the Dockerfile, compose file, systemd unit and Kubernetes
@@ -62,14 +52,11 @@ endif()
 # Operations against the real binaries: resume after kill -9, kill -9 while
 # jobs finish, bad store paths at start-up, `roboemu status`.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/operations_test.cc)
-  roboemu_add_test(integration_operations_test
+  roboemu_add_test(integration_operations_test RUNS_BINARIES
     SOURCES integration/operations_test.cc
     LIBS roboemu_testing)
   target_compile_definitions(integration_operations_test PRIVATE
-    ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>"
-    ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>"
     ROBOEMU_EXPECTED_VERSION="${PROJECT_VERSION}")
-  add_dependencies(integration_operations_test roboemu-server roboemu)
 endif()
 
 # The Python client (clients/python) against the real server. Its stubs come

@@ -109,17 +109,24 @@ TEST(EncodingTest, FeatureCounts) {
   }
 }
 
-// Sensor 0 (right face, rearmost) of en3's vehicle at (1, 2, pi/2), the
-// other vehicle at (4, 0.5, 0.25), worked by hand.
-TEST(EncodingTest, PerSensorRelativeFeaturesByHand) {
-  const EmulatorSpec spec = Spec("en3");
-  auto encoder = FeatureEncoder::Create(
-      spec, Encoding(EmulatorForm::kPerSensor, true, true));
-  ASSERT_TRUE(encoder.ok()) << encoder.status();
+// en3's features, relative encoding, of the scene worked by hand below: the
+// vehicle at (1, 2, pi/2), the other vehicle at (4, 0.5, 0.25).
+MatrixXd EncodeHandScene(EmulatorForm form) {
+  auto encoder =
+      FeatureEncoder::Create(Spec("en3"), Encoding(form, true, true));
+  EXPECT_TRUE(encoder.ok()) << encoder.status();
+  if (!encoder.ok()) return MatrixXd();
   VectorXd scene(6);
   scene << 1.0, 2.0, kPi / 2, 4.0, 0.5, 0.25;
   MatrixXd features;
   encoder->Encode(scene, &features);
+  return features;
+}
+
+// Sensor 0 (right face, rearmost) of en3's vehicle at (1, 2, pi/2), the
+// other vehicle at (4, 0.5, 0.25), worked by hand.
+TEST(EncodingTest, PerSensorRelativeFeaturesByHand) {
+  const MatrixXd features = EncodeHandScene(EmulatorForm::kPerSensor);
   ASSERT_EQ(features.rows(), 8);
   ASSERT_EQ(features.cols(), 34);
   // Body position (-2 + sep/2, -0.5), sep = 2.5 / 12, beam (0, -1). Heading
@@ -148,14 +155,7 @@ TEST(EncodingTest, PerSensorRelativeFeaturesByHand) {
 }
 
 TEST(EncodingTest, WholeVehicleRelativeFeaturesByHand) {
-  const EmulatorSpec spec = Spec("en3");
-  auto encoder = FeatureEncoder::Create(
-      spec, Encoding(EmulatorForm::kWholeVehicle, true, true));
-  ASSERT_TRUE(encoder.ok()) << encoder.status();
-  VectorXd scene(6);
-  scene << 1.0, 2.0, kPi / 2, 4.0, 0.5, 0.25;
-  MatrixXd features;
-  encoder->Encode(scene, &features);
+  const MatrixXd features = EncodeHandScene(EmulatorForm::kWholeVehicle);
   ASSERT_EQ(features.rows(), 8);
   ASSERT_EQ(features.cols(), 1);
   // World offset (3, -1.5); heading pi/2: forward = +y, left = -x.

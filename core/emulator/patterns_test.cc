@@ -3,37 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/emulator/test_extremes.h"
 #include "core/world/dynamics.h"
 #include "core/world/sensors.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
-
-// Plain loops: GCC 12 with -march=native (AVX-512) warns falsely inside
-// Eigen's vectorised min/max reductions.
-double MinOf(const MatrixXd& m) {
-  double v = m(0, 0);
-  for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) v = std::min(v, m(i, j));
-  }
-  return v;
-}
-double MaxOf(const MatrixXd& m) {
-  double v = m(0, 0);
-  for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) v = std::max(v, m(i, j));
-  }
-  return v;
-}
-double MaxAbsOf(const MatrixXd& m) {
-  double v = 0;
-  for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
-      v = std::max(v, std::abs(m(i, j)));
-  }
-  return v;
-}
 
 TEST(EmulatorPatternSourceTest, SensorPatternsInRangeAndScaled) {
   const EmulatorSpec spec = *StandardEmulatorSpec("en4");

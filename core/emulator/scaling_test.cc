@@ -4,21 +4,11 @@
 #include <cmath>
 
 #include "core/base/random.h"
+#include "core/emulator/test_extremes.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
 namespace {
-
-// Plain loops: GCC 12 with -march=native (AVX-512) warns falsely inside
-// Eigen's vectorised min/max reductions.
-double MaxAbsOf(const MatrixXd& m) {
-  double v = 0;
-  for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
-      v = std::max(v, std::abs(m(i, j)));
-  }
-  return v;
-}
 
 TEST(LinearScalingTest, MapsRangeToUnitInterval) {
   VectorXd lo(2), hi(2);

@@ -22,6 +22,28 @@ NetworkWeights RandomNetwork(int in, int hid, int out, uint64_t seed) {
   return n;
 }
 
+// The network's Jacobian at `x`, each column checked against central
+// differences of its outputs.
+MatrixXd CheckedJacobian(const NetworkWeights& n, const VectorXd& x) {
+  MatrixXd jacobian;
+  NetworkJacobian(n, x, &jacobian);
+  EXPECT_EQ(jacobian.cols(), x.size());
+  const double h = 1e-6;
+  for (int i = 0; i < x.size(); ++i) {
+    MatrixXd xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    MatrixXd yp, ym;
+    EvaluateNetwork(n, xp, &yp);
+    EvaluateNetwork(n, xm, &ym);
+    const VectorXd numeric = (yp - ym) / (2 * h);
+    EXPECT_LT((numeric - jacobian.col(i)).norm(),
+              1e-7 * std::max(1.0, jacobian.col(i).norm()))
+        << "input " << i;
+  }
+  return jacobian;
+}
+
 TEST(NetworkTest, ValidateAcceptsConsistentWeights) {
   EXPECT_TRUE(ValidateNetworkWeights(RandomNetwork(3, 40, 34, 1)).ok());
   EXPECT_EQ(NumNetworkParameters(3, 40, 34), 40 * 3 + 40 + 34 * 40 + 34);
@@ -64,23 +86,8 @@ TEST(NetworkTest, JacobianMatchesFiniteDifferences) {
   const NetworkWeights n = RandomNetwork(6, 40, 34, 3);
   VectorXd x(6);
   x << 0.1, -0.5, 0.9, 0.3, -0.2, 0.0;
-  MatrixXd jacobian;
-  NetworkJacobian(n, x, &jacobian);
-  ASSERT_EQ(jacobian.rows(), 34);
-  ASSERT_EQ(jacobian.cols(), 6);
-  const double h = 1e-6;
-  for (int i = 0; i < 6; ++i) {
-    MatrixXd xp = x, xm = x;
-    xp(i) += h;
-    xm(i) -= h;
-    MatrixXd yp, ym;
-    EvaluateNetwork(n, xp, &yp);
-    EvaluateNetwork(n, xm, &ym);
-    const VectorXd numeric = (yp - ym) / (2 * h);
-    EXPECT_LT((numeric - jacobian.col(i)).norm(),
-              1e-7 * std::max(1.0, jacobian.col(i).norm()))
-        << i;
-  }
+  const MatrixXd jacobian = CheckedJacobian(n, x);
+  EXPECT_EQ(jacobian.rows(), 34);
 }
 
 NetworkWeights RandomDeepNetwork(int in, int hid, int layers, int out,
@@ -144,23 +151,9 @@ TEST(DeepNetworkTest, JacobianMatchesFiniteDifferences) {
     const NetworkWeights n = RandomDeepNetwork(5, 12, layers, 7, 10 + layers);
     VectorXd x(5);
     x << 0.1, -0.5, 0.9, 0.3, -0.2;
-    MatrixXd jacobian;
-    NetworkJacobian(n, x, &jacobian);
-    ASSERT_EQ(jacobian.rows(), 7);
-    ASSERT_EQ(jacobian.cols(), 5);
-    const double h = 1e-6;
-    for (int i = 0; i < 5; ++i) {
-      MatrixXd xp = x, xm = x;
-      xp(i) += h;
-      xm(i) -= h;
-      MatrixXd yp, ym;
-      EvaluateNetwork(n, xp, &yp);
-      EvaluateNetwork(n, xm, &ym);
-      const VectorXd numeric = (yp - ym) / (2 * h);
-      EXPECT_LT((numeric - jacobian.col(i)).norm(),
-                1e-7 * std::max(1.0, jacobian.col(i).norm()))
-          << layers << " " << i;
-    }
+    SCOPED_TRACE(layers);
+    const MatrixXd jacobian = CheckedJacobian(n, x);
+    EXPECT_EQ(jacobian.rows(), 7);
     EXPECT_GT(jacobian.norm(), 1e-3);
   }
 }

@@ -12,14 +12,21 @@
 namespace roboemu {
 namespace {
 
-TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
-  ProductSource source;
+// Small double-precision runs on ProductSource, `hidden_layers` of 6 units.
+TrainingOptions SmallOptions(int hidden_layers) {
   TrainingOptions o;
   o.precision = Precision::kDouble;
   o.hidden_units = 6;
+  o.hidden_layers = hidden_layers;
   o.training_patterns = 100;
   o.test_patterns = 50;
   o.max_cycles = 50;
+  return o;
+}
+
+TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
+  ProductSource source;
+  const TrainingOptions o = SmallOptions(1);
   absl::StatusOr<TrainingResult> r =
       Train(source, o, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
@@ -48,13 +55,7 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
 
 TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
   ProductSource source;
-  TrainingOptions o;
-  o.precision = Precision::kDouble;
-  o.hidden_units = 6;
-  o.hidden_layers = 2;
-  o.training_patterns = 100;
-  o.test_patterns = 50;
-  o.max_cycles = 50;
+  const TrainingOptions o = SmallOptions(2);
   absl::StatusOr<TrainingResult> r =
       Train(source, o, nullptr, nullptr, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
