@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "client/json_output.h"
+#include "api/json_text.h"
 
 namespace roboemu::client {
 
@@ -14,8 +14,8 @@ std::string StatusCodeName(absl::StatusCode code) {
 
 std::string ErrorJson(const absl::Status& status) {
   return absl::StrCat(
-      "{\"error\":{\"code\":", JsonString(StatusCodeName(status.code())),
-      ",\"message\":", JsonString(status.message()), "}}");
+      "{\"error\":{\"code\":", api::JsonString(StatusCodeName(status.code())),
+      ",\"message\":", api::JsonString(status.message()), "}}");
 }
 
 int ReportError(const CommandError& error, bool json) {

@@ -2,7 +2,6 @@
 
 #include <iostream>
 
-#include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 
 namespace roboemu::client {
@@ -16,12 +15,6 @@ std::string ToJson(const google::protobuf::Message& message) {
     return "{}";
   }
   return out;
-}
-
-std::string JsonString(absl::string_view text) {
-  google::protobuf::Value value;
-  value.set_string_value(std::string(text));
-  return ToJson(value);
 }
 
 int PrintReply(bool json, const google::protobuf::Message& reply,

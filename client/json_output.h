@@ -14,10 +14,6 @@ namespace roboemu::client {
 // by name; "{}" if it cannot be printed.
 std::string ToJson(const google::protobuf::Message& message);
 
-// Returns `text` as a JSON string literal, quotes included, escaped as
-// the proto3 JSON mapping does.
-std::string JsonString(absl::string_view text);
-
 // Prints `reply` as JSON with --json, else `text` (nothing when empty), on
 // stdout; returns 0 (the exit status of a command that succeeded).
 int PrintReply(bool json, const google::protobuf::Message& reply,

@@ -15,43 +15,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "api/grpc_status.h"
+#include "api/json_text.h"
 #include "api/training_conversions.h"
 #include "core/base/status_macros.h"
 #include "server/scene_svg.h"
 
 namespace roboemu::server {
 namespace {
-
-// Returns `text` as a JSON string literal.
-std::string JsonQuote(absl::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          absl::StrAppend(&out, "\\u00", absl::Hex(c, absl::kZeroPad2));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 // Returns the reply of a finished call: `response` as JSON, or the error.
 HttpReply JsonReply(const grpc::Status& status,
@@ -215,10 +185,10 @@ int HttpStatusFor(absl::StatusCode code) {
 HttpReply ErrorReply(const absl::Status& status) {
   HttpReply reply;
   reply.status = HttpStatusFor(status.code());
-  reply.body =
-      absl::StrCat("{\"error\": {\"code\": ", reply.status, ", \"status\": \"",
-                   absl::StatusCodeToString(status.code()),
-                   "\", \"message\": ", JsonQuote(status.message()), "}}");
+  reply.body = absl::StrCat(
+      "{\"error\": {\"code\": ", reply.status, ", \"status\": \"",
+      absl::StatusCodeToString(status.code()),
+      "\", \"message\": ", api::JsonString(status.message()), "}}");
   return reply;
 }
 
