@@ -15,7 +15,8 @@ endif()
 
 # server/web/ embedded as byte arrays (server/web_assets.h).
 set(ROBOEMU_WEB_FILES
-  index.html job.html model.html app.js jobs.js job.js model.js style.css
+  index.html job.html model.html app.js jobs.js job.js model.js rollout.js
+  style.css
   vendor/uplot/uPlot.iife.min.js vendor/uplot/uPlot.min.css)
 set(ROBOEMU_WEB_DEPENDS ${ROBOEMU_WEB_FILES})
 list(TRANSFORM ROBOEMU_WEB_DEPENDS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/)

@@ -287,6 +287,31 @@ HttpReply HttpApi::GetModel(const HttpRequest& request) {
   return Call(emulators_, &EmulatorsServiceImpl::GetModel, get);
 }
 
+HttpReply HttpApi::Rollout(const HttpRequest& request) {
+  return ReplyOr([&]() -> absl::StatusOr<HttpReply> {
+    RETURN_IF_ERROR(RequireArg(request, "model_id"));
+    v1::RolloutRequest rollout;
+    rollout.set_controller_model_id(request.args[0]);
+    if (const std::string* task = Find(request, "task")) {
+      rollout.set_task(*task);
+    }
+    // Out-of-range values reach the service, which names the field.
+    ASSIGN_OR_RETURN(const int64_t scenes, IntParam(request, "scenes", 6));
+    ASSIGN_OR_RETURN(const int64_t seed, IntParam(request, "seed", 1));
+    ASSIGN_OR_RETURN(const int64_t steps, IntParam(request, "task_steps", 0));
+    rollout.set_scenes(static_cast<int32_t>(
+        std::clamp<int64_t>(scenes, -1, SimulatorServiceImpl::kMaxBatch + 1)));
+    if (seed < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("seed: must be >= 0, got ", seed));
+    }
+    rollout.set_seed(static_cast<uint64_t>(seed));
+    rollout.set_task_steps(
+        static_cast<int32_t>(std::clamp<int64_t>(steps, -1, int64_t{1} << 30)));
+    return Call(simulator_, &SimulatorServiceImpl::Rollout, rollout);
+  }());
+}
+
 HttpReply HttpApi::Render(const HttpRequest& request) {
   return ReplyOr([&]() -> absl::StatusOr<HttpReply> {
     RETURN_IF_ERROR(RequireArg(request, "model_id"));

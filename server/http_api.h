@@ -15,6 +15,7 @@
 #include "server/emulators_service.h"
 #include "server/job_manager.h"
 #include "server/model_registry.h"
+#include "server/simulator_service.h"
 #include "server/trainer_service.h"
 
 namespace roboemu::server {
@@ -53,9 +54,11 @@ class HttpApi {
 
   // None owned; all must outlive the API.
   HttpApi(TrainerServiceImpl* trainer, EmulatorsServiceImpl* emulators,
-          JobManager* manager, ModelRegistry* registry)
+          SimulatorServiceImpl* simulator, JobManager* manager,
+          ModelRegistry* registry)
       : trainer_(trainer),
         emulators_(emulators),
+        simulator_(simulator),
         manager_(manager),
         registry_(registry) {}
 
@@ -78,12 +81,17 @@ class HttpApi {
   // An SVG of the exact beams against the network's (server/scene_svg.h);
   // a missing coordinate is the middle of the spec's range.
   HttpReply Render(const HttpRequest& request);
+  // GET /api/models/{id}/rollout?task=T&scenes=N&seed=S&task_steps=K: the
+  // controller's closed-loop rollouts on the analytical models
+  // (Simulator.Rollout); defaults: its own task, 6 scenes, seed 1.
+  HttpReply Rollout(const HttpRequest& request);
   // GET /api/status
   HttpReply Status(const HttpRequest& request);
 
  private:
   TrainerServiceImpl* const trainer_;      // Not owned.
   EmulatorsServiceImpl* const emulators_;  // Not owned.
+  SimulatorServiceImpl* const simulator_;  // Not owned.
   JobManager* const manager_;              // Not owned.
   ModelRegistry* const registry_;          // Not owned.
 };

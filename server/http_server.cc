@@ -178,6 +178,8 @@ void HttpServer::AddRoutes() {
        &HttpApi::GetModel},
       {"GET", "/api/models/$/render", "roboemu.v1.Emulators/Query",
        &HttpApi::Render},
+      {"GET", "/api/models/$/rollout", "roboemu.v1.Simulator/Rollout",
+       &HttpApi::Rollout},
       {"GET", "/api/status", "roboemu.v1.Trainer/ServerStatus",
        &HttpApi::Status},
   };

@@ -114,7 +114,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
   if (!options.http_listen_address.empty()) {
     server->http_api_ = std::make_unique<HttpApi>(
         server->trainer_service_.get(), server->emulators_service_.get(),
-        server->manager_.get(), server->registry_.get());
+        server->simulator_service_.get(), server->manager_.get(),
+        server->registry_.get());
     HttpServer::Options http_options;
     http_options.listen_address = options.http_listen_address;
     http_options.security = options.security;

@@ -133,6 +133,7 @@ function enumName(value, prefix) {
 // Returns the emulator a job trains: the request's, or its preset's.
 function emulatorOf(request) {
   if (!request) return "";
+  if (request.controller) return "controller " + request.controller.task;
   if (request.standard_emulator) return request.standard_emulator;
   if (request.custom_emulator) {
     return request.custom_emulator.name ||

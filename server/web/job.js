@@ -14,6 +14,8 @@ const curves = {};
 // button's reply, taken while the job still ran, can land after the final
 // event), and a finished job must not be shown running again.
 const finished = new Set();
+// Per job: whether it trains a controller (docs/model.md §10).
+const isController = {};
 let chart = null;
 let dirty = false;
 
@@ -38,7 +40,7 @@ function makeChart() {
     height: 380,
     series: series,
     scales: { x: { time: false }, y: { distr: 3 } },
-    axes: [{ label: "cycle" }, { label: "rms %" }],
+    axes: [{ label: "cycle" }, { label: "rms % (controllers: cost)" }],
   }, chartData(), box);
   window.dashboard.chart = chart;
 }
@@ -53,12 +55,21 @@ function chartData() {
 // Returns the number of points the chart holds.
 window.dashboard.chartPoints = () => (chart ? chart.data[0].length : 0);
 
+// A controller job's points carry its rollout cost where an emulator job's
+// carry rms %, and its validation rates, shown beside the chart.
 function addPoint(id, point) {
   const c = curves[id];
   c.cycles.push(num(point.cycle));
-  c.train.push(positive(point.train_rms_pct));
+  c.train.push(positive(point.train_rms_pct) || positive(point.cost));
   c.test.push(positive(point.test_rms_pct));
   window.dashboard.points[id] = c.cycles.length;
+  if (isController[id]) {
+    panel(id).querySelector(".validation").textContent =
+        "validation (analytical model): success " +
+        fixed(100 * num(point.success_rate), 1) + " %, collisions " +
+        fixed(100 * num(point.collision_rate), 1) + " % at step " +
+        num(point.cycle);
+  }
   dirty = true;
 }
 
@@ -85,7 +96,8 @@ function makePanel(id, i) {
                  el("span", "", { class: "state" }), " ", stop);
   const options = el("details");
   options.append(el("summary", "Options"), el("pre", "", { class: "options" }));
-  section.append(heading, el("p", "", { class: "summary" }), options,
+  section.append(heading, el("p", "", { class: "summary" }),
+                 el("p", "", { class: "validation" }), options,
                  el("h3", "Per-output test errors"),
                  el("div", "(when the model is published)", { class: "bars" }));
   return section;
@@ -102,17 +114,28 @@ async function showJob(id, job) {
   section.querySelector(".options").textContent =
       JSON.stringify(job.request, null, 2);
   const summary = section.querySelector(".summary");
+  const controller = job.request.controller;
+  isController[id] = Boolean(controller);
   summary.replaceChildren(
       (job.display_name ? job.display_name + " · " : "") +
-      "preset " + (job.request.preset || "–") + " · emulator " +
-      emulatorOf(job.request) + " · " + num(job.cycles) + " cycles · train " +
-      fixed(job.train_rms_pct, 3) + " % · test " +
-      fixed(job.test_rms_pct, 3) + " % · " +
+      (controller ? "controller, task " + controller.task + " · sensors " +
+                        controller.sensors + " · dynamics " +
+                        controller.dynamics + " · " + num(job.cycles) +
+                        " Adam steps · "
+                  : "preset " + (job.request.preset || "–") + " · emulator " +
+                        emulatorOf(job.request) + " · " + num(job.cycles) +
+                        " cycles · train " + fixed(job.train_rms_pct, 3) +
+                        " % · test " + fixed(job.test_rms_pct, 3) + " % · ") +
       fixed(job.elapsed_seconds, 1) + " s" +
       (job.error ? " · " + job.error : ""));
   if (job.model_id) {
     summary.append(" · ", link("/model.html?id=" +
                                encodeURIComponent(job.model_id), job.model_id));
+  }
+  if (controller) {
+    section.querySelector(".bars").textContent =
+        "(a controller: its rollouts are on its model page)";
+  } else if (job.model_id) {
     const model = await api("/api/models/" + encodeURIComponent(job.model_id));
     drawBars(section.querySelector(".bars"), model.output_names,
              model.test_rms_pct_per_output, " %");

@@ -4,7 +4,8 @@
 Starts the real roboemu-server with TLS, a token file and --http-listen on a
 free loopback port, then checks, as a person would see it: a new job shows
 in the job list, its curve gains points while it trains, the stop button
-ends it, its model page draws the scene, and a wrong token gets no data.
+ends it, its model page draws the scene, a wrong token gets no data, and a
+controller job shows its validation rates and its model page its rollouts.
 
 Usage: dashboard_test.py --server PATH/roboemu-server
 """
@@ -227,6 +228,62 @@ class Dashboard(unittest.TestCase):
         self.assertIn("Not authorised", error.text)
         self.assertEqual(self.script("return window.dashboard.jobs.length"),
                          0)
+
+    def test_6_controller_job_shows_its_rates_and_rollouts(self):
+        started = self.api("/api/jobs", {
+            "display_name": "dashboard controller",
+            "controller": {"task": "follow_wall", "sensors": "analytical",
+                           "dynamics": "analytical", "hidden_units": 8,
+                           "scenes_per_batch": 8, "report_every": 5,
+                           "validation_scenes": 20,
+                           "stages": [{"adam_steps": 30,
+                                       "rollout_steps": 40}]}})
+        job_id = started["job_id"]
+        self.open("/job.html?jobs=" + job_id, TOKEN)
+        self.wait(lambda: self.script(
+            "return (window.dashboard.points || {})['%s'] || 0" % job_id) > 0,
+            60, "no controller curve point arrived")
+        deadline = time.time() + 120
+        while self.api("/api/jobs/" + job_id)["state"] != "JOB_STATE_SUCCEEDED":
+            self.assertLess(time.time(), deadline, "the controller job runs on")
+            time.sleep(0.2)
+        job = self.api("/api/jobs/" + job_id)
+        last = self.api("/api/jobs/%s/curve" % job_id)["points"][-1]
+        self.assertGreater(last["cost"], 0)
+        # 20 validation scenes: the rates are multiples of 5 %, printed
+        # exactly with one decimal.
+        shown = "success %.1f %%, collisions %.1f %% at step %s" % (
+            100 * last["success_rate"], 100 * last["collision_rate"],
+            last["cycle"])
+        self.wait(lambda: shown in self.browser.find_element(
+            By.CSS_SELECTOR, "section.job .validation").text, 10,
+            "the page does not show the last point's rates (%s)" % shown)
+        self.assertIn("controller, task follow_wall", self.browser.find_element(
+            By.CSS_SELECTOR, "section.job .summary").text)
+
+        self.browser.get(self.base + "/model.html?id=" + job["model_id"])
+        paths = ("return document.querySelectorAll("
+                 "'#rollout svg polyline.path').length")
+        self.wait(lambda: self.script(paths) > 0, 30, "no rollout was drawn")
+        self.assertEqual(self.script(paths), 6)  # 6 scenes, one vehicle each
+        self.assertGreaterEqual(self.script(
+            "return document.querySelectorAll('#rollout svg polygon.wall')"
+            ".length"), 1)
+        for section in ("scene-section", "bars-section"):
+            self.assertTrue(self.browser.find_element(
+                By.ID, section).get_attribute("hidden"), section)
+        self.assertIn("task follow_wall · 6 scenes", self.browser.find_element(
+            By.ID, "rollout-summary").text)
+        # pass drives two vehicles per scene.
+        form = self.browser.find_element(By.ID, "rollout-form")
+        form.find_element(By.CSS_SELECTOR, "option[value=pass]").click()
+        scenes = form.find_element(By.NAME, "scenes")
+        scenes.clear()
+        scenes.send_keys("3")
+        form.find_element(By.TAG_NAME, "button").click()
+        self.wait(lambda: "task pass · 3 scenes" in self.browser.find_element(
+            By.ID, "rollout-summary").text, 30, "the pass rollout was not drawn")
+        self.assertEqual(self.script(paths), 6)
 
 
 def main():

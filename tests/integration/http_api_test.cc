@@ -247,6 +247,24 @@ TEST(HttpApiTest, CurveJobsModelsAndRender) {
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
   EXPECT_THAT(bad->body, HasSubstr("theta: must be a finite number"));
+
+  // Rollouts are for controllers: an emulator, an unknown id and a bad
+  // parameter each get their error, naming the field.
+  const std::string rollout =
+      absl::StrCat("/api/models/", job.model_id(), "/rollout");
+  httplib::Result emulator = client.Get(rollout.c_str());
+  ASSERT_TRUE(emulator);
+  EXPECT_EQ(emulator->status, 400);
+  EXPECT_THAT(emulator->body, HasSubstr("controller_model_id: "));
+  httplib::Result unknown = client.Get("/api/models/model-none/rollout");
+  ASSERT_TRUE(unknown);
+  EXPECT_EQ(unknown->status, 404);
+  EXPECT_THAT(unknown->body, HasSubstr("controller_model_id: "));
+  httplib::Result scenes =
+      client.Get(absl::StrCat(rollout, "?scenes=many").c_str());
+  ASSERT_TRUE(scenes);
+  EXPECT_EQ(scenes->status, 400);
+  EXPECT_THAT(scenes->body, HasSubstr("scenes: must be an integer"));
 }
 
 }  // namespace
