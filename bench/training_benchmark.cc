@@ -18,7 +18,7 @@
 #include "absl/strings/str_format.h"
 #include "benchmark/benchmark.h"
 #include "core/base/eigen.h"
-#include "core/base/mutex_mode.h"
+#include "core/base/process_tuning.h"
 #include "core/base/random.h"
 #include "core/base/thread_pool.h"
 #include "core/nn/batch_gradient.h"
@@ -340,7 +340,7 @@ void RegisterAll() {
 }  // namespace roboemu
 
 int main(int argc, char** argv) {
-  roboemu::SkipMutexDeadlockGraph();  // as the server runs
+  roboemu::TuneProcess();  // as the server runs
   roboemu::RegisterAll();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

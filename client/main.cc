@@ -27,10 +27,10 @@
 #include "client/sweep_command.h"
 #include "client/train_command.h"
 #include "client/train_controller_command.h"
-#include "core/base/mutex_mode.h"
+#include "core/base/process_tuning.h"
 
 int main(int argc, char** argv) {
-  roboemu::SkipMutexDeadlockGraph();
+  roboemu::TuneProcess();
   namespace client = roboemu::client;
   CLI::App app{"roboemu: emulators of mobile robots"};
   app.require_subcommand(1);

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "absl/time/clock.h"
-#include "core/base/mutex_mode.h"
+#include "core/base/process_tuning.h"
 #include "server/job_store_factory.h"
 #include "server/server.h"
 #include "server/server_flags.h"
 
 int main(int argc, char** argv) {
-  roboemu::SkipMutexDeadlockGraph();
+  roboemu::TuneProcess();
   roboemu::server::ServerFlags flags;
   CLI::App app{"roboemu-server: trains and serves neural-network emulators"};
   roboemu::server::AddServerFlags(&app, &flags);
