@@ -19,6 +19,9 @@ from roboemu.v1 import trainer_pb2_grpc
 _MESSAGE_BYTES = 256 << 20
 # Rows per Query / SimulateSensors request, well under the server's limits.
 _BATCH_ROWS = 4096
+# The bytes of one unary Query answer, as the server counts them: at most
+# 4 MiB - 64 KiB, 8 a value and 16 a row.
+_ANSWER_BYTES = (4 << 20) - (64 << 10)
 # from_cycle past every cycle: the watch sends only the final job.
 _PAST_LAST_CYCLE = 2**63 - 1
 
@@ -62,6 +65,7 @@ class Client:
         self._trainer = trainer_pb2_grpc.TrainerStub(self._channel)
         self._emulators = emulators_pb2_grpc.EmulatorsStub(self._channel)
         self._simulator = simulator_pb2_grpc.SimulatorStub(self._channel)
+        self._outputs_of = {}
 
     def close(self):
         self._channel.close()
@@ -92,6 +96,24 @@ class Client:
             messages.assign(request, "custom_emulator", emulator,
                             "start_job: emulator")
         messages.fill(request.options, overrides, "start_job")
+        return self._call(self._trainer.StartJob, request).job_id
+
+    def start_controller_job(self, task, sensors="analytical",
+                             dynamics="analytical", *, display_name="",
+                             **fields):
+        """Queues a controller job (docs/model.md §10) and returns its id.
+
+        task: "follow_wall" or "pass". sensors, dynamics: the ids (or Model
+        messages) of the emulators to train through, or "analytical".
+        fields: ControllerJob fields by name (hidden_units=16,
+        scenes_per_batch=32, max_seconds=60, stages=[{"adam_steps": 100,
+        "rollout_steps": 60}], ...); an unknown name raises TypeError.
+        """
+        request = trainer_pb2.StartJobRequest(display_name=display_name)
+        request.controller.task = task
+        request.controller.sensors = _model_or_analytical(sensors)
+        request.controller.dynamics = _model_or_analytical(dynamics)
+        messages.fill(request.controller, fields, "start_controller_job")
         return self._call(self._trainer.StartJob, request).job_id
 
     def watch(self, job_id, from_cycle=0, *, retry_seconds=60.0):
@@ -166,31 +188,43 @@ class Client:
                    emulators_pb2.DeleteModelRequest(model_id=_model_id(model)))
 
     def query(self, model, inputs, jacobian=False):
-        """Evaluates the emulator on rows of physical inputs.
+        """Evaluates an emulator, or a controller, on rows of inputs.
 
-        inputs: rows x num_inputs. Returns the rows x num_outputs outputs,
-        and with jacobian=True also the rows x num_outputs x num_inputs
-        array of d output / d input: (outputs, jacobians).
+        inputs: rows x num_inputs (physical units; a controller's are
+        r0..r33, lane_cos, lane_sin). Returns the rows x num_outputs
+        outputs, and with jacobian=True also the rows x num_outputs x
+        num_inputs array of d output / d input: (outputs, jacobians). Rows
+        travel packed, in batches whose answers fit gRPC's 4 MB default.
         """
         model_id = _model_id(model)
         x = messages.matrix(inputs, None, "query: inputs")
-        if len(x) == 0:
-            shape = self.get_model(model_id)
-            outputs = np.empty((0, shape.num_outputs))
-            jacobians = np.empty((0, shape.num_outputs, x.shape[1]))
-        else:
-            responses = [
-                self._call(self._emulators.Query, emulators_pb2.QueryRequest(
-                    model_id=model_id, inputs=messages.to_rows(batch),
-                    want_jacobian=jacobian))
-                for batch in _batches(x)]
-            outputs = np.concatenate([_rows_array(r.outputs)
-                                      for r in responses])
+        num_outputs = self._num_outputs(model_id)
+        width = x.shape[1]
+        outputs = np.empty((len(x), num_outputs))
+        jacobians = np.empty((len(x), num_outputs, width))
+        per_row = 8 * num_outputs * (1 + (width if jacobian else 0)) + 16
+        rows = max(1, min(_BATCH_ROWS, _ANSWER_BYTES // per_row))
+        for first in range(0, len(x), rows):
+            batch = x[first:first + rows]
+            answer = self._call(self._emulators.Query,
+                                emulators_pb2.QueryRequest(
+                                    model_id=model_id, row_count=len(batch),
+                                    packed=batch.ravel(),
+                                    want_jacobian=jacobian))
+            end = first + len(batch)
+            outputs[first:end] = np.asarray(
+                answer.packed_outputs).reshape(len(batch), num_outputs)
             if jacobian:
-                jacobians = np.concatenate(
-                    [_rows_array(r.jacobians) for r in responses]).reshape(
-                        len(x), outputs.shape[1], x.shape[1])
+                jacobians[first:end] = np.asarray(
+                    answer.packed_jacobians).reshape(len(batch), num_outputs,
+                                                     width)
         return (outputs, jacobians) if jacobian else outputs
+
+    def _num_outputs(self, model_id):
+        """The model's output count; models never change, so it is kept."""
+        if model_id not in self._outputs_of:
+            self._outputs_of[model_id] = self.get_model(model_id).num_outputs
+        return self._outputs_of[model_id]
 
     def export_model(self, model):
         """The model's portable text form."""
@@ -250,6 +284,17 @@ class Client:
             readings.append(_rows_array(
                 self._call(self._simulator.SimulateSensors, batch).readings))
         return np.concatenate(readings)
+
+    def rollout(self, controller, task=None, *, scenes=1, seed=1,
+                task_steps=0):
+        """Closed-loop rollouts of a controller model on the analytical
+        models: a RolloutResponse with one ControllerTrajectory per start
+        scene (each vehicle's poses, collided, success, error) and the
+        success and collision rates. task: None for the controller's own.
+        """
+        return self._call(self._simulator.Rollout, simulator_pb2.RolloutRequest(
+            controller_model_id=_model_id(controller), task=task or "",
+            scenes=scenes, seed=seed, task_steps=task_steps))
 
     def _call(self, method, request):
         try:
@@ -334,6 +379,10 @@ def _model_id(model):
         return model
     raise TypeError(f"model: expected a model id or a Model, got "
                     f"{type(model).__name__}")
+
+
+def _model_or_analytical(model):
+    return model if model == "analytical" else _model_id(model)
 
 
 def _read_pem(tls_ca):

@@ -109,11 +109,6 @@ def matrix(values, width, where):
     return array
 
 
-def to_rows(array):
-    """The rows of a 2-D array as Row messages."""
-    return [types_pb2.Row(values=row) for row in array.tolist()]
-
-
 def from_rows(rows, width):
     """Row messages of `width` values each as a float64 array."""
     flat = np.fromiter((v for row in rows for v in row.values),

@@ -163,12 +163,11 @@ class ClientTest(ServerTestCase):
         same, jacobians = self.client.query(self.model.id, x, jacobian=True)
         np.testing.assert_array_equal(same, outputs)
         self.assertEqual(jacobians.shape, (5, 34, 3))
-        # One row at a time gives the same rows (to rounding: the server's
-        # batched arithmetic may differ in the last bit).
+        # One row at a time gives the same rows, to the bit: a row's answer
+        # does not depend on the batch it came in.
         for row, expected in zip(x, outputs):
-            np.testing.assert_allclose(
-                self.client.query(self.model, row[np.newaxis]), [expected],
-                rtol=1e-12)
+            np.testing.assert_array_equal(
+                self.client.query(self.model, row[np.newaxis]), [expected])
         empty, no_jacobians = self.client.query(self.model, np.empty((0, 3)),
                                                 jacobian=True)
         self.assertEqual((empty.shape, no_jacobians.shape),
@@ -195,9 +194,26 @@ class ClientTest(ServerTestCase):
             self.client.query(self.model, [1.0, 2.0, 0.3])
         error = self.assertFails("INVALID_ARGUMENT", self.client.query,
                                  self.model, np.zeros((2, 2)))
-        self.assertIn("inputs", error.message)
+        self.assertIn("packed: must hold row_count x 3 = 6 values, got 4",
+                      error.message)
         with self.assertRaisesRegex(TypeError, "model"):
             self.client.query(42, np.zeros((1, 3)))
+
+    def test_answers_past_one_message_are_batched(self):
+        # 5000 rows with Jacobians: 5000 x 34 x (1 + 3) doubles, 5.4 MB, more
+        # than one unary answer may carry.
+        x = self.inputs(5000, seed=3)
+        outputs, jacobians = self.client.query(self.model, x, jacobian=True)
+        self.assertEqual(jacobians.shape, (5000, 34, 3))
+        np.testing.assert_array_equal(outputs, self.client.query(self.model,
+                                                                 x))
+        # 3739 rows fit one answer with Jacobians: the first batch's last
+        # row and the second's first.
+        for i in (0, 3738, 3739, 4999):
+            one, one_jacobian = self.client.query(self.model, x[i:i + 1],
+                                                  jacobian=True)
+            np.testing.assert_array_equal(one[0], outputs[i])
+            np.testing.assert_array_equal(one_jacobian[0], jacobians[i])
 
     def test_export_import_round_trip(self):
         text = self.client.export_model(self.model)
@@ -347,6 +363,89 @@ class ClientTest(ServerTestCase):
         self.assertEqual(run.returncode, 0, run.stderr)
         self.assertIn("JOB_STATE_SUCCEEDED after 5 cycles", run.stdout)
         self.assertIn("sensor 0: emulated", run.stdout)
+
+
+class ControllerTest(ServerTestCase):
+    """A small follow_wall controller trained through the analytical
+    models (docs/model.md §10), queried and rolled out."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.client = roboemu.Client(cls.server.address, timeout=TIMEOUT)
+        cls.addClassCleanup(cls.client.close)
+        cls.job_id = cls.client.start_controller_job(
+            "follow_wall", display_name="steer", hidden_units=8,
+            scenes_per_batch=8, validation_scenes=10, report_every=10,
+            stages=[{"adam_steps": 20, "rollout_steps": 30}])
+        cls.job = cls.client.wait(cls.job_id, timeout=120)
+        cls.model = cls.client.get_model(cls.job.model_id)
+
+    def test_job_trains_a_controller_model(self):
+        self.assertEqual(self.job.state, trainer_pb2.JOB_STATE_SUCCEEDED)
+        self.assertEqual(self.job.request.controller.sensors, "analytical")
+        self.assertEqual(self.job.cycles, 20)
+        points = list(self.client.watch(self.job_id))
+        self.assertEqual([p.cycle for p in points], [10, 20])
+        for p in points:
+            self.assertGreater(p.cost, 0)
+            # Rates over 10 validation scenes.
+            self.assertAlmostEqual(p.success_rate * 10,
+                                   round(p.success_rate * 10))
+        self.assertEqual(self.model.kind,
+                         roboemu.types_pb2.EMULATOR_KIND_CONTROLLER)
+        self.assertEqual((self.model.num_inputs, self.model.num_outputs),
+                         (36, 1))
+        self.assertEqual(list(self.model.input_names[-2:]),
+                         ["lane_cos", "lane_sin"])
+
+    def test_query_steers_within_the_limit(self):
+        rng = np.random.default_rng(4)
+        rows = np.column_stack([rng.uniform(-3, 3, (50, 34)),
+                                np.ones(50), np.zeros(50)])
+        steer, jacobians = self.client.query(self.model, rows, jacobian=True)
+        self.assertEqual((steer.shape, jacobians.shape),
+                         ((50, 1), (50, 1, 36)))
+        self.assertTrue(np.all(np.abs(steer) <= 0.6))  # max_steer
+        h = 1e-6
+        bumped = rows.copy()
+        bumped[:, 5] += h
+        np.testing.assert_allclose(
+            (self.client.query(self.model, bumped) - steer)[:, 0] / h,
+            jacobians[:, 0, 5], rtol=1e-4, atol=1e-6)
+
+    def test_rollouts_of_either_task(self):
+        for task, vehicles, steps in (("follow_wall", 1, 100),
+                                      ("pass", 2, 120)):
+            answer = self.client.rollout(
+                self.model, None if task == "follow_wall" else task,
+                scenes=4, seed=9)
+            self.assertEqual(answer.task, task)
+            self.assertEqual(len(answer.trajectories), 4)
+            for t in answer.trajectories:
+                self.assertEqual(len(t.vehicles), vehicles)
+                for path in t.vehicles:
+                    self.assertEqual(len(path.poses), steps + 1)
+            self.assertAlmostEqual(answer.success_rate, np.mean(
+                [t.success for t in answer.trajectories]))
+            self.assertAlmostEqual(answer.collision_rate, np.mean(
+                [t.collided for t in answer.trajectories]))
+        # A seed fixes the scenes: the same answer twice, another seed not.
+        first = self.client.rollout(self.model, scenes=4, seed=9)
+        self.assertEqual(first, self.client.rollout(self.model, scenes=4,
+                                                    seed=9))
+        self.assertNotEqual(first, self.client.rollout(self.model, scenes=4,
+                                                       seed=10))
+
+    def test_bad_controller_jobs(self):
+        with self.assertRaisesRegex(TypeError, "'hidden_unitz'"):
+            self.client.start_controller_job("follow_wall", hidden_unitz=8)
+        error = self.assertFails("INVALID_ARGUMENT",
+                                 self.client.start_controller_job,
+                                 "follow_wall", sensors="no-such-model")
+        self.assertIn("sensors", error.message)
+        self.assertFails("INVALID_ARGUMENT", self.client.rollout, self.model,
+                         "drive", scenes=1)
 
 
 class WatchResumeTest(ServerTestCase):
