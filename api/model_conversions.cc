@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "api/training_conversions.h"
 #include "api/world_conversions.h"
 
@@ -29,6 +30,27 @@ v1::Model DescribeEmulator(const TrainedEmulator& emulator) {
   for (const std::string& name : OutputNames(spec))
     model.add_output_names(name);
   return model;
+}
+
+v1::Model DescribeController(const ControllerModel& model,
+                             absl::string_view environment) {
+  const ControllerOptions& o = model.controller().options();
+  v1::Model metadata;
+  metadata.set_kind(v1::EMULATOR_KIND_CONTROLLER);
+  metadata.set_environment(std::string(environment));
+  metadata.set_num_inputs(model.controller().num_inputs());
+  metadata.set_network_inputs(model.controller().num_inputs());
+  metadata.set_hidden_units(o.hidden_units);
+  metadata.set_hidden_layers(o.hidden_layers);
+  metadata.set_num_outputs(1);
+  metadata.set_network_outputs(1);
+  for (int i = 0; i < o.num_sensors; ++i) {
+    metadata.add_input_names(absl::StrCat("r", i));
+  }
+  metadata.add_input_names("lane_cos");
+  metadata.add_input_names("lane_sin");
+  metadata.add_output_names("steer");
+  return metadata;
 }
 
 }  // namespace roboemu::api

@@ -1,7 +1,9 @@
-// A trained emulator described as v1::Model metadata.
+// A trained emulator or controller described as v1::Model metadata.
 #ifndef ROBOEMU_API_MODEL_CONVERSIONS_H_
 #define ROBOEMU_API_MODEL_CONVERSIONS_H_
 
+#include "absl/strings/string_view.h"
+#include "core/controller/controller_model.h"
 #include "core/emulator/trained_emulator.h"
 #include "roboemu/v1/emulators.pb.h"
 
@@ -15,6 +17,12 @@ void NetworkShapeToProto(const TrainedEmulator& emulator, v1::Model* model);
 // Returns the metadata that follows from the emulator alone: kind, spec,
 // environment, shape, input and output names.
 v1::Model DescribeEmulator(const TrainedEmulator& emulator);
+
+// Returns the metadata of a controller (docs/model.md §10's columns): kind
+// controller, its task's `environment`, its shape, inputs r0..r33,
+// lane_cos, lane_sin and output steer.
+v1::Model DescribeController(const ControllerModel& model,
+                             absl::string_view environment);
 
 }  // namespace roboemu::api
 

@@ -28,17 +28,20 @@ int RunModelsCommand(const ModelsOptions& options) {
                      &v1::Emulators::Stub::ListModels, request);
   if (!response.ok()) return FailServer(options.flags.json, response.status());
   if (options.flags.json) return PrintReply(true, *response, "");
-  std::cout << absl::StrFormat("%-24s %-8s %-9s %-11s %9s %9s %-10s %s\n", "ID",
-                               "KIND", "ENV", "SHAPE", "TRAIN%", "TEST%",
+  std::cout << absl::StrFormat("%-24s %-10s %-9s %-11s %9s %9s %-10s %s\n",
+                               "ID", "KIND", "ENV", "SHAPE", "TRAIN%", "TEST%",
                                "PRESET", "JOB");
   for (const v1::Model& m : response->models()) {
+    // A controller has no rms_pct (docs/model.md §10 scores it by rollouts).
+    const bool controller = m.kind() == v1::EMULATOR_KIND_CONTROLLER;
     std::cout << absl::StrFormat(
-        "%-24s %-8s %-9s %-11s %9s %9s %-10s %s\n", m.id(),
+        "%-24s %-10s %-9s %-11s %9s %9s %-10s %s\n", m.id(),
         api::EmulatorKindName(m.kind()),
         m.environment().empty() ? "-" : m.environment(),
         absl::StrCat(m.num_inputs(), "-", m.hidden_units(), "-",
                      m.num_outputs()),
-        Pct(m.train_rms_pct()), Pct(m.test_rms_pct()),
+        controller ? "-" : Pct(m.train_rms_pct()),
+        controller ? "-" : Pct(m.test_rms_pct()),
         m.preset().empty() ? "-" : m.preset(),
         m.job_id().empty() ? "-" : m.job_id());
   }

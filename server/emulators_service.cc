@@ -14,6 +14,7 @@
 #include "api/query_conversions.h"
 #include "api/text_fields.h"
 #include "core/base/status_macros.h"
+#include "core/controller/controller_model.h"
 #include "core/emulator/emulator_spec.h"
 #include "server/controller_queries.h"
 #include "server/page_tokens.h"
@@ -96,7 +97,10 @@ void RestoreTrainingFields(const v1::Model& exported, v1::Model* model) {
 absl::StatusOr<v1::Model> ModelView(ModelRegistry* registry,
                                     absl::string_view id) {
   ASSIGN_OR_RETURN(v1::Model model, registry->GetMetadata(id));
-  if (!model.job_id().empty()) return model;
+  // A controller's text carries no exported metadata to restore.
+  if (!model.job_id().empty() || model.kind() == v1::EMULATOR_KIND_CONTROLLER) {
+    return model;
+  }
   ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                    registry->Get(id));
   if (emulator->metadata().empty()) return model;
@@ -340,6 +344,12 @@ grpc::Status EmulatorsServiceImpl::ImportModel(
     }
     RETURN_IF_ERROR(api::CheckText(request->display_name(), "display_name",
                                    api::kMaxDisplayNameBytes));
+    // A controller's text carries no metadata block (see ExportModel).
+    if (ControllerModel::IsControllerText(request->serialized())) {
+      ASSIGN_OR_RETURN(*response, registry_->Import(request->serialized(),
+                                                    request->display_name()));
+      return absl::OkStatus();
+    }
     ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                      TrainedEmulator::Parse(request->serialized()));
     v1::Model exported;

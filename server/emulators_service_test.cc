@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/base/casts.h"
 #include "absl/strings/str_cat.h"
+#include "core/controller/controller_model.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
 #include "core/emulator/trained_emulator.h"
@@ -26,6 +28,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::ElementsAreArray;
+using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::SizeIs;
 using ::testing::StartsWith;
@@ -372,6 +375,52 @@ TEST_F(EmulatorsServiceTest, ImportRejectsCorruptMetadataJson) {
                          StartsWith("serialized.metadata: ")))
         << bad;
   }
+}
+
+// A controller travels the same way: its own text, imported as a
+// controller that steers to the same bits; a controller text with a task no
+// one knows names the field; a corrupt one is DATA_LOSS.
+TEST_F(EmulatorsServiceTest, ControllerExportThenImportSteersBitExactly) {
+  const std::string controller =
+      TrainModel(server_.trainer().get(), SmallControllerJob(3));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse exported,
+                               Export(controller));
+  EXPECT_THAT(exported.serialized(), StartsWith("roboemu-controller 1\n"));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::Model imported,
+                               Import(exported.serialized(), "steer copy"));
+  EXPECT_NE(imported.id(), controller);
+  EXPECT_EQ(imported.kind(), v1::EMULATOR_KIND_CONTROLLER);
+  EXPECT_EQ(imported.display_name(), "steer copy");
+  EXPECT_EQ(imported.environment(), "straight");
+  EXPECT_EQ(imported.num_inputs(), 36);
+  EXPECT_THAT(imported.output_names(), ElementsAre("steer"));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::ExportModelResponse again,
+                               Export(imported.id()));
+  EXPECT_EQ(again.serialized(), exported.serialized());
+
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::QueryResponse original,
+                               Query(QueryRows(controller, 5, 36)));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(v1::QueryResponse copy,
+                               Query(QueryRows(imported.id(), 5, 36)));
+  ASSERT_EQ(original.outputs_size(), 5);
+  ASSERT_EQ(copy.outputs_size(), 5);
+  for (int r = 0; r < 5; ++r) {
+    EXPECT_EQ(original.outputs(r).values(0), copy.outputs(r).values(0));
+  }
+
+  // A well-formed text whose task no one knows, and a corrupt one.
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(std::shared_ptr<const ControllerModel> parsed,
+                               ControllerModel::Parse(exported.serialized()));
+  ROBOEMU_ASSERT_OK_AND_ASSIGN(
+      std::shared_ptr<const ControllerModel> swimmer,
+      ControllerModel::Create("swim_laps", parsed->controller()));
+  EXPECT_THAT(Import(swimmer->Serialize(), ""),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("serialized.task: ")));
+  std::string corrupt = exported.serialized();
+  corrupt.replace(corrupt.find("task follow_wall"), 16, "task pass_wall__");
+  EXPECT_THAT(Import(corrupt, ""),
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr("checksum")));
 }
 
 TEST_F(EmulatorsServiceTest, ImportOfGarbageIsDataLoss) {

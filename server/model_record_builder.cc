@@ -13,31 +13,6 @@
 
 namespace roboemu::server {
 
-namespace {
-
-// The metadata of a trained controller: docs/model.md §10's columns.
-v1::Model DescribeController(const ControllerModel& model, const Task& task) {
-  const ControllerOptions& o = model.controller().options();
-  v1::Model metadata;
-  metadata.set_kind(v1::EMULATOR_KIND_CONTROLLER);
-  metadata.set_environment(task.environment.name);
-  metadata.set_num_inputs(model.controller().num_inputs());
-  metadata.set_network_inputs(model.controller().num_inputs());
-  metadata.set_hidden_units(o.hidden_units);
-  metadata.set_hidden_layers(o.hidden_layers);
-  metadata.set_num_outputs(1);
-  metadata.set_network_outputs(1);
-  for (int i = 0; i < o.num_sensors; ++i) {
-    metadata.add_input_names(absl::StrCat("r", i));
-  }
-  metadata.add_input_names("lane_cos");
-  metadata.add_input_names("lane_sin");
-  metadata.add_output_names("steer");
-  return metadata;
-}
-
-}  // namespace
-
 absl::StatusOr<ModelRecord> BuildModelRecord(const ResolvedJob& job,
                                              const JobRecord& record,
                                              const TrainingResult& result,
@@ -51,7 +26,8 @@ absl::StatusOr<ModelRecord> BuildModelRecord(const ResolvedJob& job,
     ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> model,
                      ControllerModel::Create(job.controller->task.name,
                                              std::move(controller)));
-    metadata = DescribeController(*model, job.controller->task);
+    metadata =
+        api::DescribeController(*model, job.controller->task.environment.name);
     text = model->Serialize();
   } else {
     ASSIGN_OR_RETURN(

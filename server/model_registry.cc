@@ -8,6 +8,7 @@
 #include "api/text_fields.h"
 #include "api/world_conversions.h"
 #include "core/base/status_macros.h"
+#include "core/controller/task.h"
 #include "server/record_views.h"
 
 namespace roboemu::server {
@@ -101,6 +102,9 @@ absl::StatusOr<std::string> ModelRegistry::Export(absl::string_view id) {
 
 absl::StatusOr<v1::Model> ModelRegistry::Import(
     absl::string_view text, absl::string_view display_name) {
+  if (ControllerModel::IsControllerText(text)) {
+    return ImportController(text, display_name);
+  }
   ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
                    TrainedEmulator::Parse(text));
   // The text's names end up in every view of the model.
@@ -116,16 +120,41 @@ absl::StatusOr<v1::Model> ModelRegistry::Import(
                      ", got ", spec.environment.walls.size()));
   }
   v1::Model metadata = api::DescribeEmulator(*emulator);
+  std::string serialized = emulator->Serialize();
+  return Store(std::move(metadata), display_name, std::move(serialized),
+               Loaded{std::move(emulator), nullptr});
+}
+
+absl::StatusOr<v1::Model> ModelRegistry::ImportController(
+    absl::string_view text, absl::string_view display_name) {
+  ASSIGN_OR_RETURN(std::shared_ptr<const ControllerModel> controller,
+                   ControllerModel::Parse(text));
+  const absl::StatusOr<Task> task = NamedTask(controller->task());
+  if (!task.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("serialized.task: ", task.status().message()));
+  }
+  v1::Model metadata =
+      api::DescribeController(*controller, task->environment.name);
+  std::string serialized = controller->Serialize();
+  return Store(std::move(metadata), display_name, std::move(serialized),
+               Loaded{nullptr, std::move(controller)});
+}
+
+absl::StatusOr<v1::Model> ModelRegistry::Store(v1::Model metadata,
+                                               absl::string_view display_name,
+                                               std::string text,
+                                               Loaded loaded) {
   metadata.set_display_name(std::string(display_name));
   ModelRecord record;
   record.id = ids_.Next("model");
   record.create_time = absl::FromUnixMicros(absl::ToUnixMicros(absl::Now()));
   record.metadata = metadata.SerializeAsString();
-  record.emulator = emulator->Serialize();
+  record.emulator = std::move(text);
   RETURN_IF_ERROR(store_->PutModel(record));
   {
     absl::MutexLock lock(&mu_);
-    CacheLocked(record.id, Loaded{std::move(emulator), nullptr});
+    CacheLocked(record.id, std::move(loaded));
   }
   return ModelToProto(record);
 }

@@ -55,9 +55,10 @@ class ModelRegistry {
   absl::StatusOr<v1::Model> GetMetadata(absl::string_view id);
   absl::StatusOr<std::vector<v1::Model>> List(const ListCursor& after,
                                               int limit);
-  // Returns the stored TrainedEmulator::Serialize() text.
+  // Returns the stored TrainedEmulator or ControllerModel text.
   absl::StatusOr<std::string> Export(absl::string_view id);
-  // Parses and stores a model (DataLoss for corrupt text, InvalidArgument
+  // Parses and stores a model, an emulator's or a controller's text
+  // (DataLoss for corrupt text, InvalidArgument
   // for an invalid model, or one whose names break api/text_fields.h's rule
   // or with more than api::kMaxWalls walls, naming "serialized.name", ...);
   // returns its metadata.
@@ -66,6 +67,15 @@ class ModelRegistry {
   absl::Status Delete(absl::string_view id) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
+  // Import of a ControllerModel text (docs/model.md §10).
+  absl::StatusOr<v1::Model> ImportController(absl::string_view text,
+                                             absl::string_view display_name);
+  // Stores `text` as a new model with `metadata` and `display_name`, and
+  // caches its parsed form `loaded`.
+  absl::StatusOr<v1::Model> Store(v1::Model metadata,
+                                  absl::string_view display_name,
+                                  std::string text, Loaded loaded)
+      ABSL_LOCKS_EXCLUDED(mu_);
   void CacheLocked(std::string id, Loaded loaded)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
