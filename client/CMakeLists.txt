@@ -41,6 +41,7 @@ add_library(roboemu_client_lib
   rollout_command.cc
   rollout_svg.cc
   controller_fetch.cc
+  model_fetch.cc
   watch_command.cc
   # reproduce and sweep: batches of jobs and their reports.
   embedded_server.cc
@@ -85,6 +86,8 @@ if(TARGET roboemu-server)
   roboemu_add_test(client_server_process_test SOURCES server_process_test.cc RUNS_BINARIES
     LIBS roboemu_client_lib roboemu_testing)
   roboemu_add_test(client_remote_cli_test SOURCES remote_cli_test.cc RUNS_BINARIES
+    LIBS roboemu_client_lib roboemu_testing)
+  roboemu_add_test(client_model_cli_test SOURCES model_cli_test.cc RUNS_BINARIES
     LIBS roboemu_client_lib roboemu_testing)
 endif()
 

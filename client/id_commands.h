@@ -1,4 +1,4 @@
-// The subcommands that name one job or one model by its id, each in its own
+// The subcommands that name one job by its id, each in its own
 // <name>_command.cc. They share IdCommandOptions: the remote flags and the
 // positional id. Every Run... returns 0, or 1 for an error of the server
 // (NOT_FOUND for an unknown id) or of the connection, printed as
@@ -16,11 +16,6 @@ namespace roboemu::client {
 // --json).
 void AddJobCommand(CLI::App* app, IdCommandOptions* options);
 int RunJobCommand(const IdCommandOptions& options);
-
-// `roboemu model ID`: shows a model: its shape, errors per output and
-// origin (JSON with --json).
-void AddModelCommand(CLI::App* app, IdCommandOptions* options);
-int RunModelCommand(const IdCommandOptions& options);
 
 // `roboemu stop ID`: stops a job (a no-op for a finished one) and prints its
 // summary (the job as JSON with --json).

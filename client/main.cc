@@ -16,6 +16,7 @@
 #include "client/id_commands.h"
 #include "client/import_command.h"
 #include "client/jobs_command.h"
+#include "client/model_command.h"
 #include "client/models_command.h"
 #include "client/plot_command.h"
 #include "client/query_command.h"
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
   client::IdCommandOptions resume;
   client::StatusOptions status;
   client::ModelsOptions models;
-  client::IdCommandOptions model;
+  client::ModelOptions model;
   client::QueryOptions query;
   client::ExportOptions export_model;
   client::ImportOptions import_model;

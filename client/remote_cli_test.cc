@@ -89,30 +89,6 @@ constexpr int kEn1Sensors = 34;
 
 class RemoteCliTest : public roboemu::testing::RealServerTest {
  protected:
-  // Runs `roboemu args` (with --server appended when `with_server`), stdin
-  // `input`.
-  CliResult Run(const std::string& args, bool with_server = true,
-                const std::string& input = "") {
-    std::vector<std::string> argv = roboemu::testing::SplitArgs(args);
-    if (with_server) argv.insert(argv.end(), {"--server", address_});
-    roboemu::testing::CliOptions options;
-    options.stdin_text = input;
-    return roboemu::testing::RunCli(argv, options);
-  }
-
-  // Trains the tiny job; returns it as reported by `train --wait --json`.
-  v1::Job TrainTiny() {
-    CliResult r =
-        Run("train --preset en1v4 --hidden 8 --patterns 80 --test-patterns 40 "
-            "--max-cycles 30 --seed 7 --wait --json");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    v1::Job job;
-    const auto status =
-        google::protobuf::util::JsonStringToMessage(r.out, &job);
-    EXPECT_TRUE(status.ok()) << status << " in " << r.out;
-    return job;
-  }
-
   // The server's outputs for `rows`, straight through gRPC.
   std::vector<std::vector<double>> ServerQuery(
       const std::string& model_id,
