@@ -41,19 +41,16 @@ absl::Status CurveWriter::Flush() {
           .Emit();
     }
   }
-  absl::Status status =
-      pending_.empty()
-          ? absl::OkStatus()
-          : store_->AppendCurve(record_->id, pending_, record_->attempt);
-  if (status.ok() && options_.points_written != nullptr) {
-    options_.points_written->Increment(pending_.size());
-  }
   kept_points_ += static_cast<int64_t>(pending_.size());
   record_->cycles = last.cycle;
   record_->train_rms_pct = last.train_rms_pct;
   record_->test_rms_pct = last.test_rms_pct;
   record_->elapsed_seconds = last.elapsed_seconds;
-  if (status.ok()) status = store_->UpdateJob(*record_, record_->attempt);
+  const absl::Status status =
+      store_->RecordProgress(*record_, pending_, record_->attempt);
+  if (status.ok() && options_.points_written != nullptr) {
+    options_.points_written->Increment(pending_.size());
+  }
   pending_.clear();
   last_flush_ = absl::Now();
   if (on_flush_) on_flush_();

@@ -15,10 +15,11 @@
 
 namespace roboemu::server {
 
-// Points go to the store in one AppendCurve per batch: when flush_points
-// are pending, when flush_interval has passed since the last flush, and on
-// Flush(). Each flush also copies the last point's figures (cycles, train
-// and test rms_pct, elapsed seconds) into the job record and stores it.
+// Points go to the store in one RecordProgress per batch: when
+// flush_points are pending, when flush_interval has passed since the last
+// flush, and on Flush(). Each flush also copies the last point's figures
+// (cycles, train and test rms_pct, elapsed seconds) into the job record,
+// which RecordProgress stores with the points.
 // Points beyond max_points for the job are dropped (one "curve_capped" log
 // line); the record's figures still follow them. Every write is fenced by
 // the record's attempt (job_store.h), so a run that lost its claim writes
@@ -28,7 +29,7 @@ namespace roboemu::server {
 class CurveWriter {
  public:
   struct Options {
-    // Most points per AppendCurve; at least 1.
+    // Most points per RecordProgress; at least 1.
     int flush_points = 64;
     // Longest a point waits before it is written.
     absl::Duration flush_interval = absl::Milliseconds(100);
@@ -49,7 +50,7 @@ class CurveWriter {
   // error, OK otherwise.
   absl::Status Add(const CycleReport& point);
   // Writes the pending points, if any, and the record. Returns the store's
-  // error (AppendCurve's, else UpdateJob's).
+  // error.
   absl::Status Flush();
 
  private:

@@ -54,6 +54,16 @@ absl::Status NotStoppableError(absl::string_view job_id, v1::JobState state) {
                    "; only a QUEUED or RUNNING job can be stopped"));
 }
 
+absl::Status JobStore::RecordProgress(const JobRecord& job,
+                                      absl::Span<const CycleReport> points,
+                                      int64_t attempt) {
+  if (!points.empty()) {
+    absl::Status appended = AppendCurve(job.id, points, attempt);
+    if (!appended.ok()) return appended;
+  }
+  return UpdateJob(job, attempt);
+}
+
 absl::StatusOr<std::vector<JobEvent>> JobStore::ListJobEvents(
     absl::string_view) {
   return absl::UnimplementedError("this store keeps no job history");

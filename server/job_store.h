@@ -207,6 +207,13 @@ class JobStore {
   virtual absl::Status AppendCurve(absl::string_view job_id,
                                    absl::Span<const CycleReport> points,
                                    int64_t attempt) = 0;
+  // A running job's progress: appends `points` (cycles increasing, maybe
+  // none) to its curve and replaces its record as UpdateJob does, both
+  // fenced by `attempt`. The default is AppendCurve, then UpdateJob; a
+  // store may do both in one statement (PostgresJobStore).
+  virtual absl::Status RecordProgress(const JobRecord& job,
+                                      absl::Span<const CycleReport> points,
+                                      int64_t attempt);
   // Returns at most `limit` points with cycle >= from_cycle, in order.
   virtual absl::StatusOr<std::vector<CycleReport>> ReadCurve(
       absl::string_view job_id, int64_t from_cycle, int limit) = 0;

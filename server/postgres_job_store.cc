@@ -41,6 +41,48 @@ PgParams JobParams(const JobRecord& job) {
   return params;
 }
 
+// Binds the points as the 11 arrays ROBOEMU_INSERT_POINTS unnests.
+void PointArrays(absl::Span<const CycleReport> points, PgParams& params) {
+  std::vector<int64_t> cycles;
+  std::vector<double> train, test, rate_hidden, rate_output, elapsed, cost,
+      success, collision;
+  std::vector<bool> noise, reversed;
+  for (const CycleReport& point : points) {
+    cycles.push_back(point.cycle);
+    train.push_back(point.train_rms_pct);
+    test.push_back(point.test_rms_pct);
+    rate_hidden.push_back(point.learning_rate_hidden);
+    rate_output.push_back(point.learning_rate_output);
+    elapsed.push_back(point.elapsed_seconds);
+    noise.push_back(point.noise_applied);
+    reversed.push_back(point.step_reversed);
+    cost.push_back(point.cost);
+    success.push_back(point.success_rate);
+    collision.push_back(point.collision_rate);
+  }
+  params.Int64Array(cycles)
+      .DoubleArray(train)
+      .DoubleArray(test)
+      .DoubleArray(rate_hidden)
+      .DoubleArray(rate_output)
+      .DoubleArray(elapsed)
+      .BoolArray(noise)
+      .BoolArray(reversed)
+      .DoubleArray(cost)
+      .DoubleArray(success)
+      .DoubleArray(collision);
+}
+
+// JobParams, then the fence of a write from `attempt` and the job's NOTIFY
+// channel ($15..$17 of ROBOEMU_UPDATE_JOB's statements).
+PgParams FencedJobParams(const JobRecord& job, int64_t attempt) {
+  PgParams params = JobParams(job);
+  params.Int64(attempt)
+      .Int32(v1::JOB_STATE_RUNNING)
+      .Text(sql::JobChannel(job.id));
+  return params;
+}
+
 absl::StatusOr<std::vector<JobRecord>> ReadJobs(const PgConnection& connection,
                                                 const PgResult& result) {
   std::vector<JobRecord> jobs;
@@ -298,23 +340,23 @@ absl::Status PostgresJobStore::UpdateJob(const JobRecord& job,
 absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
                                          const ModelRecord* model,
                                          int64_t attempt) {
+  const ModelRecord none;
+  const ModelRecord& published = model != nullptr ? *model : none;
+  PgParams params = FencedJobParams(job, attempt);
+  params.Bool(model != nullptr)
+      .Text(published.id)
+      .Text(published.job_id)
+      .Time(published.create_time)
+      .Bytes(published.metadata)
+      .Text(published.emulator)
+      .Time(absl::Now())
+      .Text(kJobFinished)
+      .Text(v1::JobState_Name(job.state));
   Borrowed connection(this);
-  PgConnection& c = *connection;
-  return c.Transaction([&]() -> absl::Status {
-    RETURN_IF_ERROR(UpdateJobRow(c, job, attempt));
-    RETURN_IF_ERROR(Run(c, sql::kDeleteCheckpoint, PgParams().Text(job.id),
-                        "deleting a checkpoint")
-                        .status());
-    if (model != nullptr) RETURN_IF_ERROR(InsertModel(c, *model));
-    if (attempt != kNoAttempt) {
-      const std::vector<std::string> ids = {job.id};
-      const std::vector<std::string> details = {v1::JobState_Name(job.state)};
-      RETURN_IF_ERROR(InsertEvents(c, ids, details, absl::Now(), kJobFinished));
-    }
-    return Run(c, sql::kNotify, PgParams().Text(sql::JobChannel(job.id)),
-               "notifying watchers")
-        .status();
-  });
+  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kFinishJob, params,
+                                        absl::StrCat("finishing job ", job.id)));
+  if (result.Int64(0, 0) > 0) return absl::OkStatus();
+  return RejectedWrite(*connection, job.id, attempt);
 }
 
 absl::StatusOr<JobRecord> PostgresJobStore::GetJob(absl::string_view id) {
@@ -367,39 +409,12 @@ absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
                                            absl::Span<const CycleReport> points,
                                            int64_t attempt) {
   // One statement for all the points: one round trip, one transaction.
-  std::vector<int64_t> cycles;
-  std::vector<double> train, test, rate_hidden, rate_output, elapsed, cost,
-      success, collision;
-  std::vector<bool> noise, reversed;
-  for (const CycleReport& point : points) {
-    cycles.push_back(point.cycle);
-    train.push_back(point.train_rms_pct);
-    test.push_back(point.test_rms_pct);
-    rate_hidden.push_back(point.learning_rate_hidden);
-    rate_output.push_back(point.learning_rate_output);
-    elapsed.push_back(point.elapsed_seconds);
-    noise.push_back(point.noise_applied);
-    reversed.push_back(point.step_reversed);
-    cost.push_back(point.cost);
-    success.push_back(point.success_rate);
-    collision.push_back(point.collision_rate);
-  }
   PgParams params;
   params.Text(job_id)
-      .Int64Array(cycles)
-      .DoubleArray(train)
-      .DoubleArray(test)
-      .DoubleArray(rate_hidden)
-      .DoubleArray(rate_output)
-      .DoubleArray(elapsed)
-      .BoolArray(noise)
-      .BoolArray(reversed)
       .Int64(attempt)
       .Int32(v1::JOB_STATE_RUNNING)
-      .DoubleArray(cost)
-      .DoubleArray(success)
-      .DoubleArray(collision)
       .Text(sql::JobChannel(job_id));
+  PointArrays(points, params);
   Borrowed connection(this);
   ASSIGN_OR_RETURN(PgResult result,
                    Run(*connection, sql::kAppendCurve, params,
@@ -409,6 +424,19 @@ absl::Status PostgresJobStore::AppendCurve(absl::string_view job_id,
   // No points inserts nothing, and is no rejection.
   if (points.empty() && absl::IsAborted(rejected)) return absl::OkStatus();
   return rejected;
+}
+
+absl::Status PostgresJobStore::RecordProgress(
+    const JobRecord& job, absl::Span<const CycleReport> points,
+    int64_t attempt) {
+  PgParams params = FencedJobParams(job, attempt);
+  PointArrays(points, params);
+  Borrowed connection(this);
+  ASSIGN_OR_RETURN(PgResult result,
+                   Run(*connection, sql::kRecordProgress, params,
+                       absl::StrCat("recording the progress of ", job.id)));
+  if (result.Int64(0, 0) > 0) return absl::OkStatus();
+  return RejectedWrite(*connection, job.id, attempt);
 }
 
 absl::StatusOr<std::vector<CycleReport>> PostgresJobStore::ReadCurve(

@@ -70,6 +70,12 @@ class PostgresJobStore : public JobStore {
   absl::Status AppendCurve(absl::string_view job_id,
                            absl::Span<const CycleReport> points,
                            int64_t attempt) override ABSL_LOCKS_EXCLUDED(mu_);
+  // One statement, committed without waiting for the WAL flush (see
+  // kRecordProgress in postgres_job_store_sql.cc).
+  absl::Status RecordProgress(const JobRecord& job,
+                              absl::Span<const CycleReport> points,
+                              int64_t attempt) override
+      ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<CycleReport>> ReadCurve(absl::string_view job_id,
                                                      int64_t from_cycle,
                                                      int limit) override
@@ -113,8 +119,8 @@ class PostgresJobStore : public JobStore {
       ABSL_LOCKS_EXCLUDED(mu_);
   absl::StatusOr<std::vector<ReplicaRecord>> ListReplicas() override
       ABSL_LOCKS_EXCLUDED(mu_);
-  // LISTEN on the job's channel: AppendCurve and FinishJob NOTIFY it in
-  // their transaction.
+  // LISTEN on the job's channel: AppendCurve, RecordProgress and FinishJob
+  // NOTIFY it in their transaction.
   std::unique_ptr<Subscription> Subscribe(
       absl::string_view job_id, std::function<void()> on_change) override;
 

@@ -96,6 +96,21 @@ static_assert(std::size(kMigrations) == PostgresJobStore::kSchemaVersion);
 // $(N+1) (RUNNING) under that attempt.
 #define ROBOEMU_FENCE(attempt, running) \
   "(" attempt " = 0 OR (attempt = " attempt " AND state = " running "))"
+// Every column of job $1 but the queue state from $2..$14, fenced.
+#define ROBOEMU_UPDATE_JOB(attempt, running)                               \
+  "UPDATE jobs SET display_name = $2, request = $3, state = $4,"         \
+  " create_time = $5, start_time = $6, end_time = $7, error = $8,"       \
+  " cycles = $9, train_rms_pct = $10, test_rms_pct = $11,"               \
+  " elapsed_seconds = $12, stop_reason = $13, model_id = $14"            \
+  " WHERE id = $1 AND " ROBOEMU_FENCE(attempt, running)
+// Points of job $1 from the 11 `arrays` (bound by PointArrays in
+// postgres_job_store.cc), inserted if `where` holds.
+#define ROBOEMU_INSERT_POINTS(arrays, where)                              \
+  "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"      \
+  " learning_rate_hidden, learning_rate_output, elapsed_seconds,"        \
+  " noise_applied, step_reversed, cost, success_rate, collision_rate)"   \
+  " SELECT $1, p.* FROM unnest(" arrays ") AS p " where                   \
+  " RETURNING 1"
 
 const char* const kStatements[] = {
     "SELECT pg_advisory_xact_lock($1)",
@@ -105,11 +120,7 @@ const char* const kStatements[] = {
     "INSERT INTO jobs (" ROBOEMU_JOB_COLUMNS
     ") VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14,"
     " $15, $16, $17, $18)",
-    "UPDATE jobs SET display_name = $2, request = $3, state = $4,"
-    " create_time = $5, start_time = $6, end_time = $7, error = $8,"
-    " cycles = $9, train_rms_pct = $10, test_rms_pct = $11,"
-    " elapsed_seconds = $12, stop_reason = $13, model_id = $14"
-    " WHERE id = $1 AND " ROBOEMU_FENCE("$15", "$16"),
+    ROBOEMU_UPDATE_JOB("$15", "$16"),
     "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs WHERE id = $1",
     // $4 false lists every state.
     "SELECT " ROBOEMU_JOB_COLUMNS " FROM jobs"
@@ -121,20 +132,41 @@ const char* const kStatements[] = {
     "SELECT attempt, state FROM jobs WHERE id = $1",
     // The job row is share-locked, so that a claim, requeue or other fenced
     // write of the job waits for this one (and this one re-checks after).
-    // The NOTIFY on channel $15 is delivered at the insert's COMMIT.
-    "WITH inserted AS (INSERT INTO curves (job_id, cycle, train_rms_pct,"
-    " test_rms_pct, learning_rate_hidden, learning_rate_output,"
-    " elapsed_seconds, noise_applied, step_reversed, cost, success_rate,"
-    " collision_rate)"
-    " SELECT $1, p.* FROM unnest($2, $3, $4, $5, $6, $7, $8, $9, $12, $13,"
-    " $14) AS p"
-    " WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 AND "
-    ROBOEMU_FENCE("$10", "$11") " FOR SHARE) RETURNING 1)"
-    " SELECT (SELECT count(*) FROM inserted), pg_notify($15, '')",
+    // The NOTIFY on channel $4 is delivered at the insert's COMMIT.
+    "WITH inserted AS (" ROBOEMU_INSERT_POINTS(
+        "$5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15",
+        "WHERE EXISTS (SELECT 1 FROM jobs WHERE id = $1 AND "
+        ROBOEMU_FENCE("$2", "$3") " FOR SHARE)") ")"
+    " SELECT (SELECT count(*) FROM inserted), pg_notify($4, '')",
+    // The progress of a run in one statement: the record (fenced, which
+    // locks the row as the claim and requeue do), then the points if it
+    // was written, then the NOTIFY, delivered at COMMIT. Not waiting for
+    // the WAL flush is safe: a later synchronous commit (checkpoint,
+    // claim, requeue, finish) flushes it first, so a crash of PostgreSQL
+    // loses a suffix of points that a resume from the checkpoint
+    // recomputes.
+    "WITH job AS (" ROBOEMU_UPDATE_JOB("$15", "$16") " RETURNING 1),"
+    " inserted AS (" ROBOEMU_INSERT_POINTS(
+        "$18, $19, $20, $21, $22, $23, $24, $25, $26, $27, $28",
+        "WHERE EXISTS (SELECT 1 FROM job)") ")"
+    " SELECT (SELECT count(*) FROM job), pg_notify($17, ''),"
+    " set_config('synchronous_commit', 'off', true)",
     "SELECT cycle, train_rms_pct, test_rms_pct, learning_rate_hidden,"
     " learning_rate_output, elapsed_seconds, noise_applied, step_reversed,"
     " cost, success_rate, collision_rate"
     " FROM curves WHERE job_id = $1 AND cycle >= $2 ORDER BY cycle LIMIT $3",
+    // A run's end in one statement: the record (fenced), its checkpoint
+    // dropped, its model ($18: there is one) and its history event (not
+    // for kNoAttempt) inserted, watchers notified at COMMIT.
+    "WITH job AS (" ROBOEMU_UPDATE_JOB("$15", "$16") " RETURNING id, attempt),"
+    " dropped AS (DELETE FROM checkpoints"
+    " WHERE job_id IN (SELECT id FROM job)),"
+    " model AS (INSERT INTO models (id, job_id, create_time, metadata,"
+    " emulator) SELECT $19, $20, $21, $22, $23 FROM job WHERE $18),"
+    " event AS (INSERT INTO job_events (job_id, time, attempt, replica_id,"
+    " kind, detail) SELECT id, $24, attempt, '', $25, $26 FROM job"
+    " WHERE $15 <> 0)"
+    " SELECT (SELECT count(*) FROM job), pg_notify($17, '')",
     "DELETE FROM curves WHERE job_id = $1 AND cycle > $2",
     "DELETE FROM curves WHERE job_id = $1",
     "INSERT INTO models (id, job_id, create_time, metadata, emulator)"
@@ -152,7 +184,6 @@ const char* const kStatements[] = {
     " ON CONFLICT (job_id) DO UPDATE"
     " SET cycle = EXCLUDED.cycle, data = EXCLUDED.data",
     "SELECT cycle, data FROM checkpoints WHERE job_id = $1",
-    "DELETE FROM checkpoints WHERE job_id = $1",
     "SELECT (SELECT count(*) FROM jobs), (SELECT count(*) FROM models),"
     " pg_total_relation_size('jobs') + pg_total_relation_size('curves') +"
     " pg_total_relation_size('models') +"
@@ -199,10 +230,11 @@ const char* const kStatements[] = {
     " ON CONFLICT (id) DO UPDATE SET heartbeat_time = EXCLUDED.heartbeat_time",
     "DELETE FROM replicas WHERE heartbeat_time < $1",
     "SELECT id, heartbeat_time FROM replicas ORDER BY id",
-    "SELECT pg_notify($1, '')",
 };
 static_assert(std::size(kStatements) == kNumStmts);
 
+#undef ROBOEMU_INSERT_POINTS
+#undef ROBOEMU_UPDATE_JOB
 #undef ROBOEMU_FENCE
 #undef ROBOEMU_JOB_COLUMNS
 

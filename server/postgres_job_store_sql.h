@@ -32,7 +32,9 @@ enum Stmt {
   kInterrupt,
   kJobAttempt,
   kAppendCurve,
+  kRecordProgress,
   kReadCurve,
+  kFinishJob,
   kTruncateCurve,
   kDeleteCurve,
   kInsertModel,
@@ -41,7 +43,6 @@ enum Stmt {
   kDeleteModel,
   kPutCheckpoint,
   kGetCheckpoint,
-  kDeleteCheckpoint,
   kStats,
   kClearLease,
   kClaim,
@@ -55,7 +56,6 @@ enum Stmt {
   kHeartbeat,
   kForgetReplicas,
   kListReplicas,
-  kNotify,
   kNumStmts
 };
 extern const char* const kStatements[kNumStmts];
