@@ -203,6 +203,40 @@ TEST_P(JobStoreContractTest, AStaleAttemptCannotWrite) {
               StatusIs(absl::StatusCode::kFailedPrecondition));
 }
 
+TEST_P(JobStoreContractTest, RecordProgressWritesPointsAndRecordOrNeither) {
+  ASSERT_THAT(store_->CreateJob(MakeJob("job-p", 1)), IsOk());
+  auto claimed = store_->ClaimNextQueuedJob("replica-1", At(10), At(0));
+  ASSERT_THAT(claimed, IsOk());
+  ASSERT_TRUE(claimed->has_value());
+  JobRecord progress = **claimed;
+  progress.cycles = 2;
+  progress.train_rms_pct = 12.5;
+  std::vector<CycleReport> first = {Point(1), Point(2)};
+  ASSERT_THAT(store_->RecordProgress(progress, first, 1), IsOk());
+  // No points: the record alone.
+  progress.cycles = 3;
+  ASSERT_THAT(store_->RecordProgress(progress, {}, 1), IsOk());
+  auto job = store_->GetJob("job-p");
+  ASSERT_THAT(job, IsOk());
+  EXPECT_EQ(job->cycles, 3);
+  EXPECT_EQ(job->train_rms_pct, 12.5);
+  EXPECT_EQ(job->state, v1::JOB_STATE_RUNNING);
+  EXPECT_EQ(job->replica_id, "replica-1");
+  EXPECT_THAT(testing::StoredCycles(store_.get(), "job-p"), ElementsAre(1, 2));
+
+  // A stale attempt writes neither the points nor the record.
+  std::vector<CycleReport> late = {Point(4)};
+  progress.cycles = 4;
+  EXPECT_THAT(store_->RecordProgress(progress, late, 2),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  JobRecord unknown = progress;
+  unknown.id = "job-unknown";
+  EXPECT_THAT(store_->RecordProgress(unknown, late, 1),
+              StatusIs(absl::StatusCode::kNotFound));
+  EXPECT_EQ(store_->GetJob("job-p")->cycles, 3);
+  EXPECT_THAT(testing::StoredCycles(store_.get(), "job-p"), ElementsAre(1, 2));
+}
+
 TEST_P(JobStoreContractTest, AnExpiredLeaseIsRequeuedAndReclaimed) {
   ASSERT_THAT(store_->CreateJob(MakeJob("job-e", 1)), IsOk());
   ASSERT_THAT(store_->CreateJob(MakeJob("job-n", 2)), IsOk());
