@@ -74,3 +74,12 @@ if(TARGET roboemu-server AND TARGET roboemu_proto)
   target_link_libraries(roboemu_load_bench PRIVATE
     roboemu_core roboemu_proto gRPC::grpc++ absl::strings)
 endif()
+
+# The client of bench/run_scale_bench.sh: small jobs timed over replicas,
+# and curve point latency from the training replica to a watcher on
+# another. Not a test.
+if(TARGET roboemu-server AND TARGET roboemu_proto)
+  add_executable(roboemu_scale_bench scale_bench.cc)
+  target_link_libraries(roboemu_scale_bench PRIVATE
+    roboemu_api roboemu_proto gRPC::grpc++ absl::strings)
+endif()

@@ -5,11 +5,15 @@
 # machine (initdb + pg_ctl in a temp dir, as user postgres when run as
 # root). Prints one markdown table: wall time, jobs/s and the speed-up per
 # configuration, then the store's overhead against SQLite (PostgreSQL on 1
-# replica minus SQLite, per job and per curve point). Builds nothing.
+# replica minus SQLite, per job and per curve point), then the watch
+# latency across 2 replicas as a second table. The client is one process,
+# bench/scale_bench.cc (built with the bench targets). Builds nothing.
 #
 # Usage: bench/run_scale_bench.sh [BUILD_DIR] [--jobs N] [--cycles N]
-#            [--report-every N] [--markdown FILE]
-# Defaults: 40 jobs of 2000 cycles, a curve point every 10 cycles.
+#            [--report-every N] [--watch-cycles N] [--watch-report-every N]
+#            [--markdown FILE]
+# Defaults: 40 jobs of 2000 cycles, a curve point every 10 cycles; the
+# watched job 60000 cycles, a point every 5.
 set -euo pipefail
 
 # Flags as NAME VALUE pairs into the variables below; a leading BUILD_DIR.
@@ -18,13 +22,17 @@ jobs=40
 cycles=2000
 report_every=10
 markdown=""
+watch_cycles=60000
+watch_report_every=5
 [[ $# -gt 0 && $1 != --* ]] && { build=$1; shift; }
 while [[ $# -gt 0 ]]; do
   name=${1#--}
   case $name in
     jobs|cycles|markdown) printf -v "$name" '%s' "$2" ;;
     report-every) report_every=$2 ;;
-    h|help) sed -n '2,12p' "$0"; exit 0 ;;
+    watch-cycles) watch_cycles=$2 ;;
+    watch-report-every) watch_report_every=$2 ;;
+    h|help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "run_scale_bench: unknown argument $1" >&2; exit 2 ;;
   esac
   shift 2
@@ -32,10 +40,11 @@ done
 
 pg_bin=/usr/lib/postgresql/15/bin
 server_bin=$build/server/roboemu-server
-cli=$build/client/roboemu
-[[ -x $server_bin && -x $cli ]] || {
-  echo "run_scale_bench: build roboemu-server and roboemu first" \
-       "(cmake --build $build --target roboemu-server roboemu)" >&2
+client=$build/bench/roboemu_scale_bench
+[[ -x $server_bin && -x $client ]] || {
+  echo "run_scale_bench: build roboemu-server and roboemu_scale_bench first" \
+       "(configure with -DROBOEMU_BUILD_BENCH=ON, then cmake --build $build" \
+       "--target roboemu-server roboemu_scale_bench)" >&2
   exit 2
 }
 [[ -x $pg_bin/initdb ]] || {
@@ -111,38 +120,14 @@ start_replica() {
   addresses+=("127.0.0.1:$(cat "$port_file")")
 }
 
-# Runs the jobs on the replicas at addresses "$@" (submitted round-robin)
-# and prints the seconds from the first submission to the last finish.
+# Runs the jobs on the replicas at addresses "$@" (submitted round-robin by
+# one client process) and prints the seconds from the first submission to
+# the latest end_time the store records.
 run_jobs() {
-  local addresses=("$@")
-  local start end i=0
-  start=$(date +%s.%N)
-  for ((i = 0; i < jobs; i++)); do
-    "$cli" train --server "${addresses[i % ${#addresses[@]}]}" --json \
-      --preset en1v4 --hidden 10 --patterns 200 --test-patterns 100 \
-      --max-cycles "$cycles" --report-every "$report_every" --seed $((i + 1)) \
-      --max-threads 1 >/dev/null
-  done
-  while true; do
-    local unfinished
-    unfinished=$( { "$cli" jobs --server "${addresses[0]}" --state queued \
-                      --limit 1000 --json;
-                    "$cli" jobs --server "${addresses[0]}" --state running \
-                      --limit 1000 --json; } |
-      /usr/bin/python3 -c 'import json, sys
-count = 0
-for line in sys.stdin.read().split("\n"):
-    line = line.strip()
-    if line:
-        value = json.loads(line)
-        count += len(value.get("jobs", value) if isinstance(value, dict) else value)
-print(count)')
-    [[ $unfinished == 0 ]] && break
-    sleep 0.05
-  done
-  end=$(date +%s.%N)
-  /usr/bin/python3 -c 'import sys; print(float(sys.argv[2]) - float(sys.argv[1]))' \
-    "$start" "$end"
+  local servers
+  servers=$(IFS=,; echo "$*")
+  "$client" run --servers "$servers" --jobs "$jobs" --cycles "$cycles" \
+    --report-every "$report_every"
 }
 
 declare -A seconds
@@ -160,10 +145,20 @@ run_config sqlite "$tmp/bench.db" 1
 run_config pg1 "$(new_database bench_1)" 1
 run_config pg2 "$(new_database bench_2)" 2
 
+# Watch latency across replicas: one job trained on one of 2 replicas,
+# watched from both.
+addresses=()
+db=$(new_database bench_3)
+start_replica "$db" watch-0
+start_replica "$db" watch-1
+latency=$("$client" watch --train "${addresses[1]}" --other "${addresses[0]}" \
+            --cycles "$watch_cycles" --report-every "$watch_report_every")
+stop_servers
+
 points=$((jobs * ((cycles + report_every - 1) / report_every)))
 report=$(/usr/bin/python3 - "$jobs" "$points" "${seconds[sqlite]}" \
-           "${seconds[pg1]}" "${seconds[pg2]}" <<'EOF'
-import sys
+           "${seconds[pg1]}" "${seconds[pg2]}" "$latency" <<'EOF'
+import json, sys
 jobs, points = int(sys.argv[1]), int(sys.argv[2])
 sqlite, pg1, pg2 = map(float, sys.argv[3:6])
 print(f"{jobs} jobs, {points} curve points in all\n")
@@ -177,6 +172,19 @@ print(f"\nPostgreSQL's overhead against SQLite (1 replica): "
       f"{overhead * 1e3 / jobs:.2f} ms per job, "
       f"{overhead * 1e6 / points:.1f} us per curve point (wall-time "
       f"difference, spread over the jobs or the points).")
+run = json.loads(sys.argv[6])
+print(f"\nWatch latency, a point from the training replica to a watcher "
+      f"on the other: {run['points']} points in {run['flushes']} "
+      f"flushes\n")
+print("| measure | p50 ms | p95 ms | p99 ms | max ms |")
+print("|---|---:|---:|---:|---:|")
+for name, key in (("arrival on the other replica minus arrival on the "
+                   "trainer", "latency"),
+                  ("age at arrival on the other replica (point made to "
+                   "arrival)", "age_at_other")):
+    m = run[key]
+    print(f"| {name} | {m['p50_ms']:.1f} | {m['p95_ms']:.1f} | "
+          f"{m['p99_ms']:.1f} | {m['max_ms']:.1f} |")
 EOF
 )
 echo "$report"
