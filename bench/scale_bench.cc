@@ -85,12 +85,10 @@ struct Arrivals {
 
 // Seconds since the epoch, as the store's timestamps.
 double Now() {
-  return std::chrono::duration<double>(Clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 
-void Follow(v1::Trainer::Stub* stub, const std::string& job_id,
-            Arrivals* out) {
+void Follow(v1::Trainer::Stub* stub, const std::string& job_id, Arrivals* out) {
   grpc::ClientContext context;
   v1::WatchJobRequest request;
   request.set_job_id(job_id);
@@ -241,8 +239,7 @@ int Watch(const std::string& train, const std::string& other,
   }
   std::cout << "{\"job\":\"" << started.job_id() << "\",\"trainer\":\""
             << (trainer == 0 ? "train" : "other")
-            << "\",\"points\":" << latency.size()
-            << ",\"flushes\":" << flushes
+            << "\",\"points\":" << latency.size() << ",\"flushes\":" << flushes
             << ",\"latency\":" << Summary(latency)
             << ",\"age_at_other\":" << Summary(age) << "}\n";
   return latency.empty() ? 1 : 0;

@@ -353,8 +353,9 @@ absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
       .Text(kJobFinished)
       .Text(v1::JobState_Name(job.state));
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(PgResult result, Run(*connection, sql::kFinishJob, params,
-                                        absl::StrCat("finishing job ", job.id)));
+  ASSIGN_OR_RETURN(PgResult result,
+                   Run(*connection, sql::kFinishJob, params,
+                       absl::StrCat("finishing job ", job.id)));
   if (result.Int64(0, 0) > 0) return absl::OkStatus();
   return RejectedWrite(*connection, job.id, attempt);
 }

@@ -97,20 +97,19 @@ static_assert(std::size(kMigrations) == PostgresJobStore::kSchemaVersion);
 #define ROBOEMU_FENCE(attempt, running) \
   "(" attempt " = 0 OR (attempt = " attempt " AND state = " running "))"
 // Every column of job $1 but the queue state from $2..$14, fenced.
-#define ROBOEMU_UPDATE_JOB(attempt, running)                               \
-  "UPDATE jobs SET display_name = $2, request = $3, state = $4,"         \
-  " create_time = $5, start_time = $6, end_time = $7, error = $8,"       \
-  " cycles = $9, train_rms_pct = $10, test_rms_pct = $11,"               \
-  " elapsed_seconds = $12, stop_reason = $13, model_id = $14"            \
+#define ROBOEMU_UPDATE_JOB(attempt, running)                       \
+  "UPDATE jobs SET display_name = $2, request = $3, state = $4,"   \
+  " create_time = $5, start_time = $6, end_time = $7, error = $8," \
+  " cycles = $9, train_rms_pct = $10, test_rms_pct = $11,"         \
+  " elapsed_seconds = $12, stop_reason = $13, model_id = $14"      \
   " WHERE id = $1 AND " ROBOEMU_FENCE(attempt, running)
 // Points of job $1 from the 11 `arrays` (bound by PointArrays in
 // postgres_job_store.cc), inserted if `where` holds.
-#define ROBOEMU_INSERT_POINTS(arrays, where)                              \
-  "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"      \
-  " learning_rate_hidden, learning_rate_output, elapsed_seconds,"        \
-  " noise_applied, step_reversed, cost, success_rate, collision_rate)"   \
-  " SELECT $1, p.* FROM unnest(" arrays ") AS p " where                   \
-  " RETURNING 1"
+#define ROBOEMU_INSERT_POINTS(arrays, where)                           \
+  "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"    \
+  " learning_rate_hidden, learning_rate_output, elapsed_seconds,"      \
+  " noise_applied, step_reversed, cost, success_rate, collision_rate)" \
+  " SELECT $1, p.* FROM unnest(" arrays ") AS p " where " RETURNING 1"
 
 const char* const kStatements[] = {
     "SELECT pg_advisory_xact_lock($1)",
