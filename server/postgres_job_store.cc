@@ -163,6 +163,16 @@ absl::Status RejectedWrite(PgConnection& connection, absl::string_view id,
   return RejectedWriteError(id, attempt, current ? &*current : nullptr);
 }
 
+// Runs a fenced write to job `job_id` whose first column counts the job
+// rows it wrote: the rejection's status if none.
+absl::Status FencedWrite(PgConnection& connection, sql::Stmt which,
+                         const PgParams& params, absl::string_view job_id,
+                         int64_t attempt, absl::string_view what) {
+  ASSIGN_OR_RETURN(PgResult result, Run(connection, which, params, what));
+  if (result.Int64(0, 0) > 0) return absl::OkStatus();
+  return RejectedWrite(connection, job_id, attempt);
+}
+
 absl::Status UpdateJobRow(PgConnection& connection, const JobRecord& job,
                           int64_t attempt) {
   PgParams params = JobParams(job);
@@ -187,18 +197,6 @@ absl::Status InsertModel(PgConnection& connection, const ModelRecord& model) {
 
 // Runs a statement that deletes the row of `id`; NotFound (naming `what`
 // and `id`) if there was none.
-// Adds one history event of `kind` per job of `ids` (with its `details`),
-// at the job's current attempt.
-absl::Status InsertEvents(PgConnection& connection,
-                          absl::Span<const std::string> ids,
-                          absl::Span<const std::string> details, absl::Time now,
-                          absl::string_view kind) {
-  PgParams params;
-  params.TextArray(ids).Time(now).Text(kind).TextArray(details);
-  return Run(connection, sql::kInsertEvents, params, "writing job history")
-      .status();
-}
-
 absl::Status DeleteRow(PgConnection& connection, sql::Stmt which,
                        absl::string_view what, absl::string_view id) {
   ASSIGN_OR_RETURN(PgResult result,
@@ -353,11 +351,8 @@ absl::Status PostgresJobStore::FinishJob(const JobRecord& job,
       .Text(kJobFinished)
       .Text(v1::JobState_Name(job.state));
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, sql::kFinishJob, params,
-                       absl::StrCat("finishing job ", job.id)));
-  if (result.Int64(0, 0) > 0) return absl::OkStatus();
-  return RejectedWrite(*connection, job.id, attempt);
+  return FencedWrite(*connection, sql::kFinishJob, params, job.id, attempt,
+                     absl::StrCat("finishing job ", job.id));
 }
 
 absl::StatusOr<JobRecord> PostgresJobStore::GetJob(absl::string_view id) {
@@ -433,11 +428,8 @@ absl::Status PostgresJobStore::RecordProgress(
   PgParams params = FencedJobParams(job, attempt);
   PointArrays(points, params);
   Borrowed connection(this);
-  ASSIGN_OR_RETURN(PgResult result,
-                   Run(*connection, sql::kRecordProgress, params,
-                       absl::StrCat("recording the progress of ", job.id)));
-  if (result.Int64(0, 0) > 0) return absl::OkStatus();
-  return RejectedWrite(*connection, job.id, attempt);
+  return FencedWrite(*connection, sql::kRecordProgress, params, job.id, attempt,
+                     absl::StrCat("recording the progress of ", job.id));
 }
 
 absl::StatusOr<std::vector<CycleReport>> PostgresJobStore::ReadCurve(
@@ -570,7 +562,11 @@ absl::StatusOr<int> PostgresJobStore::RequeueExpiredLeases(absl::Time now) {
     }
     count = static_cast<int>(ids.size());
     if (ids.empty()) return absl::OkStatus();
-    RETURN_IF_ERROR(InsertEvents(c, ids, details, now, kJobRequeued));
+    // One history event per job, at its current attempt.
+    PgParams events;
+    events.TextArray(ids).Time(now).Text(kJobRequeued).TextArray(details);
+    RETURN_IF_ERROR(
+        Run(c, sql::kInsertEvents, events, "writing job history").status());
     RETURN_IF_ERROR(Run(c, sql::kTrimExpiredCurves, PgParams().TextArray(ids),
                         "trimming curves")
                         .status());
