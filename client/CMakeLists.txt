@@ -99,6 +99,8 @@ roboemu_add_test(client_sweep_command_test SOURCES sweep_command_test.cc
   LIBS roboemu_client_lib)
 roboemu_add_test(client_reproduce_report_test SOURCES reproduce_report_test.cc
   LIBS roboemu_client_lib roboemu_testing)
+roboemu_add_test(client_reproduce_controllers_test
+  SOURCES reproduce_controllers_test.cc LIBS roboemu_client_lib)
 if(TARGET roboemu-server)
   # The real binaries, smallest settings (a few seconds).
   roboemu_add_test(client_reproduce_cli_test SOURCES reproduce_cli_test.cc

@@ -12,6 +12,7 @@
 #include "core/base/status_macros.h"
 #include "core/controller/controller_model.h"
 #include "core/controller/rule_controller.h"
+#include "core/emulator/trained_emulator.h"
 #include "core/emulator/presets.h"
 
 namespace roboemu::client {
@@ -58,7 +59,52 @@ struct Through {
   std::string dynamics_preset;  // empty: analytical
 };
 
+// A percentage cell, "-" for NaN.
+std::string PctCell(double pct) {
+  return std::isnan(pct) ? std::string("-") : absl::StrFormat("%.3g %%", pct);
+}
+
+// For each task trained through two or more sensor emulators, how their
+// errors compare and how their controllers did, best emulator first.
+std::string EmulatorErrorComparison(const std::vector<ControllerRow>& rows) {
+  std::string out;
+  for (size_t a = 0; a < rows.size(); ++a) {
+    if (std::isnan(rows[a].sensor_test_rms_pct)) continue;
+    for (size_t b = a + 1; b < rows.size(); ++b) {
+      const ControllerRow& best = rows[a];
+      const ControllerRow& other = rows[b];
+      if (other.task != best.task || std::isnan(other.sensor_test_rms_pct)) {
+        continue;
+      }
+      absl::StrAppendFormat(
+          &out,
+          "\n%s: the sensor emulator of \"%s\" has %.3g times the test "
+          "rms_pct (%.3g %% against %.3g %%) and %.3g times the Jacobian "
+          "error (%.3g %% against %.3g %%) of \"%s\"; its controller "
+          "succeeded on %.1f %% of the scenes against %.1f %%, with %.1f %% "
+          "collisions against %.1f %%.\n",
+          best.task, other.controller,
+          other.sensor_test_rms_pct / best.sensor_test_rms_pct,
+          other.sensor_test_rms_pct, best.sensor_test_rms_pct,
+          other.sensor_jacobian_error_pct / best.sensor_jacobian_error_pct,
+          other.sensor_jacobian_error_pct, best.sensor_jacobian_error_pct,
+          best.controller, 100 * other.success_rate, 100 * best.success_rate,
+          100 * other.collision_rate, 100 * best.collision_rate);
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+absl::StatusOr<double> JacobianErrorPct(
+    absl::string_view serialized, const JacobianAccuracyOptions& options) {
+  ASSIGN_OR_RETURN(std::shared_ptr<const TrainedEmulator> emulator,
+                   TrainedEmulator::Parse(serialized));
+  ASSIGN_OR_RETURN(const JacobianAccuracy accuracy,
+                   MeasureJacobianAccuracy(*emulator, options));
+  return 100 * accuracy.overall;
+}
 
 absl::StatusOr<std::vector<ControllerRow>> ReproduceControllers(
     JobRunner& runner, const ControllerReproduceOptions& o,
@@ -73,10 +119,18 @@ absl::StatusOr<std::vector<ControllerRow>> ReproduceControllers(
   }
   ASSIGN_OR_RETURN(
       std::vector<JobOutcome> emulators,
-      runner.Run(emulator_jobs, /*export_models=*/false, progress));
+      runner.Run(emulator_jobs, /*export_models=*/true, progress));
   std::map<std::string, JobOutcome> by_preset;
+  std::map<std::string, double> jacobian_error_pct;
   for (size_t i = 0; i < presets.size(); ++i) {
     by_preset[presets[i]] = emulators[i];
+    if (presets[i] == "best_dyn1") continue;  // only sensors are columns
+    ASSIGN_OR_RETURN(jacobian_error_pct[presets[i]],
+                     JacobianErrorPct(emulators[i].serialized,
+                                      JacobianAccuracyOptions()));
+    progress << "[" << presets[i] << "] Jacobian error "
+             << jacobian_error_pct[presets[i]] << "%\n"
+             << std::flush;
   }
 
   const std::vector<std::pair<std::string, std::vector<Through>>> tasks = {
@@ -125,12 +179,14 @@ absl::StatusOr<std::vector<ControllerRow>> ReproduceControllers(
       ControllerRow row;
       row.task = task_name;
       row.controller = evaluated[i].name;
-      row.sensor_test_rms_pct = std::numeric_limits<double>::quiet_NaN();
+      row.sensor_test_rms_pct = row.sensor_jacobian_error_pct =
+          std::numeric_limits<double>::quiet_NaN();
       if (i < trained.size()) {
         row.train_seconds = trained[i].job.elapsed_seconds();
         if (!throughs[i].sensors_preset.empty()) {
-          row.sensor_test_rms_pct =
-              by_preset[throughs[i].sensors_preset].job.test_rms_pct();
+          const std::string& sensors = throughs[i].sensors_preset;
+          row.sensor_test_rms_pct = by_preset[sensors].job.test_rms_pct();
+          row.sensor_jacobian_error_pct = jacobian_error_pct[sensors];
         }
       }
       row.success_rate = evaluated[i].result.success_rate;
@@ -149,23 +205,26 @@ std::string ControllerReport(const ControllerReproduceOptions& o,
       "docs/model.md §10. Each controller is rolled out on the analytical "
       "models from the same %d fresh start scenes per task (seed %d) with "
       "the exact steering mapping. Emulator jobs had %g s each, controller "
-      "jobs %g s each.\n\n"
-      "| task | trained through | sensor test rms_pct | train s | success | "
-      "collisions | task error |\n|---|---|---|---|---|---|---|\n",
+      "jobs %g s each. The sensor Jacobian error is the relative rms error "
+      "of the sensor emulator's Jacobians against the analytical model's "
+      "derivatives on 1,000 test poses (core/emulator/jacobian_accuracy.h): "
+      "the controller learns from those derivatives alone.\n\n"
+      "| task | trained through | sensor test rms_pct | sensor Jacobian "
+      "error | train s | success | collisions | task error |\n"
+      "|---|---|---|---|---|---|---|---|\n",
       o.scenes, o.seed + kSceneSeedOffset, o.emulator_seconds,
       o.controller_seconds);
   for (const ControllerRow& r : rows) {
     absl::StrAppend(
         &out, absl::StrFormat(
-                  "| %s | %s | %s | %s | %.1f %% | %.1f %% | %.4g |\n", r.task,
-                  r.controller,
-                  std::isnan(r.sensor_test_rms_pct)
-                      ? std::string("-")
-                      : absl::StrFormat("%.3g %%", r.sensor_test_rms_pct),
+                  "| %s | %s | %s | %s | %s | %.1f %% | %.1f %% | %.4g |\n",
+                  r.task, r.controller, PctCell(r.sensor_test_rms_pct),
+                  PctCell(r.sensor_jacobian_error_pct),
                   r.train_seconds > 0 ? absl::StrFormat("%.0f", r.train_seconds)
                                       : std::string("-"),
                   100 * r.success_rate, 100 * r.collision_rate, r.mean_error));
   }
+  absl::StrAppend(&out, EmulatorErrorComparison(rows));
   return out;
 }
 
