@@ -12,8 +12,8 @@
 #include "core/base/status_macros.h"
 #include "core/controller/controller_model.h"
 #include "core/controller/rule_controller.h"
-#include "core/emulator/trained_emulator.h"
 #include "core/emulator/presets.h"
+#include "core/emulator/trained_emulator.h"
 
 namespace roboemu::client {
 namespace {
@@ -117,17 +117,16 @@ absl::StatusOr<std::vector<ControllerRow>> ReproduceControllers(
     emulator_jobs.push_back(
         {preset, EmulatorJob(preset, o.emulator_seconds, o.seed)});
   }
-  ASSIGN_OR_RETURN(
-      std::vector<JobOutcome> emulators,
-      runner.Run(emulator_jobs, /*export_models=*/true, progress));
+  ASSIGN_OR_RETURN(std::vector<JobOutcome> emulators,
+                   runner.Run(emulator_jobs, /*export_models=*/true, progress));
   std::map<std::string, JobOutcome> by_preset;
   std::map<std::string, double> jacobian_error_pct;
   for (size_t i = 0; i < presets.size(); ++i) {
     by_preset[presets[i]] = emulators[i];
     if (presets[i] == "best_dyn1") continue;  // only sensors are columns
-    ASSIGN_OR_RETURN(jacobian_error_pct[presets[i]],
-                     JacobianErrorPct(emulators[i].serialized,
-                                      JacobianAccuracyOptions()));
+    ASSIGN_OR_RETURN(
+        jacobian_error_pct[presets[i]],
+        JacobianErrorPct(emulators[i].serialized, JacobianAccuracyOptions()));
     progress << "[" << presets[i] << "] Jacobian error "
              << jacobian_error_pct[presets[i]] << "%\n"
              << std::flush;

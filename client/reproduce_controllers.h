@@ -38,7 +38,7 @@ struct ControllerRow {
   double sensor_test_rms_pct = 0;  // NaN for analytical sensors and the rule
   // 100 x JacobianAccuracy::overall of the same emulator (NaN likewise).
   double sensor_jacobian_error_pct = 0;
-  double train_seconds = 0;        // the controller job's (0 for the rule)
+  double train_seconds = 0;  // the controller job's (0 for the rule)
   double success_rate = 0;
   double collision_rate = 0;
   double mean_error = 0;
