@@ -87,14 +87,14 @@ double Fingerprint(const Task& task, const ControllerTrainingOptions& o) {
                         o.bptt.window, o.controller.straight_below,
                         o.controller.max_steer, o.controller.sensor_range,
                         o.controller.num_sensors);
-  absl::StrAppendFormat(&s, " %d", o.validation_seed);
+  absl::StrAppendFormat(&s, " %d %a", o.validation_seed, o.collision_penalty);
   return static_cast<double>(Fnv1a64(s) >> 12);
 }
 
-// Validation score: success first, then fewer collisions (rates are
-// multiples of 1 / validation_scenes >= 1e-5, so the order is exact).
-double Score(const EvaluationResult& r) {
-  return r.success_rate - 1e-6 * r.collision_rate;
+// Validation score (rates are multiples of 1 / validation_scenes >= 1e-5,
+// so the default penalty's order is exact).
+double Score(const ControllerTrainingOptions& o, const EvaluationResult& r) {
+  return r.success_rate - o.collision_penalty * r.collision_rate;
 }
 
 NetworkWeights WithWeights(const Controller& shape, const VectorXd& weights) {
@@ -115,9 +115,11 @@ ControllerTrainingOptions RecommendedTrainingOptions(const Task& task) {
     RolloutCostOptions& c = o.bptt.cost;
     c.right_wall_distance = 0.8;
     c.left_wall_distance = 2.6;
-    c.proximity_weight = 0.5;
-    c.proximity_margin = 0.4;
+    c.proximity_weight = 1.0;
+    c.proximity_margin = 0.6;
     c.heading_weight = 3.0;
+    o.validation_scenes = 400;
+    o.collision_penalty = 10.0;
   }
   return o;
 }
@@ -174,6 +176,7 @@ absl::Status ValidateControllerTrainingOptions(
   RETURN_IF_ERROR(CheckFields("controller_training",
                               {{"output_init_range", o.output_init_range},
                                {"max_gradient_norm", o.max_gradient_norm},
+                               {"collision_penalty", o.collision_penalty},
                                {"max_seconds", o.max_seconds}},
                               /*positive=*/false));
   if (o.validation_scenes < 1 || o.validation_scenes > 100000) {
@@ -248,8 +251,8 @@ absl::StatusOr<ControllerTrainingResult> TrainController(
         Controller::Create(o.controller, WithWeights(shape, state.weights)));
     ASSIGN_OR_RETURN(EvaluationResult v,
                      EvaluatePolicy(task, now, validation, eval, pool));
-    if (-Score(v) <= state.best_error) {
-      state.best_error = -Score(v);
+    if (-Score(o, v) <= state.best_error) {
+      state.best_error = -Score(o, v);
       state.best_weights = state.weights;
     }
     ControllerTrainingReport r;

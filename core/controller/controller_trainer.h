@@ -70,6 +70,10 @@ struct ControllerTrainingOptions {
   BpttOptions bptt;
   // The fixed validation set, drawn from its own seed.
   int validation_scenes = 100;
+  // The best weights are those of the highest validation score, success
+  // rate - collision_penalty * collision rate (ties: the later report).
+  // The default only breaks ties in success by fewer collisions.
+  double collision_penalty = 1e-6;
   uint64_t validation_seed = 0x5eed0fca11ULL;
   // Report (and validate) every this many steps, and after the last.
   int report_every = 10;
@@ -84,9 +88,13 @@ struct ControllerTrainingOptions {
 // vehicle learns its own lane) then 60 for 350 (they meet near step 40),
 // the rate decaying to 0.3 of its start; lanes 0.8 m from the wall on the
 // right and 2.6 m on the left, 0.8 m between the vehicles' sides when they
-// pass; a softer, wider proximity term (weight 0.5 within 0.4 m) and a
+// pass; a softer, wider proximity term (weight 1 within 0.6 m) and a
 // heading weight of 3, against which a vehicle no longer learns to circle
-// away from every encounter.
+// away from every encounter. The 0.6 m margin leaves room for the sensor
+// emulator's error near the other vehicle: within 0.4 m, controllers
+// trained through best_en3 touched it in about 1 % of fresh scenes. The
+// best weights are chosen on 400 validation scenes, a collision counting
+// as ten failures, since success alone favoured checkpoints that collide.
 ControllerTrainingOptions RecommendedTrainingOptions(const Task& task);
 
 // Returns OK or InvalidArgument naming the field, e.g.
@@ -109,8 +117,7 @@ struct ControllerTrainingReport {
 struct ControllerTrainingResult {
   NetworkWeights network;       // the weights after the last step
   NetworkWeights best_network;  // the best validated weights
-  // The best's validation score: success rate, then fewer collisions, then
-  // the later report (more trained).
+  // The best's validation rates (see collision_penalty).
   double best_success_rate = 0.0;
   double best_collision_rate = 0.0;
   int64_t steps = 0;

@@ -152,6 +152,31 @@ TEST(ControllerTrainerTest, StopsOnRequestAndAtTheTimeLimit) {
   EXPECT_LT(late.steps, 40);
 }
 
+// The best weights are those of the report with the highest success rate -
+// collision_penalty * collision rate, the later one on ties.
+TEST(ControllerTrainerTest, KeepsTheReportOfTheBestPenalisedScore) {
+  Fixture f;
+  f.task = *NamedTask("pass");
+  f.world = *AnalyticalWorld::Create(f.task, {});
+  for (double penalty : {0.0, 1e-6, 1.0, 1e3}) {
+    ControllerTrainingOptions o = Small(f.task);
+    o.validation_scenes = 40;
+    o.report_every = 5;
+    o.collision_penalty = penalty;
+    const ControllerTrainingResult r = *Train(f, o, nullptr);
+    ASSERT_EQ(r.curve.size(), 8u);
+    size_t best = 0;
+    for (size_t i = 1; i < r.curve.size(); ++i) {
+      auto score = [&](size_t j) {
+        return r.curve[j].success_rate - penalty * r.curve[j].collision_rate;
+      };
+      if (score(i) >= score(best)) best = i;
+    }
+    EXPECT_EQ(r.best_success_rate, r.curve[best].success_rate) << penalty;
+    EXPECT_EQ(r.best_collision_rate, r.curve[best].collision_rate) << penalty;
+  }
+}
+
 TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
   for (const char* name : {"follow_wall", "pass"}) {
     const Task task = *NamedTask(name);
@@ -164,6 +189,10 @@ TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
   ASSERT_EQ(pass.stages.size(), 2u);
   EXPECT_EQ(pass.stages[1].rollout_steps, 60);
   EXPECT_EQ(pass.bptt.cost.right_wall_distance, 0.8);
+  EXPECT_EQ(pass.bptt.cost.proximity_margin, 0.6);
+  EXPECT_EQ(pass.validation_scenes, 400);
+  EXPECT_EQ(pass.collision_penalty, 10.0);
+  EXPECT_EQ(ControllerTrainingOptions().collision_penalty, 1e-6);
   EXPECT_EQ(RecommendedTrainingOptions(*NamedTask("follow_wall")).batch_scenes,
             ControllerTrainingOptions().batch_scenes);
 }
@@ -187,6 +216,10 @@ TEST(ControllerTrainerTest, RejectsBadOptions) {
   o.adam_beta2 = 1.0;
   EXPECT_THAT(Train(f, o, nullptr).status().message(),
               HasSubstr("controller_training.adam_beta2: must be in [0, 1)"));
+  o = Small(f.task);
+  o.collision_penalty = -1.0;
+  EXPECT_THAT(Train(f, o, nullptr).status().message(),
+              HasSubstr("controller_training.collision_penalty"));
 }
 
 }  // namespace
