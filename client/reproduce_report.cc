@@ -511,7 +511,9 @@ absl::Status WriteReproduceReport(const ReproduceReport& r,
       r.quick ? " (QUICK MODE: a first look)" : "", "\n\n", HeadlineTable(r),
       "\n", ModeLine(r),
       " Regenerate with `scripts/reproduce.sh` (which runs `roboemu reproduce "
-      "--best --out docs/results`).\n\n");
+      "--best --out docs/results`, then `roboemu reproduce --controllers` for "
+      "the controllers of docs/model.md §10: "
+      "[controllers.md](controllers.md)).\n\n");
   absl::StrAppend(&md, "## In plain words\n\n", PlainWords(r, figure), "\n");
   absl::StrAppend(&md, "## Figure 4.1\n\n![Figure 4.1](figure_4_1.svg)\n\n",
                   "Training rms_pct of en1v4 ... en1v10 (no target: every run "

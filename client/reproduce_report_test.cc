@@ -388,6 +388,7 @@ TEST_F(WriteReproduceReportTest, ReportMarkdownSections) {
   EXPECT_THAT(md, HasSubstr("| en1 | 0.94 | 12.5 | 6 |\n"));
   EXPECT_THAT(md, HasSubstr("| en2 | 9.68 | - | - |\n"));
   EXPECT_THAT(md, HasSubstr("## Figure 4.1\n"));
+  EXPECT_THAT(md, HasSubstr("[controllers.md](controllers.md)"));
   EXPECT_THAT(md, HasSubstr("| preset | final median | min | max |\n"
                             "|---|---|---|---|\n"
                             "| en1v4 | 2.5 | 2 | 3 |\n"
