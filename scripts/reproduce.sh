@@ -5,7 +5,7 @@
 # controllers of docs/model.md §10 (controllers.md: through the best emulators,
 # through en1v10's, through the analytical models, and the rule baseline, on
 # 1,000 fresh scenes). Builds the two binaries (Release, in build/) if needed.
-# About 20 minutes on 2 cores, and about 70 more for the controllers.
+# About 20 minutes on 2 cores, and about 20 more for the controllers.
 #
 #   scripts/reproduce.sh [--out DIR] [extra `roboemu reproduce` flags]
 #

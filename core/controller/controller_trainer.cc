@@ -91,12 +91,6 @@ double Fingerprint(const Task& task, const ControllerTrainingOptions& o) {
   return static_cast<double>(Fnv1a64(s) >> 12);
 }
 
-// Validation score (rates are multiples of 1 / validation_scenes >= 1e-5,
-// so the default penalty's order is exact).
-double Score(const ControllerTrainingOptions& o, const EvaluationResult& r) {
-  return r.success_rate - o.collision_penalty * r.collision_rate;
-}
-
 NetworkWeights WithWeights(const Controller& shape, const VectorXd& weights) {
   NetworkWeights w = shape.network();
   w.weights = weights;
@@ -104,6 +98,13 @@ NetworkWeights WithWeights(const Controller& shape, const VectorXd& weights) {
 }
 
 }  // namespace
+
+// Rates are multiples of 1 / validation_scenes >= 1e-5, so the default
+// penalty only breaks ties in success.
+double ValidationScore(const ControllerTrainingOptions& o,
+                       const EvaluationResult& r) {
+  return r.success_rate - o.collision_penalty * r.collision_rate;
+}
 
 ControllerTrainingOptions RecommendedTrainingOptions(const Task& task) {
   ControllerTrainingOptions o;
@@ -251,8 +252,8 @@ absl::StatusOr<ControllerTrainingResult> TrainController(
         Controller::Create(o.controller, WithWeights(shape, state.weights)));
     ASSIGN_OR_RETURN(EvaluationResult v,
                      EvaluatePolicy(task, now, validation, eval, pool));
-    if (-Score(o, v) <= state.best_error) {
-      state.best_error = -Score(o, v);
+    if (-ValidationScore(o, v) <= state.best_error) {
+      state.best_error = -ValidationScore(o, v);
       state.best_weights = state.weights;
     }
     ControllerTrainingReport r;

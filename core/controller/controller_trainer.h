@@ -22,6 +22,7 @@
 #include "absl/status/statusor.h"
 #include "core/controller/bptt.h"
 #include "core/controller/controller.h"
+#include "core/controller/evaluation.h"
 #include "core/controller/task.h"
 #include "core/controller/training_world.h"
 #include "core/nn/network.h"
@@ -96,6 +97,11 @@ struct ControllerTrainingOptions {
 // best weights are chosen on 400 validation scenes, a collision counting
 // as ten failures, since success alone favoured checkpoints that collide.
 ControllerTrainingOptions RecommendedTrainingOptions(const Task& task);
+
+// The validation score the best weights maximise: success rate -
+// collision_penalty * collision rate.
+double ValidationScore(const ControllerTrainingOptions& options,
+                       const EvaluationResult& validation);
 
 // Returns OK or InvalidArgument naming the field, e.g.
 // "controller_training.batch_scenes: must be >= 1, got 0".

@@ -8,6 +8,7 @@
 #include "core/base/thread_pool.h"
 #include "core/controller/analytical_world.h"
 #include "core/controller/bptt.h"
+#include "core/controller/evaluation.h"
 #include "core/controller/task.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -155,9 +156,7 @@ TEST(ControllerTrainerTest, StopsOnRequestAndAtTheTimeLimit) {
 // The best weights are those of the report with the highest success rate -
 // collision_penalty * collision rate, the later one on ties.
 TEST(ControllerTrainerTest, KeepsTheReportOfTheBestPenalisedScore) {
-  Fixture f;
-  f.task = *NamedTask("pass");
-  f.world = *AnalyticalWorld::Create(f.task, {});
+  const Fixture f;
   for (double penalty : {0.0, 1e-6, 1.0, 1e3}) {
     ControllerTrainingOptions o = Small(f.task);
     o.validation_scenes = 40;
@@ -175,6 +174,27 @@ TEST(ControllerTrainerTest, KeepsTheReportOfTheBestPenalisedScore) {
     EXPECT_EQ(r.best_success_rate, r.curve[best].success_rate) << penalty;
     EXPECT_EQ(r.best_collision_rate, r.curve[best].collision_rate) << penalty;
   }
+}
+
+TEST(ControllerTrainerTest, ValidationScorePenalisesCollisions) {
+  EvaluationResult safe, risky;
+  safe.success_rate = 0.97;
+  safe.collision_rate = 0.0;
+  risky.success_rate = 0.995;
+  risky.collision_rate = 0.005;
+  ControllerTrainingOptions o;
+  // By default success decides: 0.995 - 5e-9 > 0.97.
+  EXPECT_EQ(ValidationScore(o, safe), 0.97);
+  EXPECT_GT(ValidationScore(o, risky), ValidationScore(o, safe));
+  // At 10, one collision outweighs ten failures: 0.995 - 0.05 = 0.945.
+  o.collision_penalty = 10.0;
+  EXPECT_DOUBLE_EQ(ValidationScore(o, risky), 0.945);
+  EXPECT_GT(ValidationScore(o, safe), ValidationScore(o, risky));
+  // Equal success: fewer collisions win even under the default.
+  EvaluationResult touching = safe;
+  touching.collision_rate = 0.01;
+  o.collision_penalty = 1e-6;
+  EXPECT_GT(ValidationScore(o, safe), ValidationScore(o, touching));
 }
 
 TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
