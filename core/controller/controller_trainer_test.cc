@@ -8,6 +8,7 @@
 #include "core/base/thread_pool.h"
 #include "core/controller/analytical_world.h"
 #include "core/controller/bptt.h"
+#include "core/controller/evaluation.h"
 #include "core/controller/task.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -152,6 +153,50 @@ TEST(ControllerTrainerTest, StopsOnRequestAndAtTheTimeLimit) {
   EXPECT_LT(late.steps, 40);
 }
 
+// The best weights are those of the report with the highest success rate -
+// collision_penalty * collision rate, the later one on ties.
+TEST(ControllerTrainerTest, KeepsTheReportOfTheBestPenalisedScore) {
+  const Fixture f;
+  for (double penalty : {0.0, 1e-6, 1.0, 1e3}) {
+    ControllerTrainingOptions o = Small(f.task);
+    o.validation_scenes = 40;
+    o.report_every = 5;
+    o.collision_penalty = penalty;
+    const ControllerTrainingResult r = *Train(f, o, nullptr);
+    ASSERT_EQ(r.curve.size(), 8u);
+    size_t best = 0;
+    for (size_t i = 1; i < r.curve.size(); ++i) {
+      auto score = [&](size_t j) {
+        return r.curve[j].success_rate - penalty * r.curve[j].collision_rate;
+      };
+      if (score(i) >= score(best)) best = i;
+    }
+    EXPECT_EQ(r.best_success_rate, r.curve[best].success_rate) << penalty;
+    EXPECT_EQ(r.best_collision_rate, r.curve[best].collision_rate) << penalty;
+  }
+}
+
+TEST(ControllerTrainerTest, ValidationScorePenalisesCollisions) {
+  EvaluationResult safe, risky;
+  safe.success_rate = 0.97;
+  safe.collision_rate = 0.0;
+  risky.success_rate = 0.995;
+  risky.collision_rate = 0.005;
+  ControllerTrainingOptions o;
+  // By default success decides: 0.995 - 5e-9 > 0.97.
+  EXPECT_EQ(ValidationScore(o, safe), 0.97);
+  EXPECT_GT(ValidationScore(o, risky), ValidationScore(o, safe));
+  // At 10, one collision outweighs ten failures: 0.995 - 0.05 = 0.945.
+  o.collision_penalty = 10.0;
+  EXPECT_DOUBLE_EQ(ValidationScore(o, risky), 0.945);
+  EXPECT_GT(ValidationScore(o, safe), ValidationScore(o, risky));
+  // Equal success: fewer collisions win even under the default.
+  EvaluationResult touching = safe;
+  touching.collision_rate = 0.01;
+  o.collision_penalty = 1e-6;
+  EXPECT_GT(ValidationScore(o, safe), ValidationScore(o, touching));
+}
+
 TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
   for (const char* name : {"follow_wall", "pass"}) {
     const Task task = *NamedTask(name);
@@ -164,6 +209,10 @@ TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
   ASSERT_EQ(pass.stages.size(), 2u);
   EXPECT_EQ(pass.stages[1].rollout_steps, 60);
   EXPECT_EQ(pass.bptt.cost.right_wall_distance, 0.8);
+  EXPECT_EQ(pass.bptt.cost.proximity_margin, 0.6);
+  EXPECT_EQ(pass.validation_scenes, 400);
+  EXPECT_EQ(pass.collision_penalty, 10.0);
+  EXPECT_EQ(ControllerTrainingOptions().collision_penalty, 1e-6);
   EXPECT_EQ(RecommendedTrainingOptions(*NamedTask("follow_wall")).batch_scenes,
             ControllerTrainingOptions().batch_scenes);
 }
@@ -187,6 +236,10 @@ TEST(ControllerTrainerTest, RejectsBadOptions) {
   o.adam_beta2 = 1.0;
   EXPECT_THAT(Train(f, o, nullptr).status().message(),
               HasSubstr("controller_training.adam_beta2: must be in [0, 1)"));
+  o = Small(f.task);
+  o.collision_penalty = -1.0;
+  EXPECT_THAT(Train(f, o, nullptr).status().message(),
+              HasSubstr("controller_training.collision_penalty"));
 }
 
 }  // namespace
