@@ -1,22 +1,19 @@
 #include "client/controller_fetch.h"
 
 #include "absl/strings/str_cat.h"
-#include "client/stubs.h"
+#include "client/model_fetch.h"
 
 namespace roboemu::client {
 
 absl::StatusOr<std::shared_ptr<const ControllerModel>> FetchController(
     const RemoteFlags& flags, const std::string& id, const std::string& flag) {
-  v1::ExportModelRequest request;
-  request.set_model_id(id);
-  absl::StatusOr<v1::ExportModelResponse> exported = ConnectAndCall(
-      flags, &Stubs::emulators, &v1::Emulators::Stub::ExportModel, request);
-  if (!exported.ok()) return exported.status();
-  if (!ControllerModel::IsControllerText(exported->serialized())) {
+  absl::StatusOr<std::string> text = FetchModelText(flags, id);
+  if (!text.ok()) return text.status();
+  if (!ControllerModel::IsControllerText(*text)) {
     return absl::InvalidArgumentError(
         absl::StrCat(flag, ": model ", id, " is not a controller"));
   }
-  return ControllerModel::Parse(exported->serialized());
+  return ControllerModel::Parse(*text);
 }
 
 void AddControllerRunFlags(CLI::App* command, std::string* model,
