@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "api/job_states.h"
@@ -203,10 +204,20 @@ TEST_F(ScaleTest, KilledReplicaLosesNoJobAndNoPoint) {
     requeued += job_requeued;
     for (const JobEvent& event : *events) {
       if (event.kind != server::kJobRequeued) continue;
-      EXPECT_THAT(event.detail,
-                  HasSubstr(checkpointed[job.id] > 0 ? "from checkpoint"
-                                                     : "from cycle 0"))
-          << job.id;
+      // A checkpointing job killed before its first checkpoint restarts
+      // from cycle 0 too; one that never checkpoints always does.
+      if (checkpointed[job.id] > 0 &&
+          absl::StrContains(event.detail, "from checkpoint")) {
+        EXPECT_THAT(event.detail,
+                    ::testing::MatchesRegex(
+                        "lease expired: resumes from checkpoint cycle [1-3]00"
+                        ".*"))
+            << job.id;
+      } else {
+        EXPECT_THAT(event.detail,
+                    HasSubstr("no checkpoint, restarts from cycle 0"))
+            << job.id;
+      }
     }
     // Every point once, in order: cycles 10, 20, ... 400.
     auto curve = store_->ReadCurve(job.id, 0, 100000);
