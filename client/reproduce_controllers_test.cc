@@ -26,16 +26,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 ControllerRow Row(const std::string& task, const std::string& controller,
                   double rms_pct, double jacobian_pct, double seconds,
                   double success, double collisions, double error) {
-  ControllerRow r;
-  r.task = task;
-  r.controller = controller;
-  r.sensor_test_rms_pct = rms_pct;
-  r.sensor_jacobian_error_pct = jacobian_pct;
-  r.train_seconds = seconds;
-  r.success_rate = success;
-  r.collision_rate = collisions;
-  r.mean_error = error;
-  return r;
+  return ControllerRow{task,    controller, rms_pct,    jacobian_pct,
+                       seconds, success,    collisions, error};
 }
 
 TEST(ControllerReportTest, PutsTheJacobianErrorNextToTheTestRms) {
