@@ -61,7 +61,7 @@ endif()
 if(TARGET roboemu-server AND TARGET roboemu_proto)
   add_executable(roboemu_query_benchmark query_benchmark.cc)
   target_link_libraries(roboemu_query_benchmark PRIVATE
-    roboemu_core roboemu_proto gRPC::grpc++)
+    roboemu_client_lib roboemu_core roboemu_proto gRPC::grpc++)
   target_compile_definitions(roboemu_query_benchmark PRIVATE
     ROBOEMU_SERVER_BINARY="$<TARGET_FILE:roboemu-server>")
   add_dependencies(roboemu_query_benchmark roboemu-server)

@@ -7,18 +7,13 @@
 //
 //   roboemu_query_benchmark [--server ADDR] [--calls 5000] [--batches 50]
 //                           [--batch-rows 1000] [--hidden 40]
-#include <fcntl.h>
 #include <grpcpp/grpcpp.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -27,6 +22,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/embedded_server.h"
 #include "core/base/random.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
@@ -46,61 +42,6 @@ struct Options {
   int hidden = 40;
 };
 
-// A server child process with a temporary store.
-class OwnServer {
- public:
-  ~OwnServer() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      int status = 0;
-      waitpid(pid_, &status, 0);
-    }
-    if (!dir_.empty()) {
-      std::string cmd = absl::StrCat("rm -rf '", dir_, "'");
-      if (std::system(cmd.c_str()) != 0) std::cerr << "cannot remove " << dir_;
-    }
-  }
-
-  // Returns the address, or "" on failure.
-  std::string Start(const std::string& binary) {
-    char tmpl[] = "/tmp/roboemu-qbench.XXXXXX";
-    if (mkdtemp(tmpl) == nullptr) return "";
-    dir_ = tmpl;
-    const std::string port_file = dir_ + "/port";
-    std::vector<std::string> args = {binary, "--listen=127.0.0.1:0",
-                                     "--port-file=" + port_file,
-                                     "--db=" + dir_ + "/store.db"};
-    pid_ = fork();
-    if (pid_ == 0) {
-      // The server's log goes to a file, so the table stays readable.
-      const std::string log = dir_ + "/server.log";
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        dup2(fd, STDOUT_FILENO);
-        dup2(fd, STDERR_FILENO);
-        close(fd);
-      }
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    if (pid_ < 0) return "";
-    for (int i = 0; i < 300; ++i) {
-      std::ifstream in(port_file);
-      int port = 0;
-      if (in >> port && port > 0) return absl::StrCat("127.0.0.1:", port);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return "";
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::string dir_;
-};
-
 double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
@@ -117,14 +58,22 @@ void AddRandomPose(roboemu::Rng& rng, v1::QueryRequest* request) {
 }
 
 int Run(const Options& options) {
-  OwnServer own;
+  // Without --server, our own (the CLI's embedded server: a temporary
+  // store, its log in a file so that the table stays readable).
+  std::unique_ptr<roboemu::client::EmbeddedServer> own;
   std::string address = options.server;
   if (address.empty()) {
-    address = own.Start(options.server_binary);
-    if (address.empty()) {
-      std::cerr << "cannot start " << options.server_binary << "\n";
+    absl::StatusOr<std::unique_ptr<roboemu::client::EmbeddedServer>> started =
+        roboemu::client::EmbeddedServer::Start(
+            options.server_binary,
+            std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+    if (!started.ok()) {
+      std::cerr << "cannot start " << options.server_binary << ": "
+                << started.status() << "\n";
       return 1;
     }
+    own = *std::move(started);
+    address = own->address();
   }
   auto channel =
       grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
