@@ -201,7 +201,7 @@ class Client:
         num_outputs = self._num_outputs(model_id)
         width = x.shape[1]
         outputs = np.empty((len(x), num_outputs))
-        jacobians = np.empty((len(x), num_outputs, width))
+        jacobians = np.empty((len(x) if jacobian else 0, num_outputs, width))
         per_row = 8 * num_outputs * (1 + (width if jacobian else 0)) + 16
         rows = max(1, min(_BATCH_ROWS, _ANSWER_BYTES // per_row))
         for first in range(0, len(x), rows):
