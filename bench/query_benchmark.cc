@@ -4,9 +4,12 @@
 // layout. It trains a tiny model through the
 // server first. Without --server it starts the roboemu-server binary itself
 // on a free port with a temporary store and stops it (SIGTERM) at the end.
+// With --training-jobs N the calls are timed while N long jobs train on the
+// same server (stopped at the end): what training costs a querying client.
 //
 //   roboemu_query_benchmark [--server ADDR] [--calls 5000] [--batches 50]
 //                           [--batch-rows 1000] [--hidden 40]
+//                           [--training-jobs 0]
 #include <grpcpp/grpcpp.h>
 
 #include <CLI/CLI.hpp>
@@ -40,6 +43,7 @@ struct Options {
   int batches = 50;
   int batch_rows = 1000;
   int hidden = 40;
+  int training_jobs = 0;
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -85,6 +89,16 @@ int Run(const Options& options) {
   auto trainer = v1::Trainer::NewStub(channel);
   auto emulators = v1::Emulators::NewStub(channel);
 
+  auto start_job = [&](const v1::StartJobRequest& request) -> std::string {
+    grpc::ClientContext context;
+    v1::StartJobResponse started;
+    const grpc::Status s = trainer->StartJob(&context, request, &started);
+    if (!s.ok()) {
+      std::cerr << "StartJob: " << s.error_message() << "\n";
+      std::exit(1);
+    }
+    return started.job_id();
+  };
   // A small en1 model: its size, not its accuracy, sets the query cost.
   v1::StartJobRequest start;
   start.set_preset("en1v4");
@@ -93,20 +107,12 @@ int Run(const Options& options) {
   start.mutable_options()->set_training_patterns(200);
   start.mutable_options()->set_test_patterns(100);
   start.mutable_options()->set_max_cycles(20);
-  v1::StartJobResponse started;
-  {
-    grpc::ClientContext context;
-    const grpc::Status s = trainer->StartJob(&context, start, &started);
-    if (!s.ok()) {
-      std::cerr << "StartJob: " << s.error_message() << "\n";
-      return 1;
-    }
-  }
+  const std::string model_job = start_job(start);
   std::string model_id;
   {
     grpc::ClientContext context;
     v1::WatchJobRequest watch;
-    watch.set_job_id(started.job_id());
+    watch.set_job_id(model_job);
     auto reader = trainer->WatchJob(&context, watch);
     v1::WatchJobResponse event;
     while (reader->Read(&event)) {
@@ -116,6 +122,34 @@ int Run(const Options& options) {
     if (!s.ok() || model_id.empty()) {
       std::cerr << "training failed: " << s.error_message() << "\n";
       return 1;
+    }
+  }
+
+  // Long jobs (en1v10, as the load benchmark's) that keep the cores busy
+  // while the calls are timed; each has trained before the timing starts.
+  std::vector<std::string> training;
+  for (int i = 0; i < options.training_jobs; ++i) {
+    v1::StartJobRequest job;
+    job.set_preset("en1v10");
+    job.mutable_options()->set_seed(i + 1);
+    job.mutable_options()->set_max_cycles(5'000'000);
+    job.mutable_options()->set_report_every(100);
+    training.push_back(start_job(job));
+  }
+  for (const std::string& id : training) {
+    for (int64_t cycles = 0; cycles < 500;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      grpc::ClientContext context;
+      v1::GetJobRequest get;
+      get.set_job_id(id);
+      v1::Job job;
+      const grpc::Status s = trainer->GetJob(&context, get, &job);
+      if (!s.ok() || job.state() != v1::JOB_STATE_RUNNING) {
+        std::cerr << "job " << id << " is not training: " << s.error_message()
+                  << "\n";
+        return 1;
+      }
+      cycles = job.cycles();
     }
   }
 
@@ -191,8 +225,8 @@ int Run(const Options& options) {
 
   std::printf(
       "roboemu query benchmark: server %s, model %s (3-%d-34), "
-      "loopback, one client\n",
-      address.c_str(), model_id.c_str(), options.hidden);
+      "loopback, one client, %d jobs training\n",
+      address.c_str(), model_id.c_str(), options.hidden, options.training_jobs);
   std::printf("%-28s %10s %10s %10s %14s\n", "case", "p50", "p99", "mean",
               "throughput");
   std::printf("%-28s %8.1fus %8.1fus %8.1fus %10.0f q/s\n",
@@ -213,6 +247,13 @@ int Run(const Options& options) {
   };
   print_batches("rows", batch_ms, batch_seconds);
   print_batches("packed", packed_ms, packed_seconds);
+  for (const std::string& id : training) {
+    grpc::ClientContext context;
+    v1::StopJobRequest stop;
+    stop.set_job_id(id);
+    v1::Job stopped;
+    trainer->StopJob(&context, stop, &stopped);
+  }
   return 0;
 }
 
@@ -232,6 +273,10 @@ int main(int argc, char** argv) {
   app.add_option("--calls", options.calls, "timed one-row calls")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--training-jobs", options.training_jobs,
+                 "long jobs training while the calls are timed")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--batches", options.batches, "timed batch calls")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

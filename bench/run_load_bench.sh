@@ -5,9 +5,12 @@
 # roboemu_load_bench client processes at once for --seconds, and prints one
 # markdown table (per RPC kind: calls, calls/s, p50, p99, errors). Exits
 # non-zero if any call failed. Builds nothing; see bench/README.md.
+# With --idle the two jobs are stopped before the load starts: the same
+# calls (the watches read the stopped jobs' curves) on an idle server, the
+# baseline for what training costs the callers.
 #
 # Usage: bench/run_load_bench.sh [BUILD_DIR] [--seconds N] [--clients N]
-#            [--threads N] [--markdown FILE]
+#            [--threads N] [--idle] [--markdown FILE]
 # Environment: LOAD_SECONDS, LOAD_CLIENTS override the defaults (30, 4).
 set -euo pipefail
 
@@ -20,13 +23,15 @@ seconds=${LOAD_SECONDS:-30}
 clients=${LOAD_CLIENTS:-4}
 client_threads=2
 markdown=""
+idle=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --seconds) seconds=$2; shift 2 ;;
     --clients) clients=$2; shift 2 ;;
     --threads) client_threads=$2; shift 2 ;;
+    --idle) idle=1; shift ;;
     --markdown) markdown=$2; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "run_load_bench: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -98,6 +103,19 @@ for job in "${jobs[@]}"; do
   [[ ${cycles:-0} -ge 500 ]] || { echo "run_load_bench: job $job not training" >&2; exit 1; }
 done
 watch=$(IFS=,; echo "${jobs[*]}")
+training="while two en1v10 jobs train"
+if [[ $idle -eq 1 ]]; then
+  for job in "${jobs[@]}"; do
+    "$cli" stop "$job" "${remote[@]}" >/dev/null
+    for _ in $(seq 300); do
+      state=$("$cli" job "$job" --json "${remote[@]}" | json_field state)
+      [[ $state == JOB_STATE_STOPPED ]] && break
+      sleep 0.1
+    done
+    [[ $state == JOB_STATE_STOPPED ]] || { echo "run_load_bench: job $job not stopped" >&2; exit 1; }
+  done
+  training="on an idle server (the two jobs stopped)"
+fi
 
 echo "load: $clients clients x $client_threads threads for ${seconds} s against" \
      "$address (model $model, watching $watch)" >&2
@@ -120,13 +138,16 @@ bench_pids=()
 
 # The server's view at the end of the load, for the record.
 "$cli" status "${remote[@]}" >"$tmp/status.txt"
-for job in "${jobs[@]}"; do "$cli" stop "$job" "${remote[@]}" >/dev/null; done
+if [[ $idle -eq 0 ]]; then
+  for job in "${jobs[@]}"; do "$cli" stop "$job" "${remote[@]}" >/dev/null; done
+fi
 
 status=0
-/usr/bin/python3 - "$tmp" "$clients" "$client_threads" "$seconds" "$markdown" <<'EOF' || status=$?
+/usr/bin/python3 - "$tmp" "$clients" "$client_threads" "$seconds" "$markdown" \
+  "$training" <<'EOF' || status=$?
 import glob, json, math, sys
 
-tmp, clients, threads, seconds, markdown = sys.argv[1:6]
+tmp, clients, threads, seconds, markdown, training = sys.argv[1:7]
 lines = []
 for path in sorted(glob.glob(tmp + "/bench.*.json")):
     with open(path) as f:
@@ -170,7 +191,7 @@ for kind in lines[0]["kinds"]:
     total_errors += errors
 
 out = [f"{clients} client processes x {threads} threads, {wall:.1f} s, "
-       "while two en1v10 jobs train", "",
+       f"{training}", "",
        "| RPC | calls | calls/s | p50 (ms) | p99 (ms) | errors |",
        "|---|---:|---:|---:|---:|---:|"]
 for kind, calls, rate, p50, p99, errors in rows:

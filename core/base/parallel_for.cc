@@ -38,6 +38,7 @@ void RunChunks(ParallelForState* state, int slot,
     if (chunk >= state->num_chunks) break;
     fn(chunk, slot);
     ++done;
+    YieldIfBackground();
   }
   if (done > 0 &&
       state->chunks_done.fetch_add(done, std::memory_order_acq_rel) + done ==

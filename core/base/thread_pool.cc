@@ -17,32 +17,76 @@
 
 namespace roboemu {
 
-absl::Status SetCurrentThreadBackground() {
+namespace {
+
+// The calling thread's own background state: set once by
+// SetCurrentThreadPriority, read only by the same thread.
+struct BackgroundThreadState {
+  bool background = false;
+  std::chrono::steady_clock::time_point next_yield;
+};
+
+BackgroundThreadState& ThisThreadBackground() {
+  thread_local BackgroundThreadState state;
+  return state;
+}
+
+}  // namespace
+
+absl::Status SetCurrentThreadPriority(ThreadPriority priority) {
+  if (priority == ThreadPriority::kNormal) {
+    return absl::InvalidArgumentError(
+        "priority: a thread cannot be moved back to kNormal");
+  }
 #if defined(__linux__)
+  const bool idle = priority == ThreadPriority::kBackground;
   sched_param param{};
   param.sched_priority = 0;
   // pid 0: the calling thread.
-  if (sched_setscheduler(0, SCHED_BATCH, &param) != 0) {
-    return absl::InternalError(absl::StrCat("sched_setscheduler(SCHED_BATCH): ",
-                                            std::strerror(errno)));
+  if (sched_setscheduler(0, idle ? SCHED_IDLE : SCHED_BATCH, &param) != 0) {
+    return absl::InternalError(absl::StrCat("sched_setscheduler(",
+                                            idle ? "SCHED_IDLE" : "SCHED_BATCH",
+                                            "): ", std::strerror(errno)));
   }
-  // With PRIO_PROCESS a thread id names that thread alone (Linux).
-  const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
-  errno = 0;
-  const int nice = getpriority(PRIO_PROCESS, tid);
-  if (errno != 0) {
-    return absl::InternalError(
-        absl::StrCat("getpriority: ", std::strerror(errno)));
+  if (!idle) {
+    // With PRIO_PROCESS a thread id names that thread alone (Linux).
+    const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
+    errno = 0;
+    const int nice = getpriority(PRIO_PROCESS, tid);
+    if (errno != 0) {
+      return absl::InternalError(
+          absl::StrCat("getpriority: ", std::strerror(errno)));
+    }
+    const int target = std::min(19, nice + kLowPriorityNiceIncrement);
+    if (setpriority(PRIO_PROCESS, tid, target) != 0) {
+      return absl::InternalError(
+          absl::StrCat("setpriority(", target, "): ", std::strerror(errno)));
+    }
   }
-  const int target = std::min(19, nice + kBackgroundNiceIncrement);
-  if (setpriority(PRIO_PROCESS, tid, target) != 0) {
-    return absl::InternalError(
-        absl::StrCat("setpriority(", target, "): ", std::strerror(errno)));
-  }
+  ThisThreadBackground().background = true;
   return absl::OkStatus();
 #else
-  return absl::UnimplementedError("SetCurrentThreadBackground: only on Linux");
+  return absl::UnimplementedError("SetCurrentThreadPriority: only on Linux");
 #endif
+}
+
+bool IsCurrentThreadBackground() { return ThisThreadBackground().background; }
+
+void YieldCore() {
+#if defined(__linux__)
+  sched_yield();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+void YieldIfBackground() {
+  BackgroundThreadState& state = ThisThreadBackground();
+  if (!state.background) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < state.next_yield) return;
+  state.next_yield = now + kBackgroundYieldPeriod;
+  YieldCore();
 }
 
 ThreadPool::ThreadPool(int num_threads, ThreadPriority priority) {
@@ -71,9 +115,9 @@ void ThreadPool::Schedule(std::function<void()> task) {
 }
 
 void ThreadPool::WorkerLoop(ThreadPriority priority) {
-  if (priority == ThreadPriority::kBackground) {
+  if (priority != ThreadPriority::kNormal) {
     // Best effort: a worker left at normal priority computes the same.
-    SetCurrentThreadBackground().IgnoreError();
+    SetCurrentThreadPriority(priority).IgnoreError();
   }
   while (true) {
     // Spin first: a task scheduled within microseconds of the last one

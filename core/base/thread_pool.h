@@ -25,14 +25,57 @@
 
 namespace roboemu {
 
+// How a thread is scheduled against the others of its process.
+enum class ThreadPriority {
+  kNormal,  // as the thread that created it
+  // SCHED_BATCH at nice +10 (capped at 19): about a tenth of the CPU time
+  // a normal thread wants on the same core. For background threads that
+  // also take locks normal threads wait on (a job runner writes the store).
+  kLow,
+  // SCHED_IDLE: runs only on a core that no other thread wants. For pure
+  // compute (the pool's workers).
+  kBackground,
+};
+
+// The nice increment of ThreadPriority::kLow.
+inline constexpr int kLowPriorityNiceIncrement = 10;
+
+// Moves the calling thread, and it alone (Linux schedules per thread), to
+// `priority`, which must be kLow or kBackground (InvalidArgument
+// otherwise), so that normal threads (a server's RPC threads) run first.
+// An unprivileged thread cannot raise its priority again, so call it only
+// on threads that do background work to the end. Returns Internal naming
+// the call that failed; Unimplemented off Linux.
+absl::Status SetCurrentThreadPriority(ThreadPriority priority);
+
+// Whether SetCurrentThreadPriority() succeeded on the calling thread.
+bool IsCurrentThreadBackground();
+
+// sched_yield(): the core goes to any other runnable thread first.
+void YieldCore();
+
+// How often a background thread offers its core (YieldIfBackground).
+inline constexpr std::chrono::microseconds kBackgroundYieldPeriod{200};
+
+// On a thread moved by SetCurrentThreadPriority, at most once per
+// kBackgroundYieldPeriod, gives its core to any runnable thread
+// (sched_yield); a no-op on other threads. A normal thread woken on a core busy
+// with a background thread was seen waiting up to a scheduler tick (4 ms at 250
+// Hz) for the switch; yielding between chunks bounds that wait by the period
+// instead. Costs a clock read per call and a system call per period.
+void YieldIfBackground();
+
 // Spins until done() returns true or `limit` has passed and returns done()'s
 // last value. For waits that usually end within microseconds (the next
 // cycle's task, a helper's last chunk): blocking on a futex there costs more
 // wake-up latency than the spin costs CPU. Pauses between polls so a
-// sibling hyperthread keeps running.
+// sibling hyperthread keeps running. A background thread yields its core
+// between polls too: the thread it waits for may be the one that just
+// yielded to it (YieldIfBackground), and a normal thread comes first.
 template <typename Done>
 bool SpinUntil(Done done, std::chrono::nanoseconds limit) {
   const auto deadline = std::chrono::steady_clock::now() + limit;
+  const bool background = IsCurrentThreadBackground();
   while (true) {
     // Reading the clock costs ~20 ns; poll a few times between readings.
     for (int i = 0; i < 16; ++i) {
@@ -41,35 +84,16 @@ bool SpinUntil(Done done, std::chrono::nanoseconds limit) {
       __builtin_ia32_pause();
 #endif
     }
+    if (background) YieldCore();
     if (std::chrono::steady_clock::now() >= deadline) return done();
   }
 }
 
-// How a pool's workers are scheduled.
-enum class ThreadPriority {
-  kNormal,      // as the thread that created the pool
-  kBackground,  // SetCurrentThreadBackground() on every worker
-};
-
-// The nice increment of a background thread: at nice +10 a thread gets
-// about a tenth of the CPU time a nice-0 thread wants on the same core.
-inline constexpr int kBackgroundNiceIncrement = 10;
-
-// Moves the calling thread, and it alone, to background priority so that
-// normal threads (a server's RPC threads) run first when both want a core:
-// the SCHED_BATCH policy (no wake-up preemption of other threads) and its
-// nice value raised by kBackgroundNiceIncrement (capped at 19). Linux
-// applies both per thread. An unprivileged thread cannot lower its nice
-// value again, so call it only on threads that do background work to the
-// end. Returns Internal naming the call that failed; Unimplemented off
-// Linux.
-absl::Status SetCurrentThreadBackground();
-
 class ThreadPool {
  public:
   // Starts `num_threads` workers; 0 means std::thread::hardware_concurrency()
-  // (at least 1). Negative values are treated as 0. With kBackground every
-  // worker lowers its own priority before it takes its first task (a
+  // (at least 1). Negative values are treated as 0. Other than kNormal,
+  // every worker lowers its own priority before it takes its first task (a
   // failure leaves it at normal priority: slower queries, same results).
   explicit ThreadPool(int num_threads,
                       ThreadPriority priority = ThreadPriority::kNormal);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -90,12 +91,11 @@ std::vector<Scheduling> WorkerScheduling(ThreadPriority priority) {
   return seen;
 }
 
-TEST(ThreadPoolPriorityTest, BackgroundWorkersUseBatchPolicyAndHigherNice) {
+TEST(ThreadPoolPriorityTest, BackgroundWorkersUseTheIdlePolicy) {
   const Scheduling caller = CurrentScheduling();
   for (const Scheduling& worker :
        WorkerScheduling(ThreadPriority::kBackground)) {
-    EXPECT_EQ(worker.policy, SCHED_BATCH);
-    EXPECT_EQ(worker.nice, std::min(19, caller.nice + 10));
+    EXPECT_EQ(worker.policy, SCHED_IDLE);
   }
   // The creating thread keeps its own scheduling.
   const Scheduling after = CurrentScheduling();
@@ -111,19 +111,50 @@ TEST(ThreadPoolPriorityTest, NormalWorkersKeepTheCallersScheduling) {
   }
 }
 
-TEST(ThreadPoolPriorityTest, SetCurrentThreadBackgroundChangesOnlyThatThread) {
-  const Scheduling caller = CurrentScheduling();
+// Runs SetCurrentThreadPriority(priority) on a fresh thread and returns
+// that thread's scheduling afterwards; checks the flag YieldIfBackground
+// reads before and after.
+Scheduling SchedulingAfter(ThreadPriority priority) {
   Scheduling inside;
   absl::Status status;
+  bool background_before = true;
+  bool background_after = false;
   std::thread([&] {
-    status = SetCurrentThreadBackground();
+    background_before = IsCurrentThreadBackground();
+    status = SetCurrentThreadPriority(priority);
     inside = CurrentScheduling();
+    background_after = IsCurrentThreadBackground();
   }).join();
-  ASSERT_TRUE(status.ok()) << status;
-  EXPECT_EQ(inside.policy, SCHED_BATCH);
-  EXPECT_EQ(inside.nice, std::min(19, caller.nice + 10));
+  EXPECT_TRUE(status.ok()) << status;
+  EXPECT_FALSE(background_before);
+  EXPECT_TRUE(background_after);
+  return inside;
+}
+
+TEST(ThreadPoolPriorityTest, SetCurrentThreadPriorityChangesOnlyThatThread) {
+  const Scheduling caller = CurrentScheduling();
+  const Scheduling low = SchedulingAfter(ThreadPriority::kLow);
+  EXPECT_EQ(low.policy, SCHED_BATCH);
+  EXPECT_EQ(low.nice, std::min(19, caller.nice + 10));
+  EXPECT_EQ(SchedulingAfter(ThreadPriority::kBackground).policy, SCHED_IDLE);
+  EXPECT_FALSE(IsCurrentThreadBackground());
   EXPECT_EQ(CurrentScheduling().nice, caller.nice);
   EXPECT_EQ(CurrentScheduling().policy, caller.policy);
+}
+
+TEST(ThreadPoolPriorityTest, NormalIsNotATarget) {
+  const absl::Status status = SetCurrentThreadPriority(ThreadPriority::kNormal);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("priority"), std::string::npos);
+  EXPECT_FALSE(IsCurrentThreadBackground());
+}
+
+TEST(ThreadPoolPriorityTest, LowWorkersUseTheBatchPolicyAtHigherNice) {
+  const Scheduling caller = CurrentScheduling();
+  for (const Scheduling& worker : WorkerScheduling(ThreadPriority::kLow)) {
+    EXPECT_EQ(worker.policy, SCHED_BATCH);
+    EXPECT_EQ(worker.nice, std::min(19, caller.nice + 10));
+  }
 }
 #endif  // __linux__
 
