@@ -59,7 +59,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const Options& options) {
     // background once moved there (best effort, as the pool's workers).
     train = [train](const ResolvedJob& job, ThreadPool* pool,
                     const TrainingHooks& hooks) {
-      SetCurrentThreadPriority(ThreadPriority::kLow).IgnoreError();
+      SetCurrentThreadBackground().IgnoreError();
       return train(job, pool, hooks);
     };
   }

@@ -44,10 +44,9 @@ class Server {
     std::string store_path = "roboemu.db";
     // Threads of the shared compute pool.
     int pool_threads = 2;
-    // Training yields to the RPC threads: the pool's workers run at
-    // ThreadPriority::kBackground and the job runners (which work on their
-    // job's chunks too, and write the store) at kLow
-    // (core/base/thread_pool.h).
+    // Training yields to the RPC threads: the pool's workers and the job
+    // runners (which work on their job's chunks too) run at background
+    // priority (SetCurrentThreadBackground, core/base/thread_pool.h).
     bool training_background = true;
     // Jobs training at once and waiting, per-job limits (StartJob fails
     // with InvalidArgument naming the limit beyond them), stored jobs and

@@ -27,11 +27,10 @@ void AddServerFlags(CLI::App* app, ServerFlags* flags) {
   app->add_option("--threads", options.pool_threads, "compute pool threads")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app->add_option(
-         "--training-nice", options.training_background,
-         "run training at background priority (SCHED_IDLE, offering "
-         "its core every 200 us) so queries are served first; false to "
-         "disable")
+  app->add_option("--training-nice", options.training_background,
+                  "run training at background priority (SCHED_BATCH, nice "
+                  "+10, yielding every 200 us) so queries are served first; "
+                  "false to disable")
       ->capture_default_str();
   app->add_option("--max-running-jobs", manager.max_running_jobs,
                   "jobs training at once")

@@ -16,11 +16,10 @@
 #endif
 
 namespace roboemu {
-
 namespace {
 
-// The calling thread's own background state: set once by
-// SetCurrentThreadPriority, read only by the same thread.
+// The calling thread's own background state: set by
+// SetCurrentThreadBackground, read only by the same thread.
 struct BackgroundThreadState {
   bool background = false;
   std::chrono::steady_clock::time_point next_yield;
@@ -33,40 +32,32 @@ BackgroundThreadState& ThisThreadBackground() {
 
 }  // namespace
 
-absl::Status SetCurrentThreadPriority(ThreadPriority priority) {
-  if (priority == ThreadPriority::kNormal) {
-    return absl::InvalidArgumentError(
-        "priority: a thread cannot be moved back to kNormal");
-  }
+absl::Status SetCurrentThreadBackground() {
 #if defined(__linux__)
-  const bool idle = priority == ThreadPriority::kBackground;
   sched_param param{};
   param.sched_priority = 0;
   // pid 0: the calling thread.
-  if (sched_setscheduler(0, idle ? SCHED_IDLE : SCHED_BATCH, &param) != 0) {
-    return absl::InternalError(absl::StrCat("sched_setscheduler(",
-                                            idle ? "SCHED_IDLE" : "SCHED_BATCH",
-                                            "): ", std::strerror(errno)));
+  if (sched_setscheduler(0, SCHED_BATCH, &param) != 0) {
+    return absl::InternalError(absl::StrCat("sched_setscheduler(SCHED_BATCH): ",
+                                            std::strerror(errno)));
   }
-  if (!idle) {
-    // With PRIO_PROCESS a thread id names that thread alone (Linux).
-    const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
-    errno = 0;
-    const int nice = getpriority(PRIO_PROCESS, tid);
-    if (errno != 0) {
-      return absl::InternalError(
-          absl::StrCat("getpriority: ", std::strerror(errno)));
-    }
-    const int target = std::min(19, nice + kLowPriorityNiceIncrement);
-    if (setpriority(PRIO_PROCESS, tid, target) != 0) {
-      return absl::InternalError(
-          absl::StrCat("setpriority(", target, "): ", std::strerror(errno)));
-    }
+  // With PRIO_PROCESS a thread id names that thread alone (Linux).
+  const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);
+  if (errno != 0) {
+    return absl::InternalError(
+        absl::StrCat("getpriority: ", std::strerror(errno)));
+  }
+  const int target = std::min(19, nice + kBackgroundNiceIncrement);
+  if (setpriority(PRIO_PROCESS, tid, target) != 0) {
+    return absl::InternalError(
+        absl::StrCat("setpriority(", target, "): ", std::strerror(errno)));
   }
   ThisThreadBackground().background = true;
   return absl::OkStatus();
 #else
-  return absl::UnimplementedError("SetCurrentThreadPriority: only on Linux");
+  return absl::UnimplementedError("SetCurrentThreadBackground: only on Linux");
 #endif
 }
 
@@ -115,9 +106,9 @@ void ThreadPool::Schedule(std::function<void()> task) {
 }
 
 void ThreadPool::WorkerLoop(ThreadPriority priority) {
-  if (priority != ThreadPriority::kNormal) {
+  if (priority == ThreadPriority::kBackground) {
     // Best effort: a worker left at normal priority computes the same.
-    SetCurrentThreadPriority(priority).IgnoreError();
+    SetCurrentThreadBackground().IgnoreError();
   }
   while (true) {
     // Spin first: a task scheduled within microseconds of the last one

@@ -25,30 +25,27 @@
 
 namespace roboemu {
 
-// How a thread is scheduled against the others of its process.
+// How a pool's workers are scheduled.
 enum class ThreadPriority {
-  kNormal,  // as the thread that created it
-  // SCHED_BATCH at nice +10 (capped at 19): about a tenth of the CPU time
-  // a normal thread wants on the same core. For background threads that
-  // also take locks normal threads wait on (a job runner writes the store).
-  kLow,
-  // SCHED_IDLE: runs only on a core that no other thread wants. For pure
-  // compute (the pool's workers).
-  kBackground,
+  kNormal,      // as the thread that created the pool
+  kBackground,  // SetCurrentThreadBackground() on every worker
 };
 
-// The nice increment of ThreadPriority::kLow.
-inline constexpr int kLowPriorityNiceIncrement = 10;
+// The nice increment of a background thread: at nice +10 a thread gets
+// about a tenth of the CPU time a nice-0 thread wants on the same core.
+inline constexpr int kBackgroundNiceIncrement = 10;
 
-// Moves the calling thread, and it alone (Linux schedules per thread), to
-// `priority`, which must be kLow or kBackground (InvalidArgument
-// otherwise), so that normal threads (a server's RPC threads) run first.
-// An unprivileged thread cannot raise its priority again, so call it only
-// on threads that do background work to the end. Returns Internal naming
-// the call that failed; Unimplemented off Linux.
-absl::Status SetCurrentThreadPriority(ThreadPriority priority);
+// Moves the calling thread, and it alone, to background priority so that
+// normal threads (a server's RPC threads) run first when both want a core:
+// the SCHED_BATCH policy (no wake-up preemption of other threads) and its
+// nice value raised by kBackgroundNiceIncrement (capped at 19). Linux
+// applies both per thread. An unprivileged thread cannot lower its nice
+// value again, so call it only on threads that do background work to the
+// end. The thread then also yields (YieldIfBackground). Returns Internal
+// naming the call that failed; Unimplemented off Linux.
+absl::Status SetCurrentThreadBackground();
 
-// Whether SetCurrentThreadPriority() succeeded on the calling thread.
+// Whether SetCurrentThreadBackground() succeeded on the calling thread.
 bool IsCurrentThreadBackground();
 
 // sched_yield(): the core goes to any other runnable thread first.
@@ -57,12 +54,13 @@ void YieldCore();
 // How often a background thread offers its core (YieldIfBackground).
 inline constexpr std::chrono::microseconds kBackgroundYieldPeriod{200};
 
-// On a thread moved by SetCurrentThreadPriority, at most once per
-// kBackgroundYieldPeriod, gives its core to any runnable thread
-// (sched_yield); a no-op on other threads. A normal thread woken on a core busy
-// with a background thread was seen waiting up to a scheduler tick (4 ms at 250
-// Hz) for the switch; yielding between chunks bounds that wait by the period
-// instead. Costs a clock read per call and a system call per period.
+// On a background thread, at most once per kBackgroundYieldPeriod, gives
+// its core to any runnable thread (YieldCore); a no-op on other threads.
+// A normal thread woken on a core busy with a background thread was seen
+// (perf sched) waiting up to a scheduler tick, 4 ms at 250 Hz, for the
+// switch, whatever the background thread's policy; yielding between
+// chunks bounds that wait by the period instead. Costs a clock read per
+// call and a system call per period.
 void YieldIfBackground();
 
 // Spins until done() returns true or `limit` has passed and returns done()'s
@@ -92,8 +90,8 @@ bool SpinUntil(Done done, std::chrono::nanoseconds limit) {
 class ThreadPool {
  public:
   // Starts `num_threads` workers; 0 means std::thread::hardware_concurrency()
-  // (at least 1). Negative values are treated as 0. Other than kNormal,
-  // every worker lowers its own priority before it takes its first task (a
+  // (at least 1). Negative values are treated as 0. With kBackground every
+  // worker lowers its own priority before it takes its first task (a
   // failure leaves it at normal priority: slower queries, same results).
   explicit ThreadPool(int num_threads,
                       ThreadPriority priority = ThreadPriority::kNormal);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <string>
 #include <thread>
 #include <vector>
 
@@ -91,11 +90,12 @@ std::vector<Scheduling> WorkerScheduling(ThreadPriority priority) {
   return seen;
 }
 
-TEST(ThreadPoolPriorityTest, BackgroundWorkersUseTheIdlePolicy) {
+TEST(ThreadPoolPriorityTest, BackgroundWorkersUseBatchPolicyAndHigherNice) {
   const Scheduling caller = CurrentScheduling();
   for (const Scheduling& worker :
        WorkerScheduling(ThreadPriority::kBackground)) {
-    EXPECT_EQ(worker.policy, SCHED_IDLE);
+    EXPECT_EQ(worker.policy, SCHED_BATCH);
+    EXPECT_EQ(worker.nice, std::min(19, caller.nice + 10));
   }
   // The creating thread keeps its own scheduling.
   const Scheduling after = CurrentScheduling();
@@ -111,50 +111,27 @@ TEST(ThreadPoolPriorityTest, NormalWorkersKeepTheCallersScheduling) {
   }
 }
 
-// Runs SetCurrentThreadPriority(priority) on a fresh thread and returns
-// that thread's scheduling afterwards; checks the flag YieldIfBackground
-// reads before and after.
-Scheduling SchedulingAfter(ThreadPriority priority) {
+TEST(ThreadPoolPriorityTest, SetCurrentThreadBackgroundChangesOnlyThatThread) {
+  const Scheduling caller = CurrentScheduling();
   Scheduling inside;
   absl::Status status;
   bool background_before = true;
   bool background_after = false;
   std::thread([&] {
     background_before = IsCurrentThreadBackground();
-    status = SetCurrentThreadPriority(priority);
+    status = SetCurrentThreadBackground();
     inside = CurrentScheduling();
     background_after = IsCurrentThreadBackground();
   }).join();
-  EXPECT_TRUE(status.ok()) << status;
+  ASSERT_TRUE(status.ok()) << status;
+  // The flag YieldIfBackground reads follows the thread, not the process.
   EXPECT_FALSE(background_before);
   EXPECT_TRUE(background_after);
-  return inside;
-}
-
-TEST(ThreadPoolPriorityTest, SetCurrentThreadPriorityChangesOnlyThatThread) {
-  const Scheduling caller = CurrentScheduling();
-  const Scheduling low = SchedulingAfter(ThreadPriority::kLow);
-  EXPECT_EQ(low.policy, SCHED_BATCH);
-  EXPECT_EQ(low.nice, std::min(19, caller.nice + 10));
-  EXPECT_EQ(SchedulingAfter(ThreadPriority::kBackground).policy, SCHED_IDLE);
   EXPECT_FALSE(IsCurrentThreadBackground());
+  EXPECT_EQ(inside.policy, SCHED_BATCH);
+  EXPECT_EQ(inside.nice, std::min(19, caller.nice + 10));
   EXPECT_EQ(CurrentScheduling().nice, caller.nice);
   EXPECT_EQ(CurrentScheduling().policy, caller.policy);
-}
-
-TEST(ThreadPoolPriorityTest, NormalIsNotATarget) {
-  const absl::Status status = SetCurrentThreadPriority(ThreadPriority::kNormal);
-  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(status.message().find("priority"), std::string::npos);
-  EXPECT_FALSE(IsCurrentThreadBackground());
-}
-
-TEST(ThreadPoolPriorityTest, LowWorkersUseTheBatchPolicyAtHigherNice) {
-  const Scheduling caller = CurrentScheduling();
-  for (const Scheduling& worker : WorkerScheduling(ThreadPriority::kLow)) {
-    EXPECT_EQ(worker.policy, SCHED_BATCH);
-    EXPECT_EQ(worker.nice, std::min(19, caller.nice + 10));
-  }
 }
 #endif  // __linux__
 
