@@ -66,31 +66,26 @@ TEST(CliTest, SimulateDynamicsWithFlagsAndFiles) {
 }
 
 TEST(CliTest, MalformedInputFailsWithLineAndColumn) {
-  CliResult run =
-      RunCli("simulate sensors --env straight", "x,y,theta\n1,2,3\n1,abc,3\n");
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_THAT(run.err, HasSubstr("line 3, column 2"));
-
-  run = RunCli("simulate sensors --env straight", "x,y,theta\n1,2\n");
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_THAT(run.err, HasSubstr("line 2"));
-
-  run = RunCli("simulate sensors --env straight", "x,y,theta\n1,inf,2\n");
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_THAT(run.err, HasSubstr("line 2, column 2"));
-
-  run = RunCli("simulate sensors --env straight", "1,2,3\n");
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_THAT(run.err, HasSubstr("line 1"));
-
-  run = RunCli("simulate dynamics", "go,turn,angle\n1,2,0.1\n");
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_THAT(run.err, HasSubstr("line 2, column 2"));
+  const struct {
+    const char* command;
+    const char* input;
+    const char* where;
+  } cases[] = {
+      {"simulate sensors --env straight", "x,y,theta\n1,2,3\n1,abc,3\n",
+       "line 3, column 2"},
+      {"simulate sensors --env straight", "x,y,theta\n1,2\n", "line 2"},
+      {"simulate sensors --env straight", "x,y,theta\n1,inf,2\n",
+       "line 2, column 2"},
+      {"simulate sensors --env straight", "1,2,3\n", "line 1"},
+      {"simulate dynamics", "go,turn,angle\n1,2,0.1\n", "line 2, column 2"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.input);
+    const CliResult run = RunCli(c.command, c.input);
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_EQ(run.out, "");
+    EXPECT_THAT(run.err, HasSubstr(c.where));
+  }
 }
 
 TEST(CliTest, OutputFileNotWrittenOnBadInput) {

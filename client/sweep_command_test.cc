@@ -7,10 +7,12 @@
 #include "client/encoding_names.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/status_matchers.h"
 
 namespace roboemu::client {
 namespace {
 
+using ::roboemu::testing::StatusIs;
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
@@ -89,20 +91,22 @@ TEST(SweepEncodingTest, CombinationsInAnyOrderHaveTheCanonicalName) {
   EXPECT_FALSE(e->straight_flag());
   EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin+relative");
 
-  e = ParseEncodingName("cos_sin+per_sensor", "--encodings");
-  ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin");
-
-  e = ParseEncodingName("straight_flag+relative+cos_sin+per_sensor",
-                        "--encodings");
-  ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_EQ(EncodingName(*e), "per_sensor+cos_sin+relative+straight_flag");
-
-  e = ParseEncodingName("obstacle_flags+relative+wall_flags+cos_sin+per_sensor",
-                        "--encodings");
-  ASSERT_TRUE(e.ok()) << e.status();
-  EXPECT_EQ(EncodingName(*e),
-            "per_sensor+cos_sin+relative+wall_flags+obstacle_flags");
+  const struct {
+    const char* item;
+    const char* name;
+  } cases[] = {
+      {"cos_sin+per_sensor", "per_sensor+cos_sin"},
+      {"straight_flag+relative+cos_sin+per_sensor",
+       "per_sensor+cos_sin+relative+straight_flag"},
+      {"obstacle_flags+relative+wall_flags+cos_sin+per_sensor",
+       "per_sensor+cos_sin+relative+wall_flags+obstacle_flags"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.item);
+    e = ParseEncodingName(c.item, "--encodings");
+    ASSERT_TRUE(e.ok()) << e.status();
+    EXPECT_EQ(EncodingName(*e), c.name);
+  }
 }
 
 TEST(SweepEncodingTest, NameOfAnUnsetEncodingIsSeed) {
@@ -113,46 +117,38 @@ TEST(SweepEncodingTest, UnknownTokenIsInvalidArgumentNamingIt) {
   for (const char* item : {"per_sensor_relative", "per_sensor+cossin", "Seed",
                            "seed+cos_sin", "preset"}) {
     SCOPED_TRACE(item);
-    absl::StatusOr<v1::EmulatorEncoding> e =
-        ParseEncodingName(item, "--encodings");
-    ASSERT_FALSE(e.ok());
-    EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(std::string(e.status().message()),
-                StartsWith("--encodings: unknown token"));
-    EXPECT_THAT(std::string(e.status().message()), NamesAllowedTokens());
+    EXPECT_THAT(ParseEncodingName(item, "--encodings"),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         AllOf(StartsWith("--encodings: unknown token"),
+                               NamesAllowedTokens())));
   }
-  absl::StatusOr<v1::EmulatorEncoding> e =
-      ParseEncodingName("per_sensor+cossin", "--encodings");
-  EXPECT_THAT(std::string(e.status().message()),
-              HasSubstr("unknown token \"cossin\" in \"per_sensor+cossin\""));
+  EXPECT_THAT(
+      ParseEncodingName("per_sensor+cossin", "--encodings"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("unknown token \"cossin\" in \"per_sensor+cossin\"")));
   // "seed" stands alone: inside a combination it is an unknown token.
-  e = ParseEncodingName("seed+cos_sin", "--encodings");
-  EXPECT_THAT(std::string(e.status().message()),
-              HasSubstr("unknown token \"seed\""));
+  EXPECT_THAT(ParseEncodingName("seed+cos_sin", "--encodings"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("unknown token \"seed\"")));
 }
 
 TEST(SweepEncodingTest, RepeatedTokenIsInvalidArgumentNamingIt) {
-  absl::StatusOr<v1::EmulatorEncoding> e =
-      ParseEncodingName("cos_sin+per_sensor+cos_sin", "--encodings");
-  ASSERT_FALSE(e.ok());
-  EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(e.status().message()),
-              StartsWith("--encodings: repeated token \"cos_sin\" in "
-                         "\"cos_sin+per_sensor+cos_sin\""));
-  EXPECT_THAT(std::string(e.status().message()), NamesAllowedTokens());
+  EXPECT_THAT(
+      ParseEncodingName("cos_sin+per_sensor+cos_sin", "--encodings"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               AllOf(StartsWith("--encodings: repeated token \"cos_sin\" in "
+                                "\"cos_sin+per_sensor+cos_sin\""),
+                     NamesAllowedTokens())));
 }
 
 TEST(SweepEncodingTest, EmptyTokenIsInvalidArgument) {
   for (const char* item :
        {"", "+", "per_sensor+", "+cos_sin", "cos_sin++relative"}) {
     SCOPED_TRACE(item);
-    absl::StatusOr<v1::EmulatorEncoding> e =
-        ParseEncodingName(item, "--encodings");
-    ASSERT_FALSE(e.ok());
-    EXPECT_EQ(e.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(std::string(e.status().message()),
-                StartsWith("--encodings: empty token"));
-    EXPECT_THAT(std::string(e.status().message()), NamesAllowedTokens());
+    EXPECT_THAT(ParseEncodingName(item, "--encodings"),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         AllOf(StartsWith("--encodings: empty token"),
+                               NamesAllowedTokens())));
   }
 }
 
@@ -253,42 +249,35 @@ TEST(BuildSweepJobsTest, NoAxesIsOneJob) {
 }
 
 TEST(BuildSweepJobsTest, ErrorsNameTheFlag) {
-  SweepOptions none;
-  absl::StatusOr<std::vector<JobSpec>> jobs = BuildSweepJobs(none);
-  ASSERT_FALSE(jobs.ok());
-  EXPECT_EQ(jobs.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(jobs.status().message()),
-              HasSubstr("--emulator or --preset"));
+  EXPECT_THAT(BuildSweepJobs(SweepOptions()),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("--emulator or --preset")));
 
   SweepOptions preset;
   preset.preset = "en1v99";
-  jobs = BuildSweepJobs(preset);
-  ASSERT_FALSE(jobs.ok());
-  EXPECT_EQ(jobs.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(jobs.status().message()), StartsWith("--preset: "));
-  EXPECT_THAT(std::string(jobs.status().message()), HasSubstr("en1v99"));
+  EXPECT_THAT(BuildSweepJobs(preset),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(StartsWith("--preset: "), HasSubstr("en1v99"))));
 
   SweepOptions algorithm = Grid();
   algorithm.algorithms = {"adam", "sgd"};
-  jobs = BuildSweepJobs(algorithm);
-  ASSERT_FALSE(jobs.ok());
-  EXPECT_EQ(jobs.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(jobs.status().message()),
-              StartsWith("--algorithms: unknown algorithm \"sgd\""));
+  EXPECT_THAT(BuildSweepJobs(algorithm),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("--algorithms: unknown algorithm \"sgd\"")));
 
   SweepOptions encoding = Grid();
   encoding.encodings = {"seed", "per_sensor+per_sensor"};
-  jobs = BuildSweepJobs(encoding);
-  ASSERT_FALSE(jobs.ok());
-  EXPECT_EQ(jobs.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(jobs.status().message()),
-              StartsWith("--encodings: repeated token \"per_sensor\""));
+  EXPECT_THAT(
+      BuildSweepJobs(encoding),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               StartsWith("--encodings: repeated token \"per_sensor\"")));
 
   encoding.encodings = {"per_sensor_relative"};
-  jobs = BuildSweepJobs(encoding);
-  ASSERT_FALSE(jobs.ok());
-  EXPECT_THAT(std::string(jobs.status().message()),
-              StartsWith("--encodings: unknown token \"per_sensor_relative\""));
+  EXPECT_THAT(
+      BuildSweepJobs(encoding),
+      StatusIs(
+          absl::StatusCode::kInvalidArgument,
+          StartsWith("--encodings: unknown token \"per_sensor_relative\"")));
 }
 
 }  // namespace

@@ -16,33 +16,32 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-TEST(LogRangeTest, WidensToPowersOfTen) {
-  Curve c;
-  c.cycle = {1, 2};
-  c.train_rms_pct = {250, 3};
-  c.test_rms_pct = {NAN, -1};  // not drawable: ignored
-  double lo = 0, hi = 0;
-  ASSERT_TRUE(LogRange({&c}, &lo, &hi));
-  EXPECT_DOUBLE_EQ(lo, 1);
-  EXPECT_DOUBLE_EQ(hi, 1000);
-}
-
-TEST(LogRangeTest, ExactPowerGetsOneDecade) {
-  Curve c;
-  c.cycle = {1};
-  c.train_rms_pct = {10};
-  double lo = 0, hi = 0;
-  ASSERT_TRUE(LogRange({&c}, &lo, &hi));
-  EXPECT_DOUBLE_EQ(lo, 10);
-  EXPECT_DOUBLE_EQ(hi, 100);
-}
-
-TEST(LogRangeTest, NothingDrawable) {
-  Curve c;
-  c.cycle = {1};
-  c.train_rms_pct = {NAN};
-  double lo = 0, hi = 0;
-  EXPECT_FALSE(LogRange({&c}, &lo, &hi));
+TEST(LogRangeTest, WidensToPowersOfTenAndSkipsWhatIsNotDrawable) {
+  const struct {
+    const char* name;
+    std::vector<double> cycle;
+    std::vector<double> train_rms_pct;
+    std::vector<double> test_rms_pct;
+    bool drawable;
+    double lo, hi;
+  } cases[] = {
+      // The test curve's NaN and -1 are not drawable: ignored.
+      {"widens to powers of ten", {1, 2}, {250, 3}, {NAN, -1}, true, 1, 1000},
+      {"an exact power gets one decade", {1}, {10}, {}, true, 10, 100},
+      {"nothing drawable", {1}, {NAN}, {}, false, 0, 0},
+  };
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.name);
+    Curve c;
+    c.cycle = k.cycle;
+    c.train_rms_pct = k.train_rms_pct;
+    c.test_rms_pct = k.test_rms_pct;
+    double lo = 0, hi = 0;
+    ASSERT_EQ(LogRange({&c}, &lo, &hi), k.drawable);
+    if (!k.drawable) continue;
+    EXPECT_DOUBLE_EQ(lo, k.lo);
+    EXPECT_DOUBLE_EQ(hi, k.hi);
+  }
 }
 
 TEST(TerminalChartTest, CornersAndLogMiddle) {

@@ -18,26 +18,27 @@ target_link_libraries(roboemu_testing PUBLIC roboemu_server_lib
 target_compile_definitions(roboemu_testing PRIVATE
   ROBOEMU_CLI_PATH="$<TARGET_FILE:roboemu>")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/server_integration_test.cc)
-  roboemu_add_test(integration_server_test RUNS_BINARIES
-    SOURCES integration/server_integration_test.cc
-    LIBS roboemu_testing)
-endif()
+# An integration test built from integration/FILE and roboemu_testing, when
+# that file is present; ARGN (RUNS_BINARIES) goes to roboemu_add_test.
+function(roboemu_add_integration_test name file)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/${file})
+    roboemu_add_test(${name} ${ARGN}
+      SOURCES integration/${file}
+      LIBS roboemu_testing)
+  endif()
+endfunction()
+
+roboemu_add_integration_test(integration_server_test server_integration_test.cc
+  RUNS_BINARIES)
 
 # Replicas sharing a throwaway PostgreSQL: the queue, takeover after a
 # SIGKILL, cross-replica WatchJob and StopJob, the schema-version check.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_test.cc)
-  roboemu_add_test(integration_scale_test RUNS_BINARIES
-    SOURCES integration/scale_test.cc
-    LIBS roboemu_testing)
-endif()
+roboemu_add_integration_test(integration_scale_test scale_test.cc
+  RUNS_BINARIES)
 
 # TLS, bearer token and the listen-address rule (deploy/ relies on them).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.cc)
-  roboemu_add_test(integration_security_test RUNS_BINARIES
-    SOURCES integration/security_test.cc
-    LIBS roboemu_testing)
-endif()
+roboemu_add_integration_test(integration_security_test security_test.cc
+  RUNS_BINARIES)
 
 # deploy/: the Dockerfile, compose file, systemd unit and Kubernetes
 # manifests use only flags, ports and paths the binaries accept.
@@ -51,10 +52,9 @@ endif()
 
 # Operations against the real binaries: resume after kill -9, kill -9 while
 # jobs finish, bad store paths at start-up, `roboemu status`.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/operations_test.cc)
-  roboemu_add_test(integration_operations_test RUNS_BINARIES
-    SOURCES integration/operations_test.cc
-    LIBS roboemu_testing)
+roboemu_add_integration_test(integration_operations_test operations_test.cc
+  RUNS_BINARIES)
+if(TARGET integration_operations_test)
   target_compile_definitions(integration_operations_test PRIVATE
     ROBOEMU_EXPECTED_VERSION="${PROJECT_VERSION}")
 endif()
@@ -74,18 +74,10 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/clients/python/CMakeLists.txt)
 endif()
 
 # Token roles on the gRPC and the HTTP port of one TLS server.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/roles_test.cc)
-  roboemu_add_test(integration_roles_test
-    SOURCES integration/roles_test.cc
-    LIBS roboemu_testing)
-endif()
+roboemu_add_integration_test(integration_roles_test roles_test.cc)
 
 # The HTTP port: /metrics after known activity, event streams, JSON API.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/http_api_test.cc)
-  roboemu_add_test(integration_http_api_test
-    SOURCES integration/http_api_test.cc
-    LIBS roboemu_testing)
-endif()
+roboemu_add_integration_test(integration_http_api_test http_api_test.cc)
 
 # The dashboard in headless Chromium against the real server (fails, naming
 # scripts/setup.sh, when chromium, chromium-driver or python3-selenium are

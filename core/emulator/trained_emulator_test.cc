@@ -55,6 +55,32 @@ TEST(TrainedEmulatorTest, QueryWrapsHeadings) {
   EXPECT_NEAR(out(2, 0), out(0, 0), 1e-12);
 }
 
+// Every Jacobian of `e` at the rows of `in` (`jac`, as Query gave them)
+// against central differences of step h, within rel_tol * (1 + |fd|).
+void ExpectFiniteDifferenceJacobians(const TrainedEmulator& e,
+                                     const MatrixXd& in,
+                                     const std::vector<MatrixXd>& jac, double h,
+                                     double rel_tol) {
+  ASSERT_EQ(jac.size(), static_cast<size_t>(in.rows()));
+  for (Eigen::Index r = 0; r < in.rows(); ++r) {
+    ASSERT_EQ(jac[r].cols(), in.cols());
+    for (Eigen::Index i = 0; i < in.cols(); ++i) {
+      MatrixXd plus = in.row(r), minus = in.row(r);
+      plus(0, i) += h;
+      minus(0, i) -= h;
+      MatrixXd op, om;
+      ASSERT_TRUE(e.Query(plus, &op, nullptr).ok());
+      ASSERT_TRUE(e.Query(minus, &om, nullptr).ok());
+      const VectorXd fd = ((op - om) / (2 * h)).transpose();
+      ASSERT_EQ(jac[r].rows(), fd.size());
+      for (Eigen::Index o = 0; o < fd.size(); ++o) {
+        EXPECT_NEAR(jac[r](o, i), fd[o], rel_tol * (1 + std::abs(fd[o])))
+            << "row " << r << " output " << o << " input " << i;
+      }
+    }
+  }
+}
+
 TEST(TrainedEmulatorTest, JacobianMatchesFiniteDifferences) {
   // A random 6-7-34 network on en3.
   const EmulatorSpec spec = *StandardEmulatorSpec("en3");
@@ -77,24 +103,11 @@ TEST(TrainedEmulatorTest, JacobianMatchesFiniteDifferences) {
   std::vector<MatrixXd> jac;
   ASSERT_TRUE(e->Query(in, &out, &jac).ok());
   ASSERT_EQ(jac.size(), 4u);
-  const double h = 1e-5;
-  for (int r = 0; r < 4; ++r) {
-    ASSERT_EQ(jac[r].rows(), 34);
-    ASSERT_EQ(jac[r].cols(), 6);
-    for (int c = 0; c < 6; ++c) {
-      MatrixXd plus = in.row(r), minus = in.row(r);
-      plus(0, c) += h;
-      minus(0, c) -= h;
-      MatrixXd op, om;
-      ASSERT_TRUE(e->Query(plus, &op, nullptr).ok());
-      ASSERT_TRUE(e->Query(minus, &om, nullptr).ok());
-      const VectorXd fd = ((op - om) / (2 * h)).transpose();
-      for (int o = 0; o < 34; ++o) {
-        EXPECT_NEAR(jac[r](o, c), fd[o], 1e-6 * (1 + std::abs(fd[o])))
-            << r << " " << o << " " << c;
-      }
-    }
+  for (const MatrixXd& j : jac) {
+    ASSERT_EQ(j.rows(), 34);
+    ASSERT_EQ(j.cols(), 6);
   }
+  ExpectFiniteDifferenceJacobians(*e, in, jac, 1e-5, 1e-6);
 }
 
 TEST(TrainedEmulatorTest, QueryRejectsBadInput) {
@@ -172,24 +185,8 @@ TEST(TrainedEmulatorTest, EncodedJacobiansMatchFiniteDifferences) {
     std::vector<MatrixXd> jac;
     ASSERT_TRUE(e->Query(in, &out, &jac).ok());
     ASSERT_EQ(out.cols(), NumOutputs(e->spec()));
-    const double h = 1e-6;
-    for (Eigen::Index r = 0; r < in.rows(); ++r) {
-      ASSERT_EQ(jac[r].rows(), out.cols());
-      ASSERT_EQ(jac[r].cols(), in.cols());
-      for (Eigen::Index i = 0; i < in.cols(); ++i) {
-        MatrixXd plus = in.row(r), minus = in.row(r);
-        plus(0, i) += h;
-        minus(0, i) -= h;
-        MatrixXd op, om;
-        ASSERT_TRUE(e->Query(plus, &op, nullptr).ok());
-        ASSERT_TRUE(e->Query(minus, &om, nullptr).ok());
-        const VectorXd fd = ((op - om) / (2 * h)).transpose();
-        for (Eigen::Index o = 0; o < fd.size(); ++o) {
-          ASSERT_NEAR(jac[r](o, i), fd[o], 1e-5 * (1 + std::abs(fd[o])))
-              << "row " << r << " output " << o << " input " << i;
-        }
-      }
-    }
+    ASSERT_NO_FATAL_FAILURE(
+        ExpectFiniteDifferenceJacobians(*e, in, jac, 1e-6, 1e-5));
   }
 }
 
