@@ -4,8 +4,8 @@
 
 #include <sqlite3.h>
 
-#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,10 +25,51 @@ using ::roboemu::testing::StatusIs;
 using ::testing::HasSubstr;
 using ::testing::SizeIs;
 
-TEST(SqliteJobStoreTest, ReopenKeepsEverything) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("jobs.db");
+// Runs `sql` on the database file `path` with a connection of its own.
+void ExecSql(const std::string& path, const char* sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
+// Each test's stores live in a scratch directory of its own.
+class SqliteJobStoreTest : public ::testing::Test {
+ protected:
+  // Options for the store file `name` in the scratch directory.
+  SqliteJobStore::Options At(const std::string& name) const {
+    SqliteJobStore::Options options;
+    options.path = dir_.File(name);
+    return options;
+  }
+
+  // Writes the store file `name` holding one job, "job-old", as schema
+  // version 2 had it (the curves without a controller's cost and rates),
+  // runs `downgrade_sql` on it (which sets the version row) and opens it.
+  void OpenOldStore(const std::string& name, const char* downgrade_sql,
+                    std::unique_ptr<SqliteJobStore>* opened) {
+    const SqliteJobStore::Options options = At(name);
+    {
+      auto store = SqliteJobStore::Open(options);
+      ASSERT_THAT(store, IsOk());
+      ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
+    }
+    ExecSql(options.path,
+            "ALTER TABLE curves DROP COLUMN cost;"
+            "ALTER TABLE curves DROP COLUMN success_rate;"
+            "ALTER TABLE curves DROP COLUMN collision_rate;");
+    ExecSql(options.path, downgrade_sql);
+    auto store = SqliteJobStore::Open(options);
+    ASSERT_THAT(store, IsOk());
+    *opened = *std::move(store);
+  }
+
+  ::roboemu::testing::TempDir dir_;
+};
+
+TEST_F(SqliteJobStoreTest, ReopenKeepsEverything) {
+  const SqliteJobStore::Options options = At("jobs.db");
   {
     auto store = SqliteJobStore::Open(options);
     ASSERT_THAT(store, IsOk());
@@ -46,19 +87,8 @@ TEST(SqliteJobStoreTest, ReopenKeepsEverything) {
   EXPECT_EQ((*store)->GetModel("model-p")->emulator, "emulator text");
 }
 
-// Runs `sql` on the database file `path` with a connection of its own.
-void ExecSql(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  EXPECT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK)
-      << sqlite3_errmsg(db);
-  sqlite3_close(db);
-}
-
-TEST(SqliteJobStoreTest, RejectsANewerSchemaVersion) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("old.db");
+TEST_F(SqliteJobStoreTest, RejectsANewerSchemaVersion) {
+  const SqliteJobStore::Options options = At("old.db");
   ASSERT_THAT(SqliteJobStore::Open(options), IsOk());
   ExecSql(options.path,
           "UPDATE meta SET value='99' WHERE key='schema_version'");
@@ -68,66 +98,43 @@ TEST(SqliteJobStoreTest, RejectsANewerSchemaVersion) {
                                  "server's 3: upgrade roboemu-server")));
 }
 
-// Writes a store at `path` holding one job, "job-old", as schema version 2
-// had it: the curves without a controller's cost and rates (the version
-// row is left for the caller to set).
-void MakeVersion2Store(const std::string& path) {
-  SqliteJobStore::Options options;
-  options.path = path;
-  {
-    auto store = SqliteJobStore::Open(options);
-    ASSERT_THAT(store, IsOk());
-    ASSERT_THAT((*store)->CreateJob(MakeJob("job-old", 7)), IsOk());
-  }
-  ExecSql(path,
-          "ALTER TABLE curves DROP COLUMN cost;"
-          "ALTER TABLE curves DROP COLUMN success_rate;"
-          "ALTER TABLE curves DROP COLUMN collision_rate;");
-}
-
-TEST(SqliteJobStoreTest, MigratesAVersion1Database) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("v1.db");
-  ASSERT_NO_FATAL_FAILURE(MakeVersion2Store(options.path));
+TEST_F(SqliteJobStoreTest, MigratesAVersion1Database) {
+  std::unique_ptr<SqliteJobStore> store;
   // Back to version 1: the jobs table without the queue columns.
-  ExecSql(options.path,
-          "DROP INDEX jobs_by_state;"
-          "ALTER TABLE jobs DROP COLUMN attempt;"
-          "ALTER TABLE jobs DROP COLUMN replica_id;"
-          "ALTER TABLE jobs DROP COLUMN lease_us;"
-          "ALTER TABLE jobs DROP COLUMN stop_requested;"
-          "UPDATE meta SET value='1' WHERE key='schema_version'");
-  auto store = SqliteJobStore::Open(options);
-  ASSERT_THAT(store, IsOk());
-  auto job = (*store)->GetJob("job-old");
+  ASSERT_NO_FATAL_FAILURE(
+      OpenOldStore("v1.db",
+                   "DROP INDEX jobs_by_state;"
+                   "ALTER TABLE jobs DROP COLUMN attempt;"
+                   "ALTER TABLE jobs DROP COLUMN replica_id;"
+                   "ALTER TABLE jobs DROP COLUMN lease_us;"
+                   "ALTER TABLE jobs DROP COLUMN stop_requested;"
+                   "UPDATE meta SET value='1' WHERE key='schema_version'",
+                   &store));
+  auto job = store->GetJob("job-old");
   ASSERT_THAT(job, IsOk());
   EXPECT_EQ(job->display_name, "name of job-old");
   EXPECT_EQ(job->attempt, 0);
   EXPECT_EQ(job->replica_id, "");
   EXPECT_EQ(job->lease_deadline, absl::InfinitePast());
   EXPECT_FALSE(job->stop_requested);
-  auto claimed = (*store)->ClaimNextQueuedJob(
+  auto claimed = store->ClaimNextQueuedJob(
       "replica-a", absl::FromUnixSeconds(100), absl::FromUnixSeconds(50));
   ASSERT_THAT(claimed, IsOk());
   ASSERT_TRUE(claimed->has_value());
   EXPECT_EQ((*claimed)->attempt, 1);
 }
 
-TEST(SqliteJobStoreTest, MigratesAVersion2CurveToZeroControllerFields) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("v2.db");
-  ASSERT_NO_FATAL_FAILURE(MakeVersion2Store(options.path));
-  ExecSql(options.path,
-          "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
-          " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
-          " noise_applied, step_reversed)"
-          " VALUES ('job-old', 1, 2.5, 3.5, 0.1, 0.1, 1.0, 0, 0);"
-          "UPDATE meta SET value='2' WHERE key='schema_version'");
-  auto store = SqliteJobStore::Open(options);
-  ASSERT_THAT(store, IsOk());
-  auto points = (*store)->ReadCurve("job-old", 0, 10);
+TEST_F(SqliteJobStoreTest, MigratesAVersion2CurveToZeroControllerFields) {
+  std::unique_ptr<SqliteJobStore> store;
+  ASSERT_NO_FATAL_FAILURE(OpenOldStore(
+      "v2.db",
+      "INSERT INTO curves (job_id, cycle, train_rms_pct, test_rms_pct,"
+      " learning_rate_hidden, learning_rate_output, elapsed_seconds,"
+      " noise_applied, step_reversed)"
+      " VALUES ('job-old', 1, 2.5, 3.5, 0.1, 0.1, 1.0, 0, 0);"
+      "UPDATE meta SET value='2' WHERE key='schema_version'",
+      &store));
+  auto points = store->ReadCurve("job-old", 0, 10);
   ASSERT_THAT(points, IsOk());
   ASSERT_EQ(points->size(), 1u);
   EXPECT_EQ((*points)[0].train_rms_pct, 2.5);
@@ -136,34 +143,26 @@ TEST(SqliteJobStoreTest, MigratesAVersion2CurveToZeroControllerFields) {
   EXPECT_EQ((*points)[0].collision_rate, 0.0);
 }
 
-TEST(SqliteJobStoreTest, RejectsAFileThatIsNotADatabase) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("garbage.db");
-  {
-    FILE* f = std::fopen(options.path.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs(
-        "this is not an SQLite database, just some text long enough "
-        "to fill a header of one hundred bytes or so..................",
-        f);
-    std::fclose(f);
-  }
+TEST_F(SqliteJobStoreTest, RejectsAFileThatIsNotADatabase) {
+  const SqliteJobStore::Options options = At("garbage.db");
+  ::roboemu::testing::WriteFile(
+      options.path,
+      "this is not an SQLite database, just some text long enough "
+      "to fill a header of one hundred bytes or so..................");
+  ASSERT_TRUE(std::filesystem::exists(options.path));
   EXPECT_THAT(SqliteJobStore::Open(options),
               StatusIs(absl::StatusCode::kDataLoss));
 }
 
-TEST(SqliteJobStoreTest, OpenFailsForAnUnreachablePath) {
+TEST_F(SqliteJobStoreTest, OpenFailsForAnUnreachablePath) {
   SqliteJobStore::Options options;
   options.path = "/nonexistent-dir/for/sure/jobs.db";
   EXPECT_THAT(SqliteJobStore::Open(options),
               StatusIs(absl::StatusCode::kUnavailable));
 }
 
-TEST(SqliteJobStoreTest, StatsBytesAreTheFileAndItsWal) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("size.db");
+TEST_F(SqliteJobStoreTest, StatsBytesAreTheFileAndItsWal) {
+  const SqliteJobStore::Options options = At("size.db");
   auto store = SqliteJobStore::Open(options);
   ASSERT_THAT(store, IsOk());
   ASSERT_THAT((*store)->CreateJob(MakeJob("job-s", 1)), IsOk());
@@ -178,16 +177,10 @@ TEST(SqliteJobStoreTest, StatsBytesAreTheFileAndItsWal) {
   EXPECT_THAT((*store)->CheckIntegrity(), IsOk());
 }
 
-TEST(SqliteJobStoreTest, OpenErrorsNameThePath) {
-  ::roboemu::testing::TempDir dir;
-  SqliteJobStore::Options options;
-  options.path = dir.File("garbage2.db");
-  {
-    FILE* f = std::fopen(options.path.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs(std::string(200, 'g').c_str(), f);
-    std::fclose(f);
-  }
+TEST_F(SqliteJobStoreTest, OpenErrorsNameThePath) {
+  const SqliteJobStore::Options options = At("garbage2.db");
+  ::roboemu::testing::WriteFile(options.path, std::string(200, 'g'));
+  ASSERT_TRUE(std::filesystem::exists(options.path));
   EXPECT_THAT(SqliteJobStore::Open(options),
               StatusIs(absl::StatusCode::kDataLoss, HasSubstr(options.path)));
 }

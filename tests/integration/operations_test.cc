@@ -162,14 +162,7 @@ class OperationsTest : public ::testing::Test {
   }
 
   std::string Export(const std::string& model_id) {
-    grpc::ClientContext context;
-    v1::ExportModelRequest request;
-    request.set_model_id(model_id);
-    v1::ExportModelResponse response;
-    EXPECT_THAT(Rpc(emulators_->ExportModel(&context, request, &response)),
-                IsOk())
-        << model_id;
-    return response.serialized();
+    return testing::ExportModel(emulators_.get(), model_id);
   }
 
   // `rows` random poses of en1's region, with the Jacobian.

@@ -27,6 +27,7 @@
 #include "roboemu/v1/simulator.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "tests/testing/grpc_matchers.h"
+#include "tests/testing/rpc_requests.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
@@ -40,21 +41,6 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::SizeIs;
 using ::testing::StartsWith;
-
-v1::StartJobRequest SmallJob(int64_t cycles, uint64_t seed = 1) {
-  // en1v4 (batch gradient descent), a small network and set.
-  v1::StartJobRequest request;
-  request.set_preset("en1v4");
-  request.mutable_options()->set_hidden_units(10);
-  request.mutable_options()->set_training_patterns(100);
-  request.mutable_options()->set_test_patterns(100);
-  request.mutable_options()->set_max_cycles(cycles);
-  // A "forever" job reports sparsely enough to fit the server's
-  // max_curve_points_per_job (100000 by default).
-  request.mutable_options()->set_report_every(cycles > 100000 ? 1000 : 1);
-  request.mutable_options()->set_seed(seed);
-  return request;
-}
 
 class ServerIntegrationTest : public ::testing::Test {
  protected:
@@ -95,6 +81,17 @@ class ServerIntegrationTest : public ::testing::Test {
     return status.ok() ? status->max_running_jobs() : -1;
   }
 
+  // Runs the server with --threads=2 and `max_running_jobs_flag` (which
+  // asks for 3), checks that it took the 3, stops it and reads its log.
+  void RunWithThreeRunningJobs(const std::string& max_running_jobs_flag,
+                               std::string* log) {
+    ASSERT_NO_FATAL_FAILURE(StartServerLoggingTo(
+        dir_.File("server.log"), {"--threads=2", max_running_jobs_flag}));
+    EXPECT_EQ(MaxRunningJobs(), 3);
+    ASSERT_THAT(Terminate(), IsOk());
+    *log = ReadFile(dir_.File("server.log"));
+  }
+
   // Drops the stubs (an idle connected client makes gRPC's shutdown wait
   // for it) and sends SIGTERM; returns the exit code.
   absl::StatusOr<int> Terminate() {
@@ -130,13 +127,7 @@ class ServerIntegrationTest : public ::testing::Test {
   }
 
   std::string Export(const std::string& model_id) {
-    grpc::ClientContext context;
-    v1::ExportModelRequest request;
-    request.set_model_id(model_id);
-    v1::ExportModelResponse response;
-    EXPECT_THAT(Rpc(emulators_->ExportModel(&context, request, &response)),
-                IsOk());
-    return response.serialized();
+    return testing::ExportModel(emulators_.get(), model_id);
   }
 
   TempDir dir_;
@@ -404,21 +395,17 @@ TEST_F(ServerIntegrationTest, TenConcurrentJobsWithWatchersAndQueries) {
 }
 
 TEST_F(ServerIntegrationTest, DashedFlagsWork) {
-  ASSERT_NO_FATAL_FAILURE(StartServerLoggingTo(
-      dir_.File("server.log"), {"--threads=2", "--max-running-jobs=3"}));
-  EXPECT_EQ(MaxRunningJobs(), 3);
-  ASSERT_THAT(Terminate(), IsOk());
-  const std::string log = ReadFile(dir_.File("server.log"));
+  std::string log;
+  ASSERT_NO_FATAL_FAILURE(
+      RunWithThreeRunningJobs("--max-running-jobs=3", &log));
   EXPECT_THAT(log, HasSubstr("listening on port"));
   EXPECT_THAT(log, Not(HasSubstr("max_running_jobs")));
 }
 
 TEST_F(ServerIntegrationTest, UnderscoreFlagsStillWorkAndLogTheirDeprecation) {
-  ASSERT_NO_FATAL_FAILURE(StartServerLoggingTo(
-      dir_.File("server.log"), {"--threads=2", "--max_running_jobs=3"}));
-  EXPECT_EQ(MaxRunningJobs(), 3);
-  ASSERT_THAT(Terminate(), IsOk());
-  const std::string log = ReadFile(dir_.File("server.log"));
+  std::string log;
+  ASSERT_NO_FATAL_FAILURE(
+      RunWithThreeRunningJobs("--max_running_jobs=3", &log));
   const std::string line =
       "roboemu-server: --max_running_jobs is deprecated, use "
       "--max-running-jobs\n";
@@ -479,71 +466,44 @@ TEST_F(ServerIntegrationTest, HealthWatchersSeeNotServingAndExitIsPrompt) {
 
 TEST_F(ServerIntegrationTest, InvalidRequestsGetTheRightStatus) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  {
-    v1::StartJobRequest request = SmallJob(5);
-    request.mutable_options()->set_hidden_units(0);
-    grpc::ClientContext context;
-    v1::StartJobResponse response;
-    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)),
-                StatusIs(absl::StatusCode::kInvalidArgument,
-                         "options.hidden_units: must be in [1, 4096], got 0"));
-  }
-  {
-    v1::StartJobRequest request = SmallJob(5);
-    request.mutable_custom_emulator()->mutable_vehicle()->set_width(-1);
-    grpc::ClientContext context;
-    v1::StartJobResponse response;
-    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)),
-                StatusIs(absl::StatusCode::kInvalidArgument,
-                         StartsWith("custom_emulator.vehicle.width")));
-  }
-  {
-    v1::StartJobRequest request = SmallJob(5);
-    request.mutable_options()->set_target_rms_pct(std::nan(""));
-    grpc::ClientContext context;
-    v1::StartJobResponse response;
-    EXPECT_THAT(Rpc(trainer_->StartJob(&context, request, &response)),
-                StatusIs(absl::StatusCode::kInvalidArgument,
-                         StartsWith("options.target_rms_pct")));
-  }
-  {
-    grpc::ClientContext context;
-    v1::GetJobRequest request;
-    request.set_job_id("job-0000000000000000");
-    v1::Job job;
-    EXPECT_THAT(Rpc(trainer_->GetJob(&context, request, &job)),
-                StatusIs(absl::StatusCode::kNotFound));
-  }
-  {
-    grpc::ClientContext context;
-    v1::SimulateDynamicsRequest request;
-    v1::Control* control = request.add_controls();
-    control->set_go(1);
-    control->set_turn(0);
-    v1::SimulateDynamicsResponse response;
-    EXPECT_THAT(Rpc(simulator_->SimulateDynamics(&context, request, &response)),
-                StatusIs(absl::StatusCode::kInvalidArgument,
-                         StartsWith("controls[0].turn")));
-  }
+  const auto start_job = [&](const v1::StartJobRequest& request) {
+    return CallRpc(*trainer_, &v1::Trainer::Stub::StartJob, request);
+  };
+  v1::StartJobRequest request = SmallJob(5);
+  request.mutable_options()->set_hidden_units(0);
+  EXPECT_THAT(start_job(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "options.hidden_units: must be in [1, 4096], got 0"));
+  request = SmallJob(5);
+  request.mutable_custom_emulator()->mutable_vehicle()->set_width(-1);
+  EXPECT_THAT(start_job(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("custom_emulator.vehicle.width")));
+  request = SmallJob(5);
+  request.mutable_options()->set_target_rms_pct(std::nan(""));
+  EXPECT_THAT(start_job(request),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("options.target_rms_pct")));
+  EXPECT_THAT(CallRpc(*trainer_, &v1::Trainer::Stub::GetJob,
+                      WithJobId<v1::GetJobRequest>("job-0000000000000000")),
+              StatusIs(absl::StatusCode::kNotFound));
+  v1::SimulateDynamicsRequest dynamics;
+  v1::Control* control = dynamics.add_controls();
+  control->set_go(1);
+  control->set_turn(0);
+  EXPECT_THAT(
+      CallRpc(*simulator_, &v1::Simulator::Stub::SimulateDynamics, dynamics),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               StartsWith("controls[0].turn")));
   const std::string id = Start(SmallJob(100000000));
   WaitUntil(
       id, [](const v1::Job& j) { return j.state() == v1::JOB_STATE_RUNNING; });
-  {
-    grpc::ClientContext context;
-    v1::DeleteJobRequest request;
-    request.set_job_id(id);
-    v1::DeleteJobResponse response;
-    EXPECT_THAT(Rpc(trainer_->DeleteJob(&context, request, &response)),
-                StatusIs(absl::StatusCode::kFailedPrecondition));
-  }
-  {
-    grpc::ClientContext context;
-    v1::QueryRequest request;
-    request.set_model_id("model-0000000000000000");
-    v1::QueryResponse response;
-    EXPECT_THAT(Rpc(emulators_->Query(&context, request, &response)),
-                StatusIs(absl::StatusCode::kNotFound));
-  }
+  EXPECT_THAT(CallRpc(*trainer_, &v1::Trainer::Stub::DeleteJob,
+                      WithJobId<v1::DeleteJobRequest>(id)),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+  EXPECT_THAT(CallRpc(*emulators_, &v1::Emulators::Stub::Query,
+                      WithModelId<v1::QueryRequest>("model-0000000000000000")),
+              StatusIs(absl::StatusCode::kNotFound));
   // SIGTERM with a running job still exits 0.
   auto code = Terminate();
   ASSERT_THAT(code, IsOk());

@@ -95,4 +95,12 @@ std::vector<v1::CurvePoint> Watch(v1::Trainer::Stub* trainer,
   return points;
 }
 
+std::string ExportModel(v1::Emulators::Stub* emulators,
+                        const std::string& model_id) {
+  return Expected(CallRpc(*emulators, &v1::Emulators::Stub::ExportModel,
+                          WithModelId<v1::ExportModelRequest>(model_id)),
+                  model_id)
+      .serialized();
+}
+
 }  // namespace roboemu::testing

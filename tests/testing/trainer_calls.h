@@ -1,5 +1,5 @@
-// Trainer RPCs for tests: each call EXPECTs success (the test goes on, with
-// an empty result, when it fails) and bounds its wait.
+// Trainer (and Emulators) RPCs for tests: each call EXPECTs success (the test
+// goes on, with an empty result, when it fails) and bounds its wait.
 #ifndef ROBOEMU_TESTS_TESTING_TRAINER_CALLS_H_
 #define ROBOEMU_TESTS_TESTING_TRAINER_CALLS_H_
 
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/time/time.h"
+#include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
 
 namespace roboemu::testing {
@@ -43,6 +44,10 @@ std::vector<v1::CurvePoint> Watch(v1::Trainer::Stub* trainer,
                                   const std::string& id, int64_t from_cycle,
                                   v1::Job* final_job,
                                   absl::Duration timeout = absl::Seconds(120));
+
+// ExportModel; returns the model's serialized text.
+std::string ExportModel(v1::Emulators::Stub* emulators,
+                        const std::string& model_id);
 
 }  // namespace roboemu::testing
 
