@@ -95,13 +95,11 @@ TEST_F(ModelCliTest, JacobianErrorsAreThoseOfTheExportedEmulator) {
 }
 
 TEST_F(ModelCliTest, ControllerShowsItsShapeAndRefusesJacobian) {
-  const CliResult trained =
-      Run("train-controller --task follow_wall --hidden 4 --stages 3:10 "
-          "--scenes 4 --validation-scenes 4 --wait --json");
-  ASSERT_EQ(trained.exit_code, 0) << trained.err;
   v1::Job job;
-  ASSERT_TRUE(
-      google::protobuf::util::JsonStringToMessage(trained.out, &job).ok());
+  ASSERT_NO_FATAL_FAILURE(
+      RunJob("train-controller --task follow_wall --hidden 4 --stages 3:10 "
+             "--scenes 4 --validation-scenes 4 --wait --json",
+             &job));
   const CliResult shown = Run("model " + job.model_id());
   ASSERT_EQ(shown.exit_code, 0) << shown.err;
   EXPECT_THAT(shown.out, HasSubstr("kind: controller\n"));

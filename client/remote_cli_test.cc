@@ -137,14 +137,12 @@ TEST_F(RemoteCliTest, TrainWithoutWaitPrintsTheJobId) {
 // relative to the beam, one wall flag and 8 obstacle flags has
 // 2 + 2 + 4 + 1 + 8 = 17 network inputs and one output per beam.
 TEST_F(RemoteCliTest, TrainWithEncodingBuildsThatNetwork) {
-  CliResult r =
-      Run("train --preset en3v1 --algorithm adam --encoding "
-          "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
-          "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   v1::Job job;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())
-      << r.out;
+  ASSERT_NO_FATAL_FAILURE(
+      RunJob("train --preset en3v1 --algorithm adam --encoding "
+             "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
+             "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json",
+             &job));
   EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
   const v1::EmulatorEncoding& asked = job.request().options().encoding();
   EXPECT_EQ(asked.form(), v1::EMULATOR_FORM_PER_SENSOR);
@@ -440,11 +438,8 @@ TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
       "train-controller --task follow_wall --hidden 4 --layers 1 "
       "--stages 3:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
       "--report-every 1 --seed 3";
-  CliResult r = Run(tiny + " --wait --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   v1::Job job;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())
-      << r.out;
+  ASSERT_NO_FATAL_FAILURE(RunJob(tiny + " --wait --json", &job));
   EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(job.cycles(), 3);
   EXPECT_EQ(job.request().controller().sensors(), "analytical");
@@ -466,14 +461,12 @@ TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
 }
 
 TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
-  CliResult trained =
-      Run("train-controller --task follow_wall --hidden 4 --layers 1 "
-          "--stages 2:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
-          "--wait --json");
-  ASSERT_EQ(trained.exit_code, 0) << trained.err;
   v1::Job job;
-  ASSERT_TRUE(
-      google::protobuf::util::JsonStringToMessage(trained.out, &job).ok());
+  ASSERT_NO_FATAL_FAILURE(
+      RunJob("train-controller --task follow_wall --hidden 4 --layers 1 "
+             "--stages 2:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
+             "--wait --json",
+             &job));
   const std::string& id = job.model_id();
 
   CliResult table = Run(absl::StrCat("evaluate ", id, " --analytical ", id,

@@ -95,33 +95,27 @@ class Writer {
   std::string out_;
 };
 
+// The unsigned integer in `bytes`, least significant byte first.
+uint64_t LittleEndian(absl::string_view bytes) {
+  uint64_t x = 0;
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    x |= static_cast<uint64_t>(static_cast<unsigned char>(bytes[i])) << (8 * i);
+  }
+  return x;
+}
+
 // Reads the payload; every read past its end is DataLoss.
 class Reader {
  public:
   explicit Reader(absl::string_view in) : in_(in) {}
 
-  absl::Status U8(uint8_t* v) {
-    uint64_t x;
-    RETURN_IF_ERROR(Raw(1, &x));
-    *v = static_cast<uint8_t>(x);
-    return absl::OkStatus();
-  }
-  absl::Status U32(uint32_t* v) {
-    uint64_t x;
-    RETURN_IF_ERROR(Raw(4, &x));
-    *v = static_cast<uint32_t>(x);
-    return absl::OkStatus();
-  }
-  absl::Status U64(uint64_t* v) { return Raw(8, v); }
-  absl::Status I64(int64_t* v) {
-    uint64_t x;
-    RETURN_IF_ERROR(Raw(8, &x));
-    *v = static_cast<int64_t>(x);
-    return absl::OkStatus();
-  }
+  absl::Status U8(uint8_t* v) { return Int(1, v); }
+  absl::Status U32(uint32_t* v) { return Int(4, v); }
+  absl::Status U64(uint64_t* v) { return Int(8, v); }
+  absl::Status I64(int64_t* v) { return Int(8, v); }
   absl::Status F64(double* v) {
     uint64_t bits;
-    RETURN_IF_ERROR(Raw(8, &bits));
+    RETURN_IF_ERROR(U64(&bits));
     std::memcpy(v, &bits, sizeof bits);
     return absl::OkStatus();
   }
@@ -152,26 +146,16 @@ class Reader {
   static absl::Status Truncated() {
     return absl::DataLossError("resume_from: checkpoint payload is truncated");
   }
-  absl::Status Raw(int bytes, uint64_t* v) {
+  // The next `bytes` bytes, little-endian, as a T.
+  template <typename T>
+  absl::Status Int(int bytes, T* v) {
     if (in_.size() < static_cast<size_t>(bytes)) return Truncated();
-    uint64_t x = 0;
-    for (int i = 0; i < bytes; ++i) {
-      x |= static_cast<uint64_t>(static_cast<unsigned char>(in_[i])) << (8 * i);
-    }
+    *v = static_cast<T>(LittleEndian(in_.substr(0, bytes)));
     in_.remove_prefix(bytes);
-    *v = x;
     return absl::OkStatus();
   }
   absl::string_view in_;
 };
-
-uint64_t LittleEndian(absl::string_view bytes) {
-  uint64_t x = 0;
-  for (size_t i = 0; i < bytes.size(); ++i) {
-    x |= static_cast<uint64_t>(static_cast<unsigned char>(bytes[i])) << (8 * i);
-  }
-  return x;
-}
 
 // Checks the identity part of the payload against this run's.
 absl::Status CheckIdentity(Reader& in, const TrainingOptions& options,

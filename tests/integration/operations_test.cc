@@ -132,6 +132,39 @@ class OperationsTest : public ::testing::Test {
     return WaitUntil(id, [](const v1::Job& j) { return Finished(j.state()); });
   }
 
+  // Starts `request`, SIGKILLs the server once the job is past cycle
+  // `every` and starts the server again; the job, INTERRUPTED, goes to
+  // *interrupted. The curve up to a checkpoint is flushed before it and the
+  // checkpoint is stored before the next report, so cycles > every means
+  // one is stored.
+  void StartAndKillAfterACheckpoint(const v1::StartJobRequest& request,
+                                    int64_t every, v1::Job* interrupted) {
+    const std::string id = Start(request);
+    const v1::Job before = WaitUntil(id, [every](const v1::Job& j) {
+      return j.cycles() > every || Finished(j.state());
+    });
+    ASSERT_EQ(before.state(), v1::JOB_STATE_RUNNING)
+        << "the job must still be training at the kill: make it longer";
+    ASSERT_NO_FATAL_FAILURE(KillAndRestart());
+    *interrupted = Get(id);
+    ASSERT_EQ(interrupted->state(), v1::JOB_STATE_INTERRUPTED)
+        << interrupted->ShortDebugString();
+  }
+
+  // Runs `request` again, uninterrupted, beside the resumed job `id`; both
+  // must succeed.
+  void FinishBesideAReference(const std::string& id,
+                              const v1::StartJobRequest& request,
+                              v1::Job* resumed, v1::Job* reference) {
+    const std::string reference_id = Start(request);
+    *resumed = WaitFinished(id);
+    *reference = WaitFinished(reference_id);
+    ASSERT_EQ(resumed->state(), v1::JOB_STATE_SUCCEEDED)
+        << resumed->ShortDebugString();
+    ASSERT_EQ(reference->state(), v1::JOB_STATE_SUCCEEDED)
+        << reference->ShortDebugString();
+  }
+
   std::vector<v1::Job> ListJobs() {
     grpc::ClientContext context;
     v1::ListJobsRequest request;
@@ -251,19 +284,10 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   constexpr int64_t kCycles = 6000;
   constexpr int64_t kEvery = 300;
   const v1::StartJobRequest request = SensorsJob(kCycles, 5, 1000, kEvery);
-  const std::string id = Start(request);
-  // The curve up to a checkpoint is flushed before it and the checkpoint is
-  // stored before the next report, so cycles > kEvery means one is stored.
-  const v1::Job before = WaitUntil(id, [](const v1::Job& j) {
-    return j.cycles() > kEvery || Finished(j.state());
-  });
-  ASSERT_EQ(before.state(), v1::JOB_STATE_RUNNING)
-      << "the job must still be training at the kill: make it longer";
-
-  ASSERT_NO_FATAL_FAILURE(KillAndRestart());
-  const v1::Job interrupted = Get(id);
-  ASSERT_EQ(interrupted.state(), v1::JOB_STATE_INTERRUPTED)
-      << interrupted.ShortDebugString();
+  v1::Job interrupted;
+  ASSERT_NO_FATAL_FAILURE(
+      StartAndKillAfterACheckpoint(request, kEvery, &interrupted));
+  const std::string& id = interrupted.id();
   EXPECT_GT(interrupted.cycles(), kEvery);
   EXPECT_LT(interrupted.cycles(), kCycles);
 
@@ -281,14 +305,9 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   EXPECT_GE(from, kEvery);
   EXPECT_LE(from, interrupted.cycles());
 
-  // The reference: the same request, uninterrupted, beside it.
-  const std::string reference_id = Start(request);
-  const v1::Job resumed = WaitFinished(id);
-  const v1::Job reference = WaitFinished(reference_id);
-  ASSERT_EQ(resumed.state(), v1::JOB_STATE_SUCCEEDED)
-      << resumed.ShortDebugString();
-  ASSERT_EQ(reference.state(), v1::JOB_STATE_SUCCEEDED)
-      << reference.ShortDebugString();
+  v1::Job resumed, reference;
+  ASSERT_NO_FATAL_FAILURE(
+      FinishBesideAReference(id, request, &resumed, &reference));
   EXPECT_EQ(resumed.cycles(), kCycles);
   EXPECT_EQ(resumed.stop_reason(), v1::STOP_REASON_MAX_CYCLES);
   EXPECT_EQ(resumed.train_rms_pct(), reference.train_rms_pct());
@@ -311,7 +330,7 @@ TEST_F(OperationsTest, ResumeAfterKillNineGivesTheUninterruptedWeights) {
   // One curve point per cycle, no gap or repeat at the resume, and the
   // same errors as the uninterrupted run's.
   const std::vector<v1::CurvePoint> curve = Curve(id);
-  const std::vector<v1::CurvePoint> reference_curve = Curve(reference_id);
+  const std::vector<v1::CurvePoint> reference_curve = Curve(reference.id());
   ExpectSameCurves(curve, reference_curve, kCycles);
 }
 
@@ -327,22 +346,16 @@ TEST_F(OperationsTest, ResumedControllerJobGivesTheUninterruptedController) {
   job->set_scenes_per_batch(4);
   job->mutable_stages(0)->set_rollout_steps(20);
   job->set_checkpoint_every(kEvery);
-  const std::string id = Start(request);
-  const v1::Job before = WaitUntil(id, [](const v1::Job& j) {
-    return j.cycles() > kEvery || Finished(j.state());
-  });
-  ASSERT_EQ(before.state(), v1::JOB_STATE_RUNNING)
-      << "the job must still be training at the kill: make it longer";
-  ASSERT_NO_FATAL_FAILURE(KillAndRestart());
-  ASSERT_EQ(Get(id).state(), v1::JOB_STATE_INTERRUPTED);
+  v1::Job interrupted;
+  ASSERT_NO_FATAL_FAILURE(
+      StartAndKillAfterACheckpoint(request, kEvery, &interrupted));
+  const std::string& id = interrupted.id();
   const CliResult resume = Cli({"resume", id, "--json"});
   ASSERT_TRUE(resume.exited && resume.exit_code == 0) << resume.Describe();
 
-  const std::string reference_id = Start(request);
-  const v1::Job resumed = WaitFinished(id);
-  const v1::Job reference = WaitFinished(reference_id);
-  ASSERT_EQ(resumed.state(), v1::JOB_STATE_SUCCEEDED) << resumed.error();
-  ASSERT_EQ(reference.state(), v1::JOB_STATE_SUCCEEDED) << reference.error();
+  v1::Job resumed, reference;
+  ASSERT_NO_FATAL_FAILURE(
+      FinishBesideAReference(id, request, &resumed, &reference));
   EXPECT_EQ(resumed.cycles(), kSteps);
   // The controller text holds every weight as a hex float.
   const std::string text = Export(resumed.model_id());
@@ -350,7 +363,7 @@ TEST_F(OperationsTest, ResumedControllerJobGivesTheUninterruptedController) {
   EXPECT_EQ(text, Export(reference.model_id()));
 
   const std::vector<v1::CurvePoint> curve = Curve(id);
-  const std::vector<v1::CurvePoint> reference_curve = Curve(reference_id);
+  const std::vector<v1::CurvePoint> reference_curve = Curve(reference.id());
   ExpectSameCurves(curve, reference_curve, kSteps);
 }
 

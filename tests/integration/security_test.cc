@@ -263,11 +263,17 @@ TEST(ServerLimitsTest, RequestsAboveMaxReceiveMessageBytesAreRefused) {
   EXPECT_EQ(list(3 << 10), grpc::StatusCode::INVALID_ARGUMENT);
 }
 
-TEST(ServerLimitsTest, JobsAboveTheLimitsAreRefusedNamingTheLimit) {
+// A server reached only in process, on an in-memory store.
+server::Server::Options InProcessOptions() {
   server::Server::Options options;
   options.listen_address = "";
   options.store_path = ":memory:";
   options.pool_threads = 1;
+  return options;
+}
+
+TEST(ServerLimitsTest, JobsAboveTheLimitsAreRefusedNamingTheLimit) {
+  server::Server::Options options = InProcessOptions();
   options.manager.max_hidden_units = 10;
   options.manager.max_patterns_per_set = 100;
   absl::StatusOr<std::unique_ptr<server::Server>> server =
@@ -300,10 +306,7 @@ TEST(ServerLimitsTest, JobsAboveTheLimitsAreRefusedNamingTheLimit) {
 }
 
 TEST(ServerLimitsTest, QueriesAboveMaxQueryRowsAreRefused) {
-  server::Server::Options options;
-  options.listen_address = "";
-  options.store_path = ":memory:";
-  options.pool_threads = 1;
+  server::Server::Options options = InProcessOptions();
   options.max_query_rows = 2;
   absl::StatusOr<std::unique_ptr<server::Server>> server =
       server::Server::Start(options);
@@ -328,9 +331,7 @@ TEST(ServerLimitsTest, QueriesAboveMaxQueryRowsAreRefused) {
 }
 
 TEST(ServerLimitsTest, MaxReceiveMessageBytesMustBePositive) {
-  server::Server::Options options;
-  options.listen_address = "";
-  options.store_path = ":memory:";
+  server::Server::Options options = InProcessOptions();
   options.max_receive_message_bytes = 0;
   EXPECT_THAT(server::Server::Start(options),
               StatusIs(absl::StatusCode::kInvalidArgument,

@@ -41,17 +41,23 @@ class RealServerTest : public ::testing::Test {
     return RunCli(argv, options);
   }
 
+  // Runs `roboemu args` against the server (a `--wait --json` command),
+  // asserts exit 0 and parses the job it printed into *job.
+  void RunJob(const std::string& args, v1::Job* job) {
+    const CliResult r = Run(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto status = google::protobuf::util::JsonStringToMessage(r.out, job);
+    ASSERT_TRUE(status.ok()) << status << " in " << r.out;
+  }
+
   // Trains a tiny en1v4 job (3-8-34, 30 cycles); returns it as reported by
   // `train --wait --json`.
   v1::Job TrainTiny() {
-    CliResult r =
-        Run("train --preset en1v4 --hidden 8 --patterns 80 --test-patterns 40 "
-            "--max-cycles 30 --seed 7 --wait --json");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
     v1::Job job;
-    const auto status =
-        google::protobuf::util::JsonStringToMessage(r.out, &job);
-    EXPECT_TRUE(status.ok()) << status << " in " << r.out;
+    RunJob(
+        "train --preset en1v4 --hidden 8 --patterns 80 --test-patterns 40 "
+        "--max-cycles 30 --seed 7 --wait --json",
+        &job);
     return job;
   }
 
