@@ -7,8 +7,14 @@
 #define ROBOEMU_CLIENT_ID_COMMANDS_H_
 
 #include <CLI/CLI.hpp>
+#include <string>
 
+#include "absl/status/statusor.h"
+#include "client/command_error.h"
 #include "client/connection.h"
+#include "client/json_output.h"
+#include "client/stubs.h"
+#include "roboemu/v1/trainer.grpc.pb.h"
 
 namespace roboemu::client {
 
@@ -27,6 +33,22 @@ int RunStopCommand(const IdCommandOptions& options);
 // if the job is not INTERRUPTED or has no checkpoint.
 void AddResumeCommand(CLI::App* app, IdCommandOptions* options);
 int RunResumeCommand(const IdCommandOptions& options);
+
+// What job, stop and resume share: calls the Trainer's `method` on the job
+// options.id and prints the job it answers, `text(job)` or the job as JSON
+// with --json.
+template <typename Request, typename Text>
+int CallJobAndPrint(const IdCommandOptions& options,
+                    grpc::Status (v1::Trainer::Stub::*method)(
+                        grpc::ClientContext*, const Request&, v1::Job*),
+                    const Text& text) {
+  Request request;
+  request.set_job_id(options.id);
+  const absl::StatusOr<v1::Job> job =
+      ConnectAndCall(options.flags, &Stubs::trainer, method, request);
+  if (!job.ok()) return FailServer(options.flags.json, job.status());
+  return PrintReply(options.flags.json, *job, text(*job));
+}
 
 // `roboemu watch ID`: follows a job's error curve until it ends (see
 // WatchPrinter): live on a terminal, else progress lines; with --json every

@@ -3,11 +3,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "api/names.h"
-#include "client/command_error.h"
 #include "client/id_commands.h"
-#include "client/json_output.h"
 #include "client/progress_lines.h"
-#include "client/stubs.h"
 
 namespace roboemu::client {
 namespace {
@@ -33,12 +30,7 @@ void AddJobCommand(CLI::App* app, IdCommandOptions* options) {
 }
 
 int RunJobCommand(const IdCommandOptions& options) {
-  v1::GetJobRequest request;
-  request.set_job_id(options.id);
-  const absl::StatusOr<v1::Job> job = ConnectAndCall(
-      options.flags, &Stubs::trainer, &v1::Trainer::Stub::GetJob, request);
-  if (!job.ok()) return FailServer(options.flags.json, job.status());
-  return PrintReply(options.flags.json, *job, JobText(*job));
+  return CallJobAndPrint(options, &v1::Trainer::Stub::GetJob, JobText);
 }
 
 }  // namespace roboemu::client

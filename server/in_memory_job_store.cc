@@ -4,6 +4,7 @@
 #include <iterator>
 #include <limits>
 #include <tuple>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -20,6 +21,18 @@ void ReplaceKeepingQueueState(const JobRecord& job, JobRecord* stored) {
   updated.lease_deadline = stored->lease_deadline;
   updated.stop_requested = stored->stop_requested;
   *stored = std::move(updated);
+}
+
+// Sorts jobs or models newest first (ties by id, descending), the order
+// of every listing, and keeps the first `limit`.
+template <typename Record>
+std::vector<Record> NewestFirst(std::vector<Record> records, int limit) {
+  std::sort(
+      records.begin(), records.end(), [](const Record& a, const Record& b) {
+        return std::tie(a.create_time, a.id) > std::tie(b.create_time, b.id);
+      });
+  if (static_cast<int>(records.size()) > limit) records.resize(limit);
+  return records;
 }
 
 }  // namespace
@@ -131,12 +144,7 @@ absl::StatusOr<std::vector<JobRecord>> InMemoryJobStore::ListJobs(
     if (!AfterCursor(job.create_time, job.id, after)) continue;
     out.push_back(job);
   }
-  std::sort(out.begin(), out.end(), [](const JobRecord& a, const JobRecord& b) {
-    if (a.create_time != b.create_time) return a.create_time > b.create_time;
-    return a.id > b.id;
-  });
-  if (static_cast<int>(out.size()) > limit) out.resize(limit);
-  return out;
+  return NewestFirst(std::move(out), limit);
 }
 
 absl::Status InMemoryJobStore::DeleteJob(absl::string_view id) {
@@ -344,15 +352,7 @@ absl::StatusOr<std::vector<ModelRecord>> InMemoryJobStore::ListModels(
   for (const auto& [id, model] : models_) {
     if (AfterCursor(model.create_time, model.id, after)) out.push_back(model);
   }
-  std::sort(out.begin(), out.end(),
-            [](const ModelRecord& a, const ModelRecord& b) {
-              if (a.create_time != b.create_time) {
-                return a.create_time > b.create_time;
-              }
-              return a.id > b.id;
-            });
-  if (static_cast<int>(out.size()) > limit) out.resize(limit);
-  return out;
+  return NewestFirst(std::move(out), limit);
 }
 
 absl::Status InMemoryJobStore::DeleteModel(absl::string_view id) {
