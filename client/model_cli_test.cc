@@ -105,10 +105,9 @@ TEST_F(ModelCliTest, ControllerShowsItsShapeAndRefusesJacobian) {
   EXPECT_THAT(shown.out, HasSubstr("kind: controller\n"));
   EXPECT_THAT(shown.out, HasSubstr("shape: 36-4-1\n"));
   EXPECT_THAT(shown.out, Not(HasSubstr("rms_pct")));
-  const CliResult refused = Run("model " + job.model_id() + " --jacobian");
-  EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_THAT(refused.err, HasSubstr("--jacobian: model " + job.model_id() +
-                                     " is a controller"));
+  ExpectFailure(
+      "model " + job.model_id() + " --jacobian", 2,
+      HasSubstr("--jacobian: model " + job.model_id() + " is a controller"));
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ namespace {
 
 using ::roboemu::testing::ReadFile;
 using ::roboemu::testing::WriteFile;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -162,14 +163,12 @@ TEST_F(RemoteCliTest, TrainWithEncodingBuildsThatNetwork) {
   EXPECT_TRUE(model.encoding().wall_flags());
   EXPECT_TRUE(model.encoding().obstacle_flags());
 
-  CliResult bad = Run("train --preset en3v1 --encoding per_sensor+flags");
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--encoding: unknown token \"flags\""));
+  ExpectFailure("train --preset en3v1 --encoding per_sensor+flags", 2,
+                HasSubstr("--encoding: unknown token \"flags\""));
   // Well-formed but not for this emulator: the server names the field.
-  CliResult misfit = Run("train --preset en3v1 --encoding wall_flags");
-  EXPECT_EQ(misfit.exit_code, 1);
-  EXPECT_THAT(misfit.err, HasSubstr("INVALID_ARGUMENT"));
-  EXPECT_THAT(misfit.err, HasSubstr("options.encoding.wall_flags"));
+  ExpectFailure("train --preset en3v1 --encoding wall_flags", 1,
+                AllOf(HasSubstr("INVALID_ARGUMENT"),
+                      HasSubstr("options.encoding.wall_flags")));
 }
 
 TEST_F(RemoteCliTest, JobsJobModelsModel) {
@@ -451,13 +450,10 @@ TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
   EXPECT_THAT(watched.out, HasSubstr("step      3  cost "));
   EXPECT_THAT(watched.out, HasSubstr("success "));
 
-  CliResult bad_stages =
-      Run("train-controller --task follow_wall --stages 3 --wait");
-  EXPECT_EQ(bad_stages.exit_code, 2);
-  EXPECT_THAT(bad_stages.err, HasSubstr("--stages: must be STEPS:K"));
-  CliResult unknown = Run(tiny + " --sensors model-nope");
-  EXPECT_EQ(unknown.exit_code, 1);
-  EXPECT_THAT(unknown.err, HasSubstr("controller.sensors: no model"));
+  ExpectFailure("train-controller --task follow_wall --stages 3 --wait", 2,
+                HasSubstr("--stages: must be STEPS:K"));
+  ExpectFailure(tiny + " --sensors model-nope", 1,
+                HasSubstr("controller.sensors: no model"));
 }
 
 TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
@@ -530,9 +526,8 @@ TEST_F(RemoteCliTest, DeleteJobAndModel) {
   EXPECT_EQ(gone.exit_code, 1);
   EXPECT_THAT(gone.err, HasSubstr("NOT_FOUND"));
 
-  CliResult again = Run(absl::StrCat("delete job ", job.id()));
-  EXPECT_EQ(again.exit_code, 1);
-  EXPECT_THAT(again.err, HasSubstr("NOT_FOUND"));
+  ExpectFailure(absl::StrCat("delete job ", job.id()), 1,
+                HasSubstr("NOT_FOUND"));
   EXPECT_EQ(Run("delete").exit_code, 2);
   EXPECT_EQ(Run("delete job").exit_code, 2);
 
@@ -542,9 +537,8 @@ TEST_F(RemoteCliTest, DeleteJobAndModel) {
       "--report-every 1000");
   ASSERT_EQ(started.exit_code, 0) << started.err;
   const std::string running(absl::StripAsciiWhitespace(started.out));
-  CliResult busy = Run(absl::StrCat("delete job ", running));
-  EXPECT_EQ(busy.exit_code, 1);
-  EXPECT_THAT(busy.err, HasSubstr("FAILED_PRECONDITION"));
+  ExpectFailure(absl::StrCat("delete job ", running), 1,
+                HasSubstr("FAILED_PRECONDITION"));
   EXPECT_EQ(Run(absl::StrCat("stop ", running)).exit_code, 0);
 }
 
@@ -580,11 +574,10 @@ TEST_F(RemoteCliTest, JsonErrorsAreObjectsOnStdout) {
 
 // The client and the server name the same mistake with the same code.
 TEST_F(RemoteCliTest, UnknownPresetIsInvalidArgumentNamingTheFlag) {
-  CliResult r = Run("train --preset nope");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("roboemu: INVALID_ARGUMENT: --preset: "));
-  EXPECT_THAT(r.err, HasSubstr("\"nope\""));
-  EXPECT_THAT(r.err, HasSubstr("en1v4"));  // the presets it knows
+  ExpectFailure("train --preset nope", 2,
+                AllOf(HasSubstr("roboemu: INVALID_ARGUMENT: --preset: "),
+                      HasSubstr("\"nope\""),
+                      HasSubstr("en1v4")));  // the presets it knows
   auto stub = v1::Trainer::NewStub(server_->channel());
   v1::StartJobRequest request;
   request.set_preset("nope");
@@ -602,17 +595,13 @@ TEST_F(RemoteCliTest, ExitCodes) {
   EXPECT_EQ(Run("query m --pose 1,2").exit_code, 2);
   EXPECT_EQ(Run("jobs --help", false).exit_code, 0);
 
-  CliResult missing = Run("model no-such-model");
-  EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_THAT(missing.err, HasSubstr("NOT_FOUND"));
-  CliResult missing_job = Run("watch no-such-job");
-  EXPECT_EQ(missing_job.exit_code, 1);
-  EXPECT_THAT(missing_job.err, HasSubstr("NOT_FOUND"));
+  ExpectFailure("model no-such-model", 1, HasSubstr("NOT_FOUND"));
+  ExpectFailure("watch no-such-job", 1, HasSubstr("NOT_FOUND"));
 
   // Port 1 on loopback: nothing listens there.
-  CliResult unreachable = Run("jobs --server 127.0.0.1:1", false);
-  EXPECT_EQ(unreachable.exit_code, 1);
-  EXPECT_THAT(unreachable.err, HasSubstr("cannot reach server at 127.0.0.1:1"));
+  ExpectFailure("jobs --server 127.0.0.1:1", 1,
+                HasSubstr("cannot reach server at 127.0.0.1:1"),
+                /*with_server=*/false);
 }
 
 }  // namespace

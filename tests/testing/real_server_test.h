@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/trainer.pb.h"
@@ -39,6 +40,16 @@ class RealServerTest : public ::testing::Test {
     CliOptions options;
     options.stdin_text = input;
     return RunCli(argv, options);
+  }
+
+  // Runs `roboemu args` (see Run); expects exit `code` and a stderr that
+  // matches `err`.
+  void ExpectFailure(const std::string& args, int code,
+                     const ::testing::Matcher<const std::string&>& err,
+                     bool with_server = true) {
+    const CliResult r = Run(args, with_server);
+    EXPECT_EQ(r.exit_code, code) << args;
+    EXPECT_THAT(r.err, err) << args;
   }
 
   // Runs `roboemu args` against the server (a `--wait --json` command),
