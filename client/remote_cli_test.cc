@@ -1,9 +1,6 @@
 // End to end: the real `roboemu` binary against the real `roboemu-server`
 // on a free loopback port with a temporary store.
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -23,16 +20,22 @@
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "tests/testing/cli_runner.h"
 #include "tests/testing/real_server_test.h"
+#include "tests/testing/svg_elements.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::client {
 namespace {
 
 using ::roboemu::testing::ReadFile;
+using ::roboemu::testing::SvgTitles;
 using ::roboemu::testing::WriteFile;
 using ::testing::AllOf;
+using ::testing::Contains;
+using ::testing::Each;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using ::testing::SizeIs;
+using ::testing::StartsWith;
 
 using ::roboemu::testing::CliResult;
 
@@ -311,7 +314,7 @@ TEST_F(RemoteCliTest, ExportImportRoundTripQueriesIdentically) {
   const std::string file = dir_.File("model.txt");
   CliResult ex = Run(absl::StrCat("export ", job.model_id(), " -o ", file));
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
-  EXPECT_THAT(ReadFile(file), ::testing::StartsWith("roboemu-emulator 4"));
+  EXPECT_THAT(ReadFile(file), StartsWith("roboemu-emulator 4"));
   CliResult im = Run(absl::StrCat("import ", file));
   ASSERT_EQ(im.exit_code, 0) << im.err;
   const std::string imported(absl::StripAsciiWhitespace(im.out));
@@ -332,20 +335,11 @@ TEST_F(RemoteCliTest, PlotWritesWellFormedSvg) {
   CliResult r = Run(absl::StrCat("plot ", a.id(), " ", b.id(), " -o ", svg));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Two jobs, train and test each: four titled curves.
-  const std::string check = absl::StrCat(
-      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
-      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
-      svg,
-      "').getroot(); assert r.tag==ns+'svg', r.tag; "
-      "c=[e for e in r.iter(ns+'polyline') if e.get('class')=='curve']; "
-      "assert len(c)==4, len(c); "
-      "t=[e.find(ns+'title').text for e in c]; "
-      "assert any(x.startswith('",
-      a.id(),
-      "') for x in t), t; "
-      "assert any(x.startswith('",
-      b.id(), "') for x in t), t\"");
-  EXPECT_EQ(std::system(check.c_str()), 0);
+  const std::vector<std::string> titles =
+      SvgTitles(dir_, svg, "polyline", "curve");
+  ASSERT_THAT(titles, SizeIs(4));
+  EXPECT_THAT(titles, Contains(StartsWith(a.id())));
+  EXPECT_THAT(titles, Contains(StartsWith(b.id())));
 }
 
 TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
@@ -354,18 +348,10 @@ TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
   CliResult r = Run(absl::StrCat("render --model ", job.model_id(),
                                  " --pose 1.5,2,0.3 -o ", svg));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string check = absl::StrCat(
-      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
-      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
-      svg,
-      "').getroot(); "
-      "m=[e for e in r.iter(ns+'line') if e.get('class')=='model-beam']; "
-      "k=[e for e in r.iter(ns+'circle') if "
-      "e.get('class')=='emulator-reading'];"
-      " assert len(m)==34 and len(k)==34, (len(m), len(k)); "
-      "assert all('model' in e.find(ns+'title').text and 'emulator' in "
-      "e.find(ns+'title').text for e in m)\"");
-  EXPECT_EQ(std::system(check.c_str()), 0);
+  EXPECT_THAT(SvgTitles(dir_, svg, "line", "model-beam"),
+              AllOf(SizeIs(34),
+                    Each(AllOf(HasSubstr("model"), HasSubstr("emulator")))));
+  EXPECT_THAT(SvgTitles(dir_, svg, "circle", "emulator-reading"), SizeIs(34));
 }
 
 TEST_F(RemoteCliTest, WatchFinishedJobPrintsCurveAndExits) {
@@ -485,15 +471,8 @@ TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
   ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
   EXPECT_THAT(drawn.out, HasSubstr("scene  2"));
   // Three scenes of one vehicle: three scene groups, three paths.
-  const std::string check = absl::StrCat(
-      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
-      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
-      svg,
-      "').getroot(); "
-      "p=[e for e in r.iter(ns+'polyline') if e.get('class')=='path']; "
-      "g=[e for e in r.iter(ns+'g') if e.get('class')=='scene']; "
-      "assert (len(p), len(g))==(3, 3), (len(p), len(g))\"");
-  EXPECT_EQ(std::system(check.c_str()), 0);
+  EXPECT_THAT(SvgTitles(dir_, svg, "polyline", "path"), SizeIs(3));
+  EXPECT_THAT(SvgTitles(dir_, svg, "g", "scene"), SizeIs(3));
   const std::string animated = dir_.File("one.svg");
   ASSERT_EQ(
       Run(absl::StrCat("rollout ", id, " --animate -o ", animated)).exit_code,

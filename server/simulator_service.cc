@@ -55,15 +55,19 @@ absl::StatusOr<std::vector<Pose>> Obstacles(
   return out;
 }
 
+// The request's `vehicle`: docs/model.md §2's defaults with its set fields.
+template <typename Request>
+absl::StatusOr<VehicleGeometry> RequestVehicle(const Request& request) {
+  return api::VehicleFromProto(request.vehicle(), VehicleGeometry(), "vehicle");
+}
+
 }  // namespace
 
 grpc::Status SimulatorServiceImpl::DescribeVehicle(
     grpc::ServerContext*, const v1::DescribeVehicleRequest* request,
     v1::DescribeVehicleResponse* response) {
   absl::Status status = [&]() -> absl::Status {
-    ASSIGN_OR_RETURN(VehicleGeometry vehicle,
-                     api::VehicleFromProto(request->vehicle(),
-                                           VehicleGeometry(), "vehicle"));
+    ASSIGN_OR_RETURN(VehicleGeometry vehicle, RequestVehicle(*request));
     api::VehicleToProto(vehicle, response->mutable_vehicle());
     const std::vector<Sensor> sensors = SensorLayout(vehicle);
     for (size_t i = 0; i < sensors.size(); ++i) {
@@ -86,9 +90,7 @@ grpc::Status SimulatorServiceImpl::SimulateSensors(
     v1::SimulateSensorsResponse* response) {
   absl::Status status = [&]() -> absl::Status {
     RETURN_IF_ERROR(CheckBatch(request->scenes_size(), "scenes"));
-    ASSIGN_OR_RETURN(VehicleGeometry vehicle,
-                     api::VehicleFromProto(request->vehicle(),
-                                           VehicleGeometry(), "vehicle"));
+    ASSIGN_OR_RETURN(VehicleGeometry vehicle, RequestVehicle(*request));
     ASSIGN_OR_RETURN(
         Environment environment,
         api::EnvironmentFromProto(request->environment(), "environment"));
@@ -145,9 +147,7 @@ grpc::Status SimulatorServiceImpl::Rollout(grpc::ServerContext*,
       return RolloutController(*models_, *request, response);
     }
     RETURN_IF_ERROR(CheckBatch(request->controls_size(), "controls"));
-    ASSIGN_OR_RETURN(VehicleGeometry vehicle,
-                     api::VehicleFromProto(request->vehicle(),
-                                           VehicleGeometry(), "vehicle"));
+    ASSIGN_OR_RETURN(VehicleGeometry vehicle, RequestVehicle(*request));
     DynamicsOptions base;
     base.vehicle_width = vehicle.width;
     ASSIGN_OR_RETURN(
