@@ -1,6 +1,7 @@
 #include "api/model_conversions.h"
 
 #include "core/emulator/emulator_spec.h"
+#include "core/emulator/test_emulators.h"
 #include "core/nn/network.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -12,17 +13,11 @@ namespace {
 using ::roboemu::testing::IsOk;
 
 TEST(NetworkShapeToProtoTest, ReportsQueryWidthsShapeAndEncoding) {
-  EmulatorEncoding encoding;
-  encoding.form = EmulatorForm::kPerSensor;
-  encoding.heading_cos_sin = true;
-  NetworkWeights net;
-  net.num_inputs = 4;
-  net.hidden_units = 3;
-  net.num_outputs = 1;
-  net.hidden_layers = 2;
-  net.weights = VectorXd::Constant(NumNetworkParameters(4, 3, 1, 2), 0.1);
+  const EmulatorEncoding encoding = test_emulators::MakeEncoding(
+      EmulatorForm::kPerSensor, /*cos_sin=*/true, /*relative=*/false);
   auto emulator =
-      TrainedEmulator::Create(*StandardEmulatorSpec("en1"), encoding, net);
+      TrainedEmulator::Create(*StandardEmulatorSpec("en1"), encoding,
+                              test_emulators::ConstantNetwork(4, 3, 1, 2, 0.1));
   ASSERT_THAT(emulator, IsOk());
   v1::Model model;
   NetworkShapeToProto(**emulator, &model);

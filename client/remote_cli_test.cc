@@ -27,15 +27,10 @@ namespace roboemu::client {
 namespace {
 
 using ::roboemu::testing::ReadFile;
-using ::roboemu::testing::SvgTitles;
 using ::roboemu::testing::WriteFile;
 using ::testing::AllOf;
-using ::testing::Contains;
-using ::testing::Each;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using ::testing::SizeIs;
-using ::testing::StartsWith;
 
 using ::roboemu::testing::CliResult;
 
@@ -314,7 +309,7 @@ TEST_F(RemoteCliTest, ExportImportRoundTripQueriesIdentically) {
   const std::string file = dir_.File("model.txt");
   CliResult ex = Run(absl::StrCat("export ", job.model_id(), " -o ", file));
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
-  EXPECT_THAT(ReadFile(file), StartsWith("roboemu-emulator 4"));
+  EXPECT_THAT(ReadFile(file), ::testing::StartsWith("roboemu-emulator 4"));
   CliResult im = Run(absl::StrCat("import ", file));
   ASSERT_EQ(im.exit_code, 0) << im.err;
   const std::string imported(absl::StripAsciiWhitespace(im.out));
@@ -336,10 +331,10 @@ TEST_F(RemoteCliTest, PlotWritesWellFormedSvg) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Two jobs, train and test each: four titled curves.
   const std::vector<std::string> titles =
-      SvgTitles(dir_, svg, "polyline", "curve");
-  ASSERT_THAT(titles, SizeIs(4));
-  EXPECT_THAT(titles, Contains(StartsWith(a.id())));
-  EXPECT_THAT(titles, Contains(StartsWith(b.id())));
+      roboemu::testing::SvgTitles(dir_, svg, "polyline", "curve");
+  ASSERT_THAT(titles, ::testing::SizeIs(4));
+  EXPECT_THAT(titles, ::testing::Contains(::testing::StartsWith(a.id())));
+  EXPECT_THAT(titles, ::testing::Contains(::testing::StartsWith(b.id())));
 }
 
 TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
@@ -348,10 +343,13 @@ TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
   CliResult r = Run(absl::StrCat("render --model ", job.model_id(),
                                  " --pose 1.5,2,0.3 -o ", svg));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(SvgTitles(dir_, svg, "line", "model-beam"),
-              AllOf(SizeIs(34),
-                    Each(AllOf(HasSubstr("model"), HasSubstr("emulator")))));
-  EXPECT_THAT(SvgTitles(dir_, svg, "circle", "emulator-reading"), SizeIs(34));
+  EXPECT_THAT(
+      roboemu::testing::SvgTitles(dir_, svg, "line", "model-beam"),
+      AllOf(::testing::SizeIs(34),
+            ::testing::Each(AllOf(HasSubstr("model"), HasSubstr("emulator")))));
+  EXPECT_THAT(
+      roboemu::testing::SvgTitles(dir_, svg, "circle", "emulator-reading"),
+      ::testing::SizeIs(34));
 }
 
 TEST_F(RemoteCliTest, WatchFinishedJobPrintsCurveAndExits) {
@@ -471,8 +469,10 @@ TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
   ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
   EXPECT_THAT(drawn.out, HasSubstr("scene  2"));
   // Three scenes of one vehicle: three scene groups, three paths.
-  EXPECT_THAT(SvgTitles(dir_, svg, "polyline", "path"), SizeIs(3));
-  EXPECT_THAT(SvgTitles(dir_, svg, "g", "scene"), SizeIs(3));
+  EXPECT_THAT(roboemu::testing::SvgTitles(dir_, svg, "polyline", "path"),
+              ::testing::SizeIs(3));
+  EXPECT_THAT(roboemu::testing::SvgTitles(dir_, svg, "g", "scene"),
+              ::testing::SizeIs(3));
   const std::string animated = dir_.File("one.svg");
   ASSERT_EQ(
       Run(absl::StrCat("rollout ", id, " --animate -o ", animated)).exit_code,

@@ -25,6 +25,7 @@
 #include "core/emulator/error_breakdown.h"
 #include "core/emulator/patterns.h"
 #include "core/emulator/scaling.h"
+#include "core/emulator/test_emulators.h"
 #include "core/emulator/trained_emulator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -201,11 +202,8 @@ TEST(ErrorBreakdownTest, SharesOfAHandMadeCaseWithAnObstruction) {
 // output (every weight zero but the output biases).
 std::string ConstantEmulator(double scaled) {
   const EmulatorSpec spec = Standard("en1");
-  NetworkWeights n;
-  n.num_inputs = 3;
-  n.hidden_units = 2;
-  n.num_outputs = 34;
-  n.weights = VectorXd::Zero(3 * 2 + 2 + 2 * 34 + 34);
+  // Zero but for the output biases: every reading is `scaled`.
+  NetworkWeights n = test_emulators::ConstantNetwork(3, 2, 34, 1, 0.0);
   n.weights.tail(34).setConstant(scaled);
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> e =
       TrainedEmulator::Create(spec, n);
@@ -436,17 +434,12 @@ TEST(WriteReproduceReportErrorTest, UnwritableFolderIsAnError) {
 // An en1 per-sensor emulator (cos/sin headings: 4 network inputs, one
 // output) with two hidden layers of 8, every weight zero.
 std::string DeepPerSensorEmulator() {
-  EmulatorEncoding encoding;
-  encoding.form = EmulatorForm::kPerSensor;
-  encoding.heading_cos_sin = true;
-  NetworkWeights n;
-  n.num_inputs = 4;
-  n.hidden_units = 8;
-  n.hidden_layers = 2;
-  n.num_outputs = 1;
-  n.weights = VectorXd::Zero((4 * 8 + 8) + (8 * 8 + 8) + (8 * 1 + 1));
   absl::StatusOr<std::shared_ptr<const TrainedEmulator>> e =
-      TrainedEmulator::Create(Standard("en1"), encoding, n);
+      TrainedEmulator::Create(Standard("en1"),
+                              test_emulators::MakeEncoding(
+                                  EmulatorForm::kPerSensor, /*cos_sin=*/true,
+                                  /*relative=*/false),
+                              test_emulators::ConstantNetwork(4, 8, 1, 2, 0.0));
   EXPECT_TRUE(e.ok()) << e.status();
   return e.ok() ? (*e)->Serialize() : "";
 }

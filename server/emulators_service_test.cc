@@ -13,6 +13,7 @@
 #include "core/controller/controller_model.h"
 #include "core/emulator/emulator_spec.h"
 #include "core/emulator/encoding.h"
+#include "core/emulator/test_emulators.h"
 #include "core/emulator/trained_emulator.h"
 #include "core/nn/network.h"
 #include "gmock/gmock.h"
@@ -452,12 +453,9 @@ TEST_F(EmulatorsServiceTest, DeletedModelIsNotFoundEverywhere) {
 std::string ModelTextNamed(const std::string& name) {
   EmulatorSpec spec = *StandardEmulatorSpec("en1");
   spec.name = name;
-  NetworkWeights net;
-  net.num_inputs = 3;
-  net.hidden_units = 2;
-  net.num_outputs = 34;
-  net.weights = VectorXd::Constant(NumNetworkParameters(3, 2, 34, 1), 0.01);
-  auto emulator = TrainedEmulator::Create(spec, EmulatorEncoding(), net);
+  auto emulator = TrainedEmulator::Create(
+      spec, EmulatorEncoding(),
+      test_emulators::ConstantNetwork(3, 2, 34, 1, 0.01));
   EXPECT_THAT(emulator, IsOk());
   return emulator.ok() ? (*emulator)->Serialize() : "";
 }

@@ -1,6 +1,7 @@
 #include "server/model_record_builder.h"
 
 #include "core/emulator/emulator_spec.h"
+#include "core/emulator/test_emulators.h"
 #include "core/emulator/trained_emulator.h"
 #include "core/nn/network.h"
 #include "gmock/gmock.h"
@@ -24,11 +25,7 @@ class BuildModelRecordTest : public ::testing::Test {
     record_.display_name = "seven";
     record_.end_time = absl::FromUnixSeconds(1234);
     // en1: 3 inputs (x, y, theta), 34 readings.
-    result_.network.num_inputs = 3;
-    result_.network.hidden_units = 2;
-    result_.network.num_outputs = 34;
-    result_.network.weights =
-        VectorXd::Constant(NumNetworkParameters(3, 2, 34, 1), 0.01);
+    result_.network = test_emulators::ConstantNetwork(3, 2, 34, 1, 0.01);
     result_.cycles = 40;
     result_.train_rms_pct = 1.5;
     result_.test_rms_pct = 1.75;
@@ -69,9 +66,7 @@ TEST_F(BuildModelRecordTest, DescribesTheRunAndStoresTheEmulatorText) {
 }
 
 TEST_F(BuildModelRecordTest, ANetworkThatDoesNotFitTheEmulatorIsAnError) {
-  result_.network.num_outputs = 5;
-  result_.network.weights =
-      VectorXd::Constant(NumNetworkParameters(3, 2, 5, 1), 0.01);
+  result_.network = test_emulators::ConstantNetwork(3, 2, 5, 1, 0.01);
   EXPECT_FALSE(BuildModelRecord(job_, record_, result_, "model-9").ok());
 }
 

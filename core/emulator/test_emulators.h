@@ -1,6 +1,6 @@
-// Small emulators for the tests of TrainedEmulator (trained_emulator_test.cc,
-// trained_emulator_text_test.cc): fixed hand-written ones and random ones of
-// every encoding.
+// Small emulators and networks for the tests that need one (first those of
+// TrainedEmulator): fixed hand-written ones, constant ones and random ones
+// of every encoding.
 #ifndef ROBOEMU_CORE_EMULATOR_TEST_EMULATORS_H_
 #define ROBOEMU_CORE_EMULATOR_TEST_EMULATORS_H_
 
@@ -35,6 +35,19 @@ inline NetworkWeights TinyNetwork() {
   n.num_outputs = 1;
   n.weights.resize(11);
   n.weights << 0.5, 0.1, -0.25, 0.2, 1.0, -0.3, 0.05, -0.1, 0.7, -1.2, 0.3;
+  return n;
+}
+
+// A network of this shape with every weight `value`.
+inline NetworkWeights ConstantNetwork(int inputs, int hidden, int outputs,
+                                      int layers, double value) {
+  NetworkWeights n;
+  n.num_inputs = inputs;
+  n.hidden_units = hidden;
+  n.num_outputs = outputs;
+  n.hidden_layers = layers;
+  n.weights = VectorXd::Constant(
+      NumNetworkParameters(inputs, hidden, outputs, layers), value);
   return n;
 }
 
