@@ -54,12 +54,7 @@ inline NetworkWeights ConstantNetwork(int inputs, int hidden, int outputs,
 // A network of this shape with weights uniform in [-1, 1] from Rng(seed).
 inline NetworkWeights RandomNetwork(int inputs, int hidden, int outputs,
                                     int layers, uint64_t seed) {
-  NetworkWeights n;
-  n.num_inputs = inputs;
-  n.hidden_units = hidden;
-  n.num_outputs = outputs;
-  n.hidden_layers = layers;
-  n.weights.resize(NumNetworkParameters(inputs, hidden, outputs, layers));
+  NetworkWeights n = ConstantNetwork(inputs, hidden, outputs, layers, 0.0);
   Rng rng(seed);
   for (Eigen::Index i = 0; i < n.weights.size(); ++i) {
     n.weights[i] = Uniform(rng, -1, 1);
