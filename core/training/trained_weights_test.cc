@@ -1,5 +1,6 @@
 // The trainer's saved weights evaluate as its own forward pass did.
 #include <cmath>
+#include <utility>
 
 #include "core/base/random.h"
 #include "core/nn/mlp.h"
@@ -12,26 +13,28 @@
 namespace roboemu {
 namespace {
 
-// Small double-precision runs on ProductSource, `hidden_layers` of 6 units.
-TrainingOptions SmallOptions(int hidden_layers) {
-  TrainingOptions o;
-  o.precision = Precision::kDouble;
-  o.hidden_units = 6;
-  o.hidden_layers = hidden_layers;
-  o.training_patterns = 100;
-  o.test_patterns = 50;
-  o.max_cycles = 50;
-  return o;
+// Trains a small double-precision run on ProductSource, `hidden_layers` of
+// 6 units, into *r; the weights it saves must be valid.
+void TrainSmall(int hidden_layers, TrainingOptions* o, TrainingResult* r) {
+  o->precision = Precision::kDouble;
+  o->hidden_units = 6;
+  o->hidden_layers = hidden_layers;
+  o->training_patterns = 100;
+  o->test_patterns = 50;
+  o->max_cycles = 50;
+  absl::StatusOr<TrainingResult> result =
+      Train(ProductSource(), *o, nullptr, nullptr, nullptr);
+  ASSERT_TRUE(result.ok()) << result.status();
+  *r = *std::move(result);
+  ASSERT_TRUE(ValidateNetworkWeights(r->network).ok());
 }
 
 TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
   ProductSource source;
-  const TrainingOptions o = SmallOptions(1);
-  absl::StatusOr<TrainingResult> r =
-      Train(source, o, nullptr, nullptr, nullptr);
-  ASSERT_TRUE(r.ok()) << r.status();
-  const NetworkWeights saved = r->network;  // the saved form
-  ASSERT_TRUE(ValidateNetworkWeights(saved).ok());
+  TrainingOptions o;
+  TrainingResult r;
+  ASSERT_NO_FATAL_FAILURE(TrainSmall(1, &o, &r));
+  const NetworkWeights& saved = r.network;  // the saved form
   Rng rng(77);
   PatternSet queries;
   source.Draw(300, rng, &queries);
@@ -55,21 +58,19 @@ TEST(NetworkTest, TrainedWeightsRoundTripExactly) {
 
 TEST(DeepNetworkTest, TrainedDeepWeightsEvaluateAsInTraining) {
   ProductSource source;
-  const TrainingOptions o = SmallOptions(2);
-  absl::StatusOr<TrainingResult> r =
-      Train(source, o, nullptr, nullptr, nullptr);
-  ASSERT_TRUE(r.ok()) << r.status();
-  ASSERT_TRUE(ValidateNetworkWeights(r->network).ok());
+  TrainingOptions o;
+  TrainingResult r;
+  ASSERT_NO_FATAL_FAILURE(TrainSmall(2, &o, &r));
   // The reported test error is that of EvaluateNetwork on the test set.
   Rng rng(o.seed);
   PatternSet train, test;
   source.Draw(o.training_patterns, rng, &train);
   source.Draw(o.test_patterns, rng, &test);
   MatrixXd outputs;
-  EvaluateNetwork(r->network, test.inputs, &outputs);
+  EvaluateNetwork(r.network, test.inputs, &outputs);
   const double rms = 100.0 * std::sqrt((outputs - test.targets).squaredNorm() /
                                        static_cast<double>(outputs.size()));
-  EXPECT_NEAR(rms, r->test_rms_pct, 1e-12 * rms);
+  EXPECT_NEAR(rms, r.test_rms_pct, 1e-12 * rms);
 }
 
 }  // namespace
