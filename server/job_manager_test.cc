@@ -68,6 +68,15 @@ class JobManagerTest : public ::testing::Test {
     return job->id;
   }
 
+  // Submits the job of `seed`, which the fake holds in training; returns
+  // its id once it is RUNNING.
+  std::string SubmitHeld(uint64_t seed, int64_t cycles) {
+    fake_.Hold(seed);
+    const std::string id = Submit(seed, cycles);
+    WaitFor(id, v1::JOB_STATE_RUNNING);
+    return id;
+  }
+
   // Waits (10 s at most) until the job reaches `state`.
   JobRecord WaitFor(const std::string& id, v1::JobState state) {
     const absl::Time deadline = absl::Now() + absl::Seconds(10);
@@ -168,9 +177,7 @@ TEST_F(JobManagerTest, StopRunningJobKeepsBestWeightsAsModel) {
 
 TEST_F(JobManagerTest, StopQueuedJobNeverRunsIt) {
   StartManager(/*max_running=*/1);
-  fake_.Hold(1);
-  const std::string running = Submit(1, 1000);
-  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string running = SubmitHeld(1, 1000);
   const std::string queued = Submit(2);
   auto stopped = manager_->Stop(queued);
   ASSERT_THAT(stopped, IsOk());
@@ -210,9 +217,7 @@ TEST_F(JobManagerTest, RunsUpToMaxRunningAtOnce) {
 
 TEST_F(JobManagerTest, FullQueueIsResourceExhausted) {
   StartManager(/*max_running=*/1, /*max_queued=*/1);
-  fake_.Hold(1);
-  const std::string running = Submit(1, 1000);
-  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string running = SubmitHeld(1, 1000);
   Submit(2);
   EXPECT_THAT(manager_->Submit(Request(3)),
               StatusIs(absl::StatusCode::kResourceExhausted));
@@ -221,9 +226,7 @@ TEST_F(JobManagerTest, FullQueueIsResourceExhausted) {
 
 TEST_F(JobManagerTest, DeleteOnlyFinishedJobs) {
   StartManager(/*max_running=*/1);
-  fake_.Hold(1);
-  const std::string running = Submit(1, 3);
-  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string running = SubmitHeld(1, 3);
   const std::string queued = Submit(2, 3);
   EXPECT_THAT(
       manager_->Delete(running),
@@ -301,9 +304,7 @@ TEST_F(JobManagerTest, RecoveryFailsAQueuedJobWhoseRequestIsUnreadable) {
 
 TEST_F(JobManagerTest, ShutdownInterruptsRunningKeepsQueuedRefusesNew) {
   StartManager(/*max_running=*/1);
-  fake_.Hold(1);
-  const std::string running = Submit(1, 1000);
-  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string running = SubmitHeld(1, 1000);
   const std::string queued = Submit(2);
   manager_->Shutdown(absl::Now() + absl::Seconds(10));
   EXPECT_TRUE(manager_->shutting_down());
@@ -504,9 +505,7 @@ TEST_F(JobManagerTest, ResumeNeedsAnInterruptedJob) {
   StartManager(/*max_running=*/1);
   EXPECT_THAT(manager_->Resume("job-unknown"),
               StatusIs(absl::StatusCode::kNotFound));
-  fake_.Hold(1);
-  const std::string running = Submit(1, 1000);
-  WaitFor(running, v1::JOB_STATE_RUNNING);
+  const std::string running = SubmitHeld(1, 1000);
   EXPECT_THAT(
       manager_->Resume(running),
       StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("RUNNING")));
@@ -624,9 +623,7 @@ TEST_F(JobManagerTest, SharedStartLeavesOtherReplicasJobsAndShutdownHandsBack) {
                   "replica-alive", absl::Now() + absl::Hours(1), absl::Now()),
               IsOk());
   StartManager(1, 8, 10000, /*shared=*/true);
-  fake_.Hold(1);
-  const std::string mine = Submit(1, 1000);
-  WaitFor(mine, v1::JOB_STATE_RUNNING);
+  const std::string mine = SubmitHeld(1, 1000);
   const std::string waiting = Submit(2);
   manager_->Shutdown(absl::Now() + absl::Seconds(10));
   // Nothing interrupted: the other replica keeps its job, this one's go
@@ -641,9 +638,7 @@ TEST_F(JobManagerTest, SharedStartLeavesOtherReplicasJobsAndShutdownHandsBack) {
 TEST_F(JobManagerTest, ALostLeaseStopsTheRunWithoutWriting) {
   StartManager(1, 8, 10000, /*shared=*/true);
   fake_.HoldAfter(3);
-  fake_.Hold(1);
-  const std::string id = Submit(1, 1000);
-  WaitFor(id, v1::JOB_STATE_RUNNING);
+  const std::string id = SubmitHeld(1, 1000);
   // Another replica takes the job over (as if this one had stalled); this
   // one's heartbeat may renew the lease in between: expire it till it goes.
   for (int i = 0; i < 100 && manager_->Get(id)->state != v1::JOB_STATE_QUEUED;
@@ -672,9 +667,7 @@ TEST_F(JobManagerTest, ALostLeaseStopsTheRunWithoutWriting) {
 
 TEST_F(JobManagerTest, AStopRequestInTheStoreReachesTheRunAtItsHeartbeat) {
   StartManager(1, 8, 10000, /*shared=*/true);
-  fake_.Hold(1);
-  const std::string id = Submit(1, 1000);
-  WaitFor(id, v1::JOB_STATE_RUNNING);
+  const std::string id = SubmitHeld(1, 1000);
   // Another replica's StopJob.
   ASSERT_THAT(store_.RequestStop(id), IsOk());
   const JobRecord stopped = WaitFor(id, v1::JOB_STATE_STOPPED);
