@@ -15,10 +15,14 @@
 namespace roboemu::server {
 namespace {
 
-absl::Status DoGet(JobManager* manager, absl::string_view id,
-                   v1::Job* response) {
+// GetJob, StopJob and ResumeJob: checks the job id, applies `action`
+// (JobManager::Get, Stop or Resume) to it and answers the job it returns.
+absl::Status ActOnJob(
+    JobManager* manager,
+    absl::StatusOr<JobRecord> (JobManager::*action)(absl::string_view),
+    absl::string_view id, v1::Job* response) {
   RETURN_IF_ERROR(api::CheckId(id, "job_id"));
-  ASSIGN_OR_RETURN(JobRecord record, manager->Get(id));
+  ASSIGN_OR_RETURN(JobRecord record, (manager->*action)(id));
   ASSIGN_OR_RETURN(*response, JobToProto(record));
   return absl::OkStatus();
 }
@@ -41,19 +45,15 @@ grpc::Status TrainerServiceImpl::StartJob(grpc::ServerContext*,
 grpc::Status TrainerServiceImpl::StopJob(grpc::ServerContext*,
                                          const v1::StopJobRequest* request,
                                          v1::Job* response) {
-  absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(api::CheckId(request->job_id(), "job_id"));
-    ASSIGN_OR_RETURN(JobRecord record, manager_->Stop(request->job_id()));
-    ASSIGN_OR_RETURN(*response, JobToProto(record));
-    return absl::OkStatus();
-  }();
-  return api::ToGrpcStatus(status);
+  return api::ToGrpcStatus(
+      ActOnJob(manager_, &JobManager::Stop, request->job_id(), response));
 }
 
 grpc::Status TrainerServiceImpl::GetJob(grpc::ServerContext*,
                                         const v1::GetJobRequest* request,
                                         v1::Job* response) {
-  return api::ToGrpcStatus(DoGet(manager_, request->job_id(), response));
+  return api::ToGrpcStatus(
+      ActOnJob(manager_, &JobManager::Get, request->job_id(), response));
 }
 
 grpc::Status TrainerServiceImpl::ListJobs(grpc::ServerContext*,
@@ -97,13 +97,8 @@ grpc::Status TrainerServiceImpl::DeleteJob(grpc::ServerContext*,
 grpc::Status TrainerServiceImpl::ResumeJob(grpc::ServerContext*,
                                            const v1::ResumeJobRequest* request,
                                            v1::Job* response) {
-  absl::Status status = [&]() -> absl::Status {
-    RETURN_IF_ERROR(api::CheckId(request->job_id(), "job_id"));
-    ASSIGN_OR_RETURN(JobRecord record, manager_->Resume(request->job_id()));
-    ASSIGN_OR_RETURN(*response, JobToProto(record));
-    return absl::OkStatus();
-  }();
-  return api::ToGrpcStatus(status);
+  return api::ToGrpcStatus(
+      ActOnJob(manager_, &JobManager::Resume, request->job_id(), response));
 }
 
 grpc::Status TrainerServiceImpl::ServerStatus(
