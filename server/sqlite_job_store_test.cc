@@ -143,6 +143,29 @@ TEST_F(SqliteJobStoreTest, MigratesAVersion2CurveToZeroControllerFields) {
   EXPECT_EQ((*points)[0].collision_rate, 0.0);
 }
 
+// A state or stop reason no JobState / StopReason names (a damaged row, or
+// a newer server's) is DataLoss naming the job and the column.
+TEST_F(SqliteJobStoreTest, AnUnknownStoredStateOrStopReasonIsDataLoss) {
+  const SqliteJobStore::Options options = At("enums.db");
+  {
+    auto store = SqliteJobStore::Open(options);
+    ASSERT_THAT(store, IsOk());
+    ASSERT_THAT((*store)->CreateJob(MakeJob("job-s", 1)), IsOk());
+    ASSERT_THAT((*store)->CreateJob(MakeJob("job-r", 2)), IsOk());
+  }
+  ExecSql(options.path,
+          "UPDATE jobs SET state = 99 WHERE id = 'job-s';"
+          "UPDATE jobs SET stop_reason = 77 WHERE id = 'job-r'");
+  auto store = SqliteJobStore::Open(options);
+  ASSERT_THAT(store, IsOk());
+  EXPECT_THAT(
+      (*store)->GetJob("job-s"),
+      StatusIs(absl::StatusCode::kDataLoss, "store: job job-s has state 99"));
+  EXPECT_THAT((*store)->GetJob("job-r"),
+              StatusIs(absl::StatusCode::kDataLoss,
+                       "store: job job-r has stop reason 77"));
+}
+
 TEST_F(SqliteJobStoreTest, RejectsAFileThatIsNotADatabase) {
   const SqliteJobStore::Options options = At("garbage.db");
   ::roboemu::testing::WriteFile(
