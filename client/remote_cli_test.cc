@@ -1,9 +1,6 @@
 // End to end: the real `roboemu` binary against the real `roboemu-server`
 // on a free loopback port with a temporary store.
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -23,6 +20,7 @@
 #include "roboemu/v1/trainer.grpc.pb.h"
 #include "tests/testing/cli_runner.h"
 #include "tests/testing/real_server_test.h"
+#include "tests/testing/svg_elements.h"
 #include "tests/testing/temp_dir.h"
 
 namespace roboemu::client {
@@ -30,6 +28,7 @@ namespace {
 
 using ::roboemu::testing::ReadFile;
 using ::roboemu::testing::WriteFile;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -137,14 +136,12 @@ TEST_F(RemoteCliTest, TrainWithoutWaitPrintsTheJobId) {
 // relative to the beam, one wall flag and 8 obstacle flags has
 // 2 + 2 + 4 + 1 + 8 = 17 network inputs and one output per beam.
 TEST_F(RemoteCliTest, TrainWithEncodingBuildsThatNetwork) {
-  CliResult r =
-      Run("train --preset en3v1 --algorithm adam --encoding "
-          "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
-          "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   v1::Job job;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())
-      << r.out;
+  ASSERT_NO_FATAL_FAILURE(
+      RunJob("train --preset en3v1 --algorithm adam --encoding "
+             "obstacle_flags+wall_flags+relative+cos_sin+per_sensor --hidden 4 "
+             "--patterns 20 --test-patterns 20 --max-cycles 3 --wait --json",
+             &job));
   EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
   const v1::EmulatorEncoding& asked = job.request().options().encoding();
   EXPECT_EQ(asked.form(), v1::EMULATOR_FORM_PER_SENSOR);
@@ -164,14 +161,12 @@ TEST_F(RemoteCliTest, TrainWithEncodingBuildsThatNetwork) {
   EXPECT_TRUE(model.encoding().wall_flags());
   EXPECT_TRUE(model.encoding().obstacle_flags());
 
-  CliResult bad = Run("train --preset en3v1 --encoding per_sensor+flags");
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--encoding: unknown token \"flags\""));
+  ExpectFailure("train --preset en3v1 --encoding per_sensor+flags", 2,
+                HasSubstr("--encoding: unknown token \"flags\""));
   // Well-formed but not for this emulator: the server names the field.
-  CliResult misfit = Run("train --preset en3v1 --encoding wall_flags");
-  EXPECT_EQ(misfit.exit_code, 1);
-  EXPECT_THAT(misfit.err, HasSubstr("INVALID_ARGUMENT"));
-  EXPECT_THAT(misfit.err, HasSubstr("options.encoding.wall_flags"));
+  ExpectFailure("train --preset en3v1 --encoding wall_flags", 1,
+                AllOf(HasSubstr("INVALID_ARGUMENT"),
+                      HasSubstr("options.encoding.wall_flags")));
 }
 
 TEST_F(RemoteCliTest, JobsJobModelsModel) {
@@ -335,20 +330,11 @@ TEST_F(RemoteCliTest, PlotWritesWellFormedSvg) {
   CliResult r = Run(absl::StrCat("plot ", a.id(), " ", b.id(), " -o ", svg));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Two jobs, train and test each: four titled curves.
-  const std::string check = absl::StrCat(
-      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
-      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
-      svg,
-      "').getroot(); assert r.tag==ns+'svg', r.tag; "
-      "c=[e for e in r.iter(ns+'polyline') if e.get('class')=='curve']; "
-      "assert len(c)==4, len(c); "
-      "t=[e.find(ns+'title').text for e in c]; "
-      "assert any(x.startswith('",
-      a.id(),
-      "') for x in t), t; "
-      "assert any(x.startswith('",
-      b.id(), "') for x in t), t\"");
-  EXPECT_EQ(std::system(check.c_str()), 0);
+  const std::vector<std::string> titles =
+      roboemu::testing::SvgTitles(dir_, svg, "polyline", "curve");
+  ASSERT_THAT(titles, ::testing::SizeIs(4));
+  EXPECT_THAT(titles, ::testing::Contains(::testing::StartsWith(a.id())));
+  EXPECT_THAT(titles, ::testing::Contains(::testing::StartsWith(b.id())));
 }
 
 TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
@@ -357,18 +343,13 @@ TEST_F(RemoteCliTest, RenderModelDrawsBothReadings) {
   CliResult r = Run(absl::StrCat("render --model ", job.model_id(),
                                  " --pose 1.5,2,0.3 -o ", svg));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string check = absl::StrCat(
-      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
-      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
-      svg,
-      "').getroot(); "
-      "m=[e for e in r.iter(ns+'line') if e.get('class')=='model-beam']; "
-      "k=[e for e in r.iter(ns+'circle') if "
-      "e.get('class')=='emulator-reading'];"
-      " assert len(m)==34 and len(k)==34, (len(m), len(k)); "
-      "assert all('model' in e.find(ns+'title').text and 'emulator' in "
-      "e.find(ns+'title').text for e in m)\"");
-  EXPECT_EQ(std::system(check.c_str()), 0);
+  EXPECT_THAT(
+      roboemu::testing::SvgTitles(dir_, svg, "line", "model-beam"),
+      AllOf(::testing::SizeIs(34),
+            ::testing::Each(AllOf(HasSubstr("model"), HasSubstr("emulator")))));
+  EXPECT_THAT(
+      roboemu::testing::SvgTitles(dir_, svg, "circle", "emulator-reading"),
+      ::testing::SizeIs(34));
 }
 
 TEST_F(RemoteCliTest, WatchFinishedJobPrintsCurveAndExits) {
@@ -440,11 +421,8 @@ TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
       "train-controller --task follow_wall --hidden 4 --layers 1 "
       "--stages 3:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
       "--report-every 1 --seed 3";
-  CliResult r = Run(tiny + " --wait --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   v1::Job job;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &job).ok())
-      << r.out;
+  ASSERT_NO_FATAL_FAILURE(RunJob(tiny + " --wait --json", &job));
   EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(job.cycles(), 3);
   EXPECT_EQ(job.request().controller().sensors(), "analytical");
@@ -456,24 +434,19 @@ TEST_F(RemoteCliTest, TrainControllerWaitsWatchesAndNamesBadFlags) {
   EXPECT_THAT(watched.out, HasSubstr("step      3  cost "));
   EXPECT_THAT(watched.out, HasSubstr("success "));
 
-  CliResult bad_stages =
-      Run("train-controller --task follow_wall --stages 3 --wait");
-  EXPECT_EQ(bad_stages.exit_code, 2);
-  EXPECT_THAT(bad_stages.err, HasSubstr("--stages: must be STEPS:K"));
-  CliResult unknown = Run(tiny + " --sensors model-nope");
-  EXPECT_EQ(unknown.exit_code, 1);
-  EXPECT_THAT(unknown.err, HasSubstr("controller.sensors: no model"));
+  ExpectFailure("train-controller --task follow_wall --stages 3 --wait", 2,
+                HasSubstr("--stages: must be STEPS:K"));
+  ExpectFailure(tiny + " --sensors model-nope", 1,
+                HasSubstr("controller.sensors: no model"));
 }
 
 TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
-  CliResult trained =
-      Run("train-controller --task follow_wall --hidden 4 --layers 1 "
-          "--stages 2:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
-          "--wait --json");
-  ASSERT_EQ(trained.exit_code, 0) << trained.err;
   v1::Job job;
-  ASSERT_TRUE(
-      google::protobuf::util::JsonStringToMessage(trained.out, &job).ok());
+  ASSERT_NO_FATAL_FAILURE(
+      RunJob("train-controller --task follow_wall --hidden 4 --layers 1 "
+             "--stages 2:10 --scenes 2 --task-steps 30 --validation-scenes 4 "
+             "--wait --json",
+             &job));
   const std::string& id = job.model_id();
 
   CliResult table = Run(absl::StrCat("evaluate ", id, " --analytical ", id,
@@ -496,15 +469,10 @@ TEST_F(RemoteCliTest, EvaluateAndRolloutAControllerBesideTheRule) {
   ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
   EXPECT_THAT(drawn.out, HasSubstr("scene  2"));
   // Three scenes of one vehicle: three scene groups, three paths.
-  const std::string check = absl::StrCat(
-      "/usr/bin/python3 -c \"import xml.etree.ElementTree as E; "
-      "ns='{http://www.w3.org/2000/svg}'; r=E.parse('",
-      svg,
-      "').getroot(); "
-      "p=[e for e in r.iter(ns+'polyline') if e.get('class')=='path']; "
-      "g=[e for e in r.iter(ns+'g') if e.get('class')=='scene']; "
-      "assert (len(p), len(g))==(3, 3), (len(p), len(g))\"");
-  EXPECT_EQ(std::system(check.c_str()), 0);
+  EXPECT_THAT(roboemu::testing::SvgTitles(dir_, svg, "polyline", "path"),
+              ::testing::SizeIs(3));
+  EXPECT_THAT(roboemu::testing::SvgTitles(dir_, svg, "g", "scene"),
+              ::testing::SizeIs(3));
   const std::string animated = dir_.File("one.svg");
   ASSERT_EQ(
       Run(absl::StrCat("rollout ", id, " --animate -o ", animated)).exit_code,
@@ -537,9 +505,8 @@ TEST_F(RemoteCliTest, DeleteJobAndModel) {
   EXPECT_EQ(gone.exit_code, 1);
   EXPECT_THAT(gone.err, HasSubstr("NOT_FOUND"));
 
-  CliResult again = Run(absl::StrCat("delete job ", job.id()));
-  EXPECT_EQ(again.exit_code, 1);
-  EXPECT_THAT(again.err, HasSubstr("NOT_FOUND"));
+  ExpectFailure(absl::StrCat("delete job ", job.id()), 1,
+                HasSubstr("NOT_FOUND"));
   EXPECT_EQ(Run("delete").exit_code, 2);
   EXPECT_EQ(Run("delete job").exit_code, 2);
 
@@ -549,9 +516,8 @@ TEST_F(RemoteCliTest, DeleteJobAndModel) {
       "--report-every 1000");
   ASSERT_EQ(started.exit_code, 0) << started.err;
   const std::string running(absl::StripAsciiWhitespace(started.out));
-  CliResult busy = Run(absl::StrCat("delete job ", running));
-  EXPECT_EQ(busy.exit_code, 1);
-  EXPECT_THAT(busy.err, HasSubstr("FAILED_PRECONDITION"));
+  ExpectFailure(absl::StrCat("delete job ", running), 1,
+                HasSubstr("FAILED_PRECONDITION"));
   EXPECT_EQ(Run(absl::StrCat("stop ", running)).exit_code, 0);
 }
 
@@ -587,11 +553,10 @@ TEST_F(RemoteCliTest, JsonErrorsAreObjectsOnStdout) {
 
 // The client and the server name the same mistake with the same code.
 TEST_F(RemoteCliTest, UnknownPresetIsInvalidArgumentNamingTheFlag) {
-  CliResult r = Run("train --preset nope");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("roboemu: INVALID_ARGUMENT: --preset: "));
-  EXPECT_THAT(r.err, HasSubstr("\"nope\""));
-  EXPECT_THAT(r.err, HasSubstr("en1v4"));  // the presets it knows
+  ExpectFailure("train --preset nope", 2,
+                AllOf(HasSubstr("roboemu: INVALID_ARGUMENT: --preset: "),
+                      HasSubstr("\"nope\""),
+                      HasSubstr("en1v4")));  // the presets it knows
   auto stub = v1::Trainer::NewStub(server_->channel());
   v1::StartJobRequest request;
   request.set_preset("nope");
@@ -609,17 +574,13 @@ TEST_F(RemoteCliTest, ExitCodes) {
   EXPECT_EQ(Run("query m --pose 1,2").exit_code, 2);
   EXPECT_EQ(Run("jobs --help", false).exit_code, 0);
 
-  CliResult missing = Run("model no-such-model");
-  EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_THAT(missing.err, HasSubstr("NOT_FOUND"));
-  CliResult missing_job = Run("watch no-such-job");
-  EXPECT_EQ(missing_job.exit_code, 1);
-  EXPECT_THAT(missing_job.err, HasSubstr("NOT_FOUND"));
+  ExpectFailure("model no-such-model", 1, HasSubstr("NOT_FOUND"));
+  ExpectFailure("watch no-such-job", 1, HasSubstr("NOT_FOUND"));
 
   // Port 1 on loopback: nothing listens there.
-  CliResult unreachable = Run("jobs --server 127.0.0.1:1", false);
-  EXPECT_EQ(unreachable.exit_code, 1);
-  EXPECT_THAT(unreachable.err, HasSubstr("cannot reach server at 127.0.0.1:1"));
+  ExpectFailure("jobs --server 127.0.0.1:1", 1,
+                HasSubstr("cannot reach server at 127.0.0.1:1"),
+                /*with_server=*/false);
 }
 
 }  // namespace

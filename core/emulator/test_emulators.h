@@ -1,6 +1,6 @@
-// Small emulators for the tests of TrainedEmulator (trained_emulator_test.cc,
-// trained_emulator_text_test.cc): fixed hand-written ones and random ones of
-// every encoding.
+// Small emulators and networks for the tests that need one (first those of
+// TrainedEmulator): fixed hand-written ones, constant ones and random ones
+// of every encoding.
 #ifndef ROBOEMU_CORE_EMULATOR_TEST_EMULATORS_H_
 #define ROBOEMU_CORE_EMULATOR_TEST_EMULATORS_H_
 
@@ -38,15 +38,23 @@ inline NetworkWeights TinyNetwork() {
   return n;
 }
 
-// A network of this shape with weights uniform in [-1, 1] from Rng(seed).
-inline NetworkWeights RandomNetwork(int inputs, int hidden, int outputs,
-                                    int layers, uint64_t seed) {
+// A network of this shape with every weight `value`.
+inline NetworkWeights ConstantNetwork(int inputs, int hidden, int outputs,
+                                      int layers, double value) {
   NetworkWeights n;
   n.num_inputs = inputs;
   n.hidden_units = hidden;
   n.num_outputs = outputs;
   n.hidden_layers = layers;
-  n.weights.resize(NumNetworkParameters(inputs, hidden, outputs, layers));
+  n.weights = VectorXd::Constant(
+      NumNetworkParameters(inputs, hidden, outputs, layers), value);
+  return n;
+}
+
+// A network of this shape with weights uniform in [-1, 1] from Rng(seed).
+inline NetworkWeights RandomNetwork(int inputs, int hidden, int outputs,
+                                    int layers, uint64_t seed) {
+  NetworkWeights n = ConstantNetwork(inputs, hidden, outputs, layers, 0.0);
   Rng rng(seed);
   for (Eigen::Index i = 0; i < n.weights.size(); ++i) {
     n.weights[i] = Uniform(rng, -1, 1);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "roboemu/v1/trainer.pb.h"
@@ -41,17 +42,33 @@ class RealServerTest : public ::testing::Test {
     return RunCli(argv, options);
   }
 
+  // Runs `roboemu args` (see Run); expects exit `code` and a stderr that
+  // matches `err`.
+  void ExpectFailure(const std::string& args, int code,
+                     const ::testing::Matcher<const std::string&>& err,
+                     bool with_server = true) {
+    const CliResult r = Run(args, with_server);
+    EXPECT_EQ(r.exit_code, code) << args;
+    EXPECT_THAT(r.err, err) << args;
+  }
+
+  // Runs `roboemu args` against the server (a `--wait --json` command),
+  // asserts exit 0 and parses the job it printed into *job.
+  void RunJob(const std::string& args, v1::Job* job) {
+    const CliResult r = Run(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto status = google::protobuf::util::JsonStringToMessage(r.out, job);
+    ASSERT_TRUE(status.ok()) << status << " in " << r.out;
+  }
+
   // Trains a tiny en1v4 job (3-8-34, 30 cycles); returns it as reported by
   // `train --wait --json`.
   v1::Job TrainTiny() {
-    CliResult r =
-        Run("train --preset en1v4 --hidden 8 --patterns 80 --test-patterns 40 "
-            "--max-cycles 30 --seed 7 --wait --json");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
     v1::Job job;
-    const auto status =
-        google::protobuf::util::JsonStringToMessage(r.out, &job);
-    EXPECT_TRUE(status.ok()) << status << " in " << r.out;
+    RunJob(
+        "train --preset en1v4 --hidden 8 --patterns 80 --test-patterns 40 "
+        "--max-cycles 30 --seed 7 --wait --json",
+        &job);
     return job;
   }
 
