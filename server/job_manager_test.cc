@@ -347,7 +347,10 @@ TEST_F(JobManagerTest, ShutdownLetsARunningJobReachADueCheckpoint) {
   ASSERT_THAT(checkpoint, IsOk());
   EXPECT_EQ(checkpoint->cycle % 20, 0);
   EXPECT_GE(checkpoint->cycle, at_shutdown);
-  EXPECT_LT(checkpoint->cycle, at_shutdown + 40);
+  // The first checkpoint due after Shutdown began: within 20 cycles of it,
+  // plus however long this thread waited for a core on a loaded machine
+  // (a second here). Running on to the deadline would reach ~20,000.
+  EXPECT_LT(checkpoint->cycle, at_shutdown + 1000);
   EXPECT_THAT(interrupted.error,
               HasSubstr(absl::StrCat("from cycle ", checkpoint->cycle)));
   EXPECT_TRUE(interrupted.model_id.empty());

@@ -205,12 +205,14 @@ TEST_F(ScaleTest, KilledReplicaLosesNoJobAndNoPoint) {
     for (const JobEvent& event : *events) {
       if (event.kind != server::kJobRequeued) continue;
       // A checkpointing job killed before its first checkpoint restarts
-      // from cycle 0 too; one that never checkpoints always does.
+      // from cycle 0 too; one that never checkpoints always does. One
+      // killed after its last checkpoint (cycle 400, before the finish)
+      // resumes there.
       if (checkpointed[job.id] > 0 &&
           absl::StrContains(event.detail, "from checkpoint")) {
         EXPECT_THAT(event.detail,
                     ::testing::MatchesRegex(
-                        "lease expired: resumes from checkpoint cycle [1-3]00"
+                        "lease expired: resumes from checkpoint cycle [1-4]00"
                         ".*"))
             << job.id;
       } else {
