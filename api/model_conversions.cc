@@ -37,6 +37,7 @@ v1::Model DescribeController(const ControllerModel& model,
   const ControllerOptions& o = model.controller().options();
   v1::Model metadata;
   metadata.set_kind(v1::EMULATOR_KIND_CONTROLLER);
+  metadata.set_task(model.task());
   metadata.set_environment(std::string(environment));
   metadata.set_num_inputs(model.controller().num_inputs());
   metadata.set_network_inputs(model.controller().num_inputs());

@@ -104,6 +104,7 @@ TEST_F(ModelCliTest, ControllerShowsItsShapeAndRefusesJacobian) {
   ASSERT_EQ(shown.exit_code, 0) << shown.err;
   EXPECT_THAT(shown.out, HasSubstr("kind: controller\n"));
   EXPECT_THAT(shown.out, HasSubstr("shape: 36-4-1\n"));
+  EXPECT_THAT(shown.out, HasSubstr("task: follow_wall"));
   EXPECT_THAT(shown.out, Not(HasSubstr("rms_pct")));
   ExpectFailure(
       "model " + job.model_id() + " --jacobian", 2,

@@ -39,7 +39,9 @@ std::string ModelText(const v1::Model& m, const JacobianAccuracy* jacobian) {
       m.hidden_units(), "-", m.num_outputs(),
       "\ninputs: ", absl::StrJoin(m.input_names(), ","));
   // A controller has no rms_pct (docs/model.md §10 scores it by rollouts).
-  if (m.kind() == v1::EMULATOR_KIND_CONTROLLER) return text;
+  if (m.kind() == v1::EMULATOR_KIND_CONTROLLER) {
+    return absl::StrCat(text, "\ntask: ", m.task());
+  }
   absl::StrAppend(
       &text, "\ntrain_rms_pct: ", Pct(m.train_rms_pct()),
       "\ntest_rms_pct: ", Pct(m.test_rms_pct()), "\ncycles: ", m.cycles(),

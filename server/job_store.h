@@ -14,6 +14,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "absl/types/span.h"
@@ -150,6 +151,21 @@ absl::Status CheckReplicaId(absl::string_view replica_id);
 absl::Status CheckClaimedAttempt(int64_t attempt);
 // The FailedPrecondition of RequestStop for a job in `state`.
 absl::Status NotStoppableError(absl::string_view job_id, v1::JobState state);
+// `value`, job `job_id`'s stored `what` (a JobState or a StopReason), as
+// Enum; DataLoss "<store>: job <id> has <what> <value>" when `valid` knows
+// no such value (a damaged row or a newer server's). `store` names the
+// store as its other errors do.
+template <typename Enum>
+absl::StatusOr<Enum> StoredEnum(int value, bool (*valid)(int),
+                                absl::string_view store,
+                                absl::string_view job_id,
+                                absl::string_view what) {
+  if (!valid(value)) {
+    return absl::DataLossError(
+        absl::StrCat(store, ": job ", job_id, " has ", what, " ", value));
+  }
+  return static_cast<Enum>(value);
+}
 // The detail of a kRequeued event: "lease expired: resumes from checkpoint
 // cycle 40", or without a checkpoint "lease expired: no checkpoint,
 // restarts from cycle 0 with its curve reset".

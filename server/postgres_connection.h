@@ -131,6 +131,8 @@ class PgConnection {
 
   // Returns an error naming the store: "store <name>: <message>".
   absl::Status Error(absl::StatusCode code, absl::string_view message) const;
+  // The name its errors carry ("store <name>: ...").
+  const std::string& name() const { return name_; }
 
  private:
   PgConnection(pg_conn* conn, std::string name)

@@ -83,23 +83,6 @@ PgParams FencedJobParams(const JobRecord& job, int64_t attempt) {
   return params;
 }
 
-// Column `column` of `row`, job `job_id`'s stored `what` (a JobState or a
-// StopReason); DataLoss when `valid` knows no such value (a damaged row or
-// a newer server's).
-template <typename Enum>
-absl::StatusOr<Enum> EnumColumn(const PgConnection& connection,
-                                const PgResult& result, int row, int column,
-                                bool (*valid)(int), absl::string_view job_id,
-                                absl::string_view what) {
-  const int value = result.Int32(row, column);
-  if (!valid(value)) {
-    return connection.Error(
-        absl::StatusCode::kDataLoss,
-        absl::StrCat("job ", job_id, " has ", what, " ", value));
-  }
-  return static_cast<Enum>(value);
-}
-
 absl::StatusOr<std::vector<JobRecord>> ReadJobs(const PgConnection& connection,
                                                 const PgResult& result) {
   std::vector<JobRecord> jobs;
@@ -108,9 +91,10 @@ absl::StatusOr<std::vector<JobRecord>> ReadJobs(const PgConnection& connection,
     job.id = result.Bytes(row, 0);
     job.display_name = result.Bytes(row, 1);
     job.request = result.Bytes(row, 2);
-    ASSIGN_OR_RETURN(job.state, EnumColumn<v1::JobState>(
-                                    connection, result, row, 3,
-                                    v1::JobState_IsValid, job.id, "state"));
+    const std::string store = absl::StrCat("store ", connection.name());
+    ASSIGN_OR_RETURN(job.state, StoredEnum<v1::JobState>(
+                                    result.Int32(row, 3), v1::JobState_IsValid,
+                                    store, job.id, "state"));
     job.create_time = result.Time(row, 4);
     job.start_time = result.Time(row, 5);
     job.end_time = result.Time(row, 6);
@@ -120,9 +104,9 @@ absl::StatusOr<std::vector<JobRecord>> ReadJobs(const PgConnection& connection,
     job.test_rms_pct = result.Double(row, 10);
     job.elapsed_seconds = result.Double(row, 11);
     ASSIGN_OR_RETURN(job.stop_reason,
-                     EnumColumn<v1::StopReason>(connection, result, row, 12,
-                                                v1::StopReason_IsValid, job.id,
-                                                "stop reason"));
+                     StoredEnum<v1::StopReason>(result.Int32(row, 12),
+                                                v1::StopReason_IsValid, store,
+                                                job.id, "stop reason"));
     job.model_id = result.Bytes(row, 13);
     job.attempt = result.Int64(row, 14);
     job.replica_id = result.Bytes(row, 15);

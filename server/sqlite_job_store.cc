@@ -25,25 +25,6 @@ using sqlite::FromMicros;
 using sqlite::StmtReset;
 using sqlite::ToMicros;
 
-namespace {
-
-// Column `column`, job `job_id`'s stored `what` (a JobState or a
-// StopReason); DataLoss when `valid` knows no such value (a damaged row or
-// a newer server's).
-template <typename Enum>
-absl::StatusOr<Enum> EnumColumn(sqlite3_stmt* stmt, int column,
-                                bool (*valid)(int), absl::string_view job_id,
-                                absl::string_view what) {
-  const int value = sqlite3_column_int(stmt, column);
-  if (!valid(value)) {
-    return absl::DataLossError(
-        absl::StrCat("store: job ", job_id, " has ", what, " ", value));
-  }
-  return static_cast<Enum>(value);
-}
-
-}  // namespace
-
 absl::StatusOr<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(
     const Options& options) {
   sqlite3* db = nullptr;
@@ -310,7 +291,8 @@ absl::StatusOr<std::vector<JobRecord>> SqliteJobStore::ReadJobs(
     job.display_name = ColumnText(stmt, 1);
     job.request = ColumnText(stmt, 2);
     ASSIGN_OR_RETURN(job.state,
-                     EnumColumn<v1::JobState>(stmt, 3, v1::JobState_IsValid,
+                     StoredEnum<v1::JobState>(sqlite3_column_int(stmt, 3),
+                                              v1::JobState_IsValid, "store",
                                               job.id, "state"));
     job.create_time = FromMicros(sqlite3_column_int64(stmt, 4));
     job.start_time = FromMicros(sqlite3_column_int64(stmt, 5));
@@ -320,9 +302,10 @@ absl::StatusOr<std::vector<JobRecord>> SqliteJobStore::ReadJobs(
     job.train_rms_pct = ColumnDouble(stmt, 9);
     job.test_rms_pct = ColumnDouble(stmt, 10);
     job.elapsed_seconds = ColumnDouble(stmt, 11);
-    ASSIGN_OR_RETURN(job.stop_reason, EnumColumn<v1::StopReason>(
-                                          stmt, 12, v1::StopReason_IsValid,
-                                          job.id, "stop reason"));
+    ASSIGN_OR_RETURN(job.stop_reason,
+                     StoredEnum<v1::StopReason>(sqlite3_column_int(stmt, 12),
+                                                v1::StopReason_IsValid, "store",
+                                                job.id, "stop reason"));
     job.model_id = ColumnText(stmt, 13);
     job.attempt = sqlite3_column_int64(stmt, 14);
     job.replica_id = ColumnText(stmt, 15);

@@ -34,7 +34,8 @@ async function load() {
   facts.replaceChildren();
   const kind = enumName(model.kind, "EMULATOR_KIND_");
   fact(facts, "Name", model.display_name || "–");
-  fact(facts, "Kind", kind + " (" + model.environment + ")");
+  fact(facts, "Kind", kind + " (" + (model.task ? "task " + model.task + ", " : "") +
+       model.environment + ")");
   fact(facts, "Network", model.network_inputs + " inputs, " +
        model.hidden_layers + " x " + model.hidden_units + " tanh units, " +
        model.network_outputs + " outputs");

@@ -265,6 +265,8 @@ class Dashboard(unittest.TestCase):
         paths = ("return document.querySelectorAll("
                  "'#rollout svg polyline.path').length")
         self.wait(lambda: self.script(paths) > 0, 30, "no rollout was drawn")
+        self.assertIn("controller (task follow_wall, ",
+                      self.browser.find_element(By.ID, "facts").text)
         self.assertEqual(self.script(paths), 6)  # 6 scenes, one vehicle each
         self.assertGreaterEqual(self.script(
             "return document.querySelectorAll('#rollout svg polygon.wall')"
