@@ -252,7 +252,10 @@ int Run(const Options& options) {
     v1::StopJobRequest stop;
     stop.set_job_id(id);
     v1::Job stopped;
-    trainer->StopJob(&context, stop, &stopped);
+    const grpc::Status s = trainer->StopJob(&context, stop, &stopped);
+    if (!s.ok()) {
+      std::cerr << "StopJob " << id << ": " << s.error_message() << "\n";
+    }
   }
   return 0;
 }

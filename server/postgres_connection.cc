@@ -293,7 +293,7 @@ PgConnection::~PgConnection() { PQfinish(conn_); }
 
 absl::Status PgConnection::Error(absl::StatusCode code,
                                  absl::string_view message) const {
-  return absl::Status(code, absl::StrCat("store ", name_, ": ", message));
+  return absl::Status(code, absl::StrCat(label(), ": ", message));
 }
 
 absl::Status PgConnection::ResultError(const pg_result* result,

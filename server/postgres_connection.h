@@ -12,6 +12,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "absl/types/span.h"
@@ -131,8 +132,8 @@ class PgConnection {
 
   // Returns an error naming the store: "store <name>: <message>".
   absl::Status Error(absl::StatusCode code, absl::string_view message) const;
-  // The name its errors carry ("store <name>: ...").
-  const std::string& name() const { return name_; }
+  // What its errors start with: "store <name>".
+  std::string label() const { return absl::StrCat("store ", name_); }
 
  private:
   PgConnection(pg_conn* conn, std::string name)

@@ -86,12 +86,13 @@ PgParams FencedJobParams(const JobRecord& job, int64_t attempt) {
 absl::StatusOr<std::vector<JobRecord>> ReadJobs(const PgConnection& connection,
                                                 const PgResult& result) {
   std::vector<JobRecord> jobs;
+  // For the errors of StoredEnum, as connection.Error would name the store.
+  const std::string store = connection.label();
   for (int row = 0; row < result.rows(); ++row) {
     JobRecord job;
     job.id = result.Bytes(row, 0);
     job.display_name = result.Bytes(row, 1);
     job.request = result.Bytes(row, 2);
-    const std::string store = absl::StrCat("store ", connection.name());
     ASSIGN_OR_RETURN(job.state, StoredEnum<v1::JobState>(
                                     result.Int32(row, 3), v1::JobState_IsValid,
                                     store, job.id, "state"));
