@@ -49,24 +49,27 @@ absl::StatusOr<MatrixXd> MatrixFromPacked(
         absl::StrCat(path, ": must hold row_count x ", width, " = ",
                      rows * width, " values, got ", values.size()));
   }
-  MatrixXd matrix(rows, width);
-  for (int i = 0; i < values.size(); ++i) {
-    const double v = values.Get(i);
-    if (!std::isfinite(v)) {
-      return NonFiniteError(absl::StrCat(path, "[", i, "]"), v);
+  // Row after row: the transposed view of a width x rows column-major map.
+  const Eigen::Map<const MatrixXd> transposed(values.data(), width, rows);
+  if (!transposed.allFinite()) {
+    for (int i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values.Get(i))) {
+        return NonFiniteError(absl::StrCat(path, "[", i, "]"), values.Get(i));
+      }
     }
-    matrix(i / width, i % width) = v;
   }
+  MatrixXd matrix = transposed.transpose();
   return matrix;
 }
 
 void MatrixToPacked(const MatrixXd& matrix, Eigen::Index first,
                     Eigen::Index count,
                     google::protobuf::RepeatedField<double>* values) {
-  values->Reserve(values->size() + static_cast<int>(count * matrix.cols()));
-  for (Eigen::Index r = first; r < first + count; ++r) {
-    for (Eigen::Index c = 0; c < matrix.cols(); ++c) values->Add(matrix(r, c));
-  }
+  const int added = static_cast<int>(count * matrix.cols());
+  values->Reserve(values->size() + added);
+  // Row after row: a column-major cols x count map of the new values.
+  Eigen::Map<MatrixXd>(values->AddNAlreadyReserved(added), matrix.cols(),
+                       count) = matrix.middleRows(first, count).transpose();
 }
 
 void MatricesToPacked(const std::vector<MatrixXd>& matrices, size_t first,

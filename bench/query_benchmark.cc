@@ -7,9 +7,13 @@
 // With --training-jobs N the calls are timed while N long jobs train on the
 // same server (stopped at the end): what training costs a querying client.
 //
+// With --in-flight N the packed batches are also sent by N threads at once
+// over the one channel: the throughput of a client that keeps N calls in
+// flight rather than waiting for each answer.
+//
 //   roboemu_query_benchmark [--server ADDR] [--calls 5000] [--batches 50]
 //                           [--batch-rows 1000] [--hidden 40]
-//                           [--training-jobs 0]
+//                           [--training-jobs 0] [--in-flight 1]
 #include <grpcpp/grpcpp.h>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +30,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/embedded_server.h"
+#include "core/base/process_tuning.h"
 #include "core/base/random.h"
 #include "roboemu/v1/emulators.grpc.pb.h"
 #include "roboemu/v1/trainer.grpc.pb.h"
@@ -44,6 +49,7 @@ struct Options {
   int batch_rows = 1000;
   int hidden = 40;
   int training_jobs = 0;
+  int in_flight = 1;
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -154,8 +160,11 @@ int Run(const Options& options) {
   }
 
   roboemu::Rng rng(12345);
-  auto query = [&](const v1::QueryRequest& request) {
-    v1::QueryResponse response;
+  // The answer's message is reused from call to call, as a client asking
+  // batch after batch would: its repeated fields keep their capacity.
+  auto query = [&](const v1::QueryRequest& request,
+                   v1::QueryResponse& response) {
+    response.Clear();
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() +
                          std::chrono::seconds(30));
@@ -176,13 +185,14 @@ int Run(const Options& options) {
     r.set_model_id(model_id);
     AddRandomPose(rng, &r);
   }
-  for (int i = 0; i < options.warmup; ++i) query(singles[i]);
+  v1::QueryResponse answer;
+  for (int i = 0; i < options.warmup; ++i) query(singles[i], answer);
   std::vector<double> micros;
   micros.reserve(options.calls);
   const Clock::time_point single_start = Clock::now();
   for (int i = 0; i < options.calls; ++i) {
     const Clock::time_point t0 = Clock::now();
-    query(singles[options.warmup + i]);
+    query(singles[options.warmup + i], answer);
     micros.push_back(
         std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
@@ -206,13 +216,13 @@ int Run(const Options& options) {
   // Milliseconds of each timed call, after two warm-up calls.
   auto time_batches = [&](const std::vector<v1::QueryRequest>& requests,
                           double* seconds) {
-    query(requests[0]);
-    query(requests[1]);
+    query(requests[0], answer);
+    query(requests[1], answer);
     std::vector<double> ms;
     const Clock::time_point start = Clock::now();
     for (size_t i = 2; i < requests.size(); ++i) {
       const Clock::time_point t0 = Clock::now();
-      query(requests[i]);
+      query(requests[i], answer);
       ms.push_back(
           std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
@@ -222,6 +232,23 @@ int Run(const Options& options) {
   double batch_seconds = 0.0, packed_seconds = 0.0;
   const std::vector<double> batch_ms = time_batches(batches, &batch_seconds);
   const std::vector<double> packed_ms = time_batches(packed, &packed_seconds);
+  // The same packed calls from in_flight threads at once, each its share.
+  double concurrent_seconds = 0.0;
+  if (options.in_flight > 1) {
+    std::vector<std::thread> senders;
+    const Clock::time_point start = Clock::now();
+    for (int t = 0; t < options.in_flight; ++t) {
+      senders.emplace_back([&, t] {
+        v1::QueryResponse own_answer;
+        for (size_t i = 2 + t; i < packed.size(); i += options.in_flight) {
+          query(packed[i], own_answer);
+        }
+      });
+    }
+    for (std::thread& sender : senders) sender.join();
+    concurrent_seconds =
+        std::chrono::duration<double>(Clock::now() - start).count();
+  }
 
   std::printf(
       "roboemu query benchmark: server %s, model %s (3-%d-34), "
@@ -247,6 +274,14 @@ int Run(const Options& options) {
   };
   print_batches("rows", batch_ms, batch_seconds);
   print_batches("packed", packed_ms, packed_seconds);
+  if (options.in_flight > 1) {
+    std::printf(
+        "%-28s %32s %10.0f rows/s\n",
+        absl::StrFormat("  packed, %d in flight", options.in_flight).c_str(),
+        "",
+        static_cast<double>(options.batch_rows) * options.batches /
+            concurrent_seconds);
+  }
   for (const std::string& id : training) {
     grpc::ClientContext context;
     v1::StopJobRequest stop;
@@ -263,6 +298,7 @@ int Run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  roboemu::TuneProcess();  // as the CLI and the server run
   Options options;
   CLI::App app{"roboemu Query latency and throughput over loopback"};
   app.add_option("--server", options.server,
@@ -286,6 +322,10 @@ int main(int argc, char** argv) {
   app.add_option("--batch-rows", options.batch_rows, "rows per batch")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--in-flight", options.in_flight,
+                 "packed calls sent at once for a throughput run too")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   app.add_option("--hidden", options.hidden, "hidden units of the model")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));

@@ -292,12 +292,14 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
         absl::StrFormat("query.inputs: must have %d columns (%s), got %d",
                         num_inputs(), spec_.name, inputs.cols()));
   }
-  for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
-    for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
-      if (!std::isfinite(inputs(r, c))) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "query.inputs: row %d column %d: must be finite, got %g", r, c,
-            inputs(r, c)));
+  if (!inputs.allFinite()) {
+    for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
+      for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
+        if (!std::isfinite(inputs(r, c))) {
+          return absl::InvalidArgumentError(absl::StrFormat(
+              "query.inputs: row %d column %d: must be finite, got %g", r, c,
+              inputs(r, c)));
+        }
       }
     }
   }

@@ -1,14 +1,20 @@
 // A vectorised tanh for double. Eigen 3.4 vectorises tanh only for float;
-// the hidden layer of Mlp<double> (docs/model.md §6) needs a fast one too.
+// the hidden layer of Mlp<double> (docs/model.md §6) and every query of a
+// trained emulator need a fast one too.
 //
 // Formula (Cephes' tanh): for |x| < 0.625 the rational approximation
 //   tanh(x) = x + x z P(z) / Q(z),  z = x^2
 // (relative error below 3e-16 there); otherwise
 //   tanh(x) = sign(x) (1 - 2 / (exp(2 min(|x|, 22)) + 1)),
 // which has no cancellation for |x| >= 0.625, and where clamping at 22 is
-// exact in double (1 - tanh(22) < 2^-60). The packet path evaluates both
-// branches with Eigen's vectorised exp and blends them with a mask, so an
-// expression such as m.unaryExpr(FastTanhOp()) runs in SIMD registers.
+// exact in double (1 - tanh(22) < 2^-60). Both branches are evaluated on
+// the whole packet and blended with a mask, and neither uses the divider,
+// whose throughput (one packet per ~16 cycles) would cost more than all the
+// rest: exp(y) is 2^k e^r with r = y - k ln 2 in [-ln 2 / 2, ln 2 / 2] and
+// e^r its Taylor polynomial of degree 13 (truncation below 5e-18), and the
+// one quotient of either branch is a reciprocal estimate refined by Newton
+// steps. The scalar path runs the packet path on one lane, so every element
+// has the same bits wherever it sits in a matrix.
 #ifndef ROBOEMU_CORE_NN_FAST_TANH_H_
 #define ROBOEMU_CORE_NN_FAST_TANH_H_
 
@@ -31,16 +37,9 @@ struct FastTanhOp {
   static constexpr double kQ2 = 4.84406305325125486048E3;
 
   double operator()(const double& x) const {
-    const double ax = std::fabs(x);
-    if (ax < kSmall) {
-      const double z = x * x;
-      const double p = (kP0 * z + kP1) * z + kP2;
-      const double q = ((z + kQ0) * z + kQ1) * z + kQ2;
-      return x + x * z * (p / q);
-    }
-    const double s = std::exp(2.0 * std::fmin(ax, kClamp));
-    const double t = 1.0 - 2.0 / (s + 1.0);
-    return x < 0 ? -t : t;
+    return Eigen::internal::pfirst(
+        packetOp(Eigen::internal::pset1<
+                 typename Eigen::internal::packet_traits<double>::type>(x)));
   }
 
   template <typename Packet>
@@ -56,19 +55,89 @@ struct FastTanhOp {
                                z, ei::pset1<Packet>(kQ2));
     const Packet clamped = ei::pmin(ax, ei::pset1<Packet>(kClamp));
     const Packet one = ei::pset1<Packet>(1.0);
-    const Packet s = ei::pexp(ei::padd(clamped, clamped));
-    // One division for both branches (a packet division costs as much as
-    // the rest): lane by lane, the same operations as the scalar path.
+    const Packet s = ExpOfSmallPositive(ei::padd(clamped, clamped));
+    // One quotient for both branches, lane by lane.
     const Packet is_small = ei::pcmp_lt(ax, ei::pset1<Packet>(kSmall));
     const Packet ratio =
-        ei::pdiv(ei::pselect(is_small, ei::pmul(ei::pmul(x, z), p),
-                             ei::pset1<Packet>(2.0)),
-                 ei::pselect(is_small, q, ei::padd(s, one)));
+        Divide(ei::pselect(is_small, ei::pmul(ei::pmul(x, z), p),
+                           ei::pset1<Packet>(2.0)),
+               ei::pselect(is_small, q, ei::padd(s, one)));
     const Packet small = ei::padd(x, ratio);
     const Packet t = ei::psub(one, ratio);
     const Packet large =
         ei::pselect(ei::pcmp_lt(x, ei::pzero(x)), ei::pnegate(t), t);
     return ei::pselect(is_small, small, large);
+  }
+
+ private:
+  // exp(y) for y in [0, 2 kClamp]: 2^k e^r, k = round(y / ln 2), r reduced
+  // with ln 2 in two parts (Cephes' C1 has few bits, so k C1 is exact).
+  template <typename Packet>
+  static Packet ExpOfSmallPositive(const Packet& y) {
+    namespace ei = Eigen::internal;
+    // Adding 1.5 * 2^52 rounds to an integer (round to nearest).
+    const Packet round_magic = ei::pset1<Packet>(6755399441055744.0);
+    const Packet k = ei::psub(
+        ei::pmadd(y, ei::pset1<Packet>(1.4426950408889634074), round_magic),
+        round_magic);
+    Packet r =
+        ei::pmadd(ei::pnegate(k), ei::pset1<Packet>(0.693145751953125), y);
+    r = ei::pmadd(ei::pnegate(k), ei::pset1<Packet>(1.42860682030941723212e-6),
+                  r);
+    // Estrin's scheme over c_n = 1/n!, n <= 13: four levels of independent
+    // multiply-adds rather than a chain of thirteen.
+    const Packet r2 = ei::pmul(r, r);
+    const Packet r4 = ei::pmul(r2, r2);
+    const Packet r8 = ei::pmul(r4, r4);
+    auto pair = [&r](double c0, double c1) {
+      return ei::pmadd(ei::pset1<Packet>(c1), r, ei::pset1<Packet>(c0));
+    };
+    const Packet e01 = pair(1.0, 1.0), e23 = pair(1.0 / 2, 1.0 / 6),
+                 e45 = pair(1.0 / 24, 1.0 / 120),
+                 e67 = pair(1.0 / 720, 1.0 / 5040),
+                 e89 = pair(1.0 / 40320, 1.0 / 362880),
+                 e1011 = pair(1.0 / 3628800, 1.0 / 39916800),
+                 e1213 = pair(1.0 / 479001600, 1.0 / 6227020800);
+    const Packet e03 = ei::pmadd(e23, r2, e01), e47 = ei::pmadd(e67, r2, e45),
+                 e811 = ei::pmadd(e1011, r2, e89);
+    const Packet e07 = ei::pmadd(e47, r4, e03),
+                 e813 = ei::pmadd(e1213, r4, e811);
+    const Packet e = ei::pmadd(e813, r8, e07);
+    return ei::pmul(e, PowerOfTwo(k));
+  }
+
+  // 2^k for whole k in [0, 64].
+  template <typename Packet>
+  static Packet PowerOfTwo(const Packet& k) {
+    namespace ei = Eigen::internal;
+#ifdef EIGEN_VECTORIZE_AVX512
+    if constexpr (ei::unpacket_traits<Packet>::size == 8) {
+      // k + 1023 lands in the low mantissa bits of 2^52 + k + 1023; shifted
+      // into the exponent field, it is the biased exponent of 2^k.
+      const Packet biased = ei::padd(k, ei::pset1<Packet>(4503599627371519.0));
+      return _mm512_castsi512_pd(
+          _mm512_slli_epi64(_mm512_castpd_si512(biased), 52));
+    }
+#endif
+    return ei::pldexp(ei::pset1<Packet>(1.0), k);
+  }
+
+  // num / den for den > 0: a 14-bit reciprocal estimate, one Newton step
+  // (error ~2^-28), then one correction of the quotient by its residual,
+  // which squares that error again.
+  template <typename Packet>
+  static Packet Divide(const Packet& num, const Packet& den) {
+    namespace ei = Eigen::internal;
+#ifdef EIGEN_VECTORIZE_AVX512
+    if constexpr (ei::unpacket_traits<Packet>::size == 8) {
+      const Packet one = ei::pset1<Packet>(1.0);
+      Packet r = _mm512_rcp14_pd(den);
+      r = ei::pmadd(r, ei::pmadd(ei::pnegate(den), r, one), r);
+      const Packet q = ei::pmul(num, r);
+      return ei::pmadd(ei::pmadd(ei::pnegate(den), q, num), r, q);
+    }
+#endif
+    return ei::pdiv(num, den);
   }
 };
 
@@ -145,8 +214,7 @@ template <>
 struct functor_traits<roboemu::FastTanhOp> {
   enum {
     Cost = 40 * NumTraits<double>::MulCost,
-    PacketAccess = (packet_traits<double>::HasExp != 0) &
-                   (packet_traits<double>::HasDiv != 0) &
+    PacketAccess = (packet_traits<double>::HasDiv != 0) &
                    (packet_traits<double>::HasAbs != 0) &
                    (packet_traits<double>::HasMin != 0)
   };

@@ -75,6 +75,22 @@ TEST(FastTanhTest, IsOdd) {
   for (int i = 0; i < 500; ++i) EXPECT_EQ(pos(0, i), -neg(0, i));
 }
 
+// A value's tanh has the same bits in a packet, in the scalar tail of a
+// matrix and alone: the scalar path runs the packet path on one lane.
+TEST(FastTanhTest, SameBitsWhereverTheValueSits) {
+  const int n = 37;  // whole packets and a scalar tail
+  MatrixXd m(1, n);
+  for (int i = 0; i < n; ++i) m(0, i) = -3.0 + 0.173 * i;
+  const MatrixXd xs = m;
+  MatrixXd reversed = xs.rowwise().reverse();
+  TanhInPlace<double>(m);
+  TanhInPlace<double>(reversed);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(m(0, i), FastTanhOp()(xs(0, i))) << i;
+    EXPECT_EQ(m(0, i), reversed(0, n - 1 - i)) << i;
+  }
+}
+
 TEST(FastTanhTest, FloatMatchesStdTanh) {
   MatrixX<float> m(1, 3);
   m << -1.0f, 0.0f, 0.5f;
