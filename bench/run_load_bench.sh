@@ -47,15 +47,12 @@ for binary in "$server_bin" "$cli" "$bench"; do
   fi
 done
 
+source "$(dirname "$0")/../scripts/lib/server.sh"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/roboemu-load.XXXXXX")
-server_pid=""
 bench_pids=()
 cleanup() {
   for pid in "${bench_pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  if [[ -n $server_pid ]] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
+  stop_roboemu_server || true
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -65,20 +62,8 @@ json_field() {
   /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin).get(sys.argv[1], ""))' "$1"
 }
 
-"$server_bin" --listen=127.0.0.1:0 --port-file="$tmp/port" --db="$tmp/load.db" \
-  --max-running-jobs=2 2>"$tmp/server.log" &
-server_pid=$!
-for _ in $(seq 300); do
-  [[ -s $tmp/port ]] && break
-  if ! kill -0 "$server_pid" 2>/dev/null; then
-    echo "run_load_bench: the server exited:" >&2
-    cat "$tmp/server.log" >&2
-    exit 1
-  fi
-  sleep 0.1
-done
-[[ -s $tmp/port ]] || { echo "run_load_bench: no port file" >&2; exit 1; }
-address=127.0.0.1:$(cat "$tmp/port")
+start_roboemu_server run_load_bench "$server_bin" "$tmp" --db="$tmp/load.db" \
+  --max-running-jobs=2
 remote=(--server "$address" --timeout 60)
 
 # The model to query: a small en1 emulator (3 inputs, 34 outputs).

@@ -43,31 +43,16 @@ for binary in "$server_bin" "$cli"; do
   fi
 done
 
+source "$(dirname "$0")/../scripts/lib/server.sh"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/roboemu-tta.XXXXXX")
-server_pid=""
 cleanup() {
-  if [[ -n $server_pid ]] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
+  stop_roboemu_server || true
   rm -rf "$tmp"
 }
 trap cleanup EXIT
 
-"$server_bin" --listen=127.0.0.1:0 --port-file="$tmp/port" --db="$tmp/tta.db" \
-  --threads="$threads" --max-running-jobs=1 2>"$tmp/server.log" &
-server_pid=$!
-for _ in $(seq 300); do
-  [[ -s $tmp/port ]] && break
-  if ! kill -0 "$server_pid" 2>/dev/null; then
-    echo "run_time_to_accuracy: the server exited:" >&2
-    cat "$tmp/server.log" >&2
-    exit 1
-  fi
-  sleep 0.1
-done
-[[ -s $tmp/port ]] || { echo "run_time_to_accuracy: no port file" >&2; exit 1; }
-address=127.0.0.1:$(cat "$tmp/port")
+start_roboemu_server run_time_to_accuracy "$server_bin" "$tmp" \
+  --db="$tmp/tta.db" --threads="$threads" --max-running-jobs=1
 
 runs=()
 IFS=, read -ra preset_list <<<"$presets"

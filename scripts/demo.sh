@@ -49,14 +49,10 @@ cli="$build/client/roboemu"
 server_bin="$build/server/roboemu-server"
 
 # --- server -----------------------------------------------------------------
+source "$root/scripts/lib/server.sh"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/roboemu-demo.XXXXXX")
-server_pid=""
 cleanup() {
-  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-    echo "server stopped"
-  fi
+  if stop_roboemu_server; then echo "server stopped"; fi
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -64,22 +60,9 @@ trap 'exit 130' INT TERM
 
 [ -n "$db" ] || db="$tmp/store.db"
 step "Starting roboemu-server (store: $db)"
-"$server_bin" --listen=127.0.0.1:0 --port-file="$tmp/port" --db="$db" \
-  >"$tmp/server.log" 2>&1 &
-server_pid=$!
-for _ in $(seq 1 300); do
-  [ -s "$tmp/port" ] && break
-  if ! kill -0 "$server_pid" 2>/dev/null; then
-    echo "roboemu-server exited:" >&2
-    cat "$tmp/server.log" >&2
-    exit 1
-  fi
-  sleep 0.1
-done
-[ -s "$tmp/port" ] || { echo "roboemu-server did not start" >&2; exit 1; }
-addr="127.0.0.1:$(tr -d '[:space:]' <"$tmp/port")"
-s=(--server "$addr")
-echo "listening on $addr"
+start_roboemu_server demo "$server_bin" "$tmp" --db="$db"
+s=(--server "$address")
+echo "listening on $address"
 
 # --- train ------------------------------------------------------------------
 step "Training preset $preset for at most $seconds s (live)"
