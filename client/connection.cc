@@ -41,8 +41,6 @@ void AddIdCommand(CLI::App* parent, const std::string& name,
   options->command->add_option("id", options->id, id_help)->required();
 }
 
-namespace {}  // namespace
-
 absl::StatusOr<std::shared_ptr<grpc::Channel>> Connect(
     const RemoteFlags& flags) {
   grpc::ChannelArguments args;

@@ -16,27 +16,46 @@
 namespace roboemu {
 namespace {
 
-// NetworkJacobian for hidden_layers > 1: the chain rule layer by layer,
-// J_l = diag(1 - h_l^2) W_l J_{l-1} with J_0 = I, then J = W_out J_L.
+// NetworkJacobian for hidden_layers > 1, by the chain rule
+// J = W_out D_L W_L ... D_1 W_1 with D_l = diag(1 - h_l^2), multiplied from
+// the narrow end: from the left (a row per output) when there are fewer
+// outputs than inputs, as for a per-sensor emulator (one reading, 96 x 96
+// middle layers: o h^2 multiply-adds rather than h^2 n), else from the
+// right.
 void DeepJacobian(const NetworkWeights& network,
                   const Eigen::Ref<const VectorXd>& scaled_input,
                   MatrixXd* jacobian) {
   const int h = network.hidden_units;
+  const int layers = network.hidden_layers;
+  std::vector<Eigen::Map<const MatrixXd>> w;
+  std::vector<VectorXd> slopes;
+  w.reserve(layers);
+  slopes.reserve(layers);
   const double* p = network.weights.data();
   VectorXd activation = scaled_input;
-  MatrixXd chain = MatrixXd::Identity(network.num_inputs, network.num_inputs);
-  for (int l = 0; l < network.hidden_layers; ++l) {
+  for (int l = 0; l < layers; ++l) {
     const int fan_in = l == 0 ? network.num_inputs : h;
-    const Eigen::Map<const MatrixXd> w(p, h, fan_in);
+    w.emplace_back(p, h, fan_in);
     const Eigen::Map<const VectorXd> b(p + int64_t{h} * fan_in, h);
-    MatrixXd pre = w * activation + b;
+    MatrixXd pre = w.back() * activation + b;
     TanhInPlace<double>(pre);
     activation = pre.col(0);
-    const VectorXd slope = 1.0 - activation.array().square();
-    chain = slope.asDiagonal() * (w * chain);
+    slopes.push_back(1.0 - activation.array().square());
     p += int64_t{h} * (fan_in + 1);
   }
   const Eigen::Map<const MatrixXd> w_out(p, network.num_outputs, h);
+  if (network.num_outputs < network.num_inputs) {
+    MatrixXd rows = w_out;
+    for (int l = layers - 1; l >= 0; --l) {
+      rows = (rows * slopes[l].asDiagonal()) * w[l];
+    }
+    *jacobian = std::move(rows);
+    return;
+  }
+  MatrixXd chain = slopes[0].asDiagonal() * w[0];
+  for (int l = 1; l < layers; ++l) {
+    chain = slopes[l].asDiagonal() * (w[l] * chain);
+  }
   *jacobian = w_out * chain;
 }
 

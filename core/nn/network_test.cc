@@ -146,15 +146,21 @@ TEST(DeepNetworkTest, EvaluateMatchesHandComputed) {
   }
 }
 
+// More outputs than inputs (the product runs from the inputs' side) and
+// fewer, as a per-sensor emulator's one reading (from the outputs' side).
 TEST(DeepNetworkTest, JacobianMatchesFiniteDifferences) {
-  for (int layers : {2, 3, 4}) {
-    const NetworkWeights n = RandomDeepNetwork(5, 12, layers, 7, 10 + layers);
-    VectorXd x(5);
-    x << 0.1, -0.5, 0.9, 0.3, -0.2;
-    SCOPED_TRACE(layers);
-    const MatrixXd jacobian = CheckedJacobian(n, x);
-    EXPECT_EQ(jacobian.rows(), 7);
-    EXPECT_GT(jacobian.norm(), 1e-3);
+  for (int outputs : {7, 3, 1}) {
+    for (int layers : {2, 3, 4}) {
+      const NetworkWeights n =
+          RandomDeepNetwork(5, 12, layers, outputs, 10 * outputs + layers);
+      VectorXd x(5);
+      x << 0.1, -0.5, 0.9, 0.3, -0.2;
+      SCOPED_TRACE(::testing::Message()
+                   << outputs << " outputs, " << layers << " layers");
+      const MatrixXd jacobian = CheckedJacobian(n, x);
+      EXPECT_EQ(jacobian.rows(), outputs);
+      EXPECT_GT(jacobian.norm(), 1e-3);
+    }
   }
 }
 
