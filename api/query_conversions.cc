@@ -1,10 +1,12 @@
 #include "api/query_conversions.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "api/field_checks.h"
+#include "core/base/status_macros.h"
 
 namespace roboemu::api {
 
@@ -41,7 +43,7 @@ void MatrixToRows(const MatrixXd& matrix,
   }
 }
 
-absl::StatusOr<MatrixXd> MatrixFromPacked(
+absl::StatusOr<MatrixXd> ColumnsFromPacked(
     const google::protobuf::RepeatedField<double>& values, int64_t rows,
     int width, absl::string_view path) {
   if (rows < 0 || values.size() != rows * width) {
@@ -49,17 +51,32 @@ absl::StatusOr<MatrixXd> MatrixFromPacked(
         absl::StrCat(path, ": must hold row_count x ", width, " = ",
                      rows * width, " values, got ", values.size()));
   }
-  // Row after row: the transposed view of a width x rows column-major map.
-  const Eigen::Map<const MatrixXd> transposed(values.data(), width, rows);
-  if (!transposed.allFinite()) {
+  const Eigen::Map<const MatrixXd> columns(values.data(), width, rows);
+  if (!columns.allFinite()) {
     for (int i = 0; i < values.size(); ++i) {
       if (!std::isfinite(values.Get(i))) {
         return NonFiniteError(absl::StrCat(path, "[", i, "]"), values.Get(i));
       }
     }
   }
-  MatrixXd matrix = transposed.transpose();
-  return matrix;
+  return MatrixXd(columns);
+}
+
+absl::StatusOr<MatrixXd> MatrixFromPacked(
+    const google::protobuf::RepeatedField<double>& values, int64_t rows,
+    int width, absl::string_view path) {
+  ASSIGN_OR_RETURN(const MatrixXd columns,
+                   ColumnsFromPacked(values, rows, width, path));
+  return MatrixXd(columns.transpose());
+}
+
+void ColumnsToPacked(const MatrixXd& columns, Eigen::Index first,
+                     Eigen::Index count,
+                     google::protobuf::RepeatedField<double>* values) {
+  const int added = static_cast<int>(count * columns.rows());
+  values->Reserve(values->size() + added);
+  const double* from = columns.data() + first * columns.rows();
+  std::copy(from, from + added, values->AddNAlreadyReserved(added));
 }
 
 void MatrixToPacked(const MatrixXd& matrix, Eigen::Index first,

@@ -34,10 +34,20 @@ void MatrixToFlatRow(const MatrixXd& matrix,
 absl::StatusOr<MatrixXd> MatrixFromPacked(
     const google::protobuf::RepeatedField<double>& values, int64_t rows,
     int width, absl::string_view path);
+// The same as a `width` x rows matrix, one column per row: the packed
+// values as they are (TrainedEmulator::QueryColumns' layout).
+absl::StatusOr<MatrixXd> ColumnsFromPacked(
+    const google::protobuf::RepeatedField<double>& values, int64_t rows,
+    int width, absl::string_view path);
 // Appends `count` rows of `matrix` from `first`, row after row.
 void MatrixToPacked(const MatrixXd& matrix, Eigen::Index first,
                     Eigen::Index count,
                     google::protobuf::RepeatedField<double>* values);
+// Appends `count` columns of `columns` from `first`, each as a packed row
+// (one copy of contiguous memory).
+void ColumnsToPacked(const MatrixXd& columns, Eigen::Index first,
+                     Eigen::Index count,
+                     google::protobuf::RepeatedField<double>* values);
 // Appends `count` matrices of `matrices` from `first`, each flattened row
 // by row (a Jacobian's d output / d input, outputs major).
 void MatricesToPacked(const std::vector<MatrixXd>& matrices, size_t first,

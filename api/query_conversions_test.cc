@@ -69,6 +69,32 @@ TEST(MatrixFromPackedTest, ReadsRowAfterRowAndNamesTheBadValue) {
                        StartsWith("packed[4]: must be finite")));
 }
 
+TEST(ColumnsFromPackedTest, OneColumnPerRowAndTheSameErrors) {
+  google::protobuf::RepeatedField<double> values;
+  for (int i = 0; i < 6; ++i) values.Add(i);
+  auto columns = ColumnsFromPacked(values, 2, 3, "packed");
+  ASSERT_THAT(columns, IsOk());
+  MatrixXd expected(3, 2);
+  expected << 0, 3, 1, 4, 2, 5;
+  EXPECT_EQ(*columns, expected);
+  EXPECT_THAT(ColumnsFromPacked(values, 3, 3, "packed"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "packed: must hold row_count x 3 = 9 values, got 6"));
+  values.Set(4, kInf);
+  EXPECT_THAT(ColumnsFromPacked(values, 2, 3, "packed"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       StartsWith("packed[4]: must be finite")));
+}
+
+TEST(ColumnsToPackedTest, ColumnsFromAnOffsetAsRows) {
+  MatrixXd columns(2, 3);
+  columns << 1, 3, 5, 2, 4, 6;
+  google::protobuf::RepeatedField<double> values;
+  values.Add(-1);
+  ColumnsToPacked(columns, 1, 2, &values);
+  EXPECT_THAT(values, ElementsAre(-1, 3, 4, 5, 6));
+}
+
 TEST(MatrixToPackedTest, RowsAndMatricesRowMajorFromAnOffset) {
   MatrixXd matrix(3, 2);
   matrix << 1, 2, 3, 4, 5, 6;

@@ -9,11 +9,13 @@
 //
 // With --in-flight N the packed batches are also sent by N threads at once
 // over the one channel: the throughput of a client that keeps N calls in
-// flight rather than waiting for each answer.
+// flight rather than waiting for each answer. --streams calls of
+// QueryStream with --stream-rows rows each give the streamed rate.
 //
 //   roboemu_query_benchmark [--server ADDR] [--calls 5000] [--batches 50]
 //                           [--batch-rows 1000] [--hidden 40]
 //                           [--training-jobs 0] [--in-flight 1]
+//                           [--streams 5] [--stream-rows 100000]
 #include <grpcpp/grpcpp.h>
 
 #include <CLI/CLI.hpp>
@@ -50,6 +52,8 @@ struct Options {
   int hidden = 40;
   int training_jobs = 0;
   int in_flight = 1;
+  int streams = 5;
+  int stream_rows = 100000;
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -250,6 +254,37 @@ int Run(const Options& options) {
         std::chrono::duration<double>(Clock::now() - start).count();
   }
 
+  // Large queries streamed back in chunks, one call at a time.
+  v1::QueryRequest streamed;
+  streamed.set_model_id(model_id);
+  streamed.set_row_count(options.stream_rows);
+  for (int i = 0; i < options.stream_rows; ++i) {
+    const v1::Row& row = batches[i % batches.size()].inputs(
+        (i / batches.size()) % options.batch_rows);
+    for (double v : row.values()) streamed.add_packed(v);
+  }
+  std::vector<double> stream_ms;
+  double stream_seconds = 0.0;
+  for (int call = 0; call < options.streams; ++call) {
+    const Clock::time_point t0 = Clock::now();
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() +
+                         std::chrono::seconds(300));
+    std::unique_ptr<grpc::ClientReader<v1::QueryChunk>> reader =
+        emulators->QueryStream(&context, streamed);
+    v1::QueryChunk chunk;
+    int64_t answered = 0;
+    while (reader->Read(&chunk)) answered += chunk.row_count();
+    const grpc::Status s = reader->Finish();
+    if (!s.ok() || answered != options.stream_rows) {
+      std::cerr << "QueryStream: " << s.error_message() << "\n";
+      return 1;
+    }
+    stream_ms.push_back(
+        std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    stream_seconds += stream_ms.back() / 1e3;
+  }
+
   std::printf(
       "roboemu query benchmark: server %s, model %s (3-%d-34), "
       "loopback, one client, %d jobs training\n",
@@ -282,6 +317,14 @@ int Run(const Options& options) {
         static_cast<double>(options.batch_rows) * options.batches /
             concurrent_seconds);
   }
+  std::printf("%-28s %8.2fms %8.2fms %8.2fms %10.0f rows/s\n",
+              absl::StrFormat("QueryStream %d rows x %d", options.stream_rows,
+                              options.streams)
+                  .c_str(),
+              Percentile(stream_ms, 0.50), Percentile(stream_ms, 0.99),
+              stream_seconds * 1e3 / options.streams,
+              static_cast<double>(options.stream_rows) * options.streams /
+                  stream_seconds);
   for (const std::string& id : training) {
     grpc::ClientContext context;
     v1::StopJobRequest stop;
@@ -326,6 +369,13 @@ int main(int argc, char** argv) {
                  "packed calls sent at once for a throughput run too")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  app.add_option("--streams", options.streams, "timed QueryStream calls")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stream-rows", options.stream_rows,
+                 "rows per QueryStream call")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
   app.add_option("--hidden", options.hidden, "hidden units of the model")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));

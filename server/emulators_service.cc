@@ -179,23 +179,28 @@ EmulatorsServiceImpl::PrepareQuery(const v1::QueryRequest& request) const {
   query.emulator = std::move(model.emulator);
   const int width = query.emulator->num_inputs();
   if (nested) {
-    ASSIGN_OR_RETURN(query.inputs,
+    ASSIGN_OR_RETURN(const MatrixXd inputs,
                      api::MatrixFromRows(request.inputs(), width, "inputs"));
+    query.input_columns = inputs.transpose();
   } else {
-    ASSIGN_OR_RETURN(query.inputs, api::MatrixFromPacked(request.packed(), rows,
-                                                         width, "packed"));
+    ASSIGN_OR_RETURN(
+        query.input_columns,
+        api::ColumnsFromPacked(request.packed(), rows, width, "packed"));
   }
   return query;
 }
 
 absl::Status EmulatorsServiceImpl::Evaluate(const PreparedQuery& query,
                                             bool want_jacobian,
-                                            MatrixXd* outputs,
+                                            MatrixXd* output_columns,
                                             std::vector<MatrixXd>* jacobians) {
   const absl::Time start = absl::Now();
-  RETURN_IF_ERROR(query.emulator->Query(query.inputs, outputs,
-                                        want_jacobian ? jacobians : nullptr));
-  if (metrics_.rows != nullptr) metrics_.rows->Increment(query.inputs.rows());
+  RETURN_IF_ERROR(
+      query.emulator->QueryColumns(query.input_columns, output_columns,
+                                   want_jacobian ? jacobians : nullptr));
+  if (metrics_.rows != nullptr) {
+    metrics_.rows->Increment(query.input_columns.cols());
+  }
   if (metrics_.duration_seconds != nullptr) {
     metrics_.duration_seconds->Observe(
         absl::ToDoubleSeconds(absl::Now() - start));
@@ -232,17 +237,19 @@ grpc::Status EmulatorsServiceImpl::Query(grpc::ServerContext*,
           request->want_jacobian() ? " with Jacobians" : "",
           " for this model): use QueryStream"));
     }
-    MatrixXd outputs;
+    MatrixXd output_columns;
     std::vector<MatrixXd> jacobians;
     RETURN_IF_ERROR(
-        Evaluate(query, request->want_jacobian(), &outputs, &jacobians));
+        Evaluate(query, request->want_jacobian(), &output_columns, &jacobians));
     if (query.nested) {
-      api::MatrixToRows(outputs, response->mutable_outputs());
+      api::MatrixToRows(output_columns.transpose(),
+                        response->mutable_outputs());
       for (const MatrixXd& jacobian : jacobians) {
         api::MatrixToFlatRow(jacobian, response->mutable_jacobians());
       }
     } else {
-      api::MatrixToPacked(outputs, 0, rows, response->mutable_packed_outputs());
+      api::ColumnsToPacked(output_columns, 0, rows,
+                           response->mutable_packed_outputs());
       api::MatricesToPacked(jacobians, 0, jacobians.size(),
                             response->mutable_packed_jacobians());
     }
@@ -268,11 +275,11 @@ grpc::Status EmulatorsServiceImpl::QueryStream(
     }
     // One evaluation of every row, as Query's, so both answer the same
     // bits; only the answer is cut into chunks.
-    MatrixXd outputs;
+    MatrixXd output_columns;
     std::vector<MatrixXd> jacobians;
     RETURN_IF_ERROR(
-        Evaluate(query, request->want_jacobian(), &outputs, &jacobians));
-    const int64_t rows = outputs.rows();
+        Evaluate(query, request->want_jacobian(), &output_columns, &jacobians));
+    const int64_t rows = output_columns.cols();
     const int64_t per_chunk = std::max<int64_t>(
         1, kChunkBytes /
                AnswerBytesPerRow(*query.emulator, request->want_jacobian()));
@@ -281,8 +288,8 @@ grpc::Status EmulatorsServiceImpl::QueryStream(
       v1::QueryChunk chunk;
       chunk.set_first_row(static_cast<int32_t>(first));
       chunk.set_row_count(static_cast<int32_t>(count));
-      api::MatrixToPacked(outputs, first, count,
-                          chunk.mutable_packed_outputs());
+      api::ColumnsToPacked(output_columns, first, count,
+                           chunk.mutable_packed_outputs());
       if (!jacobians.empty()) {
         api::MatricesToPacked(jacobians, first, count,
                               chunk.mutable_packed_jacobians());

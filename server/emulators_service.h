@@ -69,12 +69,12 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
 
  private:
   // A checked Query request: its row count and model; for an emulator its
-  // inputs, and whether they came as (deprecated) rows.
+  // inputs, one column per row, and whether they came as (deprecated) rows.
   struct PreparedQuery {
     int64_t rows = 0;
     std::shared_ptr<const ControllerModel> controller;
     std::shared_ptr<const TrainedEmulator> emulator;
-    MatrixXd inputs;
+    MatrixXd input_columns;
     bool nested = false;
   };
   // The request's row count (packed or nested) once the layout and the
@@ -83,9 +83,11 @@ class EmulatorsServiceImpl final : public v1::Emulators::Service {
       const v1::QueryRequest& request) const;
   absl::StatusOr<PreparedQuery> PrepareQuery(
       const v1::QueryRequest& request) const;
-  // Queries the emulator on every row at once and counts it in metrics_.
+  // Queries the emulator on every row at once (*output_columns: one column
+  // per row) and counts it in metrics_.
   absl::Status Evaluate(const PreparedQuery& query, bool want_jacobian,
-                        MatrixXd* outputs, std::vector<MatrixXd>* jacobians);
+                        MatrixXd* output_columns,
+                        std::vector<MatrixXd>* jacobians);
   // An upper bound of the answer's bytes per row, in either layout.
   static size_t AnswerBytesPerRow(const TrainedEmulator& emulator,
                                   bool want_jacobian);

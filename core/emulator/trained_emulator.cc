@@ -287,6 +287,16 @@ TrainedEmulator::WithMetadata(std::string metadata) const {
 absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
                                     MatrixXd* outputs,
                                     std::vector<MatrixXd>* jacobians) const {
+  MatrixXd columns;
+  RETURN_IF_ERROR(QueryColumns(inputs.transpose(), &columns, jacobians));
+  *outputs = columns.transpose();
+  return absl::OkStatus();
+}
+
+absl::Status TrainedEmulator::QueryColumns(
+    const Eigen::Ref<const MatrixXd>& columns, MatrixXd* outputs,
+    std::vector<MatrixXd>* jacobians) const {
+  const auto inputs = columns.transpose();
   if (inputs.cols() != num_inputs()) {
     return absl::InvalidArgumentError(
         absl::StrFormat("query.inputs: must have %d columns (%s), got %d",
@@ -303,7 +313,7 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
       }
     }
   }
-  MatrixXd physical_in = inputs.transpose();
+  MatrixXd physical_in = columns;
   if (spec_.kind == EmulatorKind::kSensors) {
     // Headings (every third input) are angles: theta and theta + 2 pi are
     // the same pose, and the patterns were drawn in [-pi, pi).
@@ -318,7 +328,7 @@ absl::Status TrainedEmulator::Query(const Eigen::Ref<const MatrixXd>& inputs,
   const MatrixXd scaled_in = input_scaling_.ToScaled(physical_in);
   MatrixXd scaled_out;
   EvaluateNetwork(network_, scaled_in, &scaled_out);
-  *outputs = output_scaling_.ToPhysical(scaled_out).transpose();
+  *outputs = output_scaling_.ToPhysical(scaled_out);
   if (jacobians != nullptr) {
     // Chain rule: d phys_out / d phys_in
     //   = diag(out half-range) J_scaled diag(1 / in half-range).
@@ -347,7 +357,7 @@ void TrainedEmulator::QueryEncoded(const MatrixXd& physical_in,
   // memory read as num_outputs x rows is the vehicle-level output.
   const Eigen::Map<const MatrixXd> vehicle_out(scaled_out.data(), num_outputs_,
                                                rows);
-  *outputs = output_scaling_.ToPhysical(vehicle_out).transpose();
+  *outputs = output_scaling_.ToPhysical(vehicle_out);
   if (jacobians == nullptr) return;
   // Chain rule: d phys_out / d phys_in = diag(out half-range) *
   // d net / d feature * d feature / d phys_in, one network column at a time.

@@ -69,6 +69,12 @@ class TrainedEmulator {
   // message names row and column).
   absl::Status Query(const Eigen::Ref<const MatrixXd>& inputs,
                      MatrixXd* outputs, std::vector<MatrixXd>* jacobians) const;
+  // Query with one column per query: `columns` is num_inputs x rows and
+  // *outputs num_outputs x rows (the network's own layout, and a packed
+  // answer's: no transposes). The same bits and errors as Query.
+  absl::Status QueryColumns(const Eigen::Ref<const MatrixXd>& columns,
+                            MatrixXd* outputs,
+                            std::vector<MatrixXd>* jacobians) const;
 
   // Returns the portable text form, version 4 (docs/model-format.md
   // describes every line). One item per line in this fixed order:

@@ -123,6 +123,10 @@ TEST(TrainedEmulatorTest, QueryRejectsBadInput) {
   const absl::Status s = e->Query(nan, &out, nullptr);
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(s.message()), HasSubstr("row 1 column 2"));
+  // One column per query: the same check and message.
+  EXPECT_EQ(e->QueryColumns(nan.transpose(), &out, nullptr), s);
+  EXPECT_EQ(e->QueryColumns(wide.transpose(), &out, nullptr).code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(TrainedEmulatorTest, CreateRejectsShapeMismatch) {
@@ -299,13 +303,18 @@ TEST(TrainedEmulatorTest, EachRowIsIndependentOfTheBatch) {
       std::vector<MatrixXd> jac, jac_shifted, jac_alone;
       ASSERT_TRUE(e->Query(in, &out, &jac).ok());
       ASSERT_TRUE(e->Query(shifted, &out_shifted, &jac_shifted).ok());
-      int mismatches = 0;
+      MatrixXd out_columns;
+      std::vector<MatrixXd> jac_columns;
+      ASSERT_TRUE(
+          e->QueryColumns(in.transpose(), &out_columns, &jac_columns).ok());
+      int mismatches = !SameBits(out_columns.transpose(), out);
       for (int r = 0; r < size; ++r) {
         ASSERT_TRUE(e->Query(in.row(r), &out_alone, &jac_alone).ok());
         mismatches += !SameBits(out.row(r), out_alone);
         mismatches += !SameBits(out.row(r), out_shifted.row(r + 2));
         mismatches += !SameBits(jac[r], jac_alone[0]);
         mismatches += !SameBits(jac[r], jac_shifted[r + 2]);
+        mismatches += !SameBits(jac[r], jac_columns[r]);
       }
       EXPECT_EQ(mismatches, 0);
     }
