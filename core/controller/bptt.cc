@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "core/base/parallel_for.h"
 #include "core/base/status_macros.h"
+#include "core/controller/collision.h"
 #include "core/controller/option_checks.h"
 #include "core/controller/steering_policy.h"
 
@@ -127,6 +128,47 @@ absl::Status ForwardStep(const Problem& p, const std::vector<Pose>& poses,
   return absl::OkStatus();
 }
 
+// The clearance terms at `poses` (unscaled), adding their gradient to the
+// 3 x n `adjoint` when it is non-null.
+double ClearanceCost(const Problem& p, const std::vector<Pose>& poses,
+                     MatrixXd* adjoint) {
+  const RolloutCostOptions& c = p.options->cost;
+  if (c.clearance_weight <= 0.0) return 0.0;
+  // Bodies whose centres are farther apart than the margin plus twice the
+  // body's circumradius are beyond the margin: the term is 0 there.
+  const VehicleGeometry& g = p.task->vehicle;
+  const double centre = 0.5 * (g.dist_axle_front - g.dist_axle_rear);
+  const double reach =
+      c.clearance_margin +
+      std::hypot(g.dist_axle_front + g.dist_axle_rear, g.width);
+  auto centre_of = [&](const Pose& q) {
+    return Vec2{q.x + centre * std::cos(q.theta),
+                q.y + centre * std::sin(q.theta)};
+  };
+  double sum = 0.0;
+  for (int first = 0; first < static_cast<int>(poses.size());
+       first += p.vehicles) {
+    for (int i = first; i < first + p.vehicles; ++i) {
+      for (int j = i + 1; j < first + p.vehicles; ++j) {
+        const Vec2 apart = centre_of(poses[i]) - centre_of(poses[j]);
+        if (Dot(apart, apart) > reach * reach) continue;
+        double d_i[3], d_j[3];
+        const double gap =
+            c.clearance_margin - BodyClearance(g, poses[i], poses[j], d_i, d_j);
+        if (gap <= 0.0) continue;
+        sum += c.clearance_weight * gap * gap;
+        if (adjoint == nullptr) continue;
+        const double slope = -2.0 * p.scale * c.clearance_weight * gap;
+        for (int r = 0; r < 3; ++r) {
+          (*adjoint)(r, i) += slope * d_i[r];
+          (*adjoint)(r, j) += slope * d_j[r];
+        }
+      }
+    }
+  }
+  return sum;
+}
+
 // Adds the pose cost at `poses` (after an update) to *cost and, when
 // `adjoint` is non-null, its gradient to the 3 x n adjoint.
 void PoseCost(const Problem& p, const std::vector<Pose>& poses, double* cost,
@@ -151,6 +193,7 @@ void PoseCost(const Problem& p, const std::vector<Pose>& poses, double* cost,
       (*adjoint)(2, col) += p.scale * c.heading_weight * 2.0 * std::sin(turn);
     }
   }
+  sum += ClearanceCost(p, poses, adjoint);
   *cost += p.scale * sum;
 }
 
@@ -271,6 +314,8 @@ absl::Status ValidateBpttOptions(const BpttOptions& o) {
                                {"proximity_weight", c.proximity_weight},
                                {"proximity_margin", c.proximity_margin},
                                {"commitment_weight", c.commitment_weight},
+                               {"clearance_weight", c.clearance_weight},
+                               {"clearance_margin", c.clearance_margin},
                                {"lateral_knee", c.lateral_knee},
                                {"proximity_knee", c.proximity_knee}},
                               /*positive=*/false));

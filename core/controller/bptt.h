@@ -17,7 +17,9 @@
 // + smoothness_weight * (s_k - s_{k-1})^2          (k >= 1)
 // + proximity_weight * sum_j H(max(0, proximity_margin - r_kj),
 //                              proximity_knee)
-// + commitment_weight * 4 sigma_k (1 - sigma_k),
+// + commitment_weight * 4 sigma_k (1 - sigma_k)
+// + clearance_weight * sum_{pairs i < j} max(0, clearance_margin -
+//                                            c_ij(P_{k+1}))^2,
 // where (a, b) is the task's first wall and lane_offset = W/2 +
 // right_wall_distance when the wall is on the right of the vehicle's lane,
 // W/2 + left_wall_distance when on its left: each vehicle keeps the wall at
@@ -26,7 +28,11 @@
 // vehicle far off its lane or deep in a wall does not drown the gradient
 // of the others. The
 // readings r_kj go below zero inside an obstacle (docs/model.md §4), so a
-// collision has a gradient. The commitment term keeps the steering out of
+// collision has a gradient. c_ij is the signed distance between the bodies
+// of a scene's vehicles i and j (BodyClearance, core/controller/
+// collision.h) at the poses the rollout integrates: unlike the readings it
+// does not go through the sensor emulator, so its gradient with respect to
+// the poses is exact. The commitment term keeps the steering out of
 // the relaxation's middle: with the seed model every turn changes the
 // heading by 0.045-0.049 (docs/model.md §5), so a fractional turn, which
 // only the relaxation knows, would steer finely in training and not at all
@@ -59,6 +65,9 @@ struct RolloutCostOptions {
   double proximity_weight = 10.0;
   double proximity_margin = 0.2;
   double commitment_weight = 0.05;
+  // Body clearance between every two vehicles of a scene (metres).
+  double clearance_weight = 0.0;
+  double clearance_margin = 0.0;
   // Knees of the Huber terms (metres; 0 = quadratic throughout).
   double lateral_knee = 0.5;
   double proximity_knee = 0.2;

@@ -93,6 +93,68 @@ TEST(BpttTest, GradientMatchesFiniteDifferencesThroughEmulators) {
   }
 }
 
+TEST(BpttTest, ClearanceGradientMatchesFiniteDifferences) {
+  // pass with B's nose 3.5-4.5 m ahead of A's and a margin of 2 m, so
+  // that the two bodies come within it; the clearance term alone, then
+  // with the others.
+  PassOptions near;
+  near.b_x = {4.0, 5.0};
+  const Task task = *MakePassTask(near);
+  const AnalyticalWorld analytical = *AnalyticalWorld::Create(task, {});
+  const EmulatedWorld emulated = RandomWorld(task, 21);
+  const TrainingWorld* worlds[] = {&analytical, &emulated};
+  const std::vector<Scene> scenes = SampleStartScenes(task, 3, 22);
+  BpttOptions options;
+  options.steps = 40;
+  options.cost.clearance_weight = 2.0;
+  options.cost.clearance_margin = 2.0;
+  BpttOptions alone = options;
+  alone.cost = RolloutCostOptions();
+  alone.cost.lateral_weight = alone.cost.heading_weight = 0.0;
+  alone.cost.smoothness_weight = alone.cost.proximity_weight = 0.0;
+  alone.cost.commitment_weight = 0.0;
+  alone.cost.clearance_weight = 2.0;
+  alone.cost.clearance_margin = 2.0;
+  uint64_t seed = 23;
+  for (const TrainingWorld* world : worlds) {
+    const Controller c = RandomController(task, seed++);
+    ASSERT_GT(Cost(task, *world, c, scenes, alone), 0.0);
+    ExpectGradientMatchesFiniteDifferences(task, *world, c, scenes, alone);
+    ExpectGradientMatchesFiniteDifferences(task, *world, c, scenes, options);
+  }
+}
+
+TEST(BpttTest, ClearanceTermOfOneStepNoseToTail) {
+  // Every weight 0: steer 0, and both vehicles, with the same heading, make
+  // the same relaxed movement, turning by delta = s dtheta (s =
+  // sigmoid(-4)). B's axle stays 3 ahead of A's in the world, 3 cos(delta)
+  // along their new heading: the clearance is 3 cos(delta) - 2.5, nose to
+  // tail. The term is scale * w * (margin - clearance)^2 with scale =
+  // 1 / (1 scene * 2 vehicles * 1 step).
+  const Task task = *NamedTask("pass");
+  const AnalyticalWorld world = *AnalyticalWorld::Create(task, {});
+  NetworkWeights zero = RandomController(task, 1).network();
+  zero.weights.setZero();
+  const Controller c = *Controller::Create(ControllerOptionsFor(task), zero);
+  BpttOptions without;
+  without.steps = 1;
+  BpttOptions with = without;
+  with.cost.clearance_weight = 2.0;
+  with.cost.clearance_margin = 1.0;
+  const std::vector<Scene> scene = {{{0.0, 2.0, 0.0}, {3.0, 2.0, 0.0}}};
+  const double s = 1.0 / (1.0 + std::exp(4.0));
+  const double delta =
+      s * ComputeMovement(task.dynamics, {1, 1, kMinTurnAngle}).dtheta;
+  const double gap = 1.0 - (3.0 * std::cos(delta) - 2.5);
+  EXPECT_NEAR(
+      Cost(task, world, c, scene, with) - Cost(task, world, c, scene, without),
+      0.5 * 2.0 * gap * gap, 1e-14);
+  // Beyond the margin the term is 0.
+  with.cost.clearance_margin = 0.4;
+  EXPECT_EQ(Cost(task, world, c, scene, with),
+            Cost(task, world, c, scene, without));
+}
+
 TEST(BpttTest, BitIdenticalOnOneTwoAndEightThreads) {
   const Task task = *NamedTask("pass");
   const AnalyticalWorld world = *AnalyticalWorld::Create(task, {});

@@ -22,6 +22,16 @@ bool BodyHitsWall(const VehicleGeometry& geometry, const Pose& pose,
 bool BodiesOverlap(const VehicleGeometry& geometry, const Pose& a,
                    const Pose& b);
 
+// The signed distance between the bodies at `a` and `b` (docs/model.md §2):
+// the Euclidean distance between the rectangles when they are apart, 0 when
+// they touch, and minus the penetration depth (the shortest translation that
+// separates them, along one of the four edge normals) when they overlap.
+// When `d_a` and `d_b` are non-null they receive d clearance / d (x, y,
+// theta) of `a` and of `b`, exact wherever the closest features are unique.
+double BodyClearance(const VehicleGeometry& geometry, const Pose& a,
+                     const Pose& b, double d_a[3] = nullptr,
+                     double d_b[3] = nullptr);
+
 // Returns true when vehicle `index` of `poses` hits a wall of `environment`
 // or overlaps any other vehicle of `poses`.
 bool VehicleCollides(const VehicleGeometry& geometry,

@@ -83,6 +83,7 @@ double Fingerprint(const Task& task, const ControllerTrainingOptions& o) {
       c.left_wall_distance, c.lateral_weight, c.heading_weight,
       c.smoothness_weight, c.proximity_weight, c.proximity_margin,
       c.commitment_weight, c.lateral_knee, c.proximity_knee, c.temperature);
+  absl::StrAppendFormat(&s, " %a %a", c.clearance_weight, c.clearance_margin);
   absl::StrAppendFormat(&s, " %a %d %a %a %a %d", o.max_gradient_norm,
                         o.bptt.window, o.controller.straight_below,
                         o.controller.max_steer, o.controller.sensor_range,
@@ -119,8 +120,10 @@ ControllerTrainingOptions RecommendedTrainingOptions(const Task& task) {
     c.proximity_weight = 1.0;
     c.proximity_margin = 0.6;
     c.heading_weight = 3.0;
-    o.validation_scenes = 400;
-    o.collision_penalty = 10.0;
+    c.clearance_weight = 10.0;
+    c.clearance_margin = 0.6;
+    o.validation_scenes = 1000;
+    o.collision_penalty = 100.0;
   }
   return o;
 }

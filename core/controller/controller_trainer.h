@@ -94,8 +94,12 @@ struct ControllerTrainingOptions {
 // away from every encounter. The 0.6 m margin leaves room for the sensor
 // emulator's error near the other vehicle: within 0.4 m, controllers
 // trained through best_en3 touched it in about 1 % of fresh scenes. The
-// best weights are chosen on 400 validation scenes, a collision counting
-// as ten failures, since success alone favoured checkpoints that collide.
+// readings alone still let some training seeds collide (up to 1 %), so the
+// bodies' exact clearance is kept above 0.6 m too (weight 10), 0.2 m
+// inside the 0.8 m the two lanes leave between the passing vehicles. The
+// best weights are chosen on 1000 validation scenes, a collision counting
+// as a hundred failures, since success alone favoured checkpoints that
+// collide.
 ControllerTrainingOptions RecommendedTrainingOptions(const Task& task);
 
 // The validation score the best weights maximise: success rate -

@@ -126,6 +126,10 @@ TEST(ControllerTrainerTest, ResumesBitIdenticallyFromACheckpoint) {
   EXPECT_THAT(Train(f, other, nullptr, resume).status().message(),
               HasSubstr("resume_from: checkpoint was taken with other"));
   other = o;
+  other.bptt.cost.clearance_margin = 0.5;
+  EXPECT_THAT(Train(f, other, nullptr, resume).status().message(),
+              HasSubstr("resume_from: checkpoint was taken with other"));
+  other = o;
   other.seed = 2;
   EXPECT_EQ(Train(f, other, nullptr, resume).status().code(),
             absl::StatusCode::kInvalidArgument);
@@ -210,8 +214,14 @@ TEST(ControllerTrainerTest, RecommendedRecipesAreValid) {
   EXPECT_EQ(pass.stages[1].rollout_steps, 60);
   EXPECT_EQ(pass.bptt.cost.right_wall_distance, 0.8);
   EXPECT_EQ(pass.bptt.cost.proximity_margin, 0.6);
-  EXPECT_EQ(pass.validation_scenes, 400);
-  EXPECT_EQ(pass.collision_penalty, 10.0);
+  EXPECT_EQ(pass.bptt.cost.clearance_weight, 10.0);
+  EXPECT_EQ(pass.bptt.cost.clearance_margin, 0.6);
+  EXPECT_EQ(pass.validation_scenes, 1000);
+  EXPECT_EQ(pass.collision_penalty, 100.0);
+  // follow_wall has one vehicle: no clearance term.
+  EXPECT_EQ(RecommendedTrainingOptions(*NamedTask("follow_wall"))
+                .bptt.cost.clearance_weight,
+            0.0);
   EXPECT_EQ(ControllerTrainingOptions().collision_penalty, 1e-6);
   EXPECT_EQ(RecommendedTrainingOptions(*NamedTask("follow_wall")).batch_scenes,
             ControllerTrainingOptions().batch_scenes);
