@@ -28,6 +28,33 @@ double Cost(const Task& task, const TrainingWorld& world, const Controller& c,
   return r->cost;
 }
 
+// One step of a controller whose steer is 0 (every weight 0) on the
+// analytical model of a named task. The relaxed movement blends in s =
+// sigmoid(-0.02 / 0.005) = sigmoid(-4) of a left turn at kMinTurnAngle.
+struct OneStraightStep {
+  explicit OneStraightStep(const char* name)
+      : task(*NamedTask(name)),
+        world(*AnalyticalWorld::Create(task, {})),
+        c(*Controller::Create(ControllerOptionsFor(task), Zero(task))) {
+    options.steps = 1;
+  }
+  static NetworkWeights Zero(const Task& task) {
+    NetworkWeights zero = RandomController(task, 1).network();
+    zero.weights.setZero();
+    return zero;
+  }
+  double CostOf(const std::vector<Scene>& scenes,
+                const BpttOptions& with) const {
+    return Cost(task, world, c, scenes, with);
+  }
+  const Task task;
+  const AnalyticalWorld world;
+  const Controller c;
+  BpttOptions options;
+  const double s = 1.0 / (1.0 + std::exp(4.0));
+  const Movement turn = ComputeMovement(task.dynamics, {1, 1, kMinTurnAngle});
+};
+
 // Compares the BPTT gradient with central differences of the rollout cost
 // along random directions and along single weights of every layer.
 void ExpectGradientMatchesFiniteDifferences(const Task& task,
@@ -125,34 +152,23 @@ TEST(BpttTest, ClearanceGradientMatchesFiniteDifferences) {
 }
 
 TEST(BpttTest, ClearanceTermOfOneStepNoseToTail) {
-  // Every weight 0: steer 0, and both vehicles, with the same heading, make
-  // the same relaxed movement, turning by delta = s dtheta (s =
-  // sigmoid(-4)). B's axle stays 3 ahead of A's in the world, 3 cos(delta)
-  // along their new heading: the clearance is 3 cos(delta) - 2.5, nose to
-  // tail. The term is scale * w * (margin - clearance)^2 with scale =
-  // 1 / (1 scene * 2 vehicles * 1 step).
-  const Task task = *NamedTask("pass");
-  const AnalyticalWorld world = *AnalyticalWorld::Create(task, {});
-  NetworkWeights zero = RandomController(task, 1).network();
-  zero.weights.setZero();
-  const Controller c = *Controller::Create(ControllerOptionsFor(task), zero);
-  BpttOptions without;
-  without.steps = 1;
-  BpttOptions with = without;
+  // Both vehicles, with the same heading, make the same relaxed movement,
+  // turning by delta = s dtheta. B's axle stays 3 ahead of A's in the
+  // world, 3 cos(delta) along their new heading: the clearance is
+  // 3 cos(delta) - 2.5, nose to tail. The term is scale * w * (margin -
+  // clearance)^2 with scale = 1 / (1 scene * 2 vehicles * 1 step).
+  const OneStraightStep one("pass");
+  BpttOptions with = one.options;
   with.cost.clearance_weight = 2.0;
   with.cost.clearance_margin = 1.0;
   const std::vector<Scene> scene = {{{0.0, 2.0, 0.0}, {3.0, 2.0, 0.0}}};
-  const double s = 1.0 / (1.0 + std::exp(4.0));
-  const double delta =
-      s * ComputeMovement(task.dynamics, {1, 1, kMinTurnAngle}).dtheta;
+  const double delta = one.s * one.turn.dtheta;
   const double gap = 1.0 - (3.0 * std::cos(delta) - 2.5);
-  EXPECT_NEAR(
-      Cost(task, world, c, scene, with) - Cost(task, world, c, scene, without),
-      0.5 * 2.0 * gap * gap, 1e-14);
+  EXPECT_NEAR(one.CostOf(scene, with) - one.CostOf(scene, one.options),
+              0.5 * 2.0 * gap * gap, 1e-14);
   // Beyond the margin the term is 0.
   with.cost.clearance_margin = 0.4;
-  EXPECT_EQ(Cost(task, world, c, scene, with),
-            Cost(task, world, c, scene, without));
+  EXPECT_EQ(one.CostOf(scene, with), one.CostOf(scene, one.options));
 }
 
 TEST(BpttTest, BitIdenticalOnOneTwoAndEightThreads) {
@@ -211,26 +227,18 @@ TEST(BpttTest, TruncationCutsTheGradientThroughThePoses) {
 }
 
 TEST(BpttTest, OneStepOnTheLaneCostsOnlyTheRelaxationsDrift) {
-  // A controller whose steer is 0: every weight 0. On the lane (y = WT +
-  // 1.5, heading 0) the readings (1.0 on the right) are above the margin,
-  // but the relaxed movement blends in s = sigma(-0.02 / 0.005) of a left
+  // On the lane (y = WT + 1.5, heading 0) the readings (1.0 on the right)
+  // are above the margin, but the relaxed movement blends in s of a left
   // turn.
-  const Task task = *NamedTask("follow_wall");
-  const AnalyticalWorld world = *AnalyticalWorld::Create(task, {});
-  NetworkWeights zero = RandomController(task, 1).network();
-  zero.weights.setZero();
-  const Controller c = *Controller::Create(ControllerOptionsFor(task), zero);
-  BpttOptions options;
-  options.steps = 1;
-  options.cost.smoothness_weight = 0.0;
+  OneStraightStep one("follow_wall");
+  one.options.cost.smoothness_weight = 0.0;
   const std::vector<Scene> on_lane = {{{0.0, 2.0, 0.0}}};
-  const RolloutGradient r =
-      *ComputeRolloutGradient(task, world, c, on_lane, options, nullptr);
-  // After one step the pose is (1 - s) straight + s turn with s =
-  // sigmoid(-4): y = 2 + s * left, theta = s * dtheta.
-  const double s = 1.0 / (1.0 + std::exp(4.0));
-  const Movement turn = ComputeMovement(task.dynamics, {1, 1, kMinTurnAngle});
-  const double dy = s * turn.left, dtheta = s * turn.dtheta;
+  const RolloutGradient r = *ComputeRolloutGradient(
+      one.task, one.world, one.c, on_lane, one.options, nullptr);
+  // After one step the pose is (1 - s) straight + s turn: y = 2 + s * left,
+  // theta = s * dtheta.
+  const double s = one.s;
+  const double dy = s * one.turn.left, dtheta = s * one.turn.dtheta;
   // Plus the commitment term, 0.05 * 4 s (1 - s).
   EXPECT_NEAR(r.cost,
               dy * dy + 2.0 * (1.0 - std::cos(dtheta)) + 0.2 * s * (1.0 - s),
