@@ -52,38 +52,32 @@ TEST(MatrixToRowsTest, OneRowPerMatrixRowOrOneFlatRowOutputsMajor) {
   EXPECT_THAT(rows.Get(2).values(), ElementsAre(1, 2, 3, 4, 5, 6));
 }
 
-TEST(MatrixFromPackedTest, ReadsRowAfterRowAndNamesTheBadValue) {
-  google::protobuf::RepeatedField<double> values;
-  for (int i = 0; i < 6; ++i) values.Add(i);
-  auto matrix = MatrixFromPacked(values, 2, 3, "packed");
-  ASSERT_THAT(matrix, IsOk());
-  MatrixXd expected(2, 3);
-  expected << 0, 1, 2, 3, 4, 5;
-  EXPECT_EQ(*matrix, expected);
-  EXPECT_THAT(MatrixFromPacked(values, 3, 3, "packed"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       "packed: must hold row_count x 3 = 9 values, got 6"));
-  values.Set(4, kInf);
-  EXPECT_THAT(MatrixFromPacked(values, 2, 3, "packed"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       StartsWith("packed[4]: must be finite")));
-}
-
-TEST(ColumnsFromPackedTest, OneColumnPerRowAndTheSameErrors) {
-  google::protobuf::RepeatedField<double> values;
-  for (int i = 0; i < 6; ++i) values.Add(i);
-  auto columns = ColumnsFromPacked(values, 2, 3, "packed");
-  ASSERT_THAT(columns, IsOk());
-  MatrixXd expected(3, 2);
-  expected << 0, 3, 1, 4, 2, 5;
-  EXPECT_EQ(*columns, expected);
-  EXPECT_THAT(ColumnsFromPacked(values, 3, 3, "packed"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       "packed: must hold row_count x 3 = 9 values, got 6"));
-  values.Set(4, kInf);
-  EXPECT_THAT(ColumnsFromPacked(values, 2, 3, "packed"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       StartsWith("packed[4]: must be finite")));
+// Row after row (rows x width) or one column per row (width x rows), the
+// same checks and messages.
+TEST(FromPackedTest, ReadsBothLayoutsAndNamesTheBadValue) {
+  MatrixXd rows(2, 3);
+  rows << 0, 1, 2, 3, 4, 5;
+  struct Case {
+    absl::StatusOr<MatrixXd> (*read)(
+        const google::protobuf::RepeatedField<double>&, int64_t, int,
+        absl::string_view);
+    MatrixXd expected;
+  };
+  for (const Case& c : {Case{&MatrixFromPacked, rows},
+                        Case{&ColumnsFromPacked, rows.transpose()}}) {
+    google::protobuf::RepeatedField<double> values;
+    for (int i = 0; i < 6; ++i) values.Add(i);
+    auto matrix = c.read(values, 2, 3, "packed");
+    ASSERT_THAT(matrix, IsOk());
+    EXPECT_EQ(*matrix, c.expected);
+    EXPECT_THAT(c.read(values, 3, 3, "packed"),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         "packed: must hold row_count x 3 = 9 values, got 6"));
+    values.Set(4, kInf);
+    EXPECT_THAT(c.read(values, 2, 3, "packed"),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         StartsWith("packed[4]: must be finite")));
+  }
 }
 
 TEST(ColumnsToPackedTest, ColumnsFromAnOffsetAsRows) {
