@@ -258,10 +258,11 @@ int Run(const Options& options) {
   v1::QueryRequest streamed;
   streamed.set_model_id(model_id);
   streamed.set_row_count(options.stream_rows);
+  // The first batch's poses over and over: the rate, not the values, counts.
+  const google::protobuf::RepeatedField<double>& poses = packed[0].packed();
   for (int i = 0; i < options.stream_rows; ++i) {
-    const v1::Row& row = batches[i % batches.size()].inputs(
-        (i / batches.size()) % options.batch_rows);
-    for (double v : row.values()) streamed.add_packed(v);
+    const int row = i % options.batch_rows;
+    for (int c = 0; c < 3; ++c) streamed.add_packed(poses[3 * row + c]);
   }
   std::vector<double> stream_ms;
   double stream_seconds = 0.0;
