@@ -11,34 +11,6 @@ namespace {
 // of the rotations (sin(pi) is 1.2e-16, not 0), far below any real overlap.
 constexpr double kContactTolerance = 1e-12;
 
-// Whether `b`'s corners, projected on `a`'s own body axes, leave a gap to
-// `a`'s extent along one of them. Working in a's frame keeps a's extent
-// exact.
-bool SeparatedAlongAxesOf(const VehicleGeometry& g, const Pose& a,
-                          const Pose& b) {
-  Vec2 corners[4];
-  VehicleCorners(g, b, corners);
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
-  for (const Vec2& corner : corners) {
-    const Vec2 q = WorldToBody(a, corner);
-    const double c[2] = {q.x, q.y};
-    for (int k = 0; k < 2; ++k) {
-      lo[k] = std::min(lo[k], c[k]);
-      hi[k] = std::max(hi[k], c[k]);
-    }
-  }
-  const double own_lo[2] = {-g.dist_axle_rear, -0.5 * g.width};
-  const double own_hi[2] = {g.dist_axle_front, 0.5 * g.width};
-  for (int k = 0; k < 2; ++k) {
-    if (hi[k] <= own_lo[k] + kContactTolerance ||
-        lo[k] >= own_hi[k] - kContactTolerance) {
-      return true;
-    }
-  }
-  return false;
-}
-
 // Adds the pull-back of a gradient `g` at `point`, a point fixed to the body
 // at `body`, to d (x, y, theta) of that body: d point / d theta is
 // point - (x, y) turned by a right angle.
@@ -79,6 +51,16 @@ AxisGap WidestGapAlongAxesOf(const VehicleGeometry& g, const Pose& a,
     }
   }
   return widest;
+}
+
+// Whether `b`'s corners, projected on `a`'s own body axes, leave a gap to
+// `a`'s extent along one of them (a gap within kContactTolerance of zero
+// only touches). Working in a's frame keeps a's extent exact.
+bool SeparatedAlongAxesOf(const VehicleGeometry& g, const Pose& a,
+                          const Pose& b) {
+  Vec2 corners[4];
+  VehicleCorners(g, b, corners);
+  return WidestGapAlongAxesOf(g, a, corners).gap >= -kContactTolerance;
 }
 
 }  // namespace
