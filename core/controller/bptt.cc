@@ -153,8 +153,11 @@ double ClearanceCost(const Problem& p, const std::vector<Pose>& poses,
         const Vec2 apart = centre_of(poses[i]) - centre_of(poses[j]);
         if (Dot(apart, apart) > reach * reach) continue;
         double d_i[3], d_j[3];
+        const bool with_gradient = adjoint != nullptr;
         const double gap =
-            c.clearance_margin - BodyClearance(g, poses[i], poses[j], d_i, d_j);
+            c.clearance_margin - BodyClearance(g, poses[i], poses[j],
+                                               with_gradient ? d_i : nullptr,
+                                               with_gradient ? d_j : nullptr);
         if (gap <= 0.0) continue;
         sum += c.clearance_weight * gap * gap;
         if (adjoint == nullptr) continue;
