@@ -218,7 +218,8 @@ const std::vector<std::string> kSweepHeader = {
     "hidden",  "patterns",      "algorithm",   "parameters", "cycles",
     "seconds", "train_rms_pct", "test_rms_pct"};
 
-// A 2 x 1 grid: two hidden sizes, one composed encoding. Per-sensor with
+// A 2 x 1 grid: two hidden sizes, one composed encoding; a time budget the
+// 20 cycles never reach, even on a loaded machine. Per-sensor with
 // cos/sin headings: 4 network inputs (sensor position and beam direction),
 // one output; (4 + 1) h + (h + 1) weights.
 void CheckSweep(const roboemu::testing::TempDir& dir, const std::string& out,
@@ -291,7 +292,7 @@ TEST_F(ReproduceCliTest, TinySweepAgainstARunningServer) {
   const std::string out = dir_.File("sweep");
   CheckSweep(dir_, out,
              Run(absl::StrCat("sweep --emulator en1 --hidden 4,8 --encodings "
-                              "cos_sin+per_sensor --max-seconds 1 "
+                              "cos_sin+per_sensor --max-seconds 25 "
                               "--max-cycles 20 --test-patterns 100 --out ",
                               out)));
 }
@@ -300,7 +301,7 @@ TEST_F(ReproduceCliTest, TinySweepOnAnEmbeddedServer) {
   const std::string out = dir_.File("sweep-embedded");
   CheckSweep(dir_, out,
              Run(absl::StrCat("sweep --emulator en1 --hidden 4,8 --encodings "
-                              "cos_sin+per_sensor --max-seconds 1 "
+                              "cos_sin+per_sensor --max-seconds 25 "
                               "--max-cycles 20 --test-patterns 100 --out ",
                               out),
                  /*embedded=*/true));
