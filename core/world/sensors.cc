@@ -54,7 +54,7 @@ bool ClipLine(const Box& box, const double p[2], const double d[2],
 }
 
 // docs/model.md §4 rules 1-4 and the clamp for one beam.
-double ReadBeamImpl(const std::vector<Wall>& walls, const Box& box, double r,
+double ReadBeamImpl(absl::Span<const Wall> walls, const Box& box, double r,
                     Vec2 p, Vec2 u, absl::Span<const ObstacleFrame> obstacles) {
   // Rule 1: in walls and pointing into at least one.
   int walls_in = 0;
@@ -145,6 +145,26 @@ class ObstacleFrames {
   size_t size_;
 };
 
+// Calls visit(s, main, obstacles, column) for each scene s, a column of
+// `scenes` ((3 + 3N) x S: the main pose, then N obstacle poses), with one
+// buffer for the whole batch: `column` has room for num_sensors readings.
+template <typename Visit>
+void ForEachScene(const Eigen::Ref<const MatrixXd>& scenes, int num_sensors,
+                  Visit visit) {
+  assert(scenes.rows() >= 3 && (scenes.rows() - 3) % 3 == 0);
+  const int num_obstacles = static_cast<int>((scenes.rows() - 3) / 3);
+  std::vector<Pose> obstacles(num_obstacles);
+  std::vector<double> column(num_sensors);
+  for (Eigen::Index s = 0; s < scenes.cols(); ++s) {
+    const Pose main{scenes(0, s), scenes(1, s), scenes(2, s)};
+    for (int k = 0; k < num_obstacles; ++k) {
+      obstacles[k] = {scenes(3 + 3 * k, s), scenes(4 + 3 * k, s),
+                      scenes(5 + 3 * k, s)};
+    }
+    visit(s, main, absl::MakeConstSpan(obstacles), absl::MakeSpan(column));
+  }
+}
+
 Box BodyBox(const VehicleGeometry& g) {
   return {{-g.dist_axle_rear, -0.5 * g.width},
           {g.dist_axle_front, 0.5 * g.width}};
@@ -175,6 +195,12 @@ double SensorModel::ReadBeam(Vec2 p, Vec2 u,
 void SensorModel::ComputeReadings(const Pose& main,
                                   absl::Span<const Pose> obstacles,
                                   absl::Span<double> readings) const {
+  ReadSensors(environment_.walls, main, obstacles, readings);
+}
+
+void SensorModel::ReadSensors(absl::Span<const Wall> walls, const Pose& main,
+                              absl::Span<const Pose> obstacles,
+                              absl::Span<double> readings) const {
   const ObstacleFrames frames(obstacles);
   const auto span = frames.span();
   const Box box = BodyBox(geometry_);
@@ -185,28 +211,38 @@ void SensorModel::ComputeReadings(const Pose& main,
                  main.y + sensor.position.x * m.s + sensor.position.y * m.c};
     const Vec2 u{sensor.direction.x * m.c - sensor.direction.y * m.s,
                  sensor.direction.x * m.s + sensor.direction.y * m.c};
-    readings[i] = ReadBeamImpl(environment_.walls, box, geometry_.sensor_range,
-                               p, u, span);
+    readings[i] = ReadBeamImpl(walls, box, geometry_.sensor_range, p, u, span);
   }
 }
 
 void SensorModel::ComputeReadingsBatch(const Eigen::Ref<const MatrixXd>& scenes,
                                        Eigen::Ref<MatrixXd> readings) const {
-  assert(scenes.rows() >= 3 && (scenes.rows() - 3) % 3 == 0);
   assert(readings.rows() == num_sensors() && readings.cols() == scenes.cols());
-  const int num_obstacles = static_cast<int>((scenes.rows() - 3) / 3);
-  // One buffer for the whole batch.
-  std::vector<Pose> obstacles(num_obstacles);
-  std::vector<double> column(sensors_.size());
-  for (Eigen::Index s = 0; s < scenes.cols(); ++s) {
-    const Pose main{scenes(0, s), scenes(1, s), scenes(2, s)};
-    for (int k = 0; k < num_obstacles; ++k) {
-      obstacles[k] = {scenes(3 + 3 * k, s), scenes(4 + 3 * k, s),
-                      scenes(5 + 3 * k, s)};
-    }
-    ComputeReadings(main, obstacles, absl::MakeSpan(column));
-    for (size_t i = 0; i < column.size(); ++i) readings(i, s) = column[i];
-  }
+  ForEachScene(
+      scenes, num_sensors(),
+      [&](Eigen::Index s, const Pose& main, absl::Span<const Pose> obstacles,
+          absl::Span<double> column) {
+        ReadSensors(environment_.walls, main, obstacles, column);
+        readings.col(s) = Eigen::Map<const VectorXd>(
+            column.data(), static_cast<Eigen::Index>(column.size()));
+      });
+}
+
+void SensorModel::ComputeSplitReadingsBatch(
+    const Eigen::Ref<const MatrixXd>& scenes, Eigen::Ref<MatrixXd> walls,
+    Eigen::Ref<MatrixXd> vehicles) const {
+  assert(walls.rows() == num_sensors() && walls.cols() == scenes.cols());
+  assert(vehicles.rows() == num_sensors() && vehicles.cols() == scenes.cols());
+  ForEachScene(
+      scenes, num_sensors(),
+      [&](Eigen::Index s, const Pose& main, absl::Span<const Pose> obstacles,
+          absl::Span<double> column) {
+        const int n = static_cast<int>(column.size());
+        ReadSensors(environment_.walls, main, {}, column);
+        walls.col(s) = Eigen::Map<const VectorXd>(column.data(), n);
+        ReadSensors({}, main, obstacles, column);
+        vehicles.col(s) = Eigen::Map<const VectorXd>(column.data(), n);
+      });
 }
 
 }  // namespace roboemu

@@ -2,6 +2,7 @@
 #ifndef ROBOEMU_CORE_WORLD_SENSORS_H_
 #define ROBOEMU_CORE_WORLD_SENSORS_H_
 
+#include <algorithm>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -12,6 +13,19 @@
 #include "core/world/vehicle.h"
 
 namespace roboemu {
+
+// The reading of one beam from the readings it gives among the walls alone
+// and among the obstructing vehicles alone (docs/model.md §4): the walls'
+// when negative (a sensor inside a wall pointing into it, rule 1, comes
+// first), else the nearer of the two, so that a sensor inside a vehicle
+// reads the vehicles' negative reading. It equals the reading among both
+// for every beam but one exactly parallel to a wall it is inside while it
+// is inside a vehicle (rule 3 before rule 2 there: a set of measure zero).
+// Any linear scaling that maps 0 to 0 and keeps the order may be applied to
+// the readings first.
+inline double CombineSplitReadings(double walls, double vehicles) {
+  return walls < 0 ? walls : std::min(walls, vehicles);
+}
 
 // Computes sensor readings of a vehicle among walls and obstructing vehicles
 // (each the same rectangle as the main vehicle). Immutable after Create and
@@ -45,11 +59,24 @@ class SensorModel {
   // (N <= kMaxInlineObstacles allocates nothing at all).
   void ComputeReadingsBatch(const Eigen::Ref<const MatrixXd>& scenes,
                             Eigen::Ref<MatrixXd> readings) const;
+  // As ComputeReadingsBatch, but each beam read twice: among the walls
+  // alone (`walls`) and among the obstructing vehicles alone, as if there
+  // were no walls (`vehicles`). CombineSplitReadings of the two is the
+  // reading.
+  void ComputeSplitReadingsBatch(const Eigen::Ref<const MatrixXd>& scenes,
+                                 Eigen::Ref<MatrixXd> walls,
+                                 Eigen::Ref<MatrixXd> vehicles) const;
 
   static constexpr int kMaxInlineObstacles = 16;
 
  private:
   SensorModel(const VehicleGeometry& geometry, const Environment& environment);
+
+  // The readings of the sensors of the vehicle at `main` among `walls` and
+  // the obstructing vehicles whose poses are `obstacles`.
+  void ReadSensors(absl::Span<const Wall> walls, const Pose& main,
+                   absl::Span<const Pose> obstacles,
+                   absl::Span<double> readings) const;
 
   // Constant after construction.
   VehicleGeometry geometry_;

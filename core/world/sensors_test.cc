@@ -168,6 +168,18 @@ std::vector<Pose> RandomPoses(Rng& rng, int n) {
   return poses;
 }
 
+// `scenes` columns of three random poses each: the main vehicle's, then two
+// obstructing vehicles'.
+MatrixXd RandomScenes(Rng& rng, int scenes) {
+  MatrixXd in(9, scenes);
+  for (int s = 0; s < scenes; ++s) {
+    const std::vector<Pose> p = RandomPoses(rng, 3);
+    for (int k = 0; k < 3; ++k)
+      in.col(s).segment(3 * k, 3) << p[k].x, p[k].y, p[k].theta;
+  }
+  return in;
+}
+
 TEST(SensorPropertiesTest, ReadingsWithinRange) {
   const SensorModel m = Model(LShapedWall(kWt));
   Rng rng(3);
@@ -221,12 +233,8 @@ TEST(SensorModelTest, BatchEqualsPerScene) {
   const SensorModel m = Model(LShapedWall(kWt));
   Rng rng(6);
   const int scenes = 300;
-  MatrixXd in(9, scenes), out(34, scenes);
-  for (int s = 0; s < scenes; ++s) {
-    const std::vector<Pose> p = RandomPoses(rng, 3);
-    for (int k = 0; k < 3; ++k)
-      in.col(s).segment(3 * k, 3) << p[k].x, p[k].y, p[k].theta;
-  }
+  const MatrixXd in = RandomScenes(rng, scenes);
+  MatrixXd out(34, scenes);
   m.ComputeReadingsBatch(in, out);
   std::vector<double> r(34);
   for (int s = 0; s < scenes; ++s) {
@@ -236,6 +244,70 @@ TEST(SensorModelTest, BatchEqualsPerScene) {
         absl::MakeSpan(r));
     for (int i = 0; i < 34; ++i) ASSERT_EQ(out(i, s), r[i]);
   }
+}
+
+// The readings among the walls alone and among the vehicles alone, and
+// their combination, on hand-worked beams of RuleOrder and
+// ObstructingVehicles.
+TEST(SplitReadingsTest, CombineFollowsTheRuleOrder) {
+  const SensorModel walls = Model(StraightWall(kWt));
+  const SensorModel no_walls = Model(Environment{"empty", {}});
+  // In the wall pointing in, inside a vehicle: the walls' -0.2 (rule 1)
+  // over the vehicle's -0.7.
+  EXPECT_NEAR(walls.ReadBeam({4, 0.3}, {0, -1}, {}), -0.2, 1e-15);
+  EXPECT_NEAR(no_walls.ReadBeam({4, 0.3}, {0, -1}, {{5, 0.5, 0}}), -0.7, 1e-14);
+  EXPECT_EQ(CombineSplitReadings(-0.2, -0.7), -0.2);
+  // In the wall pointing out, seeing a vehicle: the walls see nothing (R),
+  // the vehicle is 1.2 away.
+  EXPECT_EQ(walls.ReadBeam({4, 0.3}, {0, 1}, {}), kR);
+  EXPECT_NEAR(no_walls.ReadBeam({4, 0.3}, {0, 1}, {{5, 2, 0}}), 1.2, 1e-15);
+  EXPECT_EQ(CombineSplitReadings(kR, 1.2), 1.2);
+  // Outside the wall, inside a vehicle: the vehicle's -0.3.
+  EXPECT_EQ(walls.ReadBeam({4, 4.8}, {0, 1}, {}), kR);
+  EXPECT_EQ(CombineSplitReadings(kR, -0.3), -0.3);
+  // A wall nearer than a vehicle, and the other way round.
+  EXPECT_EQ(CombineSplitReadings(1.5, 2.0), 1.5);
+  EXPECT_EQ(CombineSplitReadings(2.0, 0.5), 0.5);
+  // On a face pointing in reads 0 whatever the vehicles.
+  EXPECT_EQ(CombineSplitReadings(0.0, -0.4), -0.4);
+  EXPECT_EQ(CombineSplitReadings(0.0, 1.0), 0.0);
+}
+
+// Over random scenes in the L, where vehicles overlap each other, the walls
+// and the main vehicle: the combination is the reading, bit for bit, and
+// neither part alone is.
+TEST(SplitReadingsTest, CombinationIsTheReadingOnRandomScenes) {
+  const SensorModel m = Model(LShapedWall(kWt));
+  const SensorModel walls_only = Model(LShapedWall(kWt));
+  const SensorModel no_walls = Model(Environment{"empty", {}});
+  Rng rng(11);
+  const int scenes = 3000;
+  const MatrixXd in = RandomScenes(rng, scenes);
+  const MatrixXd main_only = in.topRows(3);
+  MatrixXd full(34, scenes), walls(34, scenes), vehicles(34, scenes);
+  m.ComputeReadingsBatch(in, full);
+  m.ComputeSplitReadingsBatch(in, walls, vehicles);
+  // Each part is the reading of a world with only that part in it.
+  MatrixXd expected_walls(34, scenes), expected_vehicles(34, scenes);
+  walls_only.ComputeReadingsBatch(main_only, expected_walls);
+  no_walls.ComputeReadingsBatch(in, expected_vehicles);
+  ASSERT_EQ(walls, expected_walls);
+  ASSERT_EQ(vehicles, expected_vehicles);
+  int walls_differ = 0, vehicles_differ = 0, inside_vehicle = 0;
+  for (int s = 0; s < scenes; ++s) {
+    for (int i = 0; i < 34; ++i) {
+      ASSERT_EQ(CombineSplitReadings(walls(i, s), vehicles(i, s)), full(i, s))
+          << "scene " << s << " sensor " << i;
+      walls_differ += walls(i, s) != full(i, s);
+      vehicles_differ += vehicles(i, s) != full(i, s);
+      inside_vehicle += vehicles(i, s) < 0 && walls(i, s) >= 0;
+    }
+  }
+  // The scenes exercise every branch: vehicles nearer than walls, walls
+  // nearer than vehicles, sensors inside vehicles.
+  EXPECT_GT(walls_differ, 1000);
+  EXPECT_GT(vehicles_differ, 1000);
+  EXPECT_GT(inside_vehicle, 100);
 }
 
 TEST(SensorModelTest, ManyObstaclesBeyondInlineBuffer) {
