@@ -15,7 +15,7 @@
 // Workspace) belongs to a ParallelFor slot, not a chunk, so it stays in
 // cache from one chunk to the next. Everything is allocated at
 // construction: Compute(), Error() and Outputs() allocate nothing through
-// Eigen.
+// Eigen (ErrorWithReadout() sizes per-slot scratch of its own as it goes).
 //
 // Network is Mlp<Scalar> (core/nn/mlp.h) or DeepMlp<Scalar>
 // (core/nn/deep_mlp.h). Both provide, for patterns as columns with
@@ -82,6 +82,8 @@ class BatchGradient {
     group_errors_.assign(groups, 0.0);
     group_pending_ = std::make_unique<std::atomic<int>[]>(groups);
     total_gradient_.resize(net.packed_gradient_size());
+    readout_errors_.assign(chunks, 0.0);
+    readout_scratch_.resize(workspaces_.size());
   }
 
   int size() const { return static_cast<int>(inputs_.cols()); }
@@ -136,41 +138,75 @@ class BatchGradient {
 
   // Returns E summed over all patterns, forward only.
   double Error(const Network& net) {
-    const int p = size();
-    const int chunks = NumChunks(0, p);
-    ParallelForWithSlots(
-        pool_, chunks,
-        [&](int c, int slot) {
-          const int first = c * chunk_size_;
-          const int n = std::min(chunk_size_, p - first);
-          chunk_errors_[c] =
-              net.Error(inputs_.middleCols(first, n),
-                        targets_.middleCols(first, n), &workspaces_[slot]);
-        },
-        max_threads_);
+    const int chunks = ForEachChunk([&](int c, int slot, int first, int n) {
+      chunk_errors_[c] =
+          net.Error(inputs_.middleCols(first, n), targets_.middleCols(first, n),
+                    &workspaces_[slot]);
+    });
     double e = 0.0;
     for (int c = 0; c < chunks; ++c) e += chunk_errors_[c];
+    return e;
+  }
+
+  // For a source with a readout, in one forward pass: returns E summed over
+  // all patterns and sets *measured_error to half the sum of the squared
+  // differences between the readout of the outputs and `measured`
+  // (num_measured x P), so that both are in E's units. Summed in chunk
+  // order, deterministic whatever the thread count.
+  double ErrorWithReadout(const Network& net, const OutputReadout& readout,
+                          const MatrixXd& measured, double* measured_error) {
+    assert(measured.cols() == size());
+    const int chunks = ForEachChunk([&](int c, int slot, int first, int n) {
+      net.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
+      ReadoutScratch& scratch = readout_scratch_[slot];
+      scratch.outputs =
+          workspaces_[slot].output.leftCols(n).template cast<double>();
+      chunk_errors_[c] =
+          0.5 * (scratch.outputs -
+                 targets_.middleCols(first, n).template cast<double>())
+                    .squaredNorm();
+      readout.Read(scratch.outputs, &scratch.measured);
+      readout_errors_[c] =
+          0.5 *
+          (scratch.measured - measured.middleCols(first, n)).squaredNorm();
+    });
+    double e = 0.0, m = 0.0;
+    for (int c = 0; c < chunks; ++c) {
+      e += chunk_errors_[c];
+      m += readout_errors_[c];
+    }
+    *measured_error = m;
     return e;
   }
 
   // Replaces *outputs with the network's outputs on every pattern
   // (num_outputs x P, double).
   void Outputs(const Network& net, MatrixXd* outputs) {
-    const int p = size();
-    outputs->resize(net.num_outputs(), p);
-    ParallelForWithSlots(
-        pool_, NumChunks(0, p),
-        [&](int c, int slot) {
-          const int first = c * chunk_size_;
-          const int n = std::min(chunk_size_, p - first);
-          net.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
-          outputs->middleCols(first, n) =
-              workspaces_[slot].output.leftCols(n).template cast<double>();
-        },
-        max_threads_);
+    outputs->resize(net.num_outputs(), size());
+    ForEachChunk([&](int, int slot, int first, int n) {
+      net.Forward(inputs_.middleCols(first, n), &workspaces_[slot]);
+      outputs->middleCols(first, n) =
+          workspaces_[slot].output.leftCols(n).template cast<double>();
+    });
   }
 
  private:
+  // Runs visit(chunk, slot, first, n) over the pool for every chunk of all
+  // the patterns (columns [first, first + n)); returns the chunk count.
+  template <typename Visit>
+  int ForEachChunk(Visit visit) {
+    const int p = size();
+    const int chunks = NumChunks(0, p);
+    ParallelForWithSlots(
+        pool_, chunks,
+        [&](int c, int slot) {
+          const int first = c * chunk_size_;
+          visit(c, slot, first, std::min(chunk_size_, p - first));
+        },
+        max_threads_);
+    return chunks;
+  }
+
   static int NumGroups(int chunks) {
     return (chunks + kChunksPerGroup - 1) / kChunksPerGroup;
   }
@@ -218,6 +254,13 @@ class BatchGradient {
   // Per group, the chunks not yet finished in this Compute().
   std::unique_ptr<std::atomic<int>[]> group_pending_;
   VectorXd total_gradient_;  // packed, the sum over groups
+  // ErrorWithReadout()'s per-chunk measured errors and per-slot scratch.
+  struct ReadoutScratch {
+    MatrixXd outputs;
+    MatrixXd measured;
+  };
+  std::vector<double> readout_errors_;
+  std::vector<ReadoutScratch> readout_scratch_;
 };
 
 }  // namespace roboemu

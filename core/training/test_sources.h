@@ -69,6 +69,27 @@ class ProductSource : public TwoInputSource<2> {
         }) {}
 };
 
+// SmoothSource's patterns measured through a readout: the sum of the two
+// outputs against the sum of the two targets.
+class SummedSmoothSource : public SmoothSource {
+ public:
+  void Draw(int count, Rng& rng, PatternSet* out) const override {
+    SmoothSource::Draw(count, rng, out);
+    out->measured = out->targets.colwise().sum();
+  }
+  const OutputReadout* readout() const override { return &readout_; }
+
+ private:
+  class SumReadout : public OutputReadout {
+   public:
+    int num_measured() const override { return 1; }
+    void Read(const MatrixXd& outputs, MatrixXd* measured) const override {
+      *measured = outputs.colwise().sum();
+    }
+  };
+  SumReadout readout_;
+};
+
 }  // namespace roboemu
 
 #endif  // ROBOEMU_CORE_TRAINING_TEST_SOURCES_H_

@@ -89,6 +89,9 @@ class Run {
         train_(std::move(train)),
         test_(std::move(test)),
         resumed_(resumed),
+        readout_(source.readout()),
+        num_measured_(readout_ != nullptr ? readout_->num_measured()
+                                          : network.num_outputs()),
         state_(std::move(state)),
         net_(std::move(network)),
         train_batch_(net_, train_, options.chunk_size, pool,
@@ -130,7 +133,7 @@ class Run {
     CycleReport report;
     while (true) {
       if (options_.target_rms_pct > 0.0 &&
-          TrainRms(state_.error) <= options_.target_rms_pct) {
+          TrainRms(MeasuredError()) <= options_.target_rms_pct) {
         result.stop_reason = StopReason::kTargetReached;
         break;
       }
@@ -149,8 +152,8 @@ class Run {
       report = CycleReport();
       RunCycle(&report);
       ++state_.cycle;
-      if (state_.error < state_.best_error) {
-        state_.best_error = state_.error;
+      if (MeasuredError() < state_.best_error) {
+        state_.best_error = MeasuredError();
         state_.best_weights = state_.weights;
       }
       if (state_.cycle % options_.report_every == 0) {
@@ -181,20 +184,44 @@ class Run {
     if (test_.size() > 0) {
       MatrixXd outputs;
       test_batch_.Outputs(net_, &outputs);
-      result.test_rms_pct = RmsPct(test_.targets, outputs);
-      result.test_rms_pct_per_output = RmsPctPerOutput(test_.targets, outputs);
+      const MatrixXd* reference = &test_.targets;
+      if (readout_ != nullptr) {
+        MatrixXd measured;
+        readout_->Read(outputs, &measured);
+        outputs = std::move(measured);
+        reference = &test_.measured;
+      }
+      result.test_rms_pct = RmsPct(*reference, outputs);
+      result.test_rms_pct_per_output = RmsPctPerOutput(*reference, outputs);
     } else {
       result.test_rms_pct = std::numeric_limits<double>::quiet_NaN();
       result.test_rms_pct_per_output =
-          VectorXd::Constant(net_.num_outputs(), result.test_rms_pct);
+          VectorXd::Constant(num_measured_, result.test_rms_pct);
     }
     result.elapsed_seconds = elapsed();
     return result;
   }
 
  private:
+  // rms_pct on the training set from a measured error (MeasuredError()).
   double TrainRms(double error_sum) const {
-    return RmsPctFromError(error_sum, train_.size(), net_.num_outputs());
+    return RmsPctFromError(error_sum, train_.size(), num_measured_);
+  }
+
+  // What the run reports, stops on and keeps the best weights by: E at
+  // state_.weights without a readout; else half the summed squared error of
+  // the readout there, from the last forward pass at those weights or a new
+  // one.
+  double MeasuredError() {
+    if (readout_ == nullptr) return state_.error;
+    if (measured_weights_.size() != state_.weights.size() ||
+        measured_weights_ != state_.weights) {
+      net_.SetParameters(state_.weights);
+      train_batch_.ErrorWithReadout(net_, *readout_, train_.measured,
+                                    &measured_error_);
+      measured_weights_ = state_.weights;
+    }
+    return measured_error_;
   }
 
   int NumHiddenParams() const { return net_.num_hidden_layer_parameters(); }
@@ -206,10 +233,17 @@ class Run {
     state_.gradient = gradient_sum_ / static_cast<double>(train_.size());
   }
 
-  // E at state_.weights, forward only.
+  // E at state_.weights, forward only (and, with a readout, the measured
+  // error in the same pass).
   void EvaluateError() {
     net_.SetParameters(state_.weights);
-    state_.error = train_batch_.Error(net_);
+    if (readout_ == nullptr) {
+      state_.error = train_batch_.Error(net_);
+      return;
+    }
+    state_.error = train_batch_.ErrorWithReadout(
+        net_, *readout_, train_.measured, &measured_error_);
+    measured_weights_ = state_.weights;
   }
 
   bool UsesBatchGradient() const {
@@ -233,7 +267,7 @@ class Run {
     state_.gradient = VectorXd::Zero(n);
     EvaluateWithGradient();
     state_.best_weights = state_.weights;
-    state_.best_error = state_.error;
+    state_.best_error = MeasuredError();
     state_.gd.stall_reference_error = state_.error;
     state_.gd.stall_start_cycle = 0;
   }
@@ -423,12 +457,19 @@ class Run {
   void Report(CycleReport* report, double elapsed,
               const ProgressCallback& progress, TrainingResult* result) {
     report->cycle = state_.cycle;
-    report->train_rms_pct = TrainRms(state_.error);
+    report->train_rms_pct = TrainRms(MeasuredError());
     report->test_rms_pct = std::numeric_limits<double>::quiet_NaN();
     if (options_.evaluate_test_at_reports && test_.size() > 0) {
       net_.SetParameters(state_.weights);
-      report->test_rms_pct = RmsPctFromError(test_batch_.Error(net_),
-                                             test_.size(), net_.num_outputs());
+      double test_error = 0.0;
+      if (readout_ == nullptr) {
+        test_error = test_batch_.Error(net_);
+      } else {
+        test_batch_.ErrorWithReadout(net_, *readout_, test_.measured,
+                                     &test_error);
+      }
+      report->test_rms_pct =
+          RmsPctFromError(test_error, test_.size(), num_measured_);
     }
     switch (options_.algorithm) {
       case Algorithm::kAdam:
@@ -458,7 +499,9 @@ class Run {
   ThreadPool* const pool_;  // Not owned; may be null.
   const PatternSet train_;
   const PatternSet test_;
-  const bool resumed_;  // state_ came from a checkpoint
+  const bool resumed_;                  // state_ came from a checkpoint
+  const OutputReadout* const readout_;  // the source's; may be null
+  const int num_measured_;  // values per pattern the error measure compares
 
   TrainerState state_;
   // The network the batch evaluators and updates run on; its parameters
@@ -475,6 +518,9 @@ class Run {
   VectorXd backup_weights_;
   VectorXd backup_gradient_;
   VectorXd step_;
+  // MeasuredError()'s cache: the measured error at measured_weights_.
+  double measured_error_ = 0.0;
+  VectorXd measured_weights_;
   PatternSet fresh_;
   MatrixX<Scalar> fresh_inputs_;
   MatrixX<Scalar> fresh_targets_;

@@ -151,7 +151,9 @@ enum class StopReason {
 };
 
 struct TrainingResult {
-  NetworkWeights network;  // the best weights seen (lowest training E)
+  // The best weights seen (lowest training E, or measured error with a
+  // readout).
+  NetworkWeights network;
   int64_t cycles = 0;
   double train_rms_pct = 0.0;  // of `network` on the training set
   double test_rms_pct = 0.0;   // of `network` on the test set
@@ -188,6 +190,10 @@ struct TrainingHooks {
 //   weights are those with the lowest such E (including the initial ones).
 // - A non-finite E counts as a rise (reversal, adaptive rates), never as
 //   best or on target.
+// - A source with a readout (OutputReadout, core/nn/pattern_source.h): the
+//   network still learns E on its targets, but every rms_pct (reported,
+//   target, result) and the choice of the best weights measure the readout
+//   of its outputs against the patterns' `measured` values.
 // - Weight noise: after a cycle that ends a stall, the next cycle starts by
 //   adding N(0, noise_scale^2) to every weight (that cycle reports
 //   noise_applied); momentum is reset.

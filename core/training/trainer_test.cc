@@ -400,6 +400,66 @@ TEST(TrainerTest, ZeroTestPatternsGivesNaNTestError) {
 
 // Two tanh hidden layers learn the smooth function well below the best
 // constant predictor, with each algorithm that supports them.
+// With a readout every rms_pct is the readout's: recomputed here from the
+// result's network on the same draws, for one- and two-layer networks,
+// full-batch and minibatch algorithms.
+TEST(TrainerReadoutTest, EveryRmsPctMeasuresTheReadout) {
+  const SummedSmoothSource source;
+  ThreadPool pool(2);
+  for (int layers : {1, 2}) {
+    for (int minibatches : {1, 4}) {
+      SCOPED_TRACE(::testing::Message()
+                   << layers << " layers, " << minibatches << " minibatches");
+      TrainingOptions o = SmallOptions();
+      o.algorithm = Algorithm::kAdam;
+      o.adam_learning_rate = 0.02;
+      o.adam_minibatches = minibatches;
+      o.hidden_layers = layers;
+      o.precision = Precision::kDouble;
+      o.max_cycles = 100;
+      const TrainingResult r = MustTrain(source, o, &pool);
+      Rng rng(o.seed);
+      PatternSet train, test;
+      source.Draw(o.training_patterns, rng, &train);
+      source.Draw(o.test_patterns, rng, &test);
+      MatrixXd train_out, test_out;
+      EvaluateNetwork(r.network, train.inputs, &train_out);
+      EvaluateNetwork(r.network, test.inputs, &test_out);
+      const double train_rms =
+          RmsPct(train.measured, train_out.colwise().sum());
+      const double test_rms = RmsPct(test.measured, test_out.colwise().sum());
+      EXPECT_NEAR(r.train_rms_pct, train_rms, 1e-9 * train_rms);
+      EXPECT_NEAR(r.test_rms_pct, test_rms, 1e-9 * test_rms);
+      ASSERT_EQ(r.test_rms_pct_per_output.size(), 1);
+      EXPECT_NEAR(r.test_rms_pct_per_output[0], test_rms, 1e-9 * test_rms);
+      // Not the loss on the two targets, which is another number.
+      EXPECT_GT(std::abs(RmsPct(train.targets, train_out) - train_rms), 1e-3);
+      // The best weights are the lowest measured error of every report.
+      double lowest = r.curve.front().train_rms_pct;
+      for (const CycleReport& c : r.curve) {
+        lowest = std::min(lowest, c.train_rms_pct);
+      }
+      EXPECT_LE(r.train_rms_pct, lowest * (1 + 1e-12));
+      EXPECT_LT(r.test_rms_pct,
+                0.8 * ConstantPredictorRmsPct(train.measured, test.measured));
+    }
+  }
+}
+
+TEST(TrainerReadoutTest, TargetStopsOnTheMeasuredError) {
+  const SummedSmoothSource source;
+  TrainingOptions o = SmallOptions();
+  o.algorithm = Algorithm::kAdam;
+  o.adam_learning_rate = 0.02;
+  o.precision = Precision::kDouble;
+  o.max_cycles = 5000;
+  o.target_rms_pct = 8.0;
+  const TrainingResult r = MustTrain(source, o);
+  EXPECT_EQ(r.stop_reason, StopReason::kTargetReached);
+  EXPECT_LE(r.curve.back().train_rms_pct, 8.0);
+  EXPECT_GT(r.curve.front().train_rms_pct, 8.0);
+}
+
 TEST(DeepTrainerTest, TwoHiddenLayersLearn) {
   SmoothSource source;
   const double baseline = BaselineRms(source, SmallOptions());
