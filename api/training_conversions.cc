@@ -19,6 +19,9 @@ absl::StatusOr<EmulatorEncoding> EncodingFromProto(
     case v1::EMULATOR_FORM_PER_SENSOR:
       e.form = EmulatorForm::kPerSensor;
       break;
+    case v1::EMULATOR_FORM_PER_SENSOR_SPLIT:
+      e.form = EmulatorForm::kPerSensorSplit;
+      break;
     default:
       return absl::InvalidArgumentError(
           absl::StrCat(FieldPath(path, "form"), ": unknown value ",
@@ -130,9 +133,16 @@ absl::StatusOr<TrainingOptions> TrainingOptionsFromProto(
 
 void EncodingToProto(const EmulatorEncoding& encoding,
                      v1::EmulatorEncoding* proto) {
-  proto->set_form(encoding.form == EmulatorForm::kPerSensor
-                      ? v1::EMULATOR_FORM_PER_SENSOR
-                      : v1::EMULATOR_FORM_WHOLE_VEHICLE);
+  switch (encoding.form) {
+    case EmulatorForm::kPerSensor:
+      proto->set_form(v1::EMULATOR_FORM_PER_SENSOR);
+      break;
+    case EmulatorForm::kPerSensorSplit:
+      proto->set_form(v1::EMULATOR_FORM_PER_SENSOR_SPLIT);
+      break;
+    default:
+      proto->set_form(v1::EMULATOR_FORM_WHOLE_VEHICLE);
+  }
   proto->set_heading_cos_sin(encoding.heading_cos_sin);
   proto->set_relative_obstacles(encoding.relative_obstacles);
   proto->set_straight_flag(encoding.straight_flag);

@@ -44,6 +44,27 @@ TEST(EncodingFromProtoTest, OverridesOnlyTheFieldsItSetsAndRoundTrips) {
   EXPECT_EQ(*back, *merged);
 }
 
+TEST(EncodingFromProtoTest, EveryFormRoundTrips) {
+  const struct {
+    v1::EmulatorForm proto;
+    EmulatorForm form;
+  } forms[] = {
+      {v1::EMULATOR_FORM_WHOLE_VEHICLE, EmulatorForm::kWholeVehicle},
+      {v1::EMULATOR_FORM_PER_SENSOR, EmulatorForm::kPerSensor},
+      {v1::EMULATOR_FORM_PER_SENSOR_SPLIT, EmulatorForm::kPerSensorSplit},
+  };
+  for (const auto& f : forms) {
+    v1::EmulatorEncoding proto;
+    proto.set_form(f.proto);
+    auto e = EncodingFromProto(proto, EmulatorEncoding{}, "options.encoding");
+    ASSERT_THAT(e, IsOk());
+    EXPECT_EQ(e->form, f.form);
+    v1::EmulatorEncoding back;
+    EncodingToProto(*e, &back);
+    EXPECT_EQ(back.form(), f.proto);
+  }
+}
+
 TEST(TrainingOptionsFromProtoTest, AppliesSetFieldsAndNamesBadOnesByPath) {
   TrainingOptions base;
   base.hidden_units = 7;

@@ -10,10 +10,10 @@ namespace roboemu::client {
 namespace {
 
 // The tokens of an encoding name, in canonical order.
-constexpr const char* kEncodingTokens[] = {"per_sensor", "cos_sin",
-                                           "relative",   "straight_flag",
-                                           "wall_flags", "obstacle_flags"};
-constexpr int kNumEncodingTokens = 6;
+constexpr const char* kEncodingTokens[] = {
+    "per_sensor",    "per_sensor_split", "cos_sin",       "relative",
+    "straight_flag", "wall_flags",       "obstacle_flags"};
+constexpr int kNumEncodingTokens = 7;
 
 }  // namespace
 
@@ -50,22 +50,31 @@ absl::StatusOr<v1::EmulatorEncoding> ParseEncodingName(absl::string_view item,
       set[k] = true;
     }
   }
+  if (set[0] && set[1]) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(flag, ": \"", item,
+                     "\" names two forms, per_sensor and per_sensor_split"));
+  }
   // Every field set, false included: the encoding is exactly the named one,
   // whatever the preset's.
   v1::EmulatorEncoding e;
-  e.set_form(set[0] ? v1::EMULATOR_FORM_PER_SENSOR
-                    : v1::EMULATOR_FORM_WHOLE_VEHICLE);
-  e.set_heading_cos_sin(set[1]);
-  e.set_relative_obstacles(set[2]);
-  e.set_straight_flag(set[3]);
-  e.set_wall_flags(set[4]);
-  e.set_obstacle_flags(set[5]);
+  e.set_form(set[0]   ? v1::EMULATOR_FORM_PER_SENSOR
+             : set[1] ? v1::EMULATOR_FORM_PER_SENSOR_SPLIT
+                      : v1::EMULATOR_FORM_WHOLE_VEHICLE);
+  e.set_heading_cos_sin(set[2]);
+  e.set_relative_obstacles(set[3]);
+  e.set_straight_flag(set[4]);
+  e.set_wall_flags(set[5]);
+  e.set_obstacle_flags(set[6]);
   return e;
 }
 
 std::string EncodingName(const v1::EmulatorEncoding& e) {
   std::vector<std::string> tokens;
   if (e.form() == v1::EMULATOR_FORM_PER_SENSOR) tokens.push_back("per_sensor");
+  if (e.form() == v1::EMULATOR_FORM_PER_SENSOR_SPLIT) {
+    tokens.push_back("per_sensor_split");
+  }
   if (e.heading_cos_sin()) tokens.push_back("cos_sin");
   if (e.relative_obstacles()) tokens.push_back("relative");
   if (e.straight_flag()) tokens.push_back("straight_flag");

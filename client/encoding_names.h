@@ -13,17 +13,18 @@
 
 namespace roboemu::client {
 
-// The tokens in canonical order: per_sensor, cos_sin, relative,
-// straight_flag, wall_flags, obstacle_flags (v1::EmulatorEncoding's form =
-// PER_SENSOR and the fields of those names; relative = relative_obstacles,
-// cos_sin = heading_cos_sin).
+// The tokens in canonical order: per_sensor, per_sensor_split, cos_sin,
+// relative, straight_flag, wall_flags, obstacle_flags (v1::EmulatorEncoding's
+// form = PER_SENSOR or PER_SENSOR_SPLIT, at most one of the two, and the
+// fields of those names; relative = relative_obstacles, cos_sin =
+// heading_cos_sin).
 std::vector<std::string> EncodingTokens();
 
 // "seed" (the seed's encoding) or a '+'-joined set of tokens, in any order.
 // Every field of the result is set (false included), so the encoding is
 // exactly the named one whatever the preset's. InvalidArgument
 // "<flag>: ..." naming an unknown, empty or repeated token and the allowed
-// ones.
+// ones, or both forms.
 absl::StatusOr<v1::EmulatorEncoding> ParseEncodingName(absl::string_view item,
                                                        absl::string_view flag);
 

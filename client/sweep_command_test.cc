@@ -27,9 +27,10 @@ auto NamesAllowedTokens() {
 }
 
 TEST(SweepEncodingTest, TokensInCanonicalOrder) {
-  EXPECT_THAT(EncodingTokens(),
-              ElementsAre("per_sensor", "cos_sin", "relative", "straight_flag",
-                          "wall_flags", "obstacle_flags"));
+  EXPECT_THAT(
+      EncodingTokens(),
+      ElementsAre("per_sensor", "per_sensor_split", "cos_sin", "relative",
+                  "straight_flag", "wall_flags", "obstacle_flags"));
 }
 
 TEST(SweepEncodingTest, SeedIsTheWholeVehicleFormWithEveryFlagFalse) {
@@ -60,6 +61,7 @@ TEST(SweepEncodingTest, EachTokenSetsItsOwnFieldOnly) {
   constexpr v1::EmulatorForm kWhole = v1::EMULATOR_FORM_WHOLE_VEHICLE;
   const Case cases[] = {
       {"per_sensor", v1::EMULATOR_FORM_PER_SENSOR, {}},
+      {"per_sensor_split", v1::EMULATOR_FORM_PER_SENSOR_SPLIT, {}},
       {"cos_sin", kWhole, {true, false, false, false, false}},
       {"relative", kWhole, {false, true, false, false, false}},
       {"straight_flag", kWhole, {false, false, true, false, false}},
@@ -100,6 +102,8 @@ TEST(SweepEncodingTest, CombinationsInAnyOrderHaveTheCanonicalName) {
        "per_sensor+cos_sin+relative+straight_flag"},
       {"obstacle_flags+relative+wall_flags+cos_sin+per_sensor",
        "per_sensor+cos_sin+relative+wall_flags+obstacle_flags"},
+      {"relative+per_sensor_split+cos_sin",
+       "per_sensor_split+cos_sin+relative"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.item);
@@ -107,6 +111,14 @@ TEST(SweepEncodingTest, CombinationsInAnyOrderHaveTheCanonicalName) {
     ASSERT_TRUE(e.ok()) << e.status();
     EXPECT_EQ(EncodingName(*e), c.name);
   }
+}
+
+TEST(SweepEncodingTest, TwoFormsAreInvalidArgumentNamingBoth) {
+  EXPECT_THAT(
+      ParseEncodingName("per_sensor+cos_sin+per_sensor_split", "--encodings"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               "--encodings: \"per_sensor+cos_sin+per_sensor_split\" names "
+               "two forms, per_sensor and per_sensor_split"));
 }
 
 TEST(SweepEncodingTest, NameOfAnUnsetEncodingIsSeed) {

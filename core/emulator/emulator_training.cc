@@ -52,11 +52,11 @@ absl::Status ValidateEmulatorTraining(const EmulatorSpec& spec,
   }
   // A fresh draw of P patterns per cycle would expand again: the per-sensor
   // form trains on a fixed set.
-  if (encoding.form == EmulatorForm::kPerSensor &&
+  if (IsPerSensorForm(encoding.form) &&
       options.algorithm == Algorithm::kOnlineFresh) {
-    return absl::InvalidArgumentError(
-        "training.encoding.form: per_sensor needs a fixed training set, got "
-        "algorithm online_fresh");
+    return absl::InvalidArgumentError(absl::StrCat(
+        "training.encoding.form: ", EmulatorFormName(encoding.form),
+        " needs a fixed training set, got algorithm online_fresh"));
   }
   return absl::OkStatus();
 }
@@ -76,7 +76,7 @@ absl::StatusOr<TrainingResult> TrainEmulator(const EmulatorSpec& spec,
   ASSIGN_OR_RETURN(std::unique_ptr<EncodedPatternSource> source,
                    EncodedPatternSource::Create(spec, encoding));
   ASSIGN_OR_RETURN(TrainingResult result, Train(*source, options, pool, hooks));
-  if (encoding.form == EmulatorForm::kPerSensor) {
+  if (IsPerSensorForm(encoding.form)) {
     RETURN_IF_ERROR(VehicleLevelTestErrors(spec, encoding, options,
                                            source->vehicle_source(), &result));
   }

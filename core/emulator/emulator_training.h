@@ -24,7 +24,8 @@ absl::Status ValidateEmulatorTraining(const EmulatorSpec& spec,
 
 // Trains an emulator of `spec`: the seed's encoding on EmulatorPatternSource
 // (exactly as Train on it always did), any other on EncodedPatternSource.
-// For the per-sensor form the network has one output; the result's
+// For the per-sensor forms the network has one output (two for the split
+// form, whose every rms_pct measures the combined reading); the result's
 // test_rms_pct_per_output is then recomputed at vehicle level (one value
 // per sensor) by querying the trained emulator on the vehicle-level test
 // set (the same seed and draws as the trainer's), so it always has

@@ -90,15 +90,35 @@ bool IsSeedEncoding(const EmulatorEncoding& encoding) {
   return encoding == EmulatorEncoding{};
 }
 
+bool IsPerSensorForm(EmulatorForm form) {
+  return form == EmulatorForm::kPerSensor ||
+         form == EmulatorForm::kPerSensorSplit;
+}
+
 const char* EmulatorFormName(EmulatorForm form) {
-  return form == EmulatorForm::kPerSensor ? "per_sensor" : "whole_vehicle";
+  switch (form) {
+    case EmulatorForm::kPerSensor:
+      return "per_sensor";
+    case EmulatorForm::kPerSensorSplit:
+      return "per_sensor_split";
+    default:
+      return "whole_vehicle";
+  }
 }
 
 std::string DescribeEncoding(const EmulatorEncoding& e) {
   if (IsSeedEncoding(e)) return "seed encoding";
   std::vector<std::string> parts;
-  parts.push_back(e.form == EmulatorForm::kPerSensor ? "per-sensor"
-                                                     : "whole-vehicle");
+  switch (e.form) {
+    case EmulatorForm::kPerSensor:
+      parts.push_back("per-sensor");
+      break;
+    case EmulatorForm::kPerSensorSplit:
+      parts.push_back("per-sensor split walls/vehicles");
+      break;
+    default:
+      parts.push_back("whole-vehicle");
+  }
   if (e.heading_cos_sin) parts.push_back("cos/sin headings");
   if (e.relative_obstacles) parts.push_back("relative obstacles");
   if (e.straight_flag) parts.push_back("straight flag");
@@ -109,14 +129,14 @@ std::string DescribeEncoding(const EmulatorEncoding& e) {
 
 absl::Status ValidateEncoding(const EmulatorSpec& spec,
                               const EmulatorEncoding& e) {
-  if (e.form != EmulatorForm::kWholeVehicle &&
-      e.form != EmulatorForm::kPerSensor) {
+  if (e.form != EmulatorForm::kWholeVehicle && !IsPerSensorForm(e.form)) {
     return Invalid("form",
                    absl::StrCat("unknown value ", static_cast<int>(e.form)));
   }
   if (spec.kind == EmulatorKind::kDynamics) {
     if (e.form != EmulatorForm::kWholeVehicle) {
-      return Invalid("form", "per_sensor is only for sensors emulators");
+      return Invalid("form", absl::StrCat(EmulatorFormName(e.form),
+                                          " is only for sensors emulators"));
     }
     if (e.heading_cos_sin) {
       return Invalid("heading_cos_sin", "only for sensors emulators");
@@ -132,9 +152,14 @@ absl::Status ValidateEncoding(const EmulatorSpec& spec,
     }
   } else if (e.straight_flag) {
     return Invalid("straight_flag", "only for dynamics emulators");
-  } else if (e.wall_flags && e.form != EmulatorForm::kPerSensor) {
+  } else if (e.form == EmulatorForm::kPerSensorSplit &&
+             spec.num_obstacles == 0) {
+    return Invalid("form",
+                   "per_sensor_split needs obstructing vehicles, the spec has "
+                   "none");
+  } else if (e.wall_flags && !IsPerSensorForm(e.form)) {
     return Invalid("wall_flags", "needs form per_sensor (one beam per column)");
-  } else if (e.obstacle_flags && e.form != EmulatorForm::kPerSensor) {
+  } else if (e.obstacle_flags && !IsPerSensorForm(e.form)) {
     return Invalid("obstacle_flags",
                    "needs form per_sensor (one beam per column)");
   } else if (e.obstacle_flags && spec.num_obstacles == 0) {
@@ -152,9 +177,11 @@ FeatureEncoder::FeatureEncoder(const EmulatorSpec& spec,
       sensors_(std::move(sensors)),
       scaling_(std::move(scaling)),
       num_inputs_(NumInputs(spec)),
-      num_network_outputs_(
-          encoding.form == EmulatorForm::kPerSensor ? 1 : NumOutputs(spec)),
-      columns_per_scene_(encoding.form == EmulatorForm::kPerSensor
+      num_network_outputs_(encoding.form == EmulatorForm::kPerSensorSplit ? 2
+                           : encoding.form == EmulatorForm::kPerSensor
+                               ? 1
+                               : NumOutputs(spec)),
+      columns_per_scene_(IsPerSensorForm(encoding.form)
                              ? static_cast<int>(sensors_.size())
                              : 1) {}
 
@@ -180,7 +207,7 @@ absl::StatusOr<FeatureEncoder> FeatureEncoder::Create(
     // Where the features' positions can be: the vehicle's pose region, or
     // for the per-sensor form that region enlarged by the sensor offsets.
     Range px = spec.x, py = spec.y;
-    if (e.form == EmulatorForm::kPerSensor) {
+    if (IsPerSensorForm(e.form)) {
       sensors = SensorLayout(spec.vehicle);
       double reach = 0;
       for (const Sensor& s : sensors) {
@@ -250,7 +277,7 @@ void FeatureEncoder::RawColumn(const double* in, int column, double* raw,
   Vec2 dir{c, s};
   double offset = 0.0;  // reference heading = theta + offset
   Vec2 arm{0.0, 0.0};   // ref - (x, y), world frame
-  if (e.form == EmulatorForm::kPerSensor) {
+  if (IsPerSensorForm(e.form)) {
     const Sensor& sensor = sensors_[column];
     const Pose pose{x, y, theta};
     arm = BodyDirectionToWorld(pose, sensor.position);

@@ -30,7 +30,17 @@ enum class EmulatorForm {
   // world position and beam direction, giving that sensor's reading: every
   // vehicle pattern teaches it num_sensors times. Sensors emulators only.
   kPerSensor,
+  // The per-sensor network with two outputs per beam: its reading among the
+  // walls alone and among the obstructing vehicles alone, combined by
+  // docs/model.md §4's order (CombineSplitReadings, core/world/sensors.h)
+  // into the reading. Each of the two is smoother than their combination:
+  // a vehicle's edges and a wall's edge no longer meet in one function.
+  // Sensors emulators with obstructing vehicles only.
+  kPerSensorSplit,
 };
+
+// True for kPerSensor and kPerSensorSplit: one network column per sensor.
+bool IsPerSensorForm(EmulatorForm form);
 
 // The defaults are the seed's encoding, so every existing job, preset and
 // stored model behaves exactly as before.
@@ -72,7 +82,7 @@ inline bool operator!=(const EmulatorEncoding& a, const EmulatorEncoding& b) {
 // True for the default (seed) encoding.
 bool IsSeedEncoding(const EmulatorEncoding& encoding);
 
-// "whole_vehicle" | "per_sensor".
+// "whole_vehicle" | "per_sensor" | "per_sensor_split".
 const char* EmulatorFormName(EmulatorForm form);
 
 // A short human-readable description, e.g. "per-sensor, cos/sin headings,
@@ -98,7 +108,8 @@ class FeatureEncoder {
   const EmulatorEncoding& encoding() const { return encoding_; }
   // Physical inputs per scene.
   int num_inputs() const { return num_inputs_; }
-  // Network inputs and outputs.
+  // Network inputs and outputs (per-sensor split form: the walls' and the
+  // vehicles' scaled readings, in that order).
   int num_features() const { return scaling_.dims(); }
   int num_network_outputs() const { return num_network_outputs_; }
   // Feature columns per scene: 1, or the number of sensors.

@@ -98,6 +98,9 @@ TEST(EncodingTest, FeatureCounts) {
       {"en2", Flagged("en2"), 6, 1, 34},
       {"en3", Flagged("en3"), 17, 1, 34},  // 4 + 4 relative + 1 + 8
       {"en4", Flagged("en4"), 18, 1, 34},
+      // The split form: the per-sensor features, two outputs.
+      {"en3", Encoding(EmulatorForm::kPerSensorSplit, true, true), 8, 2, 34},
+      {"en4", Encoding(EmulatorForm::kPerSensorSplit, false, true), 7, 2, 34},
   };
   for (const Case& c : cases) {
     auto encoder = FeatureEncoder::Create(Spec(c.spec), c.encoding);
@@ -322,6 +325,22 @@ TEST(EncodingTest, RejectsEncodingsThatDoNotApply) {
   only_walls.wall_flags = true;
   s = ValidateEncoding(Spec("dyn1"), only_walls);
   EXPECT_THAT(s.message(), HasSubstr("encoding.wall_flags: only for sensors"));
+  // The split form needs obstructing vehicles, and a sensors emulator.
+  const EmulatorEncoding split =
+      Encoding(EmulatorForm::kPerSensorSplit, true, true);
+  EXPECT_TRUE(ValidateEncoding(Spec("en3"), split).ok());
+  s = ValidateEncoding(Spec("en1"), split);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(s.message(),
+            "encoding.form: per_sensor_split needs obstructing vehicles, the "
+            "spec has none");
+  s = ValidateEncoding(Spec("dyn1"),
+                       Encoding(EmulatorForm::kPerSensorSplit, false, false));
+  EXPECT_EQ(s.message(),
+            "encoding.form: per_sensor_split is only for sensors emulators");
+  EmulatorEncoding split_flags = Flagged("en3");
+  split_flags.form = EmulatorForm::kPerSensorSplit;
+  EXPECT_TRUE(ValidateEncoding(Spec("en3"), split_flags).ok());
 }
 
 }  // namespace

@@ -30,6 +30,8 @@ class EmulatorPatternSource : public PatternSource {
   const EmulatorSpec& spec() const { return spec_; }
   const LinearScaling& input_scaling() const { return input_scaling_; }
   const LinearScaling& output_scaling() const { return output_scaling_; }
+  // The sensor model the targets come from; null for dynamics.
+  const SensorModel* sensor_model() const { return sensors_.get(); }
 
   // Replaces *out with `count` patterns scaled to [-1, 1].
   void Draw(int count, Rng& rng, PatternSet* out) const override;

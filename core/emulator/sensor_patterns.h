@@ -24,6 +24,11 @@ namespace roboemu {
 //   columns, and the mean over them of the squared error is the
 //   vehicle-level mean over patterns and outputs: rms_pct is the same
 //   measure.
+// - per-sensor split form: the same columns with two targets, the beam's
+//   scaled readings among the walls alone and among the obstructing
+//   vehicles alone, and as `measured` value the scaled reading itself; the
+//   readout combines the network's two outputs into the reading
+//   (CombineSplitReadings), so rms_pct is again the same measure.
 // Immutable; Draw() is thread-safe with a per-caller Rng.
 class EncodedPatternSource : public PatternSource {
  public:
@@ -38,14 +43,27 @@ class EncodedPatternSource : public PatternSource {
   const EmulatorPatternSource& vehicle_source() const { return *vehicle_; }
 
   void Draw(int count, Rng& rng, PatternSet* out) const override;
+  const OutputReadout* readout() const override {
+    return encoder_.encoding().form == EmulatorForm::kPerSensorSplit
+               ? &split_readout_
+               : nullptr;
+  }
 
  private:
   EncodedPatternSource(std::unique_ptr<EmulatorPatternSource> vehicle,
                        FeatureEncoder encoder);
 
+  // Combines the split form's two outputs into the reading.
+  class SplitReadout : public OutputReadout {
+   public:
+    int num_measured() const override { return 1; }
+    void Read(const MatrixXd& outputs, MatrixXd* measured) const override;
+  };
+
   // Constant after construction.
   std::unique_ptr<EmulatorPatternSource> vehicle_;
   FeatureEncoder encoder_;
+  SplitReadout split_readout_;
 };
 
 }  // namespace roboemu

@@ -7,6 +7,7 @@
 #include "core/emulator/trained_emulator.h"
 #include "core/nn/network.h"
 #include "core/training/metrics.h"
+#include "core/world/sensors.h"
 #include "gtest/gtest.h"
 
 namespace roboemu {
@@ -112,6 +113,62 @@ TEST(EncodedPatternSourceTest, PerSensorRmsPctIsTheVehicleLevelMeasure) {
       RmsPct(scaling.ToScaled(targets), scaling.ToScaled(outputs.transpose()));
   EXPECT_GT(per_column, 1.0);  // a random network is far off
   EXPECT_NEAR(per_column, vehicle_level, 1e-9 * vehicle_level);
+}
+
+// The split form draws what the per-sensor form draws, with the two parts
+// as targets and the reading as the measured value.
+TEST(EncodedPatternSourceTest,
+     SplitFormTargetsTheTwoPartsAndMeasuresTheReading) {
+  const EmulatorSpec spec = *StandardEmulatorSpec("en4");
+  EmulatorEncoding split_encoding = PerSensor(true);
+  split_encoding.form = EmulatorForm::kPerSensorSplit;
+  auto per_sensor = EncodedPatternSource::Create(spec, PerSensor(true));
+  auto split = EncodedPatternSource::Create(spec, split_encoding);
+  ASSERT_TRUE(per_sensor.ok() && split.ok());
+  EXPECT_EQ((*per_sensor)->readout(), nullptr);
+  const OutputReadout* readout = (*split)->readout();
+  ASSERT_NE(readout, nullptr);
+  EXPECT_EQ(readout->num_measured(), 1);
+  EXPECT_EQ((*split)->num_outputs(), 2);
+  EXPECT_EQ((*split)->num_inputs(), (*per_sensor)->num_inputs());
+
+  const int count = 60;
+  Rng a(5), b(5);
+  PatternSet plain, parts;
+  (*per_sensor)->Draw(count, a, &plain);
+  (*split)->Draw(count, b, &parts);
+  EXPECT_EQ(a(), b());
+  EXPECT_EQ(parts.inputs, plain.inputs);
+  EXPECT_EQ(parts.measured, plain.targets);
+  ASSERT_EQ(parts.targets.rows(), 2);
+  ASSERT_EQ(parts.targets.cols(), count * 34);
+
+  // The parts: the readings of the main vehicle alone in the L, and of the
+  // scene with no walls, scaled by 1 / R.
+  Rng c(5);
+  MatrixXd inputs, targets;
+  (*split)->vehicle_source().DrawPhysical(count, c, &inputs, &targets);
+  auto walls = SensorModel::Create(spec.vehicle, spec.environment);
+  auto no_walls = SensorModel::Create(spec.vehicle, Environment{"empty", {}});
+  ASSERT_TRUE(walls.ok() && no_walls.ok());
+  MatrixXd wall_readings(34, count), vehicle_readings(34, count);
+  walls->ComputeReadingsBatch(inputs.topRows(3), wall_readings);
+  no_walls->ComputeReadingsBatch(inputs, vehicle_readings);
+  const double r = spec.vehicle.sensor_range;
+  int nearer_vehicle = 0;
+  for (int p = 0; p < count; ++p) {
+    for (int s = 0; s < 34; ++s) {
+      const int column = p * 34 + s;
+      ASSERT_NEAR(parts.targets(0, column), wall_readings(s, p) / r, 1e-15);
+      ASSERT_NEAR(parts.targets(1, column), vehicle_readings(s, p) / r, 1e-15);
+      nearer_vehicle += vehicle_readings(s, p) < wall_readings(s, p);
+    }
+  }
+  EXPECT_GT(nearer_vehicle, 50);
+  // The readout of perfect parts is the reading.
+  MatrixXd read;
+  readout->Read(parts.targets, &read);
+  EXPECT_EQ(read, parts.measured);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "core/base/geometry.h"
 #include "core/base/status_macros.h"
 #include "core/nn/network.h"
+#include "core/world/sensors.h"
 
 namespace roboemu {
 namespace {
@@ -123,6 +124,7 @@ const char* KindName(EmulatorKind kind) {
 absl::StatusOr<EmulatorForm> ParseForm(absl::string_view name) {
   if (name == "whole_vehicle") return EmulatorForm::kWholeVehicle;
   if (name == "per_sensor") return EmulatorForm::kPerSensor;
+  if (name == "per_sensor_split") return EmulatorForm::kPerSensorSplit;
   return absl::DataLossError("emulator text: unknown encoding.form");
 }
 const char* SteeringName(SteeringModel m) {
@@ -350,9 +352,24 @@ void TrainedEmulator::QueryEncoded(const MatrixXd& physical_in,
                                    std::vector<MatrixXd>* jacobians) const {
   const Eigen::Index rows = physical_in.cols();
   const int per_scene = encoder_.columns_per_scene();
+  const bool split = encoding().form == EmulatorForm::kPerSensorSplit;
   MatrixXd features, scaled_out;
   encoder_.Encode(physical_in, &features);
   EvaluateNetwork(network_, features, &scaled_out);
+  // Split form: row 0 the walls' scaled reading, row 1 the vehicles'; the
+  // reading scales as x / R, so it combines them as they are. `use_walls`
+  // records which part each reading is (the Jacobian's row).
+  std::vector<bool> use_walls;
+  if (split) {
+    const Eigen::Index n = scaled_out.cols();
+    use_walls.resize(n);
+    MatrixXd combined(1, n);
+    for (Eigen::Index c = 0; c < n; ++c) {
+      combined(0, c) = CombineSplitReadings(scaled_out(0, c), scaled_out(1, c));
+      use_walls[c] = combined(0, c) == scaled_out(0, c);
+    }
+    scaled_out = std::move(combined);
+  }
   // Per-sensor: column scene * C + sensor holds one reading, so the same
   // memory read as num_outputs x rows is the vehicle-level output.
   const Eigen::Map<const MatrixXd> vehicle_out(scaled_out.data(), num_outputs_,
@@ -370,9 +387,12 @@ void TrainedEmulator::QueryEncoded(const MatrixXd& physical_in,
     MatrixXd& j = (*jacobians)[r];
     j.resize(num_outputs_, num_inputs());
     for (int c = 0; c < per_scene; ++c) {
-      NetworkJacobian(network_, features.col(r * per_scene + c), &net);
+      const Eigen::Index column = r * per_scene + c;
+      NetworkJacobian(network_, features.col(column), &net);
       if (per_scene == 1) {
         j = net * feature_jacobians[c];
+      } else if (split) {
+        j.row(c) = net.row(use_walls[column] ? 0 : 1) * feature_jacobians[c];
       } else {
         j.row(c) = net * feature_jacobians[c];
       }

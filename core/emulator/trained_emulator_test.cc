@@ -162,6 +162,12 @@ TEST(TrainedEmulatorTest, EncodedJacobiansMatchFiniteDifferences) {
   cases.push_back({"en3", flagged, 2});
   flagged.relative_obstacles = false;
   cases.push_back({"en4", flagged, 1});
+  EmulatorEncoding split =
+      MakeEncoding(EmulatorForm::kPerSensorSplit, true, true);
+  cases.push_back({"en3", split, 1});
+  split.wall_flags = true;
+  split.obstacle_flags = true;
+  cases.push_back({"en4", split, 2});
   cases.push_back(
       {"dyn1", MakeEncoding(EmulatorForm::kWholeVehicle, false, false, true),
        1});
@@ -236,6 +242,40 @@ TEST(TrainedEmulatorTest, PerSensorQueryMatchesNetworkOnHandFeatures) {
   const double f24[4] = {scaled(1.4, -reach, 6 + reach),
                          scaled(2.5, -reach, 4.5 + reach), 0.0, 1.0};
   EXPECT_NEAR(out(0, 24), network(f24), 1e-12);
+}
+
+// The split form's reading is the combination of the network's two
+// outputs on the per-sensor features, each scaled from [-R, R].
+TEST(TrainedEmulatorTest, SplitQueryCombinesTheNetworksTwoReadings) {
+  const EmulatorEncoding encoding =
+      MakeEncoding(EmulatorForm::kPerSensorSplit, true, true);
+  auto e = RandomEmulator("en3", encoding);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->network().num_outputs, 2);
+  MatrixXd in(3, 6);
+  in << 1.3, 2.1, 0.7, 4.2, 1.4, -2.2,  //
+      4.6, 0.8, -2.2, 0.9, 3.3, 1.1,    //
+      2.5, 3.7, 2.0, 5.1, 0.4, -0.9;
+  MatrixXd out;
+  ASSERT_TRUE(e->Query(in, &out, nullptr).ok());
+  ASSERT_EQ(out.cols(), 34);
+  auto encoder = FeatureEncoder::Create(e->spec(), encoding);
+  ASSERT_TRUE(encoder.ok());
+  MatrixXd features, parts;
+  encoder->Encode(in.transpose(), &features);
+  EvaluateNetwork(e->network(), features, &parts);
+  int from_walls = 0, from_vehicles = 0;
+  for (int r = 0; r < 3; ++r) {
+    for (int s = 0; s < 34; ++s) {
+      const double walls = parts(0, r * 34 + s);
+      const double vehicles = parts(1, r * 34 + s);
+      const double reading = walls < 0 ? walls : std::min(walls, vehicles);
+      EXPECT_NEAR(out(r, s), 3.0 * reading, 1e-12) << r << " " << s;
+      ++(reading == walls ? from_walls : from_vehicles);
+    }
+  }
+  EXPECT_GT(from_walls, 0);
+  EXPECT_GT(from_vehicles, 0);
 }
 
 TEST(TrainedEmulatorTest, CreateRejectsNetworkThatDoesNotFitTheEncoding) {

@@ -268,33 +268,37 @@ TEST(TrainedEmulatorTextTest, ChecksumBasisFollowsTheVersion) {
 }
 
 TEST(TrainedEmulatorTextTest, EncodedDeepRoundTripKeepsEncodingAndDepth) {
-  auto e = RandomEmulator(
-      "en4", MakeEncoding(EmulatorForm::kPerSensor, true, true), 2);
-  ASSERT_NE(e, nullptr);
-  const std::string text = e->Serialize();
-  EXPECT_EQ(text.rfind("roboemu-emulator 4\n", 0), 0u);
-  EXPECT_THAT(text, HasSubstr("\nencoding.form per_sensor\n"));
-  EXPECT_THAT(text, HasSubstr("\nnetwork.hidden_layers 2\n"));
-  auto back = TrainedEmulator::Parse(text);
-  ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ((*back)->encoding(), e->encoding());
-  EXPECT_EQ((*back)->network().hidden_layers, 2);
-  EXPECT_EQ((*back)->network().weights, e->network().weights);
-  EXPECT_EQ((*back)->Serialize(), text);
-  MatrixXd in(1, 6);
-  in << 1.0, 2.0, 0.3, 3.0, 1.0, -1.0;
-  MatrixXd a, b;
-  ASSERT_TRUE(e->Query(in, &a, nullptr).ok());
-  ASSERT_TRUE((*back)->Query(in, &b, nullptr).ok());
-  EXPECT_EQ(a, b);
-  // A flag that does not fit the emulator is a well-formed but invalid text.
-  std::string body = text.substr(0, text.rfind("checksum "));
-  const std::string from = "encoding.straight_flag 0\n";
-  body.replace(body.find(from), from.size(), "encoding.straight_flag 1\n");
-  const absl::Status s =
-      TrainedEmulator::Parse(WithChecksum(body, kStandardBasis)).status();
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
-  EXPECT_THAT(std::string(s.message()), HasSubstr("encoding.straight_flag"));
+  for (EmulatorForm form :
+       {EmulatorForm::kPerSensor, EmulatorForm::kPerSensorSplit}) {
+    SCOPED_TRACE(EmulatorFormName(form));
+    auto e = RandomEmulator("en4", MakeEncoding(form, true, true), 2);
+    ASSERT_NE(e, nullptr);
+    const std::string text = e->Serialize();
+    EXPECT_EQ(text.rfind("roboemu-emulator 4\n", 0), 0u);
+    EXPECT_THAT(text, HasSubstr(absl::StrCat("\nencoding.form ",
+                                             EmulatorFormName(form), "\n")));
+    EXPECT_THAT(text, HasSubstr("\nnetwork.hidden_layers 2\n"));
+    auto back = TrainedEmulator::Parse(text);
+    ASSERT_TRUE(back.ok()) << back.status();
+    EXPECT_EQ((*back)->encoding(), e->encoding());
+    EXPECT_EQ((*back)->network().hidden_layers, 2);
+    EXPECT_EQ((*back)->network().weights, e->network().weights);
+    EXPECT_EQ((*back)->Serialize(), text);
+    MatrixXd in(1, 6);
+    in << 1.0, 2.0, 0.3, 3.0, 1.0, -1.0;
+    MatrixXd a, b;
+    ASSERT_TRUE(e->Query(in, &a, nullptr).ok());
+    ASSERT_TRUE((*back)->Query(in, &b, nullptr).ok());
+    EXPECT_EQ(a, b);
+    // A flag that does not fit the emulator is a well-formed but invalid text.
+    std::string body = text.substr(0, text.rfind("checksum "));
+    const std::string from = "encoding.straight_flag 0\n";
+    body.replace(body.find(from), from.size(), "encoding.straight_flag 1\n");
+    const absl::Status s =
+        TrainedEmulator::Parse(WithChecksum(body, kStandardBasis)).status();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
+    EXPECT_THAT(std::string(s.message()), HasSubstr("encoding.straight_flag"));
+  }
 }
 
 // The text keeps wall and obstacle flags and gives back the same bits.
