@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Time to accuracy from `roboemu train --watch --json` output.
 
-Reads one file per preset (PRESET=FILE arguments), each holding the JSON
+Reads one file per preset (PRESET=FILE or PRESET@ENCODING=FILE arguments,
+the latter for a preset trained with another encoding), each holding the JSON
 lines the CLI printed: one curve point per line ({"cycle", "train_rms_pct",
 "test_rms_pct", "elapsed_seconds", ...}), then the final job. Prints a markdown table:
 per emulator, the wall time at which the job's test rms_pct first reached
@@ -57,7 +58,7 @@ def fmt(value, digits):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--checkpoints", default="60,180,600")
-    parser.add_argument("runs", nargs="+", help="PRESET=FILE")
+    parser.add_argument("runs", nargs="+", help="PRESET[@ENCODING]=FILE")
     args = parser.parse_args()
     checkpoints = [float(s) for s in args.checkpoints.split(",")]
     header = ["emulator", "preset", "s to seed's figure",
@@ -66,14 +67,15 @@ def main():
     print("| " + " | ".join(header) + " |")
     print("|" + "---|" * len(header))
     for run in args.runs:
-        preset, path = run.split("=", 1)
+        label, path = run.split("=", 1)
+        preset, _, encoding = label.partition("@")
         emulator = preset.replace("best_", "")
         points = read_points(path)
         if not points:
             print(f"time_to_accuracy: no curve points in {path}",
                   file=sys.stderr)
             return 1
-        row = [emulator, preset,
+        row = [emulator, f"{preset} with {encoding}" if encoding else preset,
                f"{fmt(first_time_at_or_below(points, SEED_FIGURE[emulator]), 1)}"
                f" (<= {SEED_FIGURE[emulator]:g})",
                f"{fmt(first_time_at_or_below(points, PREVIOUS_BEST[emulator]), 1)}"

@@ -77,10 +77,12 @@ Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
 }
 
 // Every jump of docs/model.md §4 an input: the walls' flags, and with obstacles
-// their pose relative to the beam and their flags.
+// their pose relative to the beam and their flags. With obstacles the
+// network reads the walls and the vehicles apart (the split form): at equal
+// time it reached a third lower test error on en3 and en4.
 EmulatorEncoding PerSensor(bool obstacles) {
   EmulatorEncoding e;
-  e.form = EmulatorForm::kPerSensor;
+  e.form = obstacles ? EmulatorForm::kPerSensorSplit : EmulatorForm::kPerSensor;
   e.heading_cos_sin = true;
   e.relative_obstacles = obstacles;
   e.wall_flags = true;
