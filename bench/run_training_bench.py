@@ -262,7 +262,7 @@ def main():
     parser.add_argument("--threads", default="1,2")
     parser.add_argument("--precisions", default="float,double")
     parser.add_argument("--deep",
-                        default="5-64-64-1:816000:48,17-96-96-2:544000:32",
+                        default="5-64-64-1:816000:96,17-96-96-2:544000:32",
                         help="deep per-sensor cycles SHAPE:ROWS:MINIBATCHES "
                         "(best_en1, best_en3; float); empty to skip")
     parser.add_argument("--min_time", type=float, default=0.2,

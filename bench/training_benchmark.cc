@@ -56,7 +56,7 @@ struct DeepShape {
 };
 
 constexpr DeepShape kDeepShapes[] = {
-    {"best_en1", 5, 64, 2, 1, 24000 * 34, 48},
+    {"best_en1", 5, 64, 2, 1, 24000 * 34, 96},
     {"best_en3", 17, 96, 2, 2, 16000 * 34, 32},
 };
 

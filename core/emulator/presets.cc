@@ -43,6 +43,7 @@ struct BestRecipe {
   int64_t decay_cycles;  // the rate halves every this many cycles
   double max_seconds;
   double target_rms_pct = 0.0;  // training rms_pct that ends the run early
+  double learning_rate = 3e-3;  // Adam's, before the halvings
 };
 
 Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
@@ -53,7 +54,7 @@ Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
   o.training_patterns = r.training_patterns;
   o.hidden_init_scale = 2.0;
   o.output_init_range = 0.05;
-  o.adam_learning_rate = 3e-3;
+  o.adam_learning_rate = r.learning_rate;
   o.adam_decay = 0.5;
   o.adam_decay_cycles = r.decay_cycles;
   o.adam_min_learning_rate = 1e-5;
@@ -66,8 +67,8 @@ Preset Best(std::string name, std::string emulator, const BestRecipe& r) {
       std::move(name), emulator,
       absl::StrCat(DescribeEncoding(r.encoding), "; ", r.hidden_layers, " x ",
                    r.hidden_units, " tanh, P = ", r.training_patterns,
-                   ", Adam lr 3e-3 x0.5 every ", r.decay_cycles,
-                   " cycles (floor 1e-5), ", r.minibatches,
+                   ", Adam lr ", r.learning_rate, " x0.5 every ",
+                   r.decay_cycles, " cycles (floor 1e-5), ", r.minibatches,
                    " minibatches, Nguyen-Widrow x2, output init 0.05, ",
                    r.max_seconds, " s",
                    r.target_rms_pct > 0
@@ -155,8 +156,11 @@ std::vector<Preset> BuildPresets() {
 
   // Minibatches of 500 vehicles (17,000 sensor patterns): a larger set
   // costs no more per update and overfits less.
+  // best_en1: twice the updates at twice the rate reached the seed's
+  // figure in 7 s instead of 16, and a lower error at 30 and 600 s.
   presets.push_back(
-      Best("best_en1", "en1", {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
+      Best("best_en1", "en1",
+           {PerSensor(false), 64, 2, 24000, 96, 200, 540, 0.0, 6e-3}));
   presets.push_back(
       Best("best_en2", "en2", {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
   presets.push_back(
