@@ -155,14 +155,15 @@ std::vector<Preset> BuildPresets() {
   presets.push_back(Transfer(en1v10, "dyn1v1", "dyn1", 20, 118088));
 
   // Minibatches of 500 vehicles (17,000 sensor patterns): a larger set
-  // costs no more per update and overfits less.
-  // best_en1: twice the updates at twice the rate reached the seed's
-  // figure in 7 s instead of 16, and a lower error at 30 and 600 s.
+  // costs no more per update and overfits less. Without obstructing
+  // vehicles, twice the updates (250 vehicles each) at twice the rate did
+  // better at 30, 180 and 600 s.
   presets.push_back(
       Best("best_en1", "en1",
            {PerSensor(false), 64, 2, 24000, 96, 200, 540, 0.0, 6e-3}));
   presets.push_back(
-      Best("best_en2", "en2", {PerSensor(false), 64, 2, 24000, 48, 200, 540}));
+      Best("best_en2", "en2",
+           {PerSensor(false), 64, 2, 24000, 96, 200, 540, 0.0, 6e-3}));
   presets.push_back(
       Best("best_en3", "en3", {PerSensor(true), 96, 2, 16000, 32, 200, 540}));
   presets.push_back(
